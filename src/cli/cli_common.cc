@@ -1,0 +1,51 @@
+#include "cli/cli_common.h"
+
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "common/error.h"
+
+namespace armtune::cli {
+
+void AddProblemOptions(CLI::App* cmd, ProblemArgs* args) {
+  auto* set = cmd->add_option("--set", args->set, "Paper parameter set N: problems/setN.toml")
+                  ->check(CLI::PositiveNumber);
+  auto* prob = cmd->add_option("--problem", args->problem, "Problem file (TOML)");
+  set->excludes(prob);
+}
+
+ProblemSpec LoadProblem(const ProblemArgs& args) {
+  if (args.set == 0 && args.problem.empty())
+    throw InputError("give the problem: --set N (problems/setN.toml) or --problem FILE");
+  if (!args.problem.empty()) {
+    if (!std::filesystem::exists(args.problem))
+      throw InputError(fmt::format("--problem {}: no such file", args.problem));
+    return LoadProblemFile(args.problem);
+  }
+  const std::string rel = fmt::format("problems/set{}.toml", args.set);
+  if (std::filesystem::exists(rel)) return LoadProblemFile(rel);
+  const std::filesystem::path src = std::filesystem::path(ARMTUNE_SOURCE_DIR) / rel;
+  if (std::filesystem::exists(src)) return LoadProblemFile(src);
+  throw InputError(fmt::format("--set {}: no problem file {} (looked in ./problems and {}/problems)",
+                               args.set, rel, ARMTUNE_SOURCE_DIR));
+}
+
+std::filesystem::path DefaultOutDir(const ProblemSpec& spec, std::string_view command) {
+  return std::filesystem::path("results") / spec.stem / std::string(command);
+}
+
+nlohmann::json ReadJsonFile(const std::string& path, std::string_view flag) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{} {}: cannot open file", flag, path));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  try {
+    return nlohmann::json::parse(ss.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(fmt::format("{} {}: not valid JSON ({})", flag, path, e.what()));
+  }
+}
+
+}  // namespace armtune::cli

@@ -1,0 +1,33 @@
+// Pieces every subcommand shares: choosing the problem (--set N | --problem
+// FILE), the default output folder, reading JSON files given on the command line.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "io/problem_file.h"
+
+namespace armtune::cli {
+
+struct ProblemArgs {
+  int set = 0;          // --set N  -> problems/setN.toml
+  std::string problem;  // --problem FILE
+};
+
+void AddProblemOptions(CLI::App* cmd, ProblemArgs* args);
+
+// --set N looks for problems/setN.toml in the working directory first, then
+// in the source tree armtune was built from. Throws InputError naming the flag.
+ProblemSpec LoadProblem(const ProblemArgs& args);
+
+// results/<problem stem>/<command>, relative to the working directory.
+std::filesystem::path DefaultOutDir(const ProblemSpec& spec, std::string_view command);
+
+// Parses a JSON file; throws InputError naming `flag` and the file.
+nlohmann::json ReadJsonFile(const std::string& path, std::string_view flag);
+
+}  // namespace armtune::cli

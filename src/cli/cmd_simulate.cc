@@ -1,0 +1,117 @@
+#include <iostream>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "cli/cli_common.h"
+#include "cli/commands.h"
+#include "common/error.h"
+#include "control/factory.h"
+#include "io/gains_json.h"
+#include "report/simulate_report.h"
+
+namespace armtune::cli {
+namespace {
+
+struct SimulateOptions {
+  ProblemArgs problem;
+  std::string controller = "pid-smc";
+  std::string gains_file;
+  std::string mode, model, out;
+  double rtol = 0, atol = 0, sample_time = 0;
+  bool json = false;
+};
+
+SimulateRun RunOne(const ProblemSpec& spec, const ArmParams& plant_params, const SimConfig& cfg,
+                   ControllerKind kind, const ControllerGains& gains, std::string label) {
+  const TwoLinkArm plant(plant_params);
+  const TwoLinkArm nominal(spec.NominalOrRobot());
+  const auto ctrl = MakeController(nominal, spec.qf, spec.limits, gains);
+  SimulateRun run{std::move(label), kind, gains, cfg, plant_params.model, {}, {}};
+  run.result = Simulate(plant, *ctrl, spec.q0, cfg, &run.trajectory);
+  return run;
+}
+
+void Run(const SimulateOptions& o) {
+  ProblemSpec spec = LoadProblem(o.problem);
+  ControllerKind kind;
+  ParseControllerKind(o.controller, &kind);
+
+  ArmParams plant = spec.robot;
+  if (!o.model.empty()) ParseDynamicsModel(o.model, &plant.model);
+  SimConfig cfg = spec.sim;
+  if (!o.mode.empty()) ParseSimMode(o.mode, &cfg.mode);
+  if (o.rtol > 0) cfg.rtol = o.rtol;
+  if (o.atol > 0) cfg.atol = o.atol;
+  if (o.sample_time > 0) cfg.sample_time_s = o.sample_time;
+  if (std::string err = cfg.Validate(); !err.empty()) throw InputError("flags: " + err);
+
+  ControllerGains gains;
+  std::string label = fmt::format("{} (paper gains)", ToString(kind));
+  if (!o.gains_file.empty()) {
+    const nlohmann::json j = ReadJsonFile(o.gains_file, "--gains");
+    if (j.is_object() && j.contains("gains") && j["gains"].is_object() && j["gains"].contains("tuned"))
+      gains = GainsFromJson(j["gains"]["tuned"], kind, "--gains " + o.gains_file + " (gains.tuned)");
+    else
+      gains = GainsFromJson(j, kind, "--gains " + o.gains_file);
+    label = fmt::format("{} ({})", ToString(kind), std::filesystem::path(o.gains_file).filename().string());
+  } else {
+    gains = spec.RequireGains(kind);
+  }
+
+  std::vector<SimulateRun> runs;
+  runs.push_back(RunOne(spec, plant, cfg, kind, gains, label));
+  // The figure overlays PID and PID-SMC, as the paper's do: the other
+  // controller runs with the problem's reference gains when it has them.
+  const ControllerKind other = kind == ControllerKind::kPid ? ControllerKind::kPidSmc : ControllerKind::kPid;
+  if ((other == ControllerKind::kPid && spec.pid) || (other == ControllerKind::kPidSmc && spec.pid_smc))
+    runs.push_back(RunOne(spec, plant, cfg, other, spec.RequireGains(other),
+                          fmt::format("{} (paper gains)", ToString(other))));
+  if (runs.size() == 2 && kind == ControllerKind::kPidSmc) std::swap(runs[0], runs[1]);
+
+  std::vector<const SimulateRun*> ptrs;
+  for (const auto& r : runs) ptrs.push_back(&r);
+  const std::filesystem::path dir = o.out.empty() ? DefaultOutDir(spec, "simulate") : std::filesystem::path(o.out);
+  for (const std::string& w : WriteSimulateReport(dir, spec, ptrs)) std::cerr << "armtune: warning: " << w << "\n";
+
+  const SimulateRun& main_run = runs[0].kind == kind ? runs[0] : runs[1];
+  if (o.json) {
+    std::cout << SimulateJson(spec, main_run).dump() << "\n";
+  } else {
+    std::cout << fmt::format("{} ({}): model {}, mode {}, rtol {:g}, atol {:g}\n\n", spec.name, spec.source,
+                             ToString(plant.model), ToString(cfg.mode), cfg.rtol, cfg.atol)
+              << MetricsTable(ptrs);
+  }
+  for (const auto& r : runs)
+    if (!r.result.status.ok())
+      std::cerr << fmt::format("armtune: {} diverged at t = {:.4f} s: {}\n", r.label, r.result.status.t,
+                               r.result.status.reason);
+  std::cerr << "armtune: wrote " << dir.string() << "/\n";
+}
+
+}  // namespace
+
+void SetupSimulate(CLI::App& app) {
+  auto o = std::make_shared<SimulateOptions>();
+  CLI::App* cmd = app.add_subcommand("simulate", "Simulate one controller and report its metrics");
+  AddProblemOptions(cmd, &o->problem);
+  cmd->add_option("--controller", o->controller, "pid | pid-smc (default pid-smc)")
+      ->check(CLI::IsMember({"pid", "pid-smc"}));
+  cmd->add_option("--gains", o->gains_file,
+                  "JSON gains (keys of a [gains.*] table) or a tuning report (its tuned gains)");
+  cmd->add_option("--mode", o->mode, "continuous | sampled (default: the problem's)")
+      ->check(CLI::IsMember({"continuous", "sampled"}));
+  cmd->add_option("--model", o->model, "lagrange | paper-printed (default: the problem's)")
+      ->check(CLI::IsMember({"lagrange", "paper-printed"}));
+  cmd->add_option("--rtol", o->rtol, "Integrator relative tolerance (default: the problem's)")
+      ->check(CLI::Range(1e-14, 0.5));
+  cmd->add_option("--atol", o->atol, "Integrator absolute tolerance (default: the problem's)")
+      ->check(CLI::Range(1e-16, 1.0));
+  cmd->add_option("--sample-time", o->sample_time, "Controller period Ts in sampled mode [s]")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--out", o->out, "Output folder (default results/<problem>/simulate)");
+  cmd->add_flag("--json", o->json, "Print one JSON object on stdout (SPEC section 7)");
+  cmd->callback([o] { Run(*o); });
+}
+
+}  // namespace armtune::cli

@@ -1,0 +1,29 @@
+// armtune: tune PID and PID-SMC gains for a 2-DOF planar arm.
+// Exit status: 0 ok, 2 bad input (flags, problem or gains files), 1 anything else.
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "cli/commands.h"
+#include "common/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"armtune: measured, reproducible gain tuning for PID and PID-SMC control of a 2-DOF arm"};
+  app.set_version_flag("--version", ARMTUNE_VERSION);
+  app.require_subcommand(1);
+  armtune::cli::SetupSimulate(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::cerr << "armtune: " << e.what() << "\nRun 'armtune --help' for usage.\n";
+    return 2;
+  } catch (const armtune::InputError& e) {
+    std::cerr << "armtune: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "armtune: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

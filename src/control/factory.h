@@ -1,0 +1,19 @@
+// MakeController: the one place that turns typed gains into a control law.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "control/controller.h"
+
+namespace armtune {
+
+// Throws InputError if the gains are invalid.
+std::unique_ptr<Controller> MakeController(const TwoLinkArm& nominal, const Vec2& target,
+                                           const TorqueLimits& limits,
+                                           const ControllerGains& gains);
+
+// Every controller kind, for contract tests run over all of them.
+std::vector<ControllerKind> AllControllerKinds();
+
+}  // namespace armtune

@@ -1,0 +1,27 @@
+#include "control/pid_controller.h"
+
+#include "common/error.h"
+
+namespace armtune {
+
+PidController::PidController(const TwoLinkArm& nominal, const Vec2& target,
+                             const TorqueLimits& limits, const PidGains& gains)
+    : Controller(nominal, target, limits), g_(gains) {
+  if (std::string err = g_.Validate(); !err.empty()) throw InputError("pid gains: " + err);
+}
+
+Vec2 PidController::Command(const Vec2& e, const Vec2& dq, const Vec2& z) const {
+  return (g_.kp.array() * e.array() - g_.kd.array() * dq.array() + g_.ki.array() * z.array())
+      .matrix();
+}
+
+void PidSurfaceBatch(const PidGains& g, const PointBatch& b, double (*out)[kBatch]) {
+  for (int j = 0; j < 2; ++j) {
+    const double kp = g.kp[j], kd = g.kd[j], ki = g.ki[j];
+    for (int k = 0; k < b.n; ++k) out[j][k] = kp * b.e[j][k] - kd * b.dq[j][k] + ki * b.x[j][k];
+  }
+}
+
+void PidController::CommandBatch(PointBatch& b) const { PidSurfaceBatch(g_, b, b.f); }
+
+}  // namespace armtune

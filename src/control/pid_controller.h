@@ -1,0 +1,27 @@
+// PID law of the paper (eqs. 29-30), derivative on the measurement:
+//   f_i = kp_i e_i - kd_i dq_i + ki_i x_i
+#pragma once
+
+#include "control/controller.h"
+
+namespace armtune {
+
+class PidController final : public Controller {
+ public:
+  // Throws InputError if gains.Validate() reports a problem.
+  PidController(const TwoLinkArm& nominal, const Vec2& target, const TorqueLimits& limits,
+                const PidGains& gains);
+
+  ControllerKind kind() const override { return ControllerKind::kPid; }
+  ControllerGains gains() const override { return g_; }
+  Vec2 Command(const Vec2& e, const Vec2& dq, const Vec2& z) const override;
+  void CommandBatch(PointBatch& b) const override;
+
+ private:
+  PidGains g_;
+};
+
+// The PID surface s (shared by PID and PID-SMC) for b.n points into out[2][*].
+void PidSurfaceBatch(const PidGains& g, const PointBatch& b, double (*out)[kBatch]);
+
+}  // namespace armtune

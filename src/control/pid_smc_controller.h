@@ -1,0 +1,27 @@
+// Hybrid PID + sliding-mode law of the paper (eqs. 33-35):
+//   s_i = kp_i e_i - kd_i dq_i + ki_i x_i            (the PID surface)
+//   f_i = s_i + k_sal_i |s_i|^sigma_i sign(s_i)
+// |s|^sigma is continuous but not Lipschitz at s = 0 for sigma < 1, which is
+// what makes the closed loop stiff near the surface.
+#pragma once
+
+#include "control/controller.h"
+
+namespace armtune {
+
+class PidSmcController final : public Controller {
+ public:
+  // Throws InputError if gains.Validate() reports a problem.
+  PidSmcController(const TwoLinkArm& nominal, const Vec2& target, const TorqueLimits& limits,
+                   const PidSmcGains& gains);
+
+  ControllerKind kind() const override { return ControllerKind::kPidSmc; }
+  ControllerGains gains() const override { return g_; }
+  Vec2 Command(const Vec2& e, const Vec2& dq, const Vec2& z) const override;
+  void CommandBatch(PointBatch& b) const override;
+
+ private:
+  PidSmcGains g_;
+};
+
+}  // namespace armtune

@@ -1,0 +1,24 @@
+// PointBatch: a structure-of-arrays block of up to kBatch time points.
+//
+// The metric pass evaluates the dense output, the control law and the torque
+// on the 1 ms grid in blocks like this, so that the inner loops run over
+// contiguous arrays (vectorized log/exp for |s|^sigma, Horner for the
+// interpolant) and nothing is allocated per point.
+#pragma once
+
+namespace armtune {
+
+inline constexpr int kBatch = 64;
+
+struct PointBatch {
+  int n = 0;                         // points in use, 0..kBatch
+  alignas(64) double t[kBatch];      // time [s]
+  alignas(64) double x[2][kBatch];   // integral of the error [rad s]
+  alignas(64) double q[2][kBatch];   // joint angle [rad]
+  alignas(64) double dq[2][kBatch];  // joint rate [rad/s]
+  alignas(64) double e[2][kBatch];   // error qf - q [rad]
+  alignas(64) double f[2][kBatch];   // acceleration-level command [rad/s^2]
+  alignas(64) double tau[2][kBatch]; // joint torque [N m]
+};
+
+}  // namespace armtune

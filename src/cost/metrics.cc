@@ -1,0 +1,125 @@
+#include "cost/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace armtune {
+
+MetricGrid MetricGrid::For(const Vec2& q0, const Vec2& qf, double duration, double h) {
+  MetricGrid g;
+  g.q0 = q0;
+  g.qf = qf;
+  g.h = h;
+  g.n_points = static_cast<long>(std::floor(duration / h + 1e-9)) + 1;
+  return g;
+}
+
+MetricAccumulator::MetricAccumulator(const MetricGrid& grid) : grid_(grid) {
+  for (int i = 0; i < 2; ++i) {
+    const double d = grid.qf[i] - grid.q0[i];
+    span_[i] = std::abs(d);
+    band_[i] = grid.settle_fraction * span_[i];
+    dir_[i] = static_cast<double>((d > 0) - (d < 0));
+  }
+}
+
+void MetricAccumulator::Add(const PointBatch& b) {
+  const int n = b.n;
+  if (n == 0) return;
+  const double h = grid_.h;
+  for (int i = 0; i < 2; ++i) {
+    const double* e = b.e[i];
+    const double* q = b.q[i];
+    const double* tau = b.tau[i];
+    double se2 = 0, sae = 0, stae = 0, over = max_over_[i], peak = peak_[i], tv = 0;
+    long outside = -1;
+    const double band = band_[i], dir = dir_[i], qf = grid_.qf[i];
+    for (int k = 0; k < n; ++k) {
+      const double ae = std::abs(e[k]);
+      const double t = static_cast<double>(count_ + k) * h;
+      se2 += e[k] * e[k];
+      sae += ae;
+      stae += t * ae;
+      over = std::max(over, (q[k] - qf) * dir);
+      peak = std::max(peak, std::abs(tau[k]));
+      if (ae > band) outside = k;
+    }
+    tv += std::abs(tau[0] - (count_ > 0 ? prev_tau_[i] : tau[0]));
+    for (int k = 1; k < n; ++k) tv += std::abs(tau[k] - tau[k - 1]);
+    s_e2_[i] += se2;
+    s_ae_[i] += sae;
+    s_tae_[i] += stae;
+    max_over_[i] = over;
+    peak_[i] = peak;
+    tv_[i] += tv;
+    if (outside >= 0) last_outside_[i] = count_ + outside;
+    if (count_ == 0) {
+      first_e2_[i] = e[0] * e[0];
+      first_ae_[i] = std::abs(e[0]);
+      first_tae_[i] = 0.0;
+    }
+    last_e2_[i] = e[n - 1] * e[n - 1];
+    last_ae_[i] = std::abs(e[n - 1]);
+    last_tae_[i] = static_cast<double>(count_ + n - 1) * h * last_ae_[i];
+    prev_tau_[i] = tau[n - 1];
+  }
+  double st2 = 0;
+  for (int k = 0; k < n; ++k) st2 += b.tau[0][k] * b.tau[0][k] + b.tau[1][k] * b.tau[1][k];
+  s_tau2_ += st2;
+  if (count_ == 0) first_tau2_ = b.tau[0][0] * b.tau[0][0] + b.tau[1][0] * b.tau[1][0];
+  last_tau2_ = b.tau[0][n - 1] * b.tau[0][n - 1] + b.tau[1][n - 1] * b.tau[1][n - 1];
+  count_ += n;
+}
+
+Metrics MetricAccumulator::Finish() const {
+  Metrics m;
+  const double h = grid_.h;
+  auto trap = [&](double sum, double first, double last) {
+    return count_ < 2 ? 0.0 : h * (sum - 0.5 * (first + last));
+  };
+  bool all_settled = true;
+  double settle_max = 0;
+  for (int i = 0; i < 2; ++i) {
+    m.ise_per_joint[i] = trap(s_e2_[i], first_e2_[i], last_e2_[i]);
+    m.iae += trap(s_ae_[i], first_ae_[i], last_ae_[i]);
+    m.itae += trap(s_tae_[i], first_tae_[i], last_tae_[i]);
+    if (count_ > 0 && last_outside_[i] < count_ - 1) {
+      const double ts = static_cast<double>(last_outside_[i] + 1) * h;
+      m.settling_time_per_joint[i] = ts;
+      settle_max = std::max(settle_max, ts);
+    } else {
+      all_settled = false;
+    }
+    m.overshoot_pct_per_joint[i] = span_[i] > 0 ? 100.0 * std::max(0.0, max_over_[i]) / span_[i] : 0.0;
+    m.peak_torque_per_joint[i] = peak_[i];
+    m.chattering_tv += tv_[i];
+  }
+  m.ise = m.ise_per_joint.sum();
+  if (all_settled) m.settling_time = settle_max;
+  m.overshoot_pct = m.overshoot_pct_per_joint.maxCoeff();
+  m.peak_torque = m.peak_torque_per_joint.maxCoeff();
+  m.control_energy = trap(s_tau2_, first_tau2_, last_tau2_);
+  return m;
+}
+
+Metrics ComputeMetrics(const std::vector<GridSample>& samples, MetricGrid grid) {
+  grid.n_points = static_cast<long>(samples.size());
+  MetricAccumulator acc(grid);
+  PointBatch b;
+  for (size_t k = 0; k < samples.size(); ++k) {
+    const int j = b.n++;
+    b.t[j] = static_cast<double>(k) * grid.h;
+    for (int i = 0; i < 2; ++i) {
+      b.q[i][j] = samples[k].q[i];
+      b.e[i][j] = grid.qf[i] - samples[k].q[i];
+      b.tau[i][j] = samples[k].tau[i];
+    }
+    if (b.n == kBatch || k + 1 == samples.size()) {
+      acc.Add(b);
+      b.n = 0;
+    }
+  }
+  return acc.Finish();
+}
+
+}  // namespace armtune

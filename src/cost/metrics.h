@@ -1,0 +1,98 @@
+// Performance metrics of one closed-loop run (SPEC section 4).
+//
+// All metrics are taken on the uniform grid t_k = k h, k = 0..n-1 (h =
+// metric_step, 1 ms by default); every integral is the trapezoid sum
+//   int f dt ~= h (sum_k f_k - (f_0 + f_{n-1}) / 2).
+// Joint errors e_i = qf_i - q_i [rad], torques tau_i [N m].
+//
+//   ise             sum_i int e_i^2 dt                      [rad^2 s]  (+ per joint)
+//   iae             sum_i int |e_i| dt                      [rad s]
+//   itae            sum_i int t |e_i| dt                    [rad s^2]
+//   settling_time   per joint: smallest grid t_s with |e_i(t)| <= 0.02 |qf_i - q0_i|
+//                   for every grid t >= t_s; unset if the last sample is outside
+//                   the band; overall = max over joints, unset if any joint is.  [s]
+//                   (A joint with qf_i = q0_i has a zero band: it counts as
+//                   settled only from the time its error is exactly zero.)
+//   overshoot_pct   per joint: 100 max(0, max_t (q_i - qf_i) sign(qf_i - q0_i)) / |qf_i - q0_i|
+//                   (0 for a joint with qf_i = q0_i); overall = max over joints. [%]
+//   peak_torque     max over grid and joints of |tau_i|      [N m]  (+ per joint)
+//   chattering_tv   sum_i sum_k |tau_i(t_{k+1}) - tau_i(t_k)|, total variation [N m]
+//   control_energy  int tau^T tau dt                          [N^2 m^2 s]
+#pragma once
+
+#include <array>
+#include <optional>
+#include <vector>
+
+#include "common/vec.h"
+#include "control/point_batch.h"
+
+namespace armtune {
+
+struct Metrics {
+  double ise = 0;
+  Vec2 ise_per_joint{0, 0};
+  double iae = 0;
+  double itae = 0;
+  std::optional<double> settling_time;
+  std::array<std::optional<double>, 2> settling_time_per_joint;
+  double overshoot_pct = 0;
+  Vec2 overshoot_pct_per_joint{0, 0};
+  double peak_torque = 0;
+  Vec2 peak_torque_per_joint{0, 0};
+  double chattering_tv = 0;
+  double control_energy = 0;
+};
+
+// The fixed facts a metric pass needs: the move and the grid.
+struct MetricGrid {
+  Vec2 q0{0, 0};            // initial joint angles [rad]
+  Vec2 qf{0, 0};            // target joint angles [rad]
+  double h = 1e-3;          // grid step [s], > 0
+  long n_points = 0;        // grid points k = 0..n_points-1
+  double settle_fraction = 0.02;  // settling band as a fraction of |qf - q0|
+
+  // The grid for a horizon T: n = floor(T/h + 1e-9) + 1 points.
+  static MetricGrid For(const Vec2& q0, const Vec2& qf, double duration, double h);
+};
+
+// Streams grid points in order (index 0 first) and folds them into Metrics,
+// so a simulation never stores its trajectory to be measured. Reads t, q, e
+// and tau of each batch. No allocation.
+class MetricAccumulator {
+ public:
+  explicit MetricAccumulator(const MetricGrid& grid);
+  void Add(const PointBatch& b);
+  long count() const { return count_; }
+  // Metrics of the points added so far (the grid must be complete for the
+  // settling rule to mean what SPEC says).
+  Metrics Finish() const;
+
+ private:
+  MetricGrid grid_;
+  Vec2 band_, dir_, span_;
+  long count_ = 0;
+  // Plain sums over all points of e^2, |e|, t|e| per joint and tau^T tau;
+  // the first and last terms are kept for the trapezoid end correction.
+  std::array<double, 2> s_e2_{}, s_ae_{}, s_tae_{};
+  double s_tau2_ = 0;
+  std::array<double, 2> first_e2_{}, first_ae_{}, first_tae_{}, last_e2_{}, last_ae_{}, last_tae_{};
+  double first_tau2_ = 0, last_tau2_ = 0;
+  std::array<long, 2> last_outside_{-1, -1};  // last grid index outside the settling band
+  std::array<double, 2> max_over_{0, 0};      // max of (q - qf) sign(qf - q0)
+  std::array<double, 2> peak_{0, 0};
+  std::array<double, 2> tv_{0, 0};
+  std::array<double, 2> prev_tau_{0, 0};
+};
+
+// One grid sample, for computing metrics of a signal that did not come from
+// a simulation (tests, imported data).
+struct GridSample {
+  Vec2 q{0, 0};
+  Vec2 tau{0, 0};
+};
+
+// Metrics of samples[k] at t = k grid.h (grid.n_points is taken from samples).
+Metrics ComputeMetrics(const std::vector<GridSample>& samples, MetricGrid grid);
+
+}  // namespace armtune

@@ -1,0 +1,321 @@
+#include "io/problem_file.h"
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "common/error.h"
+#include "io/angle_expr.h"
+
+namespace armtune {
+namespace {
+
+// Edit distance, to suggest the key a misspelled one was meant to be.
+size_t Distance(std::string_view a, std::string_view b) {
+  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+// Strict view of one TOML table: each Get* consumes a key; Finish() rejects
+// whatever was not consumed.
+class Reader {
+ public:
+  Reader(const toml::table& t, std::string where, std::string_view file)
+      : t_(t), where_(std::move(where)), file_(file) {}
+
+  [[noreturn]] void Fail(const toml::node* n, std::string_view key, std::string_view msg) const {
+    const auto line = n ? n->source().begin.line : t_.source().begin.line;
+    throw InputError(fmt::format("{}:{}: {}{}: {}", file_, line, where_, key, msg));
+  }
+
+  const toml::node* Take(std::string_view key, bool required) {
+    known_.insert(std::string(key));
+    const toml::node* n = t_.get(key);
+    if (!n && required) Fail(nullptr, key, "is required but missing");
+    return n;
+  }
+
+  static std::optional<double> Number(const toml::node& n) {
+    if (n.is_integer()) return static_cast<double>(n.as_integer()->get());
+    if (n.is_floating_point()) return n.as_floating_point()->get();
+    return std::nullopt;
+  }
+
+  static std::string Show(const toml::node& n) {
+    std::ostringstream os;
+    n.visit([&](auto&& v) { os << v; });
+    std::string s = os.str();
+    return s.size() > 40 ? s.substr(0, 40) + "..." : s;
+  }
+
+  double GetNumber(std::string_view key, std::optional<double> def, std::string_view rule,
+                   bool (*ok)(double)) {
+    const toml::node* n = Take(key, !def.has_value());
+    if (!n) return *def;
+    const auto v = Number(*n);
+    if (!v || !std::isfinite(*v) || !ok(*v))
+      Fail(n, key, fmt::format("expected a finite number {}, got {}", rule, Show(*n)));
+    return *v;
+  }
+
+  // A number, or (angles=true) also a string such as "pi/2".
+  std::optional<double> Element(const toml::node& n, bool angles, std::string* why) {
+    if (auto v = Number(n)) return v;
+    if (angles && n.is_string()) return ParseAngleExpr(n.as_string()->get(), why);
+    return std::nullopt;
+  }
+
+  // An array of exactly two values; with scalar_ok a single value means both.
+  std::optional<Vec2> GetVec2(std::string_view key, bool required, std::string_view rule,
+                              bool (*ok)(double), bool angles = false, bool scalar_ok = false,
+                              bool* was_scalar = nullptr) {
+    const toml::node* n = Take(key, required);
+    if (!n) return std::nullopt;
+    const std::string expect =
+        fmt::format("expected {}{} {}{}", scalar_ok ? "a number or " : "",
+                    "an array of 2 numbers", rule,
+                    angles ? " (a number or an angle string such as \"pi/2\")" : "");
+    std::string why;
+    if (scalar_ok && !n->is_array()) {
+      const auto v = Element(*n, angles, &why);
+      if (!v || !std::isfinite(*v) || !ok(*v)) Fail(n, key, fmt::format("{}, got {}", expect, Show(*n)));
+      if (was_scalar) *was_scalar = true;
+      return Vec2(*v, *v);
+    }
+    const toml::array* a = n->as_array();
+    if (!a || a->size() != 2)
+      Fail(n, key, fmt::format("{}, got {}", expect, Show(*n)));
+    Vec2 out;
+    for (int i = 0; i < 2; ++i) {
+      const auto v = Element(*a->get(static_cast<size_t>(i)), angles, &why);
+      if (!v || !std::isfinite(*v) || !ok(*v))
+        Fail(n, key, fmt::format("{}; element {} is {}{}", expect, i + 1,
+                                 Show(*a->get(static_cast<size_t>(i))),
+                                 why.empty() ? "" : " (" + why + ")"));
+      out[i] = *v;
+    }
+    if (was_scalar) *was_scalar = false;
+    return out;
+  }
+
+  std::optional<std::string> GetString(std::string_view key, bool required) {
+    const toml::node* n = Take(key, required);
+    if (!n) return std::nullopt;
+    if (!n->is_string()) Fail(n, key, fmt::format("expected a string, got {}", Show(*n)));
+    return n->as_string()->get();
+  }
+
+  const toml::table* GetTable(std::string_view key, bool required) {
+    const toml::node* n = Take(key, required);
+    if (!n) return nullptr;
+    if (!n->is_table()) Fail(n, key, "expected a table");
+    return n->as_table();
+  }
+
+  void Finish() const {
+    for (auto&& [k, v] : t_) {
+      const std::string key(k.str());
+      if (known_.count(key)) continue;
+      std::string hint;
+      size_t best = 3;
+      for (const auto& cand : known_)
+        if (size_t d = Distance(key, cand); d < best) best = d, hint = cand;
+      Fail(&v, key, hint.empty() ? "unknown key" : fmt::format("unknown key (did you mean '{}'?)", hint));
+    }
+  }
+
+ private:
+  const toml::table& t_;
+  std::string where_;
+  std::string_view file_;
+  std::set<std::string> known_;
+};
+
+bool Positive(double v) { return v > 0; }
+bool NonNegative(double v) { return v >= 0; }
+bool Any(double) { return true; }
+bool OpenUnit(double v) { return v > 0 && v < 1; }
+bool Sigma(double v) { return v > 0 && v <= 1; }
+bool AtLeast100(double v) { return v >= 100 && v <= 1e12; }
+
+ArmParams ReadArm(Reader& r, bool with_model, std::string_view file) {
+  ArmParams p;
+  p.m = *r.GetVec2("m", true, "> 0 (kg)", Positive);
+  p.l = *r.GetVec2("l", true, "> 0 (m)", Positive);
+  if (with_model) {
+    p.g = r.GetNumber("g", 9.81, ">= 0 (m/s^2)", NonNegative);
+    const toml::node* n = r.Take("model", false);
+    if (n) {
+      if (!n->is_string() || !ParseDynamicsModel(n->as_string()->get(), &p.model))
+        r.Fail(n, "model", fmt::format("expected \"lagrange\" or \"paper-printed\", got {}", Reader::Show(*n)));
+    }
+  }
+  (void)file;
+  return p;
+}
+
+PidGains ReadPid(Reader& r) {
+  PidGains g;
+  g.kp = *r.GetVec2("kp", true, ">= 0", NonNegative);
+  g.kd = *r.GetVec2("kd", true, ">= 0", NonNegative);
+  g.ki = *r.GetVec2("ki", true, ">= 0", NonNegative);
+  return g;
+}
+
+}  // namespace
+
+ControllerGains ProblemSpec::RequireGains(ControllerKind kind) const {
+  if (kind == ControllerKind::kPid) {
+    if (!pid) throw InputError(fmt::format("{}: [gains.pid] is missing (needed for controller pid)", source));
+    return *pid;
+  }
+  if (!pid_smc)
+    throw InputError(fmt::format("{}: [gains.pid-smc] is missing (needed for controller pid-smc)", source));
+  return *pid_smc;
+}
+
+ProblemSpec ParseProblem(std::string_view text, std::string_view source) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}: TOML syntax error: {}", source, e.source().begin.line,
+                                 e.description()));
+  }
+  ProblemSpec spec;
+  spec.source = std::string(source);
+  spec.stem = std::filesystem::path(spec.source).stem().string();
+  spec.text = std::string(text);
+
+  Reader top(root, "", source);
+  spec.name = *top.GetString("name", true);
+
+  Reader robot(*top.GetTable("robot", true), "[robot] ", source);
+  spec.robot = ReadArm(robot, true, source);
+  robot.Finish();
+
+  Reader task(*top.GetTable("task", true), "[task] ", source);
+  spec.q0 = *task.GetVec2("q0", true, "(rad)", Any, true);
+  spec.qf = *task.GetVec2("qf", true, "(rad)", Any, true);
+  spec.duration_s = task.GetNumber("duration", std::nullopt, "> 0 (s)", Positive);
+  task.Finish();
+
+  if (const toml::table* gains = top.GetTable("gains", false)) {
+    Reader gr(*gains, "[gains] ", source);
+    if (const toml::table* t = gr.GetTable("pid", false)) {
+      Reader r(*t, "[gains.pid] ", source);
+      spec.pid = ReadPid(r);
+      r.Finish();
+    }
+    if (const toml::table* t = gr.GetTable("pid-smc", false)) {
+      Reader r(*t, "[gains.pid-smc] ", source);
+      PidSmcGains g;
+      g.pid = ReadPid(r);
+      bool ks_scalar = false, sg_scalar = false;
+      g.k_sal = *r.GetVec2("k_sal", true, ">= 0", NonNegative, false, true, &ks_scalar);
+      g.sigma = *r.GetVec2("sigma", true, "in (0, 1]", Sigma, false, true, &sg_scalar);
+      g.per_joint = !(ks_scalar && sg_scalar);
+      r.Finish();
+      spec.pid_smc = g;
+    }
+    gr.Finish();
+  }
+
+  spec.sim.duration_s = spec.duration_s;
+  if (const toml::table* sim = top.GetTable("simulation", false)) {
+    Reader r(*sim, "[simulation] ", source);
+    if (const toml::node* n = r.Take("mode", false)) {
+      if (!n->is_string() || !ParseSimMode(n->as_string()->get(), &spec.sim.mode))
+        r.Fail(n, "mode", fmt::format("expected \"continuous\" or \"sampled\", got {}", Reader::Show(*n)));
+    }
+    spec.sim.rtol = r.GetNumber("rtol", 1e-8, "in (0, 1)", OpenUnit);
+    spec.sim.atol = r.GetNumber("atol", 1e-10, "> 0", Positive);
+    spec.sim.sample_time_s = r.GetNumber("sample_time", 1e-3, "> 0 (s)", Positive);
+    spec.sim.metric_step_s = r.GetNumber("metric_step", 1e-3, "> 0 (s)", Positive);
+    spec.sim.max_step_s = r.GetNumber("max_step", 0.0, ">= 0 (s; 0 = 0.1 duration)", NonNegative);
+    spec.sim.max_rhs_evals =
+        static_cast<long>(r.GetNumber("max_rhs_evals", 1e6, "between 100 and 1e12", AtLeast100));
+    r.Finish();
+    const auto line = sim->source().begin.line;
+    if (spec.sim.sample_time_s > spec.duration_s)
+      throw InputError(fmt::format("{}:{}: [simulation] sample_time: expected at most the duration ({} s), got {}",
+                                   source, line, spec.duration_s, spec.sim.sample_time_s));
+    if (spec.sim.metric_step_s > spec.duration_s)
+      throw InputError(fmt::format("{}:{}: [simulation] metric_step: expected at most the duration ({} s), got {}",
+                                   source, line, spec.duration_s, spec.sim.metric_step_s));
+  }
+
+  if (const toml::table* nom = top.GetTable("nominal", false)) {
+    Reader r(*nom, "[nominal] ", source);
+    ArmParams p = ReadArm(r, false, source);
+    p.g = spec.robot.g;
+    p.model = spec.robot.model;
+    spec.nominal = p;
+    r.Finish();
+  }
+  if (const toml::table* act = top.GetTable("actuators", false)) {
+    Reader r(*act, "[actuators] ", source);
+    if (auto lim = r.GetVec2("torque_limit", false, "> 0 (N m)", Positive)) spec.limits.max_abs = *lim;
+    r.Finish();
+  }
+  top.Finish();
+  return spec;
+}
+
+ProblemSpec LoadProblemFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: cannot open problem file", path.string()));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ParseProblem(ss.str(), path.string());
+}
+
+namespace {
+std::string Arr(const Vec2& v) { return fmt::format("[{:.17g}, {:.17g}]", v[0], v[1]); }
+}  // namespace
+
+std::string DumpResolvedProblem(const ProblemSpec& s) {
+  std::string out;
+  out += fmt::format("# Resolved from {} (every default filled in).\n", s.source);
+  toml::table name_tbl{{"name", s.name}};
+  std::ostringstream name_os;
+  name_os << name_tbl;
+  out += name_os.str() + "\n";
+  out += fmt::format("\n[robot]\nm = {}\nl = {}\ng = {:.17g}\nmodel = \"{}\"\n", Arr(s.robot.m),
+                     Arr(s.robot.l), s.robot.g, ToString(s.robot.model));
+  out += fmt::format("\n[task]\nq0 = {}\nqf = {}\nduration = {:.17g}\n", Arr(s.q0), Arr(s.qf),
+                     s.duration_s);
+  if (s.pid)
+    out += fmt::format("\n[gains.pid]\nkp = {}\nkd = {}\nki = {}\n", Arr(s.pid->kp), Arr(s.pid->kd),
+                       Arr(s.pid->ki));
+  if (s.pid_smc) {
+    const auto& g = *s.pid_smc;
+    out += fmt::format("\n[gains.pid-smc]\nkp = {}\nkd = {}\nki = {}\n", Arr(g.pid.kp), Arr(g.pid.kd),
+                       Arr(g.pid.ki));
+    if (g.per_joint)
+      out += fmt::format("k_sal = {}\nsigma = {}\n", Arr(g.k_sal), Arr(g.sigma));
+    else
+      out += fmt::format("k_sal = {:.17g}\nsigma = {:.17g}\n", g.k_sal[0], g.sigma[0]);
+  }
+  out += fmt::format(
+      "\n[simulation]\nmode = \"{}\"\nrtol = {:.17g}\natol = {:.17g}\nsample_time = {:.17g}\n"
+      "metric_step = {:.17g}\nmax_step = {:.17g}\nmax_rhs_evals = {}\n",
+      ToString(s.sim.mode), s.sim.rtol, s.sim.atol, s.sim.sample_time_s, s.sim.metric_step_s,
+      s.sim.max_step_s, s.sim.max_rhs_evals);
+  if (s.nominal) out += fmt::format("\n[nominal]\nm = {}\nl = {}\n", Arr(s.nominal->m), Arr(s.nominal->l));
+  if (s.limits.active()) out += fmt::format("\n[actuators]\ntorque_limit = {}\n", Arr(s.limits.max_abs));
+  return out;
+}
+
+}  // namespace armtune

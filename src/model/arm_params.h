@@ -1,0 +1,37 @@
+// Physical parameters of the 2-DOF planar RR arm (SPEC section 1).
+//
+// Point masses m[i] sit at the ends of links of length l[i]; joint angles are
+// measured from the vertical axis (paper eqs. 3-6), so q = 0 points the arm
+// straight up and gravity pulls it away from there.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "common/vec.h"
+
+namespace armtune {
+
+// Which Coriolis term the plant uses.
+//   kLagrange      C2 = +m2 l1 l2 sin(q2) dq1^2   (derived from the Lagrangian;
+//                                                 conserves energy when tau = 0)
+//   kPaperPrinted  C2 = -m2 l1 l2 sin(q2) dq1 dq2 (eq. 16 exactly as printed;
+//                                                 does not conserve energy)
+enum class DynamicsModel { kLagrange, kPaperPrinted };
+
+std::string_view ToString(DynamicsModel model);
+// Parses "lagrange" or "paper-printed"; returns false for anything else.
+bool ParseDynamicsModel(std::string_view text, DynamicsModel* out);
+
+struct ArmParams {
+  Vec2 m{1.0, 1.0};   // point masses [kg], > 0
+  Vec2 l{1.0, 1.0};   // link lengths [m], > 0
+  double g = 9.81;    // gravitational acceleration [m/s^2], >= 0
+  DynamicsModel model = DynamicsModel::kLagrange;
+
+  // Empty if the parameters are physically valid, otherwise a sentence naming
+  // the field, its value and the rule it breaks.
+  std::string Validate() const;
+};
+
+}  // namespace armtune

@@ -1,0 +1,83 @@
+#include "model/two_link_arm.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "common/error.h"
+
+namespace armtune {
+
+std::string_view ToString(DynamicsModel model) {
+  return model == DynamicsModel::kLagrange ? "lagrange" : "paper-printed";
+}
+
+bool ParseDynamicsModel(std::string_view text, DynamicsModel* out) {
+  if (text == "lagrange") { *out = DynamicsModel::kLagrange; return true; }
+  if (text == "paper-printed") { *out = DynamicsModel::kPaperPrinted; return true; }
+  return false;
+}
+
+std::string ArmParams::Validate() const {
+  for (int i = 0; i < 2; ++i) {
+    if (!std::isfinite(m[i]) || m[i] <= 0)
+      return fmt::format("m[{}] = {} must be a finite mass > 0 kg", i + 1, m[i]);
+    if (!std::isfinite(l[i]) || l[i] <= 0)
+      return fmt::format("l[{}] = {} must be a finite length > 0 m", i + 1, l[i]);
+  }
+  if (!std::isfinite(g) || g < 0) return fmt::format("g = {} must be finite and >= 0", g);
+  return {};
+}
+
+TwoLinkArm::TwoLinkArm(const ArmParams& params) : p_(params) {
+  if (std::string err = p_.Validate(); !err.empty()) throw InputError(err);
+  const double m1 = p_.m[0], m2 = p_.m[1], l1 = p_.l[0], l2 = p_.l[1];
+  b11_const_ = (m1 + m2) * l1 * l1 + m2 * l2 * l2;
+  b22_ = m2 * l2 * l2;
+  m2l1l2_ = m2 * l1 * l2;
+  g1_ = (m1 + m2) * p_.g * l1;
+  g2_ = m2 * p_.g * l2;
+}
+
+Mat2 TwoLinkArm::MassMatrixFromCos(double c2) const {
+  Mat2 b;
+  b(0, 0) = b11_const_ + 2.0 * m2l1l2_ * c2;
+  b(0, 1) = b(1, 0) = b22_ + m2l1l2_ * c2;
+  b(1, 1) = b22_;
+  return b;
+}
+
+Vec2 TwoLinkArm::CoriolisTerm(const Vec2& q, const Vec2& dq) const {
+  const double h = m2l1l2_ * std::sin(q[1]);
+  const double c1 = -h * (2.0 * dq[0] * dq[1] + dq[1] * dq[1]);
+  const double c2 = p_.model == DynamicsModel::kLagrange ? h * dq[0] * dq[0] : -h * dq[0] * dq[1];
+  return {c1, c2};
+}
+
+Vec2 TwoLinkArm::GravityTerm(const Vec2& q) const {
+  const double s12 = std::sin(q[0] + q[1]);
+  return {-g1_ * std::sin(q[0]) - g2_ * s12, -g2_ * s12};
+}
+
+Vec2 TwoLinkArm::ForwardDynamics(const Vec2& q, const Vec2& dq, const Vec2& tau) const {
+  const Mat2 b = MassMatrix(q);
+  const Vec2 r = tau - CoriolisTerm(q, dq) - GravityTerm(q);
+  const double det = b(0, 0) * b(1, 1) - b(0, 1) * b(1, 0);
+  return {(b(1, 1) * r[0] - b(0, 1) * r[1]) / det, (b(0, 0) * r[1] - b(1, 0) * r[0]) / det};
+}
+
+Vec2 TwoLinkArm::InverseDynamics(const Vec2& q, const Vec2& dq, const Vec2& ddq) const {
+  return MassMatrix(q) * ddq + CoriolisTerm(q, dq) + GravityTerm(q);
+}
+
+double TwoLinkArm::KineticEnergy(const Vec2& q, const Vec2& dq) const {
+  return 0.5 * dq.dot(MassMatrix(q) * dq);
+}
+
+double TwoLinkArm::PotentialEnergy(const Vec2& q) const {
+  const double y1 = p_.l[0] * std::cos(q[0]);
+  const double y2 = y1 + p_.l[1] * std::cos(q[0] + q[1]);
+  return p_.g * (p_.m[0] * y1 + p_.m[1] * y2);
+}
+
+}  // namespace armtune

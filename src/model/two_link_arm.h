@@ -1,0 +1,62 @@
+// TwoLinkArm: the equations of motion of the planar RR arm, and nothing else.
+//
+//   B(q) ddq + C(q, dq) + G(q) = tau                      (SPEC section 1)
+//
+// All functions are pure and allocation-free; the object is immutable once
+// built from validated ArmParams. Angles in rad, rates in rad/s, torques in N*m.
+#pragma once
+
+#include "common/vec.h"
+#include "model/arm_params.h"
+
+namespace armtune {
+
+class TwoLinkArm {
+ public:
+  // Throws InputError if params.Validate() reports a problem.
+  explicit TwoLinkArm(const ArmParams& params);
+
+  const ArmParams& params() const { return p_; }
+
+  // Mass (inertia) matrix B(q) [kg m^2], symmetric positive definite:
+  //   B11 = (m1+m2) l1^2 + m2 l2^2 + 2 m2 l1 l2 cos q2
+  //   B12 = B21 = m2 l2^2 + m2 l1 l2 cos q2,   B22 = m2 l2^2
+  Mat2 MassMatrix(const Vec2& q) const { return MassMatrixFromCos(std::cos(q[1])); }
+  // The same from cos(q2) alone (B depends on q only through it).
+  Mat2 MassMatrixFromCos(double cos_q2) const;
+
+  // Coriolis/centrifugal vector C(q, dq) [N m], per the selected model:
+  //   C1 = -m2 l1 l2 sin q2 (2 dq1 dq2 + dq2^2)
+  //   C2 = +m2 l1 l2 sin q2 dq1^2       (lagrange)
+  //   C2 = -m2 l1 l2 sin q2 dq1 dq2     (paper-printed)
+  Vec2 CoriolisTerm(const Vec2& q, const Vec2& dq) const;
+
+  // Gravity vector G(q) = dPE/dq [N m]:
+  //   G1 = -(m1+m2) g l1 sin q1 - m2 g l2 sin(q1+q2),  G2 = -m2 g l2 sin(q1+q2)
+  Vec2 GravityTerm(const Vec2& q) const;
+
+  // Joint accelerations ddq [rad/s^2] solving B ddq = tau - C - G (closed-form
+  // 2x2 solve; B is always invertible for positive masses and lengths).
+  Vec2 ForwardDynamics(const Vec2& q, const Vec2& dq, const Vec2& tau) const;
+
+  // Inverse dynamics tau = B ddq + C + G [N m].
+  Vec2 InverseDynamics(const Vec2& q, const Vec2& dq, const Vec2& ddq) const;
+
+  // Kinetic energy 0.5 dq^T B dq [J], potential energy g (m1 y1 + m2 y2) [J].
+  double KineticEnergy(const Vec2& q, const Vec2& dq) const;
+  double PotentialEnergy(const Vec2& q) const;
+  double TotalEnergy(const Vec2& q, const Vec2& dq) const {
+    return KineticEnergy(q, dq) + PotentialEnergy(q);
+  }
+
+ private:
+  ArmParams p_;
+  // Constant groups of the equations, precomputed once.
+  double b11_const_;  // (m1+m2) l1^2 + m2 l2^2
+  double b22_;        // m2 l2^2
+  double m2l1l2_;     // m2 l1 l2
+  double g1_;         // (m1+m2) g l1
+  double g2_;         // m2 g l2
+};
+
+}  // namespace armtune

@@ -1,0 +1,102 @@
+#include "report/simulate_report.h"
+
+#include <fmt/format.h>
+
+#include "io/atomic_file.h"
+#include "io/gains_json.h"
+#include "report/gnuplot.h"
+
+namespace armtune {
+
+nlohmann::json SimulateJson(const ProblemSpec& spec, const SimulateRun& run) {
+  nlohmann::json j;
+  j["problem"] = spec.source;
+  j["controller"] = std::string(ToString(run.kind));
+  j["model"] = std::string(ToString(run.model));
+  j["mode"] = std::string(ToString(run.config.mode));
+  j["gains"] = GainsToJson(run.gains);
+  j["metrics"] = run.result.status.ok() ? MetricsToJson(run.result.metrics) : nlohmann::json(nullptr);
+  j["rhs_evals"] = run.result.rhs_evals;
+  j["diverged"] = !run.result.status.ok();
+  return j;
+}
+
+namespace {
+std::string Num(double v, int prec = 6) { return fmt::format("{:.{}f}", v, prec); }
+std::string Opt(const std::optional<double>& v) { return v ? Num(*v, 3) : std::string("not settled"); }
+}  // namespace
+
+std::string MetricsTable(const std::vector<const SimulateRun*>& runs) {
+  std::vector<std::pair<std::string, std::vector<std::string>>> rows;
+  auto add = [&](std::string name, auto fn) {
+    std::vector<std::string> cells;
+    for (const SimulateRun* r : runs)
+      cells.push_back(r->result.status.ok() ? fn(r->result.metrics)
+                                            : fmt::format("diverged at t = {:.3f} s", r->result.status.t));
+    rows.emplace_back(std::move(name), std::move(cells));
+  };
+  add("ise [rad^2 s]", [](const Metrics& m) { return Num(m.ise); });
+  add("  joint 1 / joint 2", [](const Metrics& m) { return Num(m.ise_per_joint[0]) + " / " + Num(m.ise_per_joint[1]); });
+  add("iae [rad s]", [](const Metrics& m) { return Num(m.iae); });
+  add("itae [rad s^2]", [](const Metrics& m) { return Num(m.itae); });
+  add("settling_time [s]", [](const Metrics& m) { return Opt(m.settling_time); });
+  add("  joint 1 / joint 2", [](const Metrics& m) { return Opt(m.settling_time_per_joint[0]) + " / " + Opt(m.settling_time_per_joint[1]); });
+  add("overshoot [%]", [](const Metrics& m) { return Num(m.overshoot_pct, 4); });
+  add("  joint 1 / joint 2", [](const Metrics& m) { return Num(m.overshoot_pct_per_joint[0], 4) + " / " + Num(m.overshoot_pct_per_joint[1], 4); });
+  add("peak_torque [N m]", [](const Metrics& m) { return Num(m.peak_torque); });
+  add("  joint 1 / joint 2", [](const Metrics& m) { return Num(m.peak_torque_per_joint[0]) + " / " + Num(m.peak_torque_per_joint[1]); });
+  add("chattering_tv [N m]", [](const Metrics& m) { return Num(m.chattering_tv); });
+  add("control_energy [N^2 m^2 s]", [](const Metrics& m) { return Num(m.control_energy, 4); });
+  std::vector<std::string> evals;
+  for (const SimulateRun* r : runs) evals.push_back(fmt::format("{}", r->result.rhs_evals));
+  rows.emplace_back("rhs_evals", evals);
+
+  size_t w0 = 6;
+  std::vector<size_t> w(runs.size());
+  for (size_t c = 0; c < runs.size(); ++c) w[c] = runs[c]->label.size();
+  for (const auto& [name, cells] : rows) {
+    w0 = std::max(w0, name.size());
+    for (size_t c = 0; c < cells.size(); ++c) w[c] = std::max(w[c], cells[c].size());
+  }
+  std::string out = fmt::format("{:<{}}", "metric", w0);
+  for (size_t c = 0; c < runs.size(); ++c) out += fmt::format("  {:>{}}", runs[c]->label, w[c]);
+  out += "\n";
+  for (const auto& [name, cells] : rows) {
+    out += fmt::format("{:<{}}", name, w0);
+    for (size_t c = 0; c < cells.size(); ++c) out += fmt::format("  {:>{}}", cells[c], w[c]);
+    out += "\n";
+  }
+  return out;
+}
+
+std::vector<std::string> WriteSimulateReport(const std::filesystem::path& dir,
+                                             const ProblemSpec& spec,
+                                             const std::vector<const SimulateRun*>& runs) {
+  std::vector<std::string> warnings;
+  nlohmann::json all = nlohmann::json::array();
+  std::vector<PlotSeries> series;
+  for (const SimulateRun* r : runs) {
+    const std::string csv = fmt::format("trajectory-{}.csv", ToString(r->kind));
+    WriteFileAtomic(dir / csv, r->trajectory.ToCsv());
+    nlohmann::json j = SimulateJson(spec, *r);
+    j["label"] = r->label;
+    j["rtol"] = r->config.rtol;
+    j["atol"] = r->config.atol;
+    j["metric_step"] = r->config.metric_step_s;
+    if (r->config.mode == SimMode::kSampled) j["sample_time"] = r->config.sample_time_s;
+    if (!r->result.status.ok()) j["status"] = {{"t", r->result.status.t}, {"reason", r->result.status.reason}};
+    all.push_back(j);
+    series.push_back({csv, r->label});
+  }
+  WriteFileAtomic(dir / "metrics.json", all.dump(2) + "\n");
+  WriteFileAtomic(dir / "problem.resolved.toml", DumpResolvedProblem(spec));
+  const std::string title =
+      fmt::format("{}: model {}, mode {}", spec.name, ToString(runs.front()->model),
+                  ToString(runs.front()->config.mode));
+  WriteFileAtomic(dir / "response.gp", ResponseFigureScript(series, "response.png", title));
+  std::string warning;
+  if (!RunGnuplot(dir, "response.gp", "response.png", &warning)) warnings.push_back(warning);
+  return warnings;
+}
+
+}  // namespace armtune

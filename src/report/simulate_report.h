@@ -1,0 +1,45 @@
+// What `armtune simulate` prints and writes.
+//
+// Output folder (default results/<problem>/simulate/):
+//   trajectory-<controller>.csv   grid samples: t, x1 x2 q1 q2 dq1 dq2 (SPEC state
+//                                 order), tau1 tau2, e1 e2
+//   metrics.json                  every run: controller, gains, metrics, status
+//   problem.resolved.toml         the problem as run, defaults filled in
+//   response.gp, response.png     errors and torques of all runs overlaid
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "control/gains.h"
+#include "io/problem_file.h"
+#include "sim/simulator.h"
+#include "sim/trajectory_recorder.h"
+
+namespace armtune {
+
+struct SimulateRun {
+  std::string label;       // legend / column title, e.g. "pid-smc (paper gains)"
+  ControllerKind kind;
+  ControllerGains gains;
+  SimConfig config;        // as run (mode, tolerances)
+  DynamicsModel model;     // plant model as run
+  SimResult result;
+  TrajectoryRecorder trajectory;
+};
+
+// The object of SPEC section 7 for one run.
+nlohmann::json SimulateJson(const ProblemSpec& spec, const SimulateRun& run);
+
+// A fixed-precision table of every metric, one column per run.
+std::string MetricsTable(const std::vector<const SimulateRun*>& runs);
+
+// Writes the folder described above. Returns warnings (e.g. no gnuplot).
+std::vector<std::string> WriteSimulateReport(const std::filesystem::path& dir,
+                                             const ProblemSpec& spec,
+                                             const std::vector<const SimulateRun*>& runs);
+
+}  // namespace armtune

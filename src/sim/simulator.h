@@ -1,0 +1,76 @@
+// Simulate: one closed-loop run of the arm from rest at q0 towards the
+// controller's target, folded into Metrics on the metric grid as it goes.
+//
+// Modes (SPEC section 3):
+//   kContinuous  the control law is evaluated inside the ODE right-hand side;
+//                state y = [x1 x2 q1 q2 dq1 dq2] (x = error integrals);
+//                adaptive Dormand-Prince 5(4) as in ode45 (sim/dopri5.h);
+//                grid values come from the integrator's dense output.
+//   kSampled     the controller runs at t_k = k Ts with zero-order hold:
+//                tau_k = sat(B^(q_k) f_k) is held on [t_k, t_k+1) and
+//                I_{k+1} = I_k + Ts e_k; the plant [q dq] is integrated with
+//                the same integrator between samples, restarted at each one.
+//
+// Divergence (non-finite state, step-size underflow, |q| > 1e3 rad or
+// |dq| > 1e5 rad/s) and an exhausted RHS budget are outcomes in SimStatus,
+// never exceptions: tuning meets them all the time.
+#pragma once
+
+#include <string>
+
+#include "common/vec.h"
+#include "control/controller.h"
+#include "control/point_batch.h"
+#include "cost/metrics.h"
+#include "model/two_link_arm.h"
+
+namespace armtune {
+
+enum class SimMode { kContinuous, kSampled };
+std::string_view ToString(SimMode mode);
+bool ParseSimMode(std::string_view text, SimMode* out);
+
+struct SimConfig {
+  SimMode mode = SimMode::kContinuous;
+  double duration_s = 10.0;      // horizon T [s], > 0
+  double rtol = 1e-8;            // integrator relative tolerance, in (0, 1)
+  double atol = 1e-10;           // integrator absolute tolerance, > 0
+  double sample_time_s = 1e-3;   // controller period Ts (sampled mode) [s], in (0, T]
+  double metric_step_s = 1e-3;   // metric grid step h [s], in (0, T]
+  double max_step_s = 0.0;       // integrator MaxStep [s]; 0 = 0.1 T (ode45's default)
+  long max_rhs_evals = 1'000'000;  // RHS budget; past it the run stops as kBudgetExceeded
+
+  // Empty if valid, else a sentence naming the field, its value and the rule.
+  std::string Validate() const;
+};
+
+enum class SimStatusCode { kCompleted, kDiverged, kBudgetExceeded };
+
+struct SimStatus {
+  SimStatusCode code = SimStatusCode::kCompleted;
+  double t = 0.0;      // time reached [s]
+  std::string reason;  // empty when completed
+  bool ok() const { return code == SimStatusCode::kCompleted; }
+};
+
+struct SimResult {
+  SimStatus status;
+  Metrics metrics;     // meaningful only when status.ok()
+  long rhs_evals = 0;  // plant right-hand-side evaluations
+  long steps = 0;      // accepted integrator steps
+  long rejected = 0;   // rejected integrator steps
+};
+
+// Receives every grid point, in order, in batches (t, x, q, dq, e, tau set).
+class GridObserver {
+ public:
+  virtual ~GridObserver() = default;
+  virtual void OnBatch(const PointBatch& batch) = 0;
+};
+
+// Runs from rest (dq = 0, x = 0) at q0. Throws InputError if config is invalid.
+// No heap allocation happens after setup unless the run fails.
+SimResult Simulate(const TwoLinkArm& plant, const Controller& controller, const Vec2& q0,
+                   const SimConfig& config, GridObserver* observer = nullptr);
+
+}  // namespace armtune
