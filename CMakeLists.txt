@@ -24,6 +24,7 @@ find_package(Boost 1.74 REQUIRED)
 # --- armtune_core: model, control, simulation, metrics, problem files, reports.
 # It links no optimizer library; optimizer adapters live in their own target.
 add_library(armtune_core STATIC
+  src/common/batch_kernels.cc
   src/model/two_link_arm.cc
   src/control/controller.cc
   src/control/pid_controller.cc
@@ -44,6 +45,10 @@ target_link_libraries(armtune_core PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::
                                    PRIVATE tomlplusplus::tomlplusplus)
 target_compile_definitions(armtune_core PUBLIC ARMTUNE_VERSION="${PROJECT_VERSION}")
 armtune_set_warnings(armtune_core)
+# -fno-trapping-math lets GCC if-convert the comparisons in common/fast_math.h
+# and vectorize the metric-grid loops. armtune never enables floating-point
+# traps; unlike -ffast-math this keeps NaN/inf semantics and isfinite() intact.
+target_compile_options(armtune_core PRIVATE -fno-trapping-math)
 if(ARMTUNE_NATIVE)
   target_compile_options(armtune_core PUBLIC -march=native)
 endif()

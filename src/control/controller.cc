@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "common/batch_kernels.h"
 #include "common/error.h"
 
 namespace armtune {
@@ -50,10 +51,10 @@ Controller::Controller(const TwoLinkArm& nominal, const Vec2& target, const Torq
       throw InputError(fmt::format("torque_limit[{}] = {} must be > 0 N m", i + 1, limits.max_abs[i]));
 }
 
-Vec2 Controller::Torque(const Vec2& q, const Vec2& dq, const Vec2& z, Vec2* e) const {
+Vec2 Controller::Torque(const Vec2& q, double cos_q2, const Vec2& dq, const Vec2& z, Vec2* e) const {
   *e = target_ - q;
   const Vec2 f = Command(*e, dq, z);
-  Vec2 tau = nominal_.MassMatrix(q) * f;
+  Vec2 tau = nominal_.MassMatrixFromCos(cos_q2) * f;
   if (limits_.active()) tau = tau.cwiseMax(-limits_.max_abs).cwiseMin(limits_.max_abs);
   return tau;
 }
@@ -68,12 +69,8 @@ void Controller::TorqueBatch(PointBatch& b) const {
   // B^ depends on q only through cos q2; B11 = a + 2c cos, B12 = b22 + c cos.
   const Mat2 b0 = nominal_.MassMatrixFromCos(0.0);
   const Mat2 b1 = nominal_.MassMatrixFromCos(1.0) - b0;
-  for (int k = 0; k < n; ++k) {
-    const double c = std::cos(b.q[1][k]);
-    const double f0 = b.f[0][k], f1 = b.f[1][k];
-    b.tau[0][k] = (b0(0, 0) + b1(0, 0) * c) * f0 + (b0(0, 1) + b1(0, 1) * c) * f1;
-    b.tau[1][k] = (b0(1, 0) + b1(1, 0) * c) * f0 + b0(1, 1) * f1;
-  }
+  const double coef[5] = {b0(0, 0), b0(0, 1), b0(1, 1), b1(0, 0), b1(0, 1)};
+  kernels::ComputedTorque(b.q[1], b.f[0], b.f[1], n, coef, b.tau[0], b.tau[1]);
   if (limits_.active()) {
     for (int j = 0; j < 2; ++j)
       for (int k = 0; k < n; ++k)

@@ -1,5 +1,6 @@
 #include "control/pid_controller.h"
 
+#include "common/batch_kernels.h"
 #include "common/error.h"
 
 namespace armtune {
@@ -16,10 +17,8 @@ Vec2 PidController::Command(const Vec2& e, const Vec2& dq, const Vec2& z) const 
 }
 
 void PidSurfaceBatch(const PidGains& g, const PointBatch& b, double (*out)[kBatch]) {
-  for (int j = 0; j < 2; ++j) {
-    const double kp = g.kp[j], kd = g.kd[j], ki = g.ki[j];
-    for (int k = 0; k < b.n; ++k) out[j][k] = kp * b.e[j][k] - kd * b.dq[j][k] + ki * b.x[j][k];
-  }
+  for (int j = 0; j < 2; ++j)
+    kernels::PidSurface(b.e[j], b.dq[j], b.x[j], b.n, g.kp[j], g.kd[j], g.ki[j], out[j]);
 }
 
 void PidController::CommandBatch(PointBatch& b) const { PidSurfaceBatch(g_, b, b.f); }

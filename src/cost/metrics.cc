@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/batch_kernels.h"
+
 namespace armtune {
 
 MetricGrid MetricGrid::For(const Vec2& q0, const Vec2& qf, double duration, double h) {
@@ -29,23 +31,16 @@ void MetricAccumulator::Add(const PointBatch& b) {
   const double h = grid_.h;
   for (int i = 0; i < 2; ++i) {
     const double* e = b.e[i];
-    const double* q = b.q[i];
     const double* tau = b.tau[i];
-    double se2 = 0, sae = 0, stae = 0, over = max_over_[i], peak = peak_[i], tv = 0;
-    long outside = -1;
-    const double band = band_[i], dir = dir_[i], qf = grid_.qf[i];
-    for (int k = 0; k < n; ++k) {
-      const double ae = std::abs(e[k]);
-      const double t = static_cast<double>(count_ + k) * h;
-      se2 += e[k] * e[k];
-      sae += ae;
-      stae += t * ae;
-      over = std::max(over, (q[k] - qf) * dir);
-      peak = std::max(peak, std::abs(tau[k]));
-      if (ae > band) outside = k;
-    }
-    tv += std::abs(tau[0] - (count_ > 0 ? prev_tau_[i] : tau[0]));
-    for (int k = 1; k < n; ++k) tv += std::abs(tau[k] - tau[k - 1]);
+    kernels::JointBlock blk;
+    blk.max_over = max_over_[i];
+    blk.peak = peak_[i];
+    kernels::JointBlockSums(e, b.q[i], tau, n, static_cast<double>(count_) * h, h, band_[i], dir_[i],
+                            grid_.qf[i], &blk);
+    const double se2 = blk.sum_e2, sae = blk.sum_ae, stae = blk.sum_tae, over = blk.max_over,
+                 peak = blk.peak;
+    const long outside = blk.last_outside;
+    const double tv = blk.tv + std::abs(tau[0] - (count_ > 0 ? prev_tau_[i] : tau[0]));
     s_e2_[i] += se2;
     s_ae_[i] += sae;
     s_tae_[i] += stae;
@@ -63,9 +58,7 @@ void MetricAccumulator::Add(const PointBatch& b) {
     last_tae_[i] = static_cast<double>(count_ + n - 1) * h * last_ae_[i];
     prev_tau_[i] = tau[n - 1];
   }
-  double st2 = 0;
-  for (int k = 0; k < n; ++k) st2 += b.tau[0][k] * b.tau[0][k] + b.tau[1][k] * b.tau[1][k];
-  s_tau2_ += st2;
+  s_tau2_ += kernels::SumSquares2(b.tau[0], b.tau[1], n);
   if (count_ == 0) first_tau2_ = b.tau[0][0] * b.tau[0][0] + b.tau[1][0] * b.tau[1][0];
   last_tau2_ = b.tau[0][n - 1] * b.tau[0][n - 1] + b.tau[1][n - 1] * b.tau[1][n - 1];
   count_ += n;

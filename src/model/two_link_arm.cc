@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "common/error.h"
+#include "common/fast_math.h"
 
 namespace armtune {
 
@@ -29,6 +30,14 @@ std::string ArmParams::Validate() const {
   return {};
 }
 
+ArmTrig ArmTrig::Of(const Vec2& q) {
+  ArmTrig t;
+  FastSinCos(q[0], &t.s1, &t.c1);
+  FastSinCos(q[1], &t.s2, &t.c2);
+  t.s12 = t.s1 * t.c2 + t.c1 * t.s2;
+  return t;
+}
+
 TwoLinkArm::TwoLinkArm(const ArmParams& params) : p_(params) {
   if (std::string err = p_.Validate(); !err.empty()) throw InputError(err);
   const double m1 = p_.m[0], m2 = p_.m[1], l1 = p_.l[0], l2 = p_.l[1];
@@ -47,21 +56,20 @@ Mat2 TwoLinkArm::MassMatrixFromCos(double c2) const {
   return b;
 }
 
-Vec2 TwoLinkArm::CoriolisTerm(const Vec2& q, const Vec2& dq) const {
-  const double h = m2l1l2_ * std::sin(q[1]);
+Vec2 TwoLinkArm::CoriolisTerm(const ArmTrig& trig, const Vec2& dq) const {
+  const double h = m2l1l2_ * trig.s2;
   const double c1 = -h * (2.0 * dq[0] * dq[1] + dq[1] * dq[1]);
   const double c2 = p_.model == DynamicsModel::kLagrange ? h * dq[0] * dq[0] : -h * dq[0] * dq[1];
   return {c1, c2};
 }
 
-Vec2 TwoLinkArm::GravityTerm(const Vec2& q) const {
-  const double s12 = std::sin(q[0] + q[1]);
-  return {-g1_ * std::sin(q[0]) - g2_ * s12, -g2_ * s12};
+Vec2 TwoLinkArm::GravityTerm(const ArmTrig& trig) const {
+  return {-g1_ * trig.s1 - g2_ * trig.s12, -g2_ * trig.s12};
 }
 
-Vec2 TwoLinkArm::ForwardDynamics(const Vec2& q, const Vec2& dq, const Vec2& tau) const {
-  const Mat2 b = MassMatrix(q);
-  const Vec2 r = tau - CoriolisTerm(q, dq) - GravityTerm(q);
+Vec2 TwoLinkArm::ForwardDynamics(const ArmTrig& trig, const Vec2& dq, const Vec2& tau) const {
+  const Mat2 b = MassMatrixFromCos(trig.c2);
+  const Vec2 r = tau - CoriolisTerm(trig, dq) - GravityTerm(trig);
   const double det = b(0, 0) * b(1, 1) - b(0, 1) * b(1, 0);
   return {(b(1, 1) * r[0] - b(0, 1) * r[1]) / det, (b(0, 0) * r[1] - b(1, 0) * r[0]) / det};
 }

@@ -11,6 +11,13 @@
 
 namespace armtune {
 
+// The sines and cosines the equations need, computed once per state (two
+// sincos evaluations; sin(q1+q2) by the addition theorem).
+struct ArmTrig {
+  double s1, c1, s2, c2, s12;
+  static ArmTrig Of(const Vec2& q);
+};
+
 class TwoLinkArm {
  public:
   // Throws InputError if params.Validate() reports a problem.
@@ -21,7 +28,7 @@ class TwoLinkArm {
   // Mass (inertia) matrix B(q) [kg m^2], symmetric positive definite:
   //   B11 = (m1+m2) l1^2 + m2 l2^2 + 2 m2 l1 l2 cos q2
   //   B12 = B21 = m2 l2^2 + m2 l1 l2 cos q2,   B22 = m2 l2^2
-  Mat2 MassMatrix(const Vec2& q) const { return MassMatrixFromCos(std::cos(q[1])); }
+  Mat2 MassMatrix(const Vec2& q) const { return MassMatrixFromCos(ArmTrig::Of(q).c2); }
   // The same from cos(q2) alone (B depends on q only through it).
   Mat2 MassMatrixFromCos(double cos_q2) const;
 
@@ -29,15 +36,21 @@ class TwoLinkArm {
   //   C1 = -m2 l1 l2 sin q2 (2 dq1 dq2 + dq2^2)
   //   C2 = +m2 l1 l2 sin q2 dq1^2       (lagrange)
   //   C2 = -m2 l1 l2 sin q2 dq1 dq2     (paper-printed)
-  Vec2 CoriolisTerm(const Vec2& q, const Vec2& dq) const;
+  Vec2 CoriolisTerm(const Vec2& q, const Vec2& dq) const { return CoriolisTerm(ArmTrig::Of(q), dq); }
+  Vec2 CoriolisTerm(const ArmTrig& trig, const Vec2& dq) const;
 
   // Gravity vector G(q) = dPE/dq [N m]:
   //   G1 = -(m1+m2) g l1 sin q1 - m2 g l2 sin(q1+q2),  G2 = -m2 g l2 sin(q1+q2)
-  Vec2 GravityTerm(const Vec2& q) const;
+  Vec2 GravityTerm(const Vec2& q) const { return GravityTerm(ArmTrig::Of(q)); }
+  Vec2 GravityTerm(const ArmTrig& trig) const;
 
   // Joint accelerations ddq [rad/s^2] solving B ddq = tau - C - G (closed-form
   // 2x2 solve; B is always invertible for positive masses and lengths).
-  Vec2 ForwardDynamics(const Vec2& q, const Vec2& dq, const Vec2& tau) const;
+  Vec2 ForwardDynamics(const Vec2& q, const Vec2& dq, const Vec2& tau) const {
+    return ForwardDynamics(ArmTrig::Of(q), dq, tau);
+  }
+  // The same from precomputed trigonometry (the simulator's hot path).
+  Vec2 ForwardDynamics(const ArmTrig& trig, const Vec2& dq, const Vec2& tau) const;
 
   // Inverse dynamics tau = B ddq + C + G [N m].
   Vec2 InverseDynamics(const Vec2& q, const Vec2& dq, const Vec2& ddq) const;

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "common/batch_kernels.h"
 #include "common/error.h"
 #include "sim/dopri5.h"
 
@@ -108,14 +109,9 @@ class GridFeeder {
   // Horner evaluation of the interpolant for batch slots [start, b_.n).
   void Interpolate6(const DenseStep<6>& s, int start) {
     double* dst[6] = {b_.x[0], b_.x[1], b_.q[0], b_.q[1], b_.dq[0], b_.dq[1]};
-    for (int i = 0; i < 6; ++i) {
-      const double a0 = s.y0[i], a1 = s.p[0][i], a2 = s.p[1][i], a3 = s.p[2][i], a4 = s.p[3][i];
-      double* d = dst[i];
-      for (int k = start; k < b_.n; ++k) {
-        const double th = theta_[k];
-        d[k] = a0 + th * (a1 + th * (a2 + th * (a3 + th * a4)));
-      }
-    }
+    for (int i = 0; i < 6; ++i)
+      kernels::Quartic(theta_ + start, b_.n - start, s.y0[i], s.p[0][i], s.p[1][i], s.p[2][i],
+                       s.p[3][i], dst[i] + start);
   }
 
   const MetricGrid& grid_;
@@ -173,9 +169,10 @@ SimResult SimulateContinuous(const TwoLinkArm& plant, const Controller& ctrl, co
   GridFeeder feeder(grid, ctrl, acc, obs);
   auto rhs = [&](double, const double* y, double* dy) {
     const Vec2 q(y[2], y[3]), dq(y[4], y[5]), z(y[0], y[1]);
+    const ArmTrig trig = ArmTrig::Of(q);
     Vec2 e;
-    const Vec2 tau = ctrl.Torque(q, dq, z, &e);
-    const Vec2 ddq = plant.ForwardDynamics(q, dq, tau);
+    const Vec2 tau = ctrl.Torque(q, trig.c2, dq, z, &e);
+    const Vec2 ddq = plant.ForwardDynamics(trig, dq, tau);
     dy[0] = e[0];
     dy[1] = e[1];
     dy[2] = y[4];

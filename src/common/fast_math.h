@@ -1,0 +1,116 @@
+// Branch-free pow and sin/cos for the simulation hot path.
+//
+// Why hand-written: the metric pass evaluates |s|^sigma twice and cos(q2) once
+// at each of 10 001 grid points, and the ODE right-hand side needs pow, sin
+// and cos at every evaluation. glibc's pow/cos are scalar calls, and Eigen
+// 3.4's vectorized log/exp for double (SSE2) measured no faster than scalar
+// pow here. These inline versions are plain arithmetic and integer bit
+// operations, so GCC vectorizes loops over them; tests/common/fast_math_test
+// checks them against std::pow and std::cos (relative error <= 4e-15 and
+// absolute error <= 1e-15 respectively), and tests/bench measures the gain.
+//
+// Domain: FastPowNonNeg(x, a) for x >= 0 finite and a in (0, 1] (the
+// switching term); FastSinCos(x) for |x| <= 1e5 rad (the simulator stops a
+// run whose angles leave +-1e3 rad).
+#pragma once
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+
+namespace armtune {
+
+namespace fast_math_detail {
+inline constexpr double kLn2Hi = 6.93147180369123816490e-01;  // ln 2 split in two
+inline constexpr double kLn2Lo = 1.90821492927058770002e-10;
+inline constexpr double kInvLn2 = 1.44269504088896338700e+00;
+inline constexpr double kSqrt2 = 1.41421356237309504880;
+inline constexpr double kRound = 6755399441055744.0;  // 1.5 * 2^52: adding it rounds to an integer
+inline constexpr double kTwoOverPi = 6.36619772367581382433e-01;
+// pi/2 in three parts (fdlibm's Cody-Waite split): j * kPio2_1 is exact for |j| < 2^20.
+inline constexpr double kPio2_1 = 1.57079632673412561417e+00;
+inline constexpr double kPio2_2 = 6.07710050630396597660e-11;
+inline constexpr double kPio2_3 = 2.02226624871116645580e-21;
+}  // namespace fast_math_detail
+
+// Natural log of x > 0 (finite, normal); x = 2^e m, m in [sqrt(1/2), sqrt(2)),
+// ln m = 2 atanh(z) with z = (m - 1)/(m + 1), |z| <= 0.1716 (series to z^21).
+inline double FastLog(double x) {
+  using namespace fast_math_detail;
+  const std::uint64_t bits = std::bit_cast<std::uint64_t>(x);
+  double e = std::bit_cast<double>((bits >> 52) | 0x4330000000000000ULL) - (4503599627370496.0 + 1023.0);
+  double m = std::bit_cast<double>((bits & 0x000fffffffffffffULL) | 0x3ff0000000000000ULL);
+  const double big = static_cast<double>(m > kSqrt2);  // 0 or 1, no branch
+  m *= 1.0 - 0.5 * big;
+  e += big;
+  const double z = (m - 1.0) / (m + 1.0);
+  const double w = z * z;
+  // 1 + w/3 + w^2/5 + ... + w^10/21 by Estrin's scheme (short dependency chains).
+  const double w2 = w * w, w4 = w2 * w2, w8 = w4 * w4;
+  const double series = ((1.0 + w * (1.0 / 3)) + w2 * ((1.0 / 5) + w * (1.0 / 7))) +
+                        w4 * (((1.0 / 9) + w * (1.0 / 11)) + w2 * ((1.0 / 13) + w * (1.0 / 15))) +
+                        w8 * (((1.0 / 17) + w * (1.0 / 19)) + w2 * (1.0 / 21));
+  return e * kLn2Hi + (e * kLn2Lo + 2.0 * z * series);
+}
+
+// e^y for y in [-1500, 709]; below -708 the result is 0 (no subnormals).
+inline double FastExp(double y) {
+  using namespace fast_math_detail;
+  const double shifted = y * kInvLn2 + kRound;
+  const double k = shifted - kRound;  // nearest integer to y / ln 2
+  const double r = (y - k * kLn2Hi) - k * kLn2Lo;  // |r| <= ln2 / 2
+  // Taylor series to r^13 by Estrin's scheme: sum_k r^k / k!.
+  const double r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
+  const double p = ((1.0 + r) + r2 * ((1.0 / 2) + r * (1.0 / 6))) +
+                   r4 * (((1.0 / 24) + r * (1.0 / 120)) + r2 * ((1.0 / 720) + r * (1.0 / 5040))) +
+                   r8 * (((1.0 / 40320) + r * (1.0 / 362880)) +
+                         r2 * ((1.0 / 3628800) + r * (1.0 / 39916800)) +
+                         r4 * ((1.0 / 479001600) + r * (1.0 / 6227020800.0)));
+  // 2^k from the integer in the low bits of `shifted`; zero below 2^-1022.
+  const std::uint64_t kbits = std::bit_cast<std::uint64_t>(shifted);
+  const double scale = std::bit_cast<double>((kbits + 1023) << 52);
+  return p * scale * static_cast<double>(k >= -1022.0);
+}
+
+// x^a for x >= 0 and a > 0 (0^a = 0).
+inline double FastPowNonNeg(double x, double a) {
+  constexpr double kTiny = 2.2250738585072014e-308;  // smallest normal double
+  const double positive = static_cast<double>(x >= kTiny);
+  return FastExp(a * FastLog(x >= kTiny ? x : 1.0)) * positive;
+}
+
+// sin x and cos x together, |x| <= 1e5.
+inline void FastSinCos(double x, double* s, double* c) {
+  using namespace fast_math_detail;
+  const double shifted = x * kTwoOverPi + kRound;
+  const double j = shifted - kRound;
+  const double r = ((x - j * kPio2_1) - j * kPio2_2) - j * kPio2_3;  // |r| <= pi/4
+  const double w = r * r;
+  // Taylor series of sin to r^17 and cos to r^18 by Estrin's scheme in w = r^2.
+  const double w2 = w * w, w4 = w2 * w2, w8 = w4 * w4;
+  const double sr = r * (((1.0 - w * (1.0 / 6)) + w2 * ((1.0 / 120) - w * (1.0 / 5040))) +
+                         w4 * (((1.0 / 362880) - w * (1.0 / 39916800)) +
+                               w2 * ((1.0 / 6227020800.0) - w * (1.0 / 1307674368000.0))) +
+                         w8 * (1.0 / 355687428096000.0));
+  const double cr = ((1.0 - w * 0.5) + w2 * ((1.0 / 24) - w * (1.0 / 720))) +
+                    w4 * (((1.0 / 40320) - w * (1.0 / 3628800)) +
+                          w2 * ((1.0 / 479001600) - w * (1.0 / 87178291200.0))) +
+                    w8 * ((1.0 / 20922789888000.0) - w * (1.0 / 6402373705728000.0));
+  // Quadrant from the integer in the low bits of `shifted`; selections and
+  // sign flips as bit operations so that loops over this stay branch-free.
+  const std::uint64_t q = std::bit_cast<std::uint64_t>(shifted) & 3;
+  const std::uint64_t odd = 0 - (q & 1);
+  const std::uint64_t sb = std::bit_cast<std::uint64_t>(sr), cb = std::bit_cast<std::uint64_t>(cr);
+  const std::uint64_t sv = (cb & odd) | (sb & ~odd);
+  const std::uint64_t cv = (sb & odd) | (cb & ~odd);
+  *s = std::bit_cast<double>(sv ^ ((q & 2) << 62));
+  *c = std::bit_cast<double>(cv ^ (((q + 1) & 2) << 62));
+}
+
+inline double FastCos(double x) {
+  double s, c;
+  FastSinCos(x, &s, &c);
+  return c;
+}
+
+}  // namespace armtune
