@@ -7,6 +7,28 @@ add_library(armtune_testsupport STATIC support/boost_reference.cc)
 target_include_directories(armtune_testsupport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(armtune_testsupport PUBLIC armtune_core Boost::headers)
 
+add_executable(armtune_tests
+  common/fast_math_test.cc
+  model/two_link_arm_test.cc
+  cost/metrics_test.cc
+  sim/dopri5_test.cc
+  sim/simulator_test.cc
+  sim/reference_test.cc
+  io/problem_file_test.cc
+  cli/cli_test.cc
+)
+target_link_libraries(armtune_tests PRIVATE armtune_testsupport GTest::gtest_main)
+target_compile_definitions(armtune_tests PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                 ARMTUNE_BIN="$<TARGET_FILE:armtune>")
+add_dependencies(armtune_tests armtune)
+gtest_discover_tests(armtune_tests DISCOVERY_TIMEOUT 60)
+
+# Its own binary: it replaces the global operator new to count allocations.
+add_executable(armtune_noalloc_test sim/no_alloc_test.cc)
+target_link_libraries(armtune_noalloc_test PRIVATE armtune_core GTest::gtest_main)
+target_compile_definitions(armtune_noalloc_test PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(armtune_noalloc_test)
+
 add_executable(armtune_bench bench/bench_main.cc)
 target_link_libraries(armtune_bench PRIVATE armtune_testsupport benchmark::benchmark)
 target_compile_definitions(armtune_bench PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -12,6 +12,13 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", ARMTUNE_VERSION);
   app.require_subcommand(1);
   armtune::cli::SetupSimulate(app);
+  bool known = false;
+  for (const CLI::App* sub : app.get_subcommands({}))
+    known = known || (argc > 1 && sub->get_name() == argv[1]);
+  if (argc > 1 && argv[1][0] != '-' && !known) {
+    std::cerr << "armtune: unknown command '" << argv[1] << "' (expected: simulate)\nRun 'armtune --help' for usage.\n";
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

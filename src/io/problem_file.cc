@@ -27,12 +27,25 @@ size_t Distance(std::string_view a, std::string_view b) {
   return prev[b.size()];
 }
 
-// Strict view of one TOML table: each Get* consumes a key; Finish() rejects
-// whatever was not consumed.
+// Strict view of one TOML table. The constructor rejects any key not in
+// `allowed` (before a required key is reported missing, so a misspelling gets
+// the did-you-mean message); each Get* then reads one key.
 class Reader {
  public:
-  Reader(const toml::table& t, std::string where, std::string_view file)
-      : t_(t), where_(std::move(where)), file_(file) {}
+  Reader(const toml::table& t, std::string where, std::string_view file,
+         std::initializer_list<std::string_view> allowed)
+      : t_(t), where_(std::move(where)), file_(file) {
+    for (std::string_view k : allowed) known_.insert(std::string(k));
+    for (auto&& [k, v] : t_) {
+      const std::string key(k.str());
+      if (known_.count(key)) continue;
+      std::string hint;
+      size_t best = 3;
+      for (const auto& cand : known_)
+        if (size_t d = Distance(key, cand); d < best) best = d, hint = cand;
+      Fail(&v, key, hint.empty() ? "unknown key" : fmt::format("unknown key (did you mean '{}'?)", hint));
+    }
+  }
 
   [[noreturn]] void Fail(const toml::node* n, std::string_view key, std::string_view msg) const {
     const auto line = n ? n->source().begin.line : t_.source().begin.line;
@@ -40,7 +53,6 @@ class Reader {
   }
 
   const toml::node* Take(std::string_view key, bool required) {
-    known_.insert(std::string(key));
     const toml::node* n = t_.get(key);
     if (!n && required) Fail(nullptr, key, "is required but missing");
     return n;
@@ -123,18 +135,6 @@ class Reader {
     return n->as_table();
   }
 
-  void Finish() const {
-    for (auto&& [k, v] : t_) {
-      const std::string key(k.str());
-      if (known_.count(key)) continue;
-      std::string hint;
-      size_t best = 3;
-      for (const auto& cand : known_)
-        if (size_t d = Distance(key, cand); d < best) best = d, hint = cand;
-      Fail(&v, key, hint.empty() ? "unknown key" : fmt::format("unknown key (did you mean '{}'?)", hint));
-    }
-  }
-
  private:
   const toml::table& t_;
   std::string where_;
@@ -198,43 +198,39 @@ ProblemSpec ParseProblem(std::string_view text, std::string_view source) {
   spec.stem = std::filesystem::path(spec.source).stem().string();
   spec.text = std::string(text);
 
-  Reader top(root, "", source);
+  Reader top(root, "", source, {"name", "robot", "task", "gains", "simulation", "nominal", "actuators"});
   spec.name = *top.GetString("name", true);
 
-  Reader robot(*top.GetTable("robot", true), "[robot] ", source);
+  Reader robot(*top.GetTable("robot", true), "[robot] ", source, {"m", "l", "g", "model"});
   spec.robot = ReadArm(robot, true, source);
-  robot.Finish();
 
-  Reader task(*top.GetTable("task", true), "[task] ", source);
+  Reader task(*top.GetTable("task", true), "[task] ", source, {"q0", "qf", "duration"});
   spec.q0 = *task.GetVec2("q0", true, "(rad)", Any, true);
   spec.qf = *task.GetVec2("qf", true, "(rad)", Any, true);
   spec.duration_s = task.GetNumber("duration", std::nullopt, "> 0 (s)", Positive);
-  task.Finish();
 
   if (const toml::table* gains = top.GetTable("gains", false)) {
-    Reader gr(*gains, "[gains] ", source);
+    Reader gr(*gains, "[gains] ", source, {"pid", "pid-smc"});
     if (const toml::table* t = gr.GetTable("pid", false)) {
-      Reader r(*t, "[gains.pid] ", source);
+      Reader r(*t, "[gains.pid] ", source, {"kp", "kd", "ki"});
       spec.pid = ReadPid(r);
-      r.Finish();
     }
     if (const toml::table* t = gr.GetTable("pid-smc", false)) {
-      Reader r(*t, "[gains.pid-smc] ", source);
+      Reader r(*t, "[gains.pid-smc] ", source, {"kp", "kd", "ki", "k_sal", "sigma"});
       PidSmcGains g;
       g.pid = ReadPid(r);
       bool ks_scalar = false, sg_scalar = false;
       g.k_sal = *r.GetVec2("k_sal", true, ">= 0", NonNegative, false, true, &ks_scalar);
       g.sigma = *r.GetVec2("sigma", true, "in (0, 1]", Sigma, false, true, &sg_scalar);
       g.per_joint = !(ks_scalar && sg_scalar);
-      r.Finish();
       spec.pid_smc = g;
     }
-    gr.Finish();
   }
 
   spec.sim.duration_s = spec.duration_s;
   if (const toml::table* sim = top.GetTable("simulation", false)) {
-    Reader r(*sim, "[simulation] ", source);
+    Reader r(*sim, "[simulation] ", source,
+             {"mode", "rtol", "atol", "sample_time", "metric_step", "max_step", "max_rhs_evals"});
     if (const toml::node* n = r.Take("mode", false)) {
       if (!n->is_string() || !ParseSimMode(n->as_string()->get(), &spec.sim.mode))
         r.Fail(n, "mode", fmt::format("expected \"continuous\" or \"sampled\", got {}", Reader::Show(*n)));
@@ -246,7 +242,6 @@ ProblemSpec ParseProblem(std::string_view text, std::string_view source) {
     spec.sim.max_step_s = r.GetNumber("max_step", 0.0, ">= 0 (s; 0 = 0.1 duration)", NonNegative);
     spec.sim.max_rhs_evals =
         static_cast<long>(r.GetNumber("max_rhs_evals", 1e6, "between 100 and 1e12", AtLeast100));
-    r.Finish();
     const auto line = sim->source().begin.line;
     if (spec.sim.sample_time_s > spec.duration_s)
       throw InputError(fmt::format("{}:{}: [simulation] sample_time: expected at most the duration ({} s), got {}",
@@ -257,19 +252,16 @@ ProblemSpec ParseProblem(std::string_view text, std::string_view source) {
   }
 
   if (const toml::table* nom = top.GetTable("nominal", false)) {
-    Reader r(*nom, "[nominal] ", source);
+    Reader r(*nom, "[nominal] ", source, {"m", "l"});
     ArmParams p = ReadArm(r, false, source);
     p.g = spec.robot.g;
     p.model = spec.robot.model;
     spec.nominal = p;
-    r.Finish();
   }
   if (const toml::table* act = top.GetTable("actuators", false)) {
-    Reader r(*act, "[actuators] ", source);
+    Reader r(*act, "[actuators] ", source, {"torque_limit"});
     if (auto lim = r.GetVec2("torque_limit", false, "> 0 (N m)", Positive)) spec.limits.max_abs = *lim;
-    r.Finish();
   }
-  top.Finish();
   return spec;
 }
 

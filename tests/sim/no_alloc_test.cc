@@ -1,0 +1,48 @@
+// "No heap allocation inside the integration loop": this binary replaces the
+// global operator new with a counting one, and Simulate (without a recorder)
+// must make no allocation at all, whatever the horizon.
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include <gtest/gtest.h>
+
+#include "control/factory.h"
+#include "io/problem_file.h"
+#include "sim/simulator.h"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace armtune {
+namespace {
+
+TEST(NoAllocation, SimulateAllocatesNothingInBothModes) {
+  const ProblemSpec spec = LoadProblemFile(std::string(ARMTUNE_SOURCE_DIR) + "/problems/set2.toml");
+  const TwoLinkArm plant(spec.robot);
+  for (ControllerKind kind : AllControllerKinds()) {
+    const auto ctrl = MakeController(plant, spec.qf, spec.limits, spec.RequireGains(kind));
+    for (SimMode mode : {SimMode::kContinuous, SimMode::kSampled}) {
+      SimConfig cfg = spec.sim;
+      cfg.mode = mode;
+      const long before = g_allocations.load();
+      const SimResult r = Simulate(plant, *ctrl, spec.q0, cfg);
+      const long after = g_allocations.load();
+      ASSERT_TRUE(r.status.ok());
+      EXPECT_EQ(after - before, 0) << ToString(kind) << " " << ToString(mode);
+      EXPECT_GT(r.rhs_evals, 1000);  // and it did real work
+    }
+  }
+}
+
+}  // namespace
+}  // namespace armtune
