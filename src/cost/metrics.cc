@@ -77,7 +77,10 @@ Metrics MetricAccumulator::Finish() const {
     m.iae += trap(s_ae_[i], first_ae_[i], last_ae_[i]);
     m.itae += trap(s_tae_[i], first_tae_[i], last_tae_[i]);
     if (count_ > 0 && last_outside_[i] < count_ - 1) {
-      const double ts = static_cast<double>(last_outside_[i] + 1) * h;
+      // k / (1/h) when 1/h is a whole number: 5608 / 1000 prints as 5.608,
+      // where 5608 * 0.001 would print as 5.6080000000000005.
+      const double k = static_cast<double>(last_outside_[i] + 1), inv = std::round(1.0 / h);
+      const double ts = std::abs(1.0 / h - inv) < 1e-9 * inv ? k / inv : k * h;
       m.settling_time_per_joint[i] = ts;
       settle_max = std::max(settle_max, ts);
     } else {

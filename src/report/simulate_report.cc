@@ -91,8 +91,8 @@ std::vector<std::string> WriteSimulateReport(const std::filesystem::path& dir,
   WriteFileAtomic(dir / "metrics.json", all.dump(2) + "\n");
   WriteFileAtomic(dir / "problem.resolved.toml", DumpResolvedProblem(spec));
   const std::string title =
-      fmt::format("{}: model {}, mode {}", spec.name, ToString(runs.front()->model),
-                  ToString(runs.front()->config.mode));
+      fmt::format("{}: model {}, mode {}, rtol {:g}, atol {:g}", spec.name, ToString(runs.front()->model),
+                  ToString(runs.front()->config.mode), runs.front()->config.rtol, runs.front()->config.atol);
   WriteFileAtomic(dir / "response.gp", ResponseFigureScript(series, "response.png", title));
   std::string warning;
   if (!RunGnuplot(dir, "response.gp", "response.png", &warning)) warnings.push_back(warning);

@@ -4,7 +4,7 @@ set output "response.png.tmp"
 set datafile separator ','
 set key top right
 set grid
-set multiplot layout 2,2 title "Parameter set 1 (paper, Table I): model lagrange, mode continuous"
+set multiplot layout 2,2 title "Parameter set 1 (paper, Table I): model lagrange, mode continuous, rtol 1e-08, atol 1e-10"
 set title "(a) error of theta1"
 set xlabel 't [s]'
 set ylabel "e1 [rad]"
