@@ -39,6 +39,9 @@ add_library(armtune_core STATIC
   src/io/atomic_file.cc
   src/report/simulate_report.cc
   src/report/gnuplot.cc
+  src/tune/tuning_spec.cc
+  src/tune/gain_codec.cc
+  src/tune/objective.cc
 )
 target_include_directories(armtune_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(armtune_core PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json

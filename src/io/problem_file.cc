@@ -1,6 +1,7 @@
 #include "io/problem_file.h"
 
 #include <cmath>
+#include <algorithm>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -121,6 +122,13 @@ class Reader {
     return out;
   }
 
+  std::optional<bool> GetBool(std::string_view key) {
+    const toml::node* n = Take(key, false);
+    if (!n) return std::nullopt;
+    if (!n->is_boolean()) Fail(n, key, fmt::format("expected true or false, got {}", Show(*n)));
+    return n->as_boolean()->get();
+  }
+
   std::optional<std::string> GetString(std::string_view key, bool required) {
     const toml::node* n = Take(key, required);
     if (!n) return std::nullopt;
@@ -173,6 +181,78 @@ PidGains ReadPid(Reader& r) {
   return g;
 }
 
+bool Whole(double v) { return v == std::floor(v) && v >= 0 && v <= 9.007199254740992e15; }
+bool AboveOne(double v) { return v > 1; }
+
+// cost = { metric = weight, ... } / constraints = { metric = limit or "<r>x", ... }
+void ReadMetricTable(Reader& parent, const toml::table& t, std::string_view key, bool constraints,
+                     TuningSpec* out) {
+  if (constraints) out->constraints.clear(); else out->cost.clear();
+  for (auto&& [k, v] : t) {
+    const std::string name(k.str());
+    MetricKey metric;
+    if (!ParseMetricKey(name, &metric)) {
+      std::string all;
+      for (MetricKey m : AllMetricKeys()) all += (all.empty() ? "" : ", ") + std::string(ToString(m));
+      parent.Fail(&v, fmt::format("{}.{}", key, name), "unknown metric (expected one of " + all + ")");
+    }
+    const auto num = Reader::Number(v);
+    if (!constraints) {
+      if (!num || !std::isfinite(*num) || *num < 0)
+        parent.Fail(&v, fmt::format("{}.{}", key, name), fmt::format("expected a weight >= 0, got {}", Reader::Show(v)));
+      out->cost.push_back({metric, *num});
+      continue;
+    }
+    MetricLimit lim{metric, 0, false};
+    if (num) {
+      lim.value = *num;
+    } else if (v.is_string()) {
+      const std::string s = v.as_string()->get();
+      char* end = nullptr;
+      lim.value = s.empty() || s.back() != 'x' ? -1 : std::strtod(s.c_str(), &end);
+      lim.relative = true;
+      if (end != s.c_str() + s.size() - 1) lim.value = -1;
+    }
+    if (!(std::isfinite(lim.value) && lim.value > 0))
+      parent.Fail(&v, fmt::format("{}.{}", key, name),
+                  fmt::format("expected an absolute limit > 0 or a ratio to the reference gains such as \"1.0x\", got {}",
+                              Reader::Show(v)));
+    out->constraints.push_back(lim);
+  }
+  // One canonical order (that of MetricKey), whatever the file's order.
+  std::sort(out->cost.begin(), out->cost.end(), [](auto& a, auto& b) { return a.metric < b.metric; });
+  std::sort(out->constraints.begin(), out->constraints.end(), [](auto& a, auto& b) { return a.metric < b.metric; });
+}
+
+void ReadTuning(const toml::table& t, std::string_view source, TuningSpec* out) {
+  Reader r(t, "[tuning] ", source,
+           {"cost", "constraints", "optimizer", "max_evals", "seed", "threads", "restarts", "log_scale",
+            "per_joint_smc", "bound_factor", "max_rhs_evals", "bounds"});
+  if (const toml::table* c = r.GetTable("cost", false)) {
+    ReadMetricTable(r, *c, "cost", false, out);
+    if (out->cost.empty()) r.Fail(c, "cost", "expected at least one metric = weight");
+  }
+  if (const toml::table* c = r.GetTable("constraints", false)) ReadMetricTable(r, *c, "constraints", true, out);
+  if (auto s = r.GetString("optimizer", false)) out->optimizer = *s;
+  out->max_evals = static_cast<long>(r.GetNumber("max_evals", 0, "(a whole number >= 0)", Whole));
+  out->seed = static_cast<std::uint64_t>(r.GetNumber("seed", 1, "(a whole number >= 0)", Whole));
+  out->threads = static_cast<int>(r.GetNumber("threads", 0, "(a whole number >= 0; 0 = all cores)", Whole));
+  out->restarts = static_cast<int>(r.GetNumber("restarts", 0, "(a whole number >= 0)", Whole));
+  if (auto b = r.GetBool("log_scale")) out->log_scale = *b;
+  if (auto b = r.GetBool("per_joint_smc")) out->per_joint_smc = *b;
+  out->bound_factor = r.GetNumber("bound_factor", 10.0, "> 1", AboveOne);
+  out->max_rhs_evals = static_cast<long>(r.GetNumber("max_rhs_evals", 200000, "between 100 and 1e12", AtLeast100));
+  if (const toml::table* b = r.GetTable("bounds", false)) {
+    for (auto&& [k, v] : *b) {
+      const toml::array* a = v.as_array();
+      std::optional<double> lo, hi;
+      if (a && a->size() == 2) lo = Reader::Number(*a->get(0)), hi = Reader::Number(*a->get(1));
+      if (!lo || !hi) r.Fail(&v, "bounds." + std::string(k.str()), fmt::format("expected [lower, upper], got {}", Reader::Show(v)));
+      out->bounds[std::string(k.str())] = {*lo, *hi};
+    }
+  }
+}
+
 }  // namespace
 
 ControllerGains ProblemSpec::RequireGains(ControllerKind kind) const {
@@ -198,7 +278,7 @@ ProblemSpec ParseProblem(std::string_view text, std::string_view source) {
   spec.stem = std::filesystem::path(spec.source).stem().string();
   spec.text = std::string(text);
 
-  Reader top(root, "", source, {"name", "robot", "task", "gains", "simulation", "nominal", "actuators"});
+  Reader top(root, "", source, {"name", "robot", "task", "gains", "simulation", "nominal", "actuators", "tuning"});
   spec.name = *top.GetString("name", true);
 
   Reader robot(*top.GetTable("robot", true), "[robot] ", source, {"m", "l", "g", "model"});
@@ -262,6 +342,7 @@ ProblemSpec ParseProblem(std::string_view text, std::string_view source) {
     Reader r(*act, "[actuators] ", source, {"torque_limit"});
     if (auto lim = r.GetVec2("torque_limit", false, "> 0 (N m)", Positive)) spec.limits.max_abs = *lim;
   }
+  if (const toml::table* tun = top.GetTable("tuning", false)) ReadTuning(*tun, source, &spec.tuning);
   return spec;
 }
 
@@ -307,6 +388,25 @@ std::string DumpResolvedProblem(const ProblemSpec& s) {
       s.sim.max_step_s, s.sim.max_rhs_evals);
   if (s.nominal) out += fmt::format("\n[nominal]\nm = {}\nl = {}\n", Arr(s.nominal->m), Arr(s.nominal->l));
   if (s.limits.active()) out += fmt::format("\n[actuators]\ntorque_limit = {}\n", Arr(s.limits.max_abs));
+  const TuningSpec& t = s.tuning;
+  out += "\n[tuning]\ncost = {";
+  for (size_t i = 0; i < t.cost.size(); ++i)
+    out += fmt::format("{} {} = {:.17g}", i ? "," : "", ToString(t.cost[i].metric), t.cost[i].weight);
+  out += " }\nconstraints = {";
+  for (size_t i = 0; i < t.constraints.size(); ++i) {
+    const MetricLimit& c = t.constraints[i];
+    out += c.relative ? fmt::format("{} {} = \"{:.17g}x\"", i ? "," : "", ToString(c.metric), c.value)
+                      : fmt::format("{} {} = {:.17g}", i ? "," : "", ToString(c.metric), c.value);
+  }
+  out += fmt::format(
+      " }}\noptimizer = \"{}\"\nmax_evals = {}\nseed = {}\nthreads = {}\nrestarts = {}\nlog_scale = {}\n"
+      "per_joint_smc = {}\nbound_factor = {:.17g}\nmax_rhs_evals = {}\n",
+      t.optimizer, t.max_evals, t.seed, t.threads, t.restarts, t.log_scale, t.per_joint_smc, t.bound_factor,
+      t.max_rhs_evals);
+  if (!t.bounds.empty()) {
+    out += "\n[tuning.bounds]\n";
+    for (const auto& [k, b] : t.bounds) out += fmt::format("{} = [{:.17g}, {:.17g}]\n", k, b.first, b.second);
+  }
   return out;
 }
 

@@ -17,6 +17,7 @@
 //                max_step (0 = 0.1 duration); max_rhs_evals (1e6)
 //   [nominal]    m, l          the controller's model of the arm (default: [robot])
 //   [actuators]  torque_limit  [2] > 0 N m, saturates tau (default: none)
+//   [tuning] ...               see tune/tuning_spec.h
 // The gains of the controller in use are required when it is used
 // (RequireGains), not at load time.
 #pragma once
@@ -30,6 +31,7 @@
 #include "control/gains.h"
 #include "model/arm_params.h"
 #include "sim/simulator.h"
+#include "tune/tuning_spec.h"
 
 namespace armtune {
 
@@ -47,6 +49,7 @@ struct ProblemSpec {
   std::optional<PidGains> pid;
   std::optional<PidSmcGains> pid_smc;
   SimConfig sim;             // duration_s mirrors the task's duration
+  TuningSpec tuning;         // [tuning]: what `armtune tune` optimizes
 
   ArmParams NominalOrRobot() const { return nominal ? *nominal : robot; }
   // The reference gains of `kind`; throws InputError naming the missing
