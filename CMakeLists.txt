@@ -20,6 +20,7 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
+find_package(OpenSSL REQUIRED)
 
 # --- armtune_core: model, control, simulation, metrics, problem files, reports.
 # It links no optimizer library; optimizer adapters live in their own target.
@@ -37,6 +38,7 @@ add_library(armtune_core STATIC
   src/io/problem_file.cc
   src/io/gains_json.cc
   src/io/atomic_file.cc
+  src/io/sha256.cc
   src/report/simulate_report.cc
   src/report/gnuplot.cc
   src/tune/tuning_spec.cc
@@ -45,7 +47,7 @@ add_library(armtune_core STATIC
 )
 target_include_directories(armtune_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(armtune_core PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
-                                   PRIVATE tomlplusplus::tomlplusplus)
+                                   PRIVATE tomlplusplus::tomlplusplus OpenSSL::Crypto)
 target_compile_definitions(armtune_core PUBLIC ARMTUNE_VERSION="${PROJECT_VERSION}")
 armtune_set_warnings(armtune_core)
 # -fno-trapping-math lets GCC if-convert the comparisons in common/fast_math.h
@@ -56,13 +58,28 @@ if(ARMTUNE_NATIVE)
   target_compile_options(armtune_core PUBLIC -march=native)
 endif()
 
+# --- armtune_tune: one adapter per optimization library, on top of the core.
+find_package(NLopt REQUIRED)
+find_package(Ceres REQUIRED)
+add_library(armtune_tune STATIC
+  src/tune/tuner.cc
+  src/tune/nlopt_tuner.cc
+  src/tune/ceres_tuner.cc
+  src/tune/versions.cc
+  src/report/tune_report.cc
+)
+target_link_libraries(armtune_tune PUBLIC armtune_core PRIVATE NLopt::nlopt Ceres::ceres)
+armtune_set_warnings(armtune_tune)
+
 # --- the command-line tool
 add_executable(armtune
   src/cli/main.cc
   src/cli/cli_common.cc
   src/cli/cmd_simulate.cc
+  src/cli/cmd_tune.cc
+  src/cli/progress.cc
 )
-target_link_libraries(armtune PRIVATE armtune_core CLI11::CLI11)
+target_link_libraries(armtune PRIVATE armtune_tune CLI11::CLI11)
 target_compile_definitions(armtune PRIVATE ARMTUNE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 armtune_set_warnings(armtune)
 

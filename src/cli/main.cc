@@ -12,11 +12,13 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", ARMTUNE_VERSION);
   app.require_subcommand(1);
   armtune::cli::SetupSimulate(app);
+  armtune::cli::SetupTune(app);
+  armtune::cli::SetupVerify(app);
   bool known = false;
   for (const CLI::App* sub : app.get_subcommands({}))
     known = known || (argc > 1 && sub->get_name() == argv[1]);
   if (argc > 1 && argv[1][0] != '-' && !known) {
-    std::cerr << "armtune: unknown command '" << argv[1] << "' (expected: simulate)\nRun 'armtune --help' for usage.\n";
+    std::cerr << "armtune: unknown command '" << argv[1] << "' (expected: simulate, tune, verify)\nRun 'armtune --help' for usage.\n";
     return 2;
   }
   try {
@@ -25,6 +27,8 @@ int main(int argc, char** argv) {
     if (e.get_exit_code() == 0) return app.exit(e);
     std::cerr << "armtune: " << e.what() << "\nRun 'armtune --help' for usage.\n";
     return 2;
+  } catch (const armtune::cli::VerifyFailed&) {
+    return 1;
   } catch (const armtune::InputError& e) {
     std::cerr << "armtune: error: " << e.what() << "\n";
     return 2;

@@ -119,15 +119,16 @@ Evaluation Objective::Evaluate(const double* x) const { return EvaluateGains(cod
 
 int Objective::num_residuals() const { return static_cast<int>(2 * grid_points_ + limits_.size() + 1); }
 
-bool Objective::Residuals(const double* x, double penalty, double* r) const {
+bool Objective::Residuals(const double* x, double penalty, double* r, Evaluation* ev) const {
   ErrorResiduals obs(r, std::sqrt(sim_.metric_step_s));
   SimResult res;
   EvaluateRaw(spec_, codec_.Decode(x), sim_, &obs, &res);
-  if (!res.status.ok()) return false;
-  const Evaluation ev = Finish(std::move(res));
+  const bool ok = res.status.ok();
+  *ev = Finish(std::move(res));
+  if (!ok) return false;
   double* tail = r + 2 * grid_points_;
   const double w = std::sqrt(penalty);
-  for (size_t j = 0; j < ev.g.size(); ++j) tail[j] = w * std::max(0.0, ev.g[j]);
+  for (size_t j = 0; j < ev->g.size(); ++j) tail[j] = w * std::max(0.0, ev->g[j]);
   return true;
 }
 

@@ -59,10 +59,10 @@ class Objective {
 
   // Least-squares form: r = [e_1(t_k) sqrt(h), e_2(t_k) sqrt(h) for every
   // grid point, then sqrt(penalty) max(0, g_j) per constraint], so that
-  // sum r^2 = ISE + penalty sum max(0, g_j)^2. Returns false (r untouched
-  // beyond what was written) if the simulation does not complete.
+  // sum r^2 = ISE + penalty sum max(0, g_j)^2. Returns false if the
+  // simulation does not complete. *ev receives the full evaluation.
   int num_residuals() const;
-  bool Residuals(const double* x, double penalty, double* r) const;
+  bool Residuals(const double* x, double penalty, double* r, Evaluation* ev) const;
 
  private:
   Evaluation Finish(SimResult&& r) const;

@@ -1,0 +1,152 @@
+#include <csignal>
+#include <iostream>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "cli/cli_common.h"
+#include "cli/commands.h"
+#include "cli/progress.h"
+#include "common/error.h"
+#include "io/gains_json.h"
+#include "report/tune_report.h"
+#include "tune/versions.h"
+
+namespace armtune::cli {
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void OnSigint(int) { g_stop.store(true); }
+
+struct TuneCmdOptions {
+  ProblemArgs problem;
+  std::string controller = "pid-smc";
+  std::string optimizer;
+  long max_evals = -1;
+  long long seed = -1;
+  int threads = -1;
+  std::string out;
+  bool json = false;
+};
+
+// What relaxing each binding constraint by 10% buys: a COBYLA polish from the
+// tuned point under the looser limit.
+std::vector<Sensitivity> Sensitivities(const Objective& obj, const TuneResult& res, const TuneOptions& base) {
+  std::vector<Sensitivity> out;
+  const auto names = obj.ConstraintNames();
+  for (size_t j = 0; j < obj.limits().size(); ++j) {
+    Sensitivity s;
+    s.constraint = names[j];
+    s.binding = res.best.ok && res.best.g[j] >= -1e-3;
+    s.relaxed_cost = res.best.feasible ? res.best.cost : std::nan("");
+    if (s.binding && !(base.stop && base.stop->load())) {
+      ProblemSpec relaxed = obj.spec();
+      relaxed.tuning.constraints[j].value *= 1.1;
+      const Objective o2(relaxed, obj.kind());
+      TuneOptions o = base;
+      o.optimizer = "nlopt:LN_COBYLA";
+      o.restarts = 1;
+      o.threads = 1;
+      o.max_evals = 300;
+      o.start = res.x;
+      o.progress = nullptr;
+      const TuneResult r2 = Tune(o2, o);
+      s.relaxed_cost = r2.found_feasible ? r2.best.cost : std::nan("");
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+void Run(const TuneCmdOptions& c) {
+  const ProblemSpec spec = LoadProblem(c.problem);
+  ControllerKind kind;
+  ParseControllerKind(c.controller, &kind);
+  const Objective obj(spec, kind);
+
+  TuneOptions o;
+  o.optimizer = c.optimizer.empty() ? spec.tuning.optimizer : c.optimizer;
+  o.max_evals = c.max_evals >= 0 ? c.max_evals : spec.tuning.max_evals;
+  o.seed = c.seed >= 0 ? static_cast<std::uint64_t>(c.seed) : spec.tuning.seed;
+  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  o.threads = c.threads > 0 ? c.threads : (spec.tuning.threads > 0 ? spec.tuning.threads : hw);
+  o.restarts = spec.tuning.restarts;
+  o.stop = &g_stop;
+  const long budget = PlannedBudget(o);
+  TuneProgressPrinter progress(budget, fmt::format("tune {} {}", spec.stem, ToString(kind)));
+  o.progress = &progress;
+
+  std::signal(SIGINT, OnSigint);
+  const auto t0 = std::chrono::steady_clock::now();
+  TuneResult res = Tune(obj, o);
+  std::vector<Sensitivity> sens = Sensitivities(obj, res, o);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  progress.Finish();
+  std::signal(SIGINT, SIG_DFL);
+  res.interrupted = res.interrupted || g_stop.load();
+
+  const nlohmann::json timing{{"wall_seconds", seconds}, {"threads", o.threads},
+                              {"evaluations", res.evaluations},
+                              {"evaluations_per_second", static_cast<double>(res.evaluations) / std::max(seconds, 1e-9)}};
+  const TuneReportInput in{&obj, &res, o.seed, sens, LibraryVersions()};
+  const std::filesystem::path dir = c.out.empty() ? DefaultOutDir(spec, "tune-" + std::string(ToString(kind)))
+                                                  : std::filesystem::path(c.out);
+  for (const std::string& w : WriteTuneReport(dir, in, timing)) std::cerr << "armtune: warning: " << w << "\n";
+  if (c.json) {
+    std::cout << TuneReportJson(in).dump() << "\n";
+  } else {
+    const Metrics& a = obj.reference_metrics();
+    const Metrics& b = res.best.metrics;
+    std::cout << fmt::format("{} ({}), {}: {} evaluations in {:.1f} s, {}\n", spec.name, spec.source, ToString(kind),
+                             res.evaluations, seconds, res.found_feasible ? "feasible" : "NO FEASIBLE POINT");
+    auto row = [&](const char* name, double x, double y) {
+      std::cout << fmt::format("  {:<16} paper {:>12.6f}   tuned {:>12.6f}   {:+7.1f}%\n", name, x, y,
+                               x != 0 ? 100 * (y - x) / x : 0.0);
+    };
+    if (res.best.ok) {
+      row("ise", a.ise, b.ise);
+      row("settling_time", MetricValue(a, MetricKey::kSettlingTime), MetricValue(b, MetricKey::kSettlingTime));
+      row("overshoot_pct", a.overshoot_pct, b.overshoot_pct);
+      row("peak_torque", a.peak_torque, b.peak_torque);
+      row("chattering_tv", a.chattering_tv, b.chattering_tv);
+    }
+    std::cout << "  tuned gains: " << GainsToJson(res.gains).dump() << "\n";
+  }
+  std::cerr << "armtune: wrote " << dir.string() << "/" << (res.interrupted ? " (interrupted: best so far)" : "") << "\n";
+}
+
+}  // namespace
+
+void SetupTune(CLI::App& app) {
+  auto o = std::make_shared<TuneCmdOptions>();
+  CLI::App* cmd = app.add_subcommand("tune", "Tune the gains of one controller");
+  AddProblemOptions(cmd, &o->problem);
+  cmd->add_option("--controller", o->controller, "pid-smc | pid (default pid-smc)")
+      ->check(CLI::IsMember({"pid", "pid-smc"}));
+  cmd->add_option("--optimizer", o->optimizer, "default | ceres | nlopt:<ALGORITHM> (default: the problem's [tuning])");
+  cmd->add_option("--max-evals", o->max_evals, "Evaluation budget (default: the optimizer's)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--seed", o->seed, "Random seed (default: [tuning] seed, 1)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", o->threads, "Threads for restarts (default: all cores)")->check(CLI::PositiveNumber);
+  cmd->add_option("--out", o->out, "Output folder (default results/<problem>/tune-<controller>)");
+  cmd->add_flag("--json", o->json, "Print the report object on stdout");
+  cmd->callback([o] { Run(*o); });
+}
+
+void SetupVerify(CLI::App& app) {
+  auto file = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand("verify", "Re-simulate a tuning report and check every number in it");
+  cmd->add_option("report", *file, "report.json written by armtune tune")->required();
+  cmd->callback([file] {
+    const nlohmann::json r = ReadJsonFile(*file, "verify");
+    const std::vector<std::string> fails = VerifyTuneReport(r, *file);
+    if (fails.empty()) {
+      std::cout << "verified " << *file << ": problem hash and every metric of the reference and tuned gains reproduce\n";
+      return;
+    }
+    std::cout << "FAILED " << *file << ":\n";
+    for (const auto& f : fails) std::cout << "  " << f << "\n";
+    throw VerifyFailed();
+  });
+}
+
+}  // namespace armtune::cli

@@ -1,0 +1,256 @@
+#include "report/tune_report.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "common/error.h"
+#include "control/factory.h"
+#include "io/atomic_file.h"
+#include "io/gains_json.h"
+#include "io/sha256.h"
+#include "report/gnuplot.h"
+#include "sim/trajectory_recorder.h"
+
+namespace armtune {
+namespace {
+
+nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+std::string Fixed(const nlohmann::json& v, int prec = 6) {
+  if (v.is_null()) return "—";
+  if (v.is_array()) return Fixed(v[0], prec) + ", " + Fixed(v[1], prec);
+  return fmt::format("{:.{}f}", v.get<double>(), prec);
+}
+
+SimResult Run(const ProblemSpec& spec, const ControllerGains& gains, GridObserver* obs) {
+  const TwoLinkArm plant(spec.robot);
+  const TwoLinkArm nominal(spec.NominalOrRobot());
+  const auto ctrl = MakeController(nominal, spec.qf, spec.limits, gains);
+  return Simulate(plant, *ctrl, spec.q0, spec.sim, obs);
+}
+
+}  // namespace
+
+nlohmann::json TuneReportJson(const TuneReportInput& in) {
+  const Objective& obj = *in.objective;
+  const TuneResult& res = *in.result;
+  const ProblemSpec& s = obj.spec();
+  nlohmann::json j;
+  j["armtune_version"] = ARMTUNE_VERSION;
+  j["command"] = "tune";
+  j["problem"] = {{"source", s.source}, {"name", s.name}, {"sha256", Sha256Hex(s.text)},
+                  {"text", s.text}, {"resolved", DumpResolvedProblem(s)}};
+  j["controller"] = std::string(ToString(obj.kind()));
+  j["model"] = std::string(ToString(s.robot.model));
+  j["mode"] = std::string(ToString(s.sim.mode));
+  j["simulation"] = {{"duration", s.sim.duration_s}, {"rtol", s.sim.rtol}, {"atol", s.sim.atol},
+                     {"metric_step", s.sim.metric_step_s}, {"sample_time", s.sim.sample_time_s},
+                     {"max_rhs_evals_per_candidate", obj.sim_config().max_rhs_evals}};
+  nlohmann::json cost = nlohmann::json::array(), cons = nlohmann::json::array(), vars = nlohmann::json::array();
+  for (const CostTerm& t : s.tuning.cost) cost.push_back({{"metric", ToString(t.metric)}, {"weight", t.weight}});
+  for (size_t i = 0; i < s.tuning.constraints.size(); ++i) {
+    const MetricLimit& c = s.tuning.constraints[i];
+    nlohmann::json e{{"metric", ToString(c.metric)}, {"limit", obj.limits()[i]}};
+    if (c.relative) e["ratio_to_reference"] = c.value;
+    cons.push_back(e);
+  }
+  const std::vector<double> start = obj.start();
+  for (int i = 0; i < obj.num_params(); ++i) {
+    const bool lg = obj.codec().log_scaled(i);
+    auto unit = [&](double v) { return lg ? std::pow(10.0, v) : v; };
+    vars.push_back({{"name", obj.codec().names()[i]}, {"scale", lg ? "log10" : "linear"},
+                    {"lower", unit(obj.codec().lower()[i])}, {"upper", unit(obj.codec().upper()[i])},
+                    {"start", unit(start[i])}});
+  }
+  j["tuning"] = {{"cost", cost}, {"constraints", cons}, {"decision_variables", vars},
+                 {"cost_definition", "sum of weight * metric / metric(reference gains)"}};
+  j["optimizer"] = res.settings;
+  j["seed"] = in.seed;
+  j["evaluations"] = res.evaluations;
+  j["stop_reason"] = res.stop_reason;
+  j["interrupted"] = res.interrupted;
+  j["feasible"] = res.found_feasible;
+  j["gains"] = {{"reference", GainsToJson(obj.reference_gains())}, {"tuned", GainsToJson(res.gains)}};
+  const Evaluation& ref = obj.reference();
+  j["metrics"] = {{"reference", MetricsToJson(ref.metrics)},
+                  {"tuned", res.best.ok ? MetricsToJson(res.best.metrics) : nlohmann::json(nullptr)}};
+  j["cost"] = {{"reference", ref.cost}, {"tuned", Finite(res.best.cost)}};
+  nlohmann::json cj = nlohmann::json::array();
+  const auto names = obj.ConstraintNames();
+  for (size_t k = 0; k < names.size(); ++k) {
+    const bool is_settle = k + 1 == names.size();
+    nlohmann::json e{{"name", names[k]},
+                     {"g_reference", Finite(ref.g[k])},
+                     {"g_tuned", res.best.ok ? Finite(res.best.g[k]) : nlohmann::json(nullptr)},
+                     {"satisfied", res.best.ok && res.best.g[k] <= 0}};
+    if (!is_settle) e["binding"] = res.best.ok && res.best.g[k] >= -1e-3;
+    cj.push_back(e);
+  }
+  j["constraints"] = cj;
+  nlohmann::json sens = nlohmann::json::array();
+  for (const Sensitivity& x : in.sensitivity)
+    sens.push_back({{"constraint", x.constraint}, {"binding", x.binding}, {"cost_with_limit_x1.1", Finite(x.relaxed_cost)}});
+  j["sensitivity"] = sens;
+  j["libraries"] = in.libraries;
+  return j;
+}
+
+std::string TuneReportMarkdown(const TuneReportInput& in, const nlohmann::json& j) {
+  const Objective& obj = *in.objective;
+  std::string md = fmt::format("# Tuning report: {} — {}\n\n", j["problem"]["name"].get<std::string>(),
+                               j["controller"].get<std::string>());
+  md += fmt::format("Problem `{}` (sha256 `{}`), model `{}`, mode `{}`, rtol {:g}, atol {:g}, metric step {:g} s.\n\n",
+                    j["problem"]["source"].get<std::string>(), j["problem"]["sha256"].get<std::string>().substr(0, 16),
+                    j["model"].get<std::string>(), j["mode"].get<std::string>(), obj.spec().sim.rtol,
+                    obj.spec().sim.atol, obj.spec().sim.metric_step_s);
+  md += fmt::format("Optimizer `{}`, seed {}, {} evaluations, stop: {}{}. Result: **{}**.\n\n",
+                    j["optimizer"]["optimizer"].get<std::string>(), in.seed, in.result->evaluations,
+                    in.result->stop_reason, in.result->interrupted ? " (INTERRUPTED: best so far)" : "",
+                    in.result->found_feasible ? "feasible" : "no feasible point found");
+  md += "## Gains\n\n| gain | paper | tuned |\n|---|---|---|\n";
+  const auto& gr = j["gains"]["reference"];
+  const auto& gt = j["gains"]["tuned"];
+  for (auto it = gr.begin(); it != gr.end(); ++it)
+    md += fmt::format("| {} | {} | {} |\n", it.key(), Fixed(*it, 4), Fixed(gt[it.key()], 4));
+  md += "\n## Metrics\n\n| metric | paper | tuned | change |\n|---|---|---|---|\n";
+  const auto& mr = j["metrics"]["reference"];
+  const auto& mt = j["metrics"]["tuned"];
+  for (MetricKey k : AllMetricKeys()) {
+    const std::string key(ToString(k));
+    const nlohmann::json& a = mr[key];
+    const nlohmann::json b = mt.is_null() ? nlohmann::json(nullptr) : mt[key];
+    std::string change = "—";
+    if (a.is_number() && b.is_number() && a.get<double>() != 0)
+      change = fmt::format("{:+.1f}%", 100.0 * (b.get<double>() - a.get<double>()) / a.get<double>());
+    md += fmt::format("| {} | {} | {} | {} |\n", key, Fixed(a), Fixed(b), change);
+  }
+  md += "\n## Constraints (g = metric / limit − 1, satisfied when ≤ 0)\n\n| constraint | paper g | tuned g | binding |\n|---|---|---|---|\n";
+  for (const auto& c : j["constraints"])
+    md += fmt::format("| {} | {} | {} | {} |\n", c["name"].get<std::string>(), Fixed(c["g_reference"], 4),
+                      Fixed(c["g_tuned"], 4), c.contains("binding") ? (c["binding"].get<bool>() ? "yes" : "no") : "");
+  if (!j["sensitivity"].empty()) {
+    md += fmt::format("\n## Sensitivity: the cost if one limit were 10% looser (tuned cost {})\n\n"
+                      "| constraint | binding | cost with limit × 1.1 |\n|---|---|---|\n",
+                      Fixed(j["cost"]["tuned"], 4));
+    for (const auto& s : j["sensitivity"])
+      md += fmt::format("| {} | {} | {} |\n", s["constraint"].get<std::string>(), s["binding"].get<bool>() ? "yes" : "no",
+                        Fixed(s["cost_with_limit_x1.1"], 4));
+  }
+  md += "\n## Figures\n\n![paper vs tuned](response.png)\n\n![convergence](convergence.png)\n\n";
+  md += "Verify this report: `armtune verify report.json`. Simulate the tuned gains: "
+        "`armtune simulate --problem " + obj.spec().source + " --controller " + std::string(ToString(obj.kind())) +
+        " --gains report.json`.\n";
+  return md;
+}
+
+std::vector<std::string> WriteTuneReport(const std::filesystem::path& dir, const TuneReportInput& in,
+                                         const nlohmann::json& timing) {
+  std::vector<std::string> warnings;
+  const nlohmann::json j = TuneReportJson(in);
+  const Objective& obj = *in.objective;
+  std::string hist = "eval,restart,cost,max_violation,feasible,best_feasible\n";
+  auto num = [](double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : std::string("NaN"); };
+  for (const HistoryPoint& h : in.result->history)
+    hist += fmt::format("{},{},{},{},{},{}\n", h.eval, h.restart, num(h.cost), num(h.max_violation), h.feasible ? 1 : 0,
+                        num(h.best_feasible));
+  WriteFileAtomic(dir / "history.csv", hist);
+  TrajectoryRecorder ref, tuned;
+  Run(obj.spec(), obj.reference_gains(), &ref);
+  Run(obj.spec(), in.result->gains, &tuned);
+  WriteFileAtomic(dir / "trajectory-reference.csv", ref.ToCsv());
+  WriteFileAtomic(dir / "trajectory-tuned.csv", tuned.ToCsv());
+  const std::string ctrl(ToString(obj.kind()));
+  WriteFileAtomic(dir / "response.gp",
+                  ResponseFigureScript({{"trajectory-reference.csv", ctrl + " (paper gains)"},
+                                        {"trajectory-tuned.csv", ctrl + " (tuned)"}},
+                                       "response.png", obj.spec().name + ": paper vs tuned " + ctrl));
+  std::string w;
+  if (!RunGnuplot(dir, "response.gp", "response.png", &w)) warnings.push_back(w);
+  const std::string conv =
+      "# Written by armtune; rerun with: gnuplot convergence.gp\n"
+      "set terminal pngcairo size 1000,600 noenhanced font 'Sans,10'\nset output 'convergence.png.tmp'\n"
+      "set datafile separator ','\nset grid\nset logscale y\nset key top right\n"
+      "set title " + fmt::format("'{}: convergence of {} ({})'", obj.spec().name, ctrl,
+                                 j["optimizer"]["optimizer"].get<std::string>()) + "\n"
+      "set xlabel 'evaluation'\nset ylabel 'cost (1 = paper gains)'\n"
+      "plot 'history.csv' using 1:($5==1 ? $3 : 1/0) every ::1 with points pt 7 ps 0.3 lc rgb '#9999cc' title 'feasible evaluations', \\\n"
+      "     'history.csv' using 1:6 every ::1 with lines lw 2 lc rgb '#cc3333' title 'best feasible so far'\n"
+      "set output\n";
+  WriteFileAtomic(dir / "convergence.gp", conv);
+  if (!RunGnuplot(dir, "convergence.gp", "convergence.png", &w)) warnings.push_back(w);
+  WriteFileAtomic(dir / "timing.json", timing.dump(2) + "\n");
+  WriteFileAtomic(dir / "report.md", TuneReportMarkdown(in, j));
+  WriteFileAtomic(dir / "report.json", j.dump(2) + "\n");
+  return warnings;
+}
+
+namespace {
+void Compare(const nlohmann::json& want, const nlohmann::json& got, const std::string& path,
+             std::vector<std::string>* fails) {
+  if (want.is_array() && got.is_array() && want.size() == got.size()) {
+    for (size_t i = 0; i < want.size(); ++i) Compare(want[i], got[i], fmt::format("{}[{}]", path, i), fails);
+    return;
+  }
+  if (want.is_null() || got.is_null()) {
+    if (want.is_null() != got.is_null()) fails->push_back(fmt::format("{}: report {} but recomputed {}", path, want.dump(), got.dump()));
+    return;
+  }
+  if (!want.is_number() || !got.is_number()) {
+    fails->push_back(fmt::format("{}: not a number in the report ({})", path, want.dump()));
+    return;
+  }
+  const double a = want.get<double>(), b = got.get<double>();
+  if (!(std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)) + 1e-300))
+    fails->push_back(fmt::format("{}: report {:.17g} but recomputed {:.17g} (relative difference {:.2g})", path, a, b,
+                                 std::abs(a - b) / std::max(std::abs(a), std::abs(b))));
+}
+}  // namespace
+
+std::vector<std::string> VerifyTuneReport(const nlohmann::json& r, const std::string& where) {
+  auto need = [&](bool ok, const char* what) {
+    if (!ok) throw InputError(fmt::format("{}: not a tuning report ({})", where, what));
+  };
+  need(r.is_object() && r.value("command", "") == "tune", "\"command\" is not \"tune\"");
+  need(r.contains("problem") && r["problem"].contains("text") && r["problem"]["text"].is_string() &&
+           r["problem"].contains("sha256") && r["problem"].contains("source"),
+       "no embedded problem");
+  need(r.contains("gains") && r["gains"].contains("reference") && r["gains"].contains("tuned"), "no gains");
+  need(r.contains("metrics") && r["metrics"].contains("reference") && r["metrics"].contains("tuned"), "no metrics");
+  ControllerKind kind;
+  need(r.contains("controller") && r["controller"].is_string() && ParseControllerKind(r["controller"].get<std::string>(), &kind),
+       "no controller");
+  std::vector<std::string> fails;
+  const std::string text = r["problem"]["text"].get<std::string>();
+  if (Sha256Hex(text) != r["problem"]["sha256"])
+    fails.push_back(fmt::format("problem.sha256: report {} but the embedded problem hashes to {}",
+                                r["problem"]["sha256"].dump(), Sha256Hex(text)));
+  const ProblemSpec spec = ParseProblem(text, r["problem"]["source"].get<std::string>());
+  const ControllerGains ref = GainsFromJson(r["gains"]["reference"], kind, where + " gains.reference");
+  const ControllerGains tuned = GainsFromJson(r["gains"]["tuned"], kind, where + " gains.tuned");
+  if (GainsToJson(ref) != GainsToJson(spec.RequireGains(kind)))
+    fails.push_back("gains.reference: not the reference gains of the embedded problem");
+  for (const auto& [name, gains] : {std::pair{"reference", ref}, std::pair{"tuned", tuned}}) {
+    const SimResult s = Run(spec, gains, nullptr);
+    const nlohmann::json want = r["metrics"][name];
+    if (!s.status.ok()) {
+      if (!want.is_null()) fails.push_back(fmt::format("metrics.{}: the run did not complete ({})", name, s.status.reason));
+      continue;
+    }
+    const nlohmann::json got = MetricsToJson(s.metrics);
+    if (!want.is_object()) {
+      fails.push_back(fmt::format("metrics.{}: missing in the report", name));
+      continue;
+    }
+    for (auto it = got.begin(); it != got.end(); ++it) {
+      if (!want.contains(it.key())) {
+        fails.push_back(fmt::format("metrics.{}.{}: missing in the report", name, it.key()));
+        continue;
+      }
+      Compare(want[it.key()], *it, fmt::format("metrics.{}.{}", name, it.key()), &fails);
+    }
+  }
+  return fails;
+}
+
+}  // namespace armtune

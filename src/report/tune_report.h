@@ -1,0 +1,59 @@
+// What `armtune tune` writes, and what `armtune verify` checks.
+//
+// Output folder (default results/<problem>/tune-<controller>/):
+//   report.json     the whole result (below); byte-identical between two runs
+//                   with the same seed, whatever the thread count
+//   report.md       the same for people: tables and figures
+//   history.csv     every evaluation: eval, restart, cost, max_violation, feasible, best_feasible
+//   timing.json     wall time, evaluations per second, threads (kept apart: not reproducible)
+//   trajectory-reference.csv, trajectory-tuned.csv, response.gp/.png   paper vs tuned
+//   convergence.gp/.png                                               best feasible cost per evaluation
+//
+// report.json keys: armtune_version, command, problem {source, name, sha256,
+// text (the file's exact bytes), resolved}, controller, model, mode,
+// simulation {...}, tuning {cost, constraints, decision_variables}, optimizer
+// {...}, seed, evaluations, stop_reason, interrupted, feasible, gains
+// {reference, tuned} (each readable by `simulate --gains`), metrics
+// {reference, tuned}, constraints [...], sensitivity [...], libraries {...}.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tune/objective.h"
+#include "tune/optimizer.h"
+
+namespace armtune {
+
+// What relaxing one constraint by 10% buys (re-tuned from the best point).
+struct Sensitivity {
+  std::string constraint;   // its name in Objective::ConstraintNames()
+  bool binding = false;     // g_j >= -1e-3 at the tuned point
+  double relaxed_cost = 0;  // best feasible cost with that limit x 1.1 (NaN if none found)
+};
+
+struct TuneReportInput {
+  const Objective* objective;
+  const TuneResult* result;
+  std::uint64_t seed;
+  std::vector<Sensitivity> sensitivity;
+  nlohmann::json libraries;
+};
+
+nlohmann::json TuneReportJson(const TuneReportInput& in);
+std::string TuneReportMarkdown(const TuneReportInput& in, const nlohmann::json& report);
+
+// Writes the folder above; timing is written to timing.json only.
+std::vector<std::string> WriteTuneReport(const std::filesystem::path& dir, const TuneReportInput& in,
+                                         const nlohmann::json& timing);
+
+// Re-simulates the reference and tuned gains of a report from its embedded
+// problem and checks the problem hash and every metric (relative 1e-9).
+// Returns the list of failures (empty = verified). Throws InputError if the
+// report cannot be read as a tuning report.
+std::vector<std::string> VerifyTuneReport(const nlohmann::json& report, const std::string& where);
+
+}  // namespace armtune

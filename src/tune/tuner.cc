@@ -1,0 +1,210 @@
+// Tune: restarts of one optimizer on threads, deterministic for any thread count.
+//
+// Start points are drawn up front from one seeded generator (restart 0 is the
+// paper's gains), each restart has its own seed (seed + restart) and its own
+// tracker, and results are combined in restart order afterwards, so the
+// thread count changes only the wall time.
+#include <algorithm>
+#include <random>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "common/error.h"
+#include "tune/optimizer.h"
+
+namespace armtune {
+namespace {
+
+bool Better(const Evaluation& a, const Evaluation& b) {
+  if (a.feasible != b.feasible) return a.feasible;
+  if (a.feasible) return a.cost < b.cost;
+  if (a.ok != b.ok) return a.ok;
+  if (a.MaxViolation() != b.MaxViolation()) return a.MaxViolation() < b.MaxViolation();
+  return a.cost < b.cost;
+}
+
+// Records every evaluation of one restart and keeps its best.
+class Tracker {
+ public:
+  Tracker(const Objective& obj, int restart, const TuneOptions& o) : obj_(obj), restart_(restart), o_(o) {}
+
+  void Record(const double* x, const Evaluation& ev) {
+    if (o_.progress) o_.progress->OnEvaluation(ev);
+    if (!have_ || Better(ev, best_)) {
+      best_ = ev;
+      best_x_.assign(x, x + obj_.num_params());
+      have_ = true;
+    }
+    if (ev.feasible) best_feasible_ = std::min(best_feasible_, ev.cost);
+    HistoryPoint h;
+    h.restart = restart_;
+    h.cost = ev.cost;
+    h.max_violation = ev.ok ? ev.MaxViolation() : std::numeric_limits<double>::infinity();
+    h.feasible = ev.feasible;
+    h.best_feasible = best_feasible_;
+    history_.push_back(h);
+  }
+
+  BoxProblem Box(const std::vector<double>& start) {
+    BoxProblem p;
+    p.n = obj_.num_params();
+    p.num_constraints = static_cast<int>(obj_.limits().size() + 1);
+    p.lower = obj_.codec().lower();
+    p.upper = obj_.codec().upper();
+    p.start = start;
+    p.eval = [this](const double* x, double* cost, std::vector<double>* g) {
+      const Evaluation ev = obj_.Evaluate(x);
+      Record(x, ev);
+      *cost = ev.cost;
+      *g = ev.g;
+      return ev.ok;
+    };
+    p.num_residuals = obj_.num_residuals();
+    const double penalty = 1e3 * obj_.reference_metrics().ise;
+    p.residuals = [this, penalty](const double* x, double* r) {
+      Evaluation ev;
+      const bool ok = obj_.Residuals(x, penalty, r, &ev);
+      Record(x, ev);
+      return ok;
+    };
+    return p;
+  }
+
+  bool have_ = false;
+  Evaluation best_;
+  std::vector<double> best_x_;
+  std::vector<HistoryPoint> history_;
+  double best_feasible_ = std::numeric_limits<double>::infinity();
+  std::string stop_reason_;
+  nlohmann::json settings_;
+
+ private:
+  const Objective& obj_;
+  int restart_;
+  const TuneOptions& o_;
+};
+
+struct Plan {
+  enum Kind { kNlopt, kCeres } kind;
+  std::string algorithm;  // NLopt name
+  long budget;            // total evaluations
+  int restarts;
+  long polish;            // default pipeline: COBYLA evaluations from the best point
+};
+
+// The default pipeline, chosen by measurement (README "Tuning"): multi-start
+// COBYLA (constraints handled natively) from the paper's gains and seeded
+// random points, then a COBYLA polish of the best point.
+Plan MakePlan(const TuneOptions& o) {
+  const std::string& name = o.optimizer;
+  if (name == "default") {
+    const long budget = o.max_evals > 0 ? o.max_evals : 3000;
+    const int restarts = o.restarts > 0 ? o.restarts : 8;
+    return {Plan::kNlopt, "LN_COBYLA", budget, restarts, budget / 6};
+  }
+  if (name == "ceres") return {Plan::kCeres, "", o.max_evals > 0 ? o.max_evals : 600, std::max(1, o.restarts), 0};
+  if (name.rfind("nlopt:", 0) == 0) {
+    const std::string algo = name.substr(6);
+    const auto all = NloptAlgorithms();
+    if (std::find(all.begin(), all.end(), algo) == all.end())
+      throw InputError(fmt::format("--optimizer {}: unknown NLopt algorithm (expected nlopt: followed by one of {})",
+                                   name, fmt::join(all, ", ")));
+    return {Plan::kNlopt, algo, o.max_evals > 0 ? o.max_evals : 3000, std::max(1, o.restarts), 0};
+  }
+  throw InputError(fmt::format("--optimizer {}: expected default, ceres or nlopt:<ALGORITHM>", name));
+}
+
+}  // namespace
+
+long PlannedBudget(const TuneOptions& o) { return MakePlan(o).budget; }
+
+TuneResult Tune(const Objective& obj, const TuneOptions& o) {
+  const Plan plan = MakePlan(o);
+  const int n = obj.num_params();
+  // Start points, all drawn before any thread starts.
+  std::mt19937_64 rng(o.seed);
+  std::vector<std::vector<double>> starts{o.start.empty() ? obj.start() : o.start};
+  for (int r = 1; r < plan.restarts; ++r) {
+    std::vector<double> x(n);
+    for (int i = 0; i < n; ++i)
+      x[i] = std::uniform_real_distribution<double>(obj.codec().lower()[i], obj.codec().upper()[i])(rng);
+    starts.push_back(x);
+  }
+  const long per_restart = std::max(20L, (plan.budget - plan.polish) / plan.restarts);
+  std::vector<std::unique_ptr<Tracker>> trackers;
+  for (int r = 0; r < plan.restarts; ++r) trackers.push_back(std::make_unique<Tracker>(obj, r, o));
+
+  auto run_one = [&](Tracker& t, const std::vector<double>& start, long budget, std::uint64_t seed) {
+    BoxProblem box = t.Box(start);
+    RestartOutcome out = plan.kind == Plan::kCeres ? RunCeres(box, budget, o.stop, &t.settings_)
+                                                   : RunNlopt(box, plan.algorithm, budget, seed, o.stop, &t.settings_);
+    t.stop_reason_ = out.stop_reason;
+  };
+  std::atomic<int> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mu;
+  auto worker = [&] {
+    for (int r; (r = next.fetch_add(1)) < plan.restarts;) {
+      try {
+        run_one(*trackers[r], starts[r], per_restart, o.seed + static_cast<std::uint64_t>(r));
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mu);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  };
+  const int threads = std::max(1, std::min(o.threads, plan.restarts));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& th : pool) th.join();
+  if (failure) std::rethrow_exception(failure);
+
+  // Best over restarts, ties to the lower restart index.
+  int best = 0;
+  for (int r = 1; r < plan.restarts; ++r)
+    if (trackers[r]->have_ && (!trackers[best]->have_ || Better(trackers[r]->best_, trackers[best]->best_))) best = r;
+  std::vector<std::unique_ptr<Tracker>> all = std::move(trackers);
+  const bool interrupted_early = o.stop && o.stop->load();
+  if (plan.polish > 0 && all[best]->have_ && !interrupted_early) {
+    auto polish = std::make_unique<Tracker>(obj, plan.restarts, o);
+    run_one(*polish, all[best]->best_x_, plan.polish, o.seed + static_cast<std::uint64_t>(plan.restarts));
+    if (polish->have_ && Better(polish->best_, all[best]->best_)) best = plan.restarts;
+    all.push_back(std::move(polish));
+  }
+
+  TuneResult res;
+  double best_feasible = std::numeric_limits<double>::infinity();
+  std::vector<std::string> reasons;
+  for (auto& t : all) {
+    for (HistoryPoint h : t->history_) {
+      h.eval = static_cast<long>(res.history.size()) + 1;
+      if (h.feasible) best_feasible = std::min(best_feasible, h.cost);
+      h.best_feasible = best_feasible;
+      res.history.push_back(h);
+    }
+    reasons.push_back(t->stop_reason_);
+  }
+  res.evaluations = static_cast<long>(res.history.size());
+  res.x = all[best]->best_x_;
+  res.best = all[best]->best_;
+  res.gains = obj.codec().Decode(res.x.data());
+  res.found_feasible = res.best.feasible;
+  res.interrupted = o.stop && o.stop->load();
+  // Restarts with the same stop reason are counted, not repeated.
+  std::map<std::string, int> counts;
+  for (const auto& r : reasons) ++counts[r];
+  for (const auto& [r, c] : counts) res.stop_reason += (res.stop_reason.empty() ? "" : "; ") + (c > 1 ? fmt::format("{} x{}", r, c) : r);
+  res.settings = all.front()->settings_;
+  res.settings["optimizer"] = o.optimizer;
+  res.settings["budget"] = plan.budget;
+  res.settings["restarts"] = plan.restarts;
+  res.settings["evaluations_per_restart"] = per_restart;
+  res.settings["start_points"] = "restart 0: the reference gains; others: uniform in the bounds (seeded)";
+  if (plan.polish > 0) res.settings["polish"] = fmt::format("{} from the best point, {} evaluations", plan.algorithm, plan.polish);
+  res.settings.erase("max_evals");
+  return res;
+}
+
+}  // namespace armtune
