@@ -16,8 +16,11 @@ add_executable(armtune_tests
   sim/reference_test.cc
   io/problem_file_test.cc
   cli/cli_test.cc
+  tune/adapters_test.cc
+  tune/objective_test.cc
+  tune/tune_test.cc
 )
-target_link_libraries(armtune_tests PRIVATE armtune_testsupport GTest::gtest_main)
+target_link_libraries(armtune_tests PRIVATE armtune_testsupport armtune_tune GTest::gtest_main)
 target_compile_definitions(armtune_tests PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                  ARMTUNE_BIN="$<TARGET_FILE:armtune>")
 add_dependencies(armtune_tests armtune)

@@ -26,20 +26,24 @@ Evaluation EvaluateRaw(const ProblemSpec& spec, const ControllerGains& gains, co
   return {};
 }
 
-// Writes e_i(t_k) sqrt(h) of every grid point into a caller-owned buffer.
+// Writes e_i(t_k) sqrt(w_k h) of every grid point into a caller-owned buffer,
+// w_k = 1/2 at both ends and 1 inside, so the sum of squares is exactly the
+// trapezoid ISE of SPEC section 4.
 class ErrorResiduals final : public GridObserver {
  public:
-  ErrorResiduals(double* r, double sqrt_h) : r_(r), s_(sqrt_h) {}
+  ErrorResiduals(double* r, double h, long n) : r_(r), s_(std::sqrt(h)), end_(std::sqrt(0.5 * h)), n_(n) {}
   void OnBatch(const PointBatch& b) override {
-    for (int k = 0; k < b.n; ++k) {
-      *r_++ = b.e[0][k] * s_;
-      *r_++ = b.e[1][k] * s_;
+    for (int k = 0; k < b.n; ++k, ++i_) {
+      const double w = (i_ == 0 || i_ == n_ - 1) ? end_ : s_;
+      *r_++ = b.e[0][k] * w;
+      *r_++ = b.e[1][k] * w;
     }
   }
 
  private:
   double* r_;
-  double s_;
+  double s_, end_;
+  long n_, i_ = 0;
 };
 }  // namespace
 
@@ -96,7 +100,7 @@ Evaluation Objective::Finish(SimResult&& r) const {
   std::string why;
   for (size_t j = 0; j < limits_.size(); ++j) {
     ev.g[j] = MetricValue(ev.metrics, spec_.tuning.constraints[j].metric) / limits_[j] - 1.0;
-    if (ev.g[j] > 0 && why.empty())
+    if (ev.g[j] > kFeasibilityTolerance && why.empty())
       why = fmt::format("{} above its limit", ToString(spec_.tuning.constraints[j].metric));
   }
   ev.g[nc - 1] = ev.metrics.settling_time ? 0.0 : 1.0;
@@ -120,7 +124,7 @@ Evaluation Objective::Evaluate(const double* x) const { return EvaluateGains(cod
 int Objective::num_residuals() const { return static_cast<int>(2 * grid_points_ + limits_.size() + 1); }
 
 bool Objective::Residuals(const double* x, double penalty, double* r, Evaluation* ev) const {
-  ErrorResiduals obs(r, std::sqrt(sim_.metric_step_s));
+  ErrorResiduals obs(r, sim_.metric_step_s, grid_points_);
   SimResult res;
   EvaluateRaw(spec_, codec_.Decode(x), sim_, &obs, &res);
   const bool ok = res.status.ok();

@@ -18,6 +18,11 @@
 
 namespace armtune {
 
+// A constraint g_j <= 0 counts as met when g_j <= 1e-12: the paper's own
+// gains, encoded as log10 and decoded again, differ in the last bit and can
+// land 1e-14 above their own limits.
+inline constexpr double kFeasibilityTolerance = 1e-12;
+
 struct Evaluation {
   bool ok = false;        // the simulation completed (no divergence, within budget)
   bool feasible = false;  // ok, settled, and every constraint satisfied
@@ -57,9 +62,10 @@ class Objective {
   Evaluation Evaluate(const double* x) const;
   Evaluation EvaluateGains(const ControllerGains& gains) const;
 
-  // Least-squares form: r = [e_1(t_k) sqrt(h), e_2(t_k) sqrt(h) for every
-  // grid point, then sqrt(penalty) max(0, g_j) per constraint], so that
-  // sum r^2 = ISE + penalty sum max(0, g_j)^2. Returns false if the
+  // Least-squares form: r = [e_1(t_k) sqrt(w_k h), e_2(t_k) sqrt(w_k h) for
+  // every grid point (w_k = 1/2 at both ends, else 1), then
+  // sqrt(penalty) max(0, g_j) per constraint], so that
+  // sum r^2 = ISE (trapezoid, exactly) + penalty sum max(0, g_j)^2. Returns false if the
   // simulation does not complete. *ev receives the full evaluation.
   int num_residuals() const;
   bool Residuals(const double* x, double penalty, double* r, Evaluation* ev) const;

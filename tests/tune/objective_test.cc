@@ -1,0 +1,115 @@
+// The tuning objective: codec, feasibility flags, residual form, thread safety.
+#include <cmath>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+#include "io/problem_file.h"
+#include "tune/objective.h"
+
+namespace armtune {
+namespace {
+
+ProblemSpec Load(int set) {
+  return LoadProblemFile(std::string(ARMTUNE_SOURCE_DIR) + "/problems/set" + std::to_string(set) + ".toml");
+}
+
+TEST(GainCodec, NamesOrderBoundsAndRoundTrip) {
+  const ProblemSpec s = Load(2);
+  const GainCodec c(*s.pid_smc, s.tuning);
+  EXPECT_EQ(c.names(), (std::vector<std::string>{"Kp1", "Kd1", "Ki1", "Kp2", "Kd2", "Ki2", "Ksal", "sigma"}));
+  EXPECT_TRUE(c.log_scaled(0));
+  EXPECT_FALSE(c.log_scaled(7));
+  EXPECT_NEAR(c.lower()[0], std::log10(3.0), 1e-15);  // Kp1 = 30 / 10
+  EXPECT_NEAR(c.upper()[0], std::log10(300.0), 1e-15);
+  EXPECT_DOUBLE_EQ(c.lower()[7], 0.05);
+  const std::vector<double> x = c.Encode(*s.pid_smc);
+  const auto g = std::get<PidSmcGains>(c.Decode(x.data()));
+  EXPECT_NEAR(g.pid.kd[1], 22, 1e-12);
+  EXPECT_NEAR(g.k_sal[0], 5, 1e-12);
+  EXPECT_DOUBLE_EQ(g.sigma[1], 0.3);
+
+  TuningSpec pj = s.tuning;
+  pj.per_joint_smc = true;
+  pj.bounds["Ksal2"] = {1, 2};
+  const GainCodec c2(*s.pid_smc, pj);
+  EXPECT_EQ(c2.size(), 10);
+  EXPECT_DOUBLE_EQ(c2.upper()[7], std::log10(2.0));
+  pj.bounds["Kq1"] = {1, 2};
+  EXPECT_THROW(GainCodec(*s.pid_smc, pj), InputError);
+}
+
+TEST(Objective, ReferenceGainsAreFeasibleWithUnitCost) {
+  const Objective obj(Load(2), ControllerKind::kPidSmc);
+  const Evaluation& ref = obj.reference();
+  EXPECT_TRUE(ref.feasible) << ref.reason;
+  EXPECT_DOUBLE_EQ(ref.cost, 1.0);  // ISE / ISE(reference)
+  for (double g : ref.g) EXPECT_EQ(g, 0.0);  // every limit is 1.0x its own value
+  const Evaluation again = obj.Evaluate(obj.start().data());
+  EXPECT_NEAR(again.cost, 1.0, 1e-12);
+}
+
+TEST(Objective, DivergingAndUnsettledGainsAreInfeasibleNeverNaN) {
+  const Objective obj(Load(1), ControllerKind::kPid);
+  PidGains wild;
+  wild.kp = {0, 0};
+  wild.kd = {0, 0};
+  wild.ki = {1e6, 1e6};
+  const Evaluation d = obj.EvaluateGains(wild);
+  EXPECT_FALSE(d.ok);
+  EXPECT_FALSE(d.feasible);
+  EXPECT_FALSE(d.reason.empty());
+  for (double g : d.g) EXPECT_FALSE(std::isnan(g));
+  EXPECT_FALSE(std::isnan(d.cost));
+
+  PidGains weak;
+  weak.kp = {0.5, 0.5};
+  weak.kd = {1, 1};
+  weak.ki = {0, 0};  // no integral action: gravity leaves a steady error on set 1
+  const Evaluation w = obj.EvaluateGains(weak);
+  EXPECT_TRUE(w.ok);
+  EXPECT_FALSE(w.feasible);
+  EXPECT_EQ(w.reason, "not settled");
+  EXPECT_EQ(w.g.back(), 1.0);
+}
+
+TEST(Objective, StiffCandidatesHitTheStepBudget) {
+  ProblemSpec s = Load(2);
+  s.tuning.max_rhs_evals = 300;
+  const Objective obj(s, ControllerKind::kPidSmc);  // the reference runs with the full budget
+  const Evaluation e = obj.Evaluate(obj.start().data());
+  EXPECT_FALSE(e.ok);
+  EXPECT_EQ(e.reason, "rhs budget exceeded");
+  EXPECT_LE(e.rhs_evals, 300);
+}
+
+TEST(Objective, ResidualSumOfSquaresIsTheTrapezoidIse) {
+  const Objective obj(Load(2), ControllerKind::kPidSmc);
+  std::vector<double> r(obj.num_residuals());
+  Evaluation ev;
+  const std::vector<double> x = obj.start();
+  ASSERT_TRUE(obj.Residuals(x.data(), 100.0, r.data(), &ev));
+  double ss = 0;
+  for (int k = 0; k < obj.num_residuals() - 4; ++k) ss += r[k] * r[k];
+  EXPECT_NEAR(ss, obj.reference_metrics().ise, 1e-12 * ss);
+  // Feasible: no penalty, up to the last-bit change of the log10 round trip.
+  for (int k = obj.num_residuals() - 4; k < obj.num_residuals(); ++k) EXPECT_NEAR(r[k], 0.0, 1e-9);
+}
+
+TEST(Objective, ConcurrentEvaluationsAreIdentical) {
+  const Objective obj(Load(2), ControllerKind::kPidSmc);
+  std::vector<double> x = obj.start();
+  x[0] += 0.1;
+  x[7] = 0.6;
+  Evaluation a, b;
+  std::thread t1([&] { a = obj.Evaluate(x.data()); });
+  std::thread t2([&] { b = obj.Evaluate(x.data()); });
+  t1.join();
+  t2.join();
+  EXPECT_EQ(a.cost, b.cost);
+  EXPECT_EQ(a.metrics.chattering_tv, b.metrics.chattering_tv);
+}
+
+}  // namespace
+}  // namespace armtune
