@@ -16,6 +16,7 @@ add_executable(armtune_tests
   sim/reference_test.cc
   io/problem_file_test.cc
   cli/cli_test.cc
+  cli/tune_cli_test.cc
   tune/adapters_test.cc
   tune/objective_test.cc
   tune/tune_test.cc
@@ -33,5 +34,5 @@ target_compile_definitions(armtune_noalloc_test PRIVATE ARMTUNE_SOURCE_DIR="${PR
 gtest_discover_tests(armtune_noalloc_test)
 
 add_executable(armtune_bench bench/bench_main.cc)
-target_link_libraries(armtune_bench PRIVATE armtune_testsupport benchmark::benchmark)
+target_link_libraries(armtune_bench PRIVATE armtune_testsupport armtune_tune benchmark::benchmark)
 target_compile_definitions(armtune_bench PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -90,27 +90,29 @@ struct Plan {
   std::string algorithm;  // NLopt name
   long budget;            // total evaluations
   int restarts;
-  long polish;            // default pipeline: COBYLA evaluations from the best point
+  long polish;            // default pipeline: evaluations of the polish from the best point
+  std::string polish_algorithm;
 };
 
 // The default pipeline, chosen by measurement (README "Tuning"): multi-start
 // COBYLA (constraints handled natively) from the paper's gains and seeded
-// random points, then a COBYLA polish of the best point.
+// random points, then an augmented-Lagrangian polish (AUGLAG around LN_SBPLX)
+// of the best point.
 Plan MakePlan(const TuneOptions& o) {
   const std::string& name = o.optimizer;
   if (name == "default") {
     const long budget = o.max_evals > 0 ? o.max_evals : 3000;
     const int restarts = o.restarts > 0 ? o.restarts : 8;
-    return {Plan::kNlopt, "LN_COBYLA", budget, restarts, budget / 6};
+    return {Plan::kNlopt, "LN_COBYLA", budget, restarts, budget / 4, "AUGLAG"};
   }
-  if (name == "ceres") return {Plan::kCeres, "", o.max_evals > 0 ? o.max_evals : 600, std::max(1, o.restarts), 0};
+  if (name == "ceres") return {Plan::kCeres, "", o.max_evals > 0 ? o.max_evals : 600, std::max(1, o.restarts), 0, ""};
   if (name.rfind("nlopt:", 0) == 0) {
     const std::string algo = name.substr(6);
     const auto all = NloptAlgorithms();
     if (std::find(all.begin(), all.end(), algo) == all.end())
       throw InputError(fmt::format("--optimizer {}: unknown NLopt algorithm (expected nlopt: followed by one of {})",
                                    name, fmt::join(all, ", ")));
-    return {Plan::kNlopt, algo, o.max_evals > 0 ? o.max_evals : 3000, std::max(1, o.restarts), 0};
+    return {Plan::kNlopt, algo, o.max_evals > 0 ? o.max_evals : 3000, std::max(1, o.restarts), 0, ""};
   }
   throw InputError(fmt::format("--optimizer {}: expected default, ceres or nlopt:<ALGORITHM>", name));
 }
@@ -135,10 +137,11 @@ TuneResult Tune(const Objective& obj, const TuneOptions& o) {
   std::vector<std::unique_ptr<Tracker>> trackers;
   for (int r = 0; r < plan.restarts; ++r) trackers.push_back(std::make_unique<Tracker>(obj, r, o));
 
-  auto run_one = [&](Tracker& t, const std::vector<double>& start, long budget, std::uint64_t seed) {
+  auto run_one = [&](Tracker& t, const std::vector<double>& start, long budget, std::uint64_t seed,
+                     const std::string& algorithm) {
     BoxProblem box = t.Box(start);
     RestartOutcome out = plan.kind == Plan::kCeres ? RunCeres(box, budget, o.stop, &t.settings_)
-                                                   : RunNlopt(box, plan.algorithm, budget, seed, o.stop, &t.settings_);
+                                                   : RunNlopt(box, algorithm, budget, seed, o.stop, &t.settings_);
     t.stop_reason_ = out.stop_reason;
   };
   std::atomic<int> next{0};
@@ -147,7 +150,7 @@ TuneResult Tune(const Objective& obj, const TuneOptions& o) {
   auto worker = [&] {
     for (int r; (r = next.fetch_add(1)) < plan.restarts;) {
       try {
-        run_one(*trackers[r], starts[r], per_restart, o.seed + static_cast<std::uint64_t>(r));
+        run_one(*trackers[r], starts[r], per_restart, o.seed + static_cast<std::uint64_t>(r), plan.algorithm);
       } catch (...) {
         std::lock_guard<std::mutex> lock(failure_mu);
         if (!failure) failure = std::current_exception();
@@ -169,7 +172,8 @@ TuneResult Tune(const Objective& obj, const TuneOptions& o) {
   const bool interrupted_early = o.stop && o.stop->load();
   if (plan.polish > 0 && all[best]->have_ && !interrupted_early) {
     auto polish = std::make_unique<Tracker>(obj, plan.restarts, o);
-    run_one(*polish, all[best]->best_x_, plan.polish, o.seed + static_cast<std::uint64_t>(plan.restarts));
+    run_one(*polish, all[best]->best_x_, plan.polish, o.seed + static_cast<std::uint64_t>(plan.restarts),
+            plan.polish_algorithm);
     if (polish->have_ && Better(polish->best_, all[best]->best_)) best = plan.restarts;
     all.push_back(std::move(polish));
   }
@@ -202,7 +206,9 @@ TuneResult Tune(const Objective& obj, const TuneOptions& o) {
   res.settings["restarts"] = plan.restarts;
   res.settings["evaluations_per_restart"] = per_restart;
   res.settings["start_points"] = "restart 0: the reference gains; others: uniform in the bounds (seeded)";
-  if (plan.polish > 0) res.settings["polish"] = fmt::format("{} from the best point, {} evaluations", plan.algorithm, plan.polish);
+  if (plan.polish > 0)
+    res.settings["polish"] = fmt::format("{} (local LN_SBPLX) from the best point, {} evaluations",
+                                         plan.polish_algorithm, plan.polish);
   res.settings.erase("max_evals");
   return res;
 }

@@ -9,12 +9,20 @@
 //                            dopri5 and scalar per-point evaluation: the
 //                            measured reason armtune has its own integrator.
 //   BM_EvaluateSet2PidSmcSampled  the same in sampled mode (1 kHz ZOH).
+//   BM_TuneObjectiveThroughput/threads:N  objective evaluations per second with
+//                            N threads (64 candidate gain sets spread over the
+//                            tuning bounds, set 2 PID-SMC, as the tuner sees them).
 #include <benchmark/benchmark.h>
 
 #include "control/factory.h"
 #include "io/problem_file.h"
 #include "sim/simulator.h"
 #include "support/boost_reference.h"
+#include "tune/objective.h"
+
+#include <atomic>
+#include <random>
+#include <thread>
 
 namespace {
 using namespace armtune;
@@ -69,6 +77,36 @@ void BM_EvaluateSet2PidSmcSampled(benchmark::State& state) {
   state.counters["rhs_evals"] = static_cast<double>(evals);
 }
 BENCHMARK(BM_EvaluateSet2PidSmcSampled)->Unit(benchmark::kMillisecond);
+
+void BM_TuneObjectiveThroughput(benchmark::State& state) {
+  const Objective obj(Set2(), ControllerKind::kPidSmc);
+  // 64 fixed candidates: the start point and seeded points near it (within
+  // 0.15 decades), the region a search spends most of its evaluations in.
+  std::mt19937_64 rng(1);
+  std::vector<std::vector<double>> xs;
+  for (int k = 0; k < 64; ++k) {
+    std::vector<double> x = obj.start();
+    for (int i = 0; i < obj.num_params(); ++i)
+      if (k > 0) x[i] = std::clamp(x[i] + std::uniform_real_distribution<double>(-0.15, 0.15)(rng),
+                                   obj.codec().lower()[i], obj.codec().upper()[i]);
+    xs.push_back(x);
+  }
+  const int threads = static_cast<int>(state.range(0));
+  long total = 0;
+  for (auto _ : state) {
+    std::atomic<int> next{0};
+    auto work = [&] {
+      for (int k; (k = next.fetch_add(1)) < 64;) benchmark::DoNotOptimize(obj.Evaluate(xs[k].data()).cost);
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+    total += 64;
+  }
+  state.counters["evals_per_s"] = benchmark::Counter(static_cast<double>(total), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_TuneObjectiveThroughput)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

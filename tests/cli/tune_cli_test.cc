@@ -1,0 +1,140 @@
+// armtune tune / verify as a user runs them.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int status;
+  std::string out, err;
+};
+
+Result RunArmtune(const std::string& args, const fs::path& cwd) {
+  const fs::path err_file = cwd / "stderr.txt";
+  const std::string cmd = "cd '" + cwd.string() + "' && '" ARMTUNE_BIN "' " + args + " 2>'" + err_file.string() + "'";
+  Result r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+  const int raw = pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
+  std::ifstream in(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(in), {});
+  return r;
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class TuneCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    // ctest runs each test in its own process, possibly at once: one folder per process.
+    dir_ = fs::temp_directory_path() / ("armtune_tune_cli_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    // One small tuning run shared by the tests (set 2, PID-SMC, 300 evaluations).
+    first_ = RunArmtune("tune --set 2 --max-evals 300 --seed 3 --threads 2 --out a --json", dir_);
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  static fs::path dir_;
+  static Result first_;
+};
+fs::path TuneCli::dir_;
+Result TuneCli::first_;
+
+TEST_F(TuneCli, JsonHasTheReportObjectAndFilesAreWritten) {
+  ASSERT_EQ(first_.status, 0) << first_.err;
+  const auto j = nlohmann::json::parse(first_.out);
+  for (const char* k : {"gains", "metrics", "problem", "optimizer", "seed", "evaluations", "stop_reason", "libraries"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_TRUE(j["gains"].contains("reference") && j["gains"].contains("tuned"));
+  EXPECT_TRUE(j["metrics"]["tuned"].contains("settling_time"));
+  EXPECT_EQ(j["problem"]["sha256"].get<std::string>().size(), 64u);
+  for (const char* f : {"report.json", "report.md", "history.csv", "timing.json", "trajectory-tuned.csv",
+                        "trajectory-reference.csv", "response.gp", "convergence.gp"})
+    EXPECT_TRUE(fs::exists(dir_ / "a" / f)) << f;
+  EXPECT_NE(first_.err.find("evals/s"), std::string::npos);  // progress went to stderr
+}
+
+TEST_F(TuneCli, SameSeedAndAnyThreadCountGiveAByteIdenticalReport) {
+  ASSERT_EQ(RunArmtune("tune --set 2 --max-evals 300 --seed 3 --threads 1 --out b", dir_).status, 0);
+  EXPECT_EQ(Slurp(dir_ / "a" / "report.json"), Slurp(dir_ / "b" / "report.json"));
+  EXPECT_EQ(Slurp(dir_ / "a" / "history.csv"), Slurp(dir_ / "b" / "history.csv"));
+}
+
+TEST_F(TuneCli, VerifyPassesOnTheReportAndFailsNamingAnEditedMetric) {
+  EXPECT_EQ(RunArmtune("verify a/report.json", dir_).status, 0);
+  auto j = nlohmann::json::parse(Slurp(dir_ / "a" / "report.json"));
+  j["metrics"]["tuned"]["chattering_tv"] = j["metrics"]["tuned"]["chattering_tv"].get<double>() * (1 + 1e-8);
+  std::ofstream(dir_ / "edited.json") << j.dump(2);
+  const Result r = RunArmtune("verify edited.json", dir_);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("metrics.tuned.chattering_tv"), std::string::npos) << r.out;
+
+  auto k = nlohmann::json::parse(Slurp(dir_ / "a" / "report.json"));
+  std::string text = k["problem"]["text"];
+  text.replace(text.find("m = [5.0, 5.0]"), 14, "m = [5.1, 5.0]");
+  k["problem"]["text"] = text;
+  std::ofstream(dir_ / "edited_problem.json") << k.dump(2);
+  const Result p = RunArmtune("verify edited_problem.json", dir_);
+  EXPECT_EQ(p.status, 1);
+  EXPECT_NE(p.out.find("problem.sha256"), std::string::npos) << p.out;
+}
+
+TEST_F(TuneCli, VerifyRejectsWhatIsNotATuningReport) {
+  std::ofstream(dir_ / "broken.json") << "{\"command\": \"tune\", ";
+  std::ofstream(dir_ / "other.json") << "{\"controller\": \"pid\"}";
+  for (const char* f : {"missing.json", "broken.json", "other.json"}) {
+    const Result r = RunArmtune(std::string("verify ") + f, dir_);
+    EXPECT_EQ(r.status, 2) << f << r.err;
+    EXPECT_NE(r.err.find(f), std::string::npos) << r.err;
+  }
+}
+
+TEST_F(TuneCli, SimulateReadsTheTunedGainsOfAReport) {
+  const Result r = RunArmtune("simulate --set 2 --gains a/report.json --json --out s", dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto sim = nlohmann::json::parse(r.out);
+  const auto rep = nlohmann::json::parse(Slurp(dir_ / "a" / "report.json"));
+  EXPECT_EQ(sim["gains"], rep["gains"]["tuned"]);
+  EXPECT_EQ(sim["metrics"]["ise"], rep["metrics"]["tuned"]["ise"]);
+}
+
+TEST_F(TuneCli, BadTuneFlagsExitTwo) {
+  for (const std::string args : {"tune --set 2 --optimizer nlopt:GN_MAGIC", "tune --set 2 --optimizer optuna",
+                                 "tune --set 2 --controller lqr", "tune --set 2 --threads 0"}) {
+    const Result r = RunArmtune(args, dir_);
+    EXPECT_EQ(r.status, 2) << args << r.err;
+  }
+}
+
+TEST(CommittedReports, EveryCommittedTuningReportVerifies) {
+  int n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(fs::path(ARMTUNE_SOURCE_DIR) / "results")) {
+    if (e.path().filename() != "report.json") continue;
+    const Result r = RunArmtune("verify '" + e.path().string() + "'", fs::temp_directory_path());
+    EXPECT_EQ(r.status, 0) << e.path() << "\n" << r.out << r.err;
+    ++n;
+  }
+  RecordProperty("reports_verified", n);
+}
+
+}  // namespace
