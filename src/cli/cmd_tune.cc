@@ -113,6 +113,7 @@ void Run(const TuneCmdOptions& c) {
     std::cout << "  tuned gains: " << GainsToJson(res.gains).dump() << "\n";
   }
   std::cerr << "armtune: wrote " << dir.string() << "/" << (res.interrupted ? " (interrupted: best so far)" : "") << "\n";
+  if (res.interrupted) throw ExitFailure();
 }
 
 }  // namespace
@@ -145,7 +146,7 @@ void SetupVerify(CLI::App& app) {
     }
     std::cout << "FAILED " << *file << ":\n";
     for (const auto& f : fails) std::cout << "  " << f << "\n";
-    throw VerifyFailed();
+    throw ExitFailure();
   });
 }
 

@@ -9,7 +9,8 @@ void SetupSimulate(CLI::App& app);
 void SetupTune(CLI::App& app);
 void SetupVerify(CLI::App& app);
 
-// Thrown by verify when a report does not reproduce: exit status 1.
-struct VerifyFailed {};
+// Thrown after a command has said why it failed (a report that does not
+// verify, an interrupted run whose best-so-far report was written): exit 1.
+struct ExitFailure {};
 
 }  // namespace armtune::cli

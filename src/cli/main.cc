@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
     if (e.get_exit_code() == 0) return app.exit(e);
     std::cerr << "armtune: " << e.what() << "\nRun 'armtune --help' for usage.\n";
     return 2;
-  } catch (const armtune::cli::VerifyFailed&) {
+  } catch (const armtune::cli::ExitFailure&) {
     return 1;
   } catch (const armtune::InputError& e) {
     std::cerr << "armtune: error: " << e.what() << "\n";
