@@ -44,6 +44,7 @@ add_library(armtune_core STATIC
   src/tune/tuning_spec.cc
   src/tune/gain_codec.cc
   src/tune/objective.cc
+  src/compare/compare.cc
 )
 target_include_directories(armtune_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(armtune_core PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
@@ -78,6 +79,7 @@ add_executable(armtune
   src/cli/cmd_simulate.cc
   src/cli/cmd_tune.cc
   src/cli/progress.cc
+  src/cli/cmd_compare.cc
 )
 target_link_libraries(armtune PRIVATE armtune_tune CLI11::CLI11)
 target_compile_definitions(armtune PRIVATE ARMTUNE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -8,6 +8,7 @@ namespace armtune::cli {
 void SetupSimulate(CLI::App& app);
 void SetupTune(CLI::App& app);
 void SetupVerify(CLI::App& app);
+void SetupCompare(CLI::App& app);
 
 // Thrown after a command has said why it failed (a report that does not
 // verify, an interrupted run whose best-so-far report was written): exit 1.

@@ -253,6 +253,47 @@ void ReadTuning(const toml::table& t, std::string_view source, TuningSpec* out) 
   }
 }
 
+bool Fraction(double v) { return v >= 0 && v < 1; }
+bool PositiveWhole(double v) { return Whole(v) && v >= 1 && v <= 1e6; }
+
+void ReadCompare(const toml::table& t, std::string_view source, CompareSpec* out) {
+  Reader r(t, "[compare] ", source,
+           {"scenarios", "sample_rates_hz", "torque_limit", "torque_limit_ratio", "draws", "mass_tolerance",
+            "length_tolerance", "payload_max", "seed", "noise_q", "noise_dq", "noise_rate_hz", "threads"});
+  if (const toml::node* n = r.Take("scenarios", false)) {
+    const toml::array* a = n->as_array();
+    if (!a || a->empty()) r.Fail(n, "scenarios", "expected a non-empty array of scenario names");
+    out->scenarios.clear();
+    for (const toml::node& e : *a) {
+      const auto& names = CompareScenarioNames();
+      if (!e.is_string() || std::find(names.begin(), names.end(), e.as_string()->get()) == names.end())
+        r.Fail(&e, "scenarios", fmt::format("expected names from {}, got {}", fmt::join(names, ", "), Reader::Show(e)));
+      out->scenarios.push_back(e.as_string()->get());
+    }
+  }
+  if (const toml::node* n = r.Take("sample_rates_hz", false)) {
+    const toml::array* a = n->as_array();
+    if (!a || a->empty()) r.Fail(n, "sample_rates_hz", "expected a non-empty array of rates > 0 Hz");
+    out->sample_rates_hz.clear();
+    for (const toml::node& e : *a) {
+      const auto v = Reader::Number(e);
+      if (!v || !(*v > 0) || !std::isfinite(*v)) r.Fail(&e, "sample_rates_hz", "expected rates > 0 Hz");
+      out->sample_rates_hz.push_back(*v);
+    }
+  }
+  out->torque_limit = r.GetVec2("torque_limit", false, "> 0 (N m)", Positive);
+  out->torque_limit_ratio = r.GetNumber("torque_limit_ratio", 0.8, "> 0", Positive);
+  out->draws = static_cast<int>(r.GetNumber("draws", 200, "(a whole number >= 1)", PositiveWhole));
+  out->mass_tolerance = r.GetNumber("mass_tolerance", 0.2, "in [0, 1)", Fraction);
+  out->length_tolerance = r.GetNumber("length_tolerance", 0.2, "in [0, 1)", Fraction);
+  if (r.Take("payload_max", false)) out->payload_max = r.GetNumber("payload_max", 0.0, ">= 0 (kg)", NonNegative);
+  out->seed = static_cast<std::uint64_t>(r.GetNumber("seed", 1, "(a whole number >= 0)", Whole));
+  out->noise_q = r.GetNumber("noise_q", 1e-3, ">= 0 (rad)", NonNegative);
+  out->noise_dq = r.GetNumber("noise_dq", 1e-2, ">= 0 (rad/s)", NonNegative);
+  out->noise_rate_hz = r.GetNumber("noise_rate_hz", 1000, "> 0 (Hz)", Positive);
+  out->threads = static_cast<int>(r.GetNumber("threads", 0, "(a whole number >= 0; 0 = all cores)", Whole));
+}
+
 }  // namespace
 
 ControllerGains ProblemSpec::RequireGains(ControllerKind kind) const {
@@ -278,7 +319,7 @@ ProblemSpec ParseProblem(std::string_view text, std::string_view source) {
   spec.stem = std::filesystem::path(spec.source).stem().string();
   spec.text = std::string(text);
 
-  Reader top(root, "", source, {"name", "robot", "task", "gains", "simulation", "nominal", "actuators", "tuning"});
+  Reader top(root, "", source, {"name", "robot", "task", "gains", "simulation", "nominal", "actuators", "tuning", "compare"});
   spec.name = *top.GetString("name", true);
 
   Reader robot(*top.GetTable("robot", true), "[robot] ", source, {"m", "l", "g", "model"});
@@ -343,6 +384,7 @@ ProblemSpec ParseProblem(std::string_view text, std::string_view source) {
     if (auto lim = r.GetVec2("torque_limit", false, "> 0 (N m)", Positive)) spec.limits.max_abs = *lim;
   }
   if (const toml::table* tun = top.GetTable("tuning", false)) ReadTuning(*tun, source, &spec.tuning);
+  if (const toml::table* cmp = top.GetTable("compare", false)) ReadCompare(*cmp, source, &spec.compare);
   return spec;
 }
 

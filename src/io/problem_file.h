@@ -18,6 +18,7 @@
 //   [nominal]    m, l          the controller's model of the arm (default: [robot])
 //   [actuators]  torque_limit  [2] > 0 N m, saturates tau (default: none)
 //   [tuning] ...               see tune/tuning_spec.h
+//   [compare] ...              see compare/compare_spec.h
 // The gains of the controller in use are required when it is used
 // (RequireGains), not at load time.
 #pragma once
@@ -27,6 +28,7 @@
 #include <string>
 #include <string_view>
 
+#include "compare/compare_spec.h"
 #include "control/controller.h"
 #include "control/gains.h"
 #include "model/arm_params.h"
@@ -50,6 +52,7 @@ struct ProblemSpec {
   std::optional<PidSmcGains> pid_smc;
   SimConfig sim;             // duration_s mirrors the task's duration
   TuningSpec tuning;         // [tuning]: what `armtune tune` optimizes
+  CompareSpec compare;       // [compare]: the scenarios of `armtune compare`
 
   ArmParams NominalOrRobot() const { return nominal ? *nominal : robot; }
   // The reference gains of `kind`; throws InputError naming the missing

@@ -6,6 +6,7 @@
 
 #include "common/batch_kernels.h"
 #include "common/error.h"
+#include "common/random.h"
 #include "sim/dopri5.h"
 
 namespace armtune {
@@ -33,6 +34,10 @@ std::string SimConfig::Validate() const {
   if (!std::isfinite(max_step_s) || max_step_s < 0)
     return fmt::format("max_step = {} must be >= 0 (0 = default)", max_step_s);
   if (max_rhs_evals < 100) return fmt::format("max_rhs_evals = {} must be >= 100", max_rhs_evals);
+  if (!(noise_q_std >= 0) || !(noise_dq_std >= 0) || !std::isfinite(noise_q_std) || !std::isfinite(noise_dq_std))
+    return fmt::format("noise standard deviations ({}, {}) must be finite and >= 0", noise_q_std, noise_dq_std);
+  if ((noise_q_std > 0 || noise_dq_std > 0) && mode != SimMode::kSampled)
+    return "measurement noise needs mode = sampled (the sensors are read at each sample)";
   return {};
 }
 
@@ -229,7 +234,14 @@ SimResult SimulateSampled(const TwoLinkArm& plant, const Controller& ctrl, const
   for (long k = 0; k <= last_sample && !feeder.done(); ++k) {
     const double tk = static_cast<double>(k) * ts;
     const double te = std::min(static_cast<double>(k + 1) * ts, tf);
-    tau = ctrl.Torque(Vec2(y[0], y[1]), Vec2(y[2], y[3]), integral, &e);
+    Vec2 qm(y[0], y[1]), dqm(y[2], y[3]);
+    if (cfg.noise_q_std > 0 || cfg.noise_dq_std > 0) {
+      for (int i = 0; i < 2; ++i) {
+        qm[i] += cfg.noise_q_std * Gaussian(cfg.noise_seed, k, i);
+        dqm[i] += cfg.noise_dq_std * Gaussian(cfg.noise_seed, k, 2 + i);
+      }
+    }
+    tau = ctrl.Torque(qm, dqm, integral, &e);
     if (te - tk <= 1e-12 * tf) {
       // The horizon ends on this sample instant: its grid points are at y.
       DenseStep<4> here;

@@ -16,6 +16,7 @@
 // never exceptions: tuning meets them all the time.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "common/vec.h"
@@ -39,6 +40,13 @@ struct SimConfig {
   double metric_step_s = 1e-3;   // metric grid step h [s], in (0, T]
   double max_step_s = 0.0;       // integrator MaxStep [s]; 0 = 0.1 T (ode45's default)
   long max_rhs_evals = 1'000'000;  // RHS budget; past it the run stops as kBudgetExceeded
+  // Measurement noise (sampled mode only: the sensors are read at each sample):
+  // the controller sees q + n_q and dq + n_dq, zero-mean Gaussian with these
+  // standard deviations, drawn from a counter-based generator keyed by
+  // (noise_seed, sample index), so a run is reproducible and allocation-free.
+  double noise_q_std = 0.0;    // [rad], >= 0
+  double noise_dq_std = 0.0;   // [rad/s], >= 0
+  std::uint64_t noise_seed = 0;
 
   // Empty if valid, else a sentence naming the field, its value and the rule.
   std::string Validate() const;
