@@ -138,3 +138,66 @@ TEST(CommittedReports, EveryCommittedTuningReportVerifies) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CompareCli, NominalNumbersEqualSimulateForTheSameGains) {
+  const fs::path dir = fs::temp_directory_path() / ("armtune_compare_cli_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string src = ARMTUNE_SOURCE_DIR;
+  const std::string report = src + "/results/set2/tune-pid-smc/report.json";
+  const Result c = RunArmtune("compare --problem '" + src + "/problems/set2.toml' --tuned '" + report +
+                                  "' --scenarios nominal,mismatch --json --out cmp",
+                              dir);
+  ASSERT_EQ(c.status, 0) << c.err;
+  const auto j = nlohmann::json::parse(c.out);
+  const auto& nominal = j["scenarios"][0];
+  ASSERT_EQ(nominal["name"], "nominal");
+  const std::pair<std::string, std::string> runs[] = {
+      {"--controller pid", "pid (paper)"},
+      {"--controller pid-smc", "pid-smc (paper)"},
+      {"--controller pid-smc --gains '" + report + "'", "pid-smc (tuned)"}};
+  for (const auto& [flags, label] : runs) {
+    const Result s = RunArmtune("simulate --problem '" + src + "/problems/set2.toml' " + flags + " --json --out sim", dir);
+    ASSERT_EQ(s.status, 0) << s.err;
+    const auto sj = nlohmann::json::parse(s.out);
+    bool found = false;
+    for (const auto& row : nominal["results"])
+      if (row["row"] == label) {
+        EXPECT_EQ(row["metrics"], sj["metrics"]) << label;  // every key, every joint, exactly
+        found = true;
+      }
+    EXPECT_TRUE(found) << label;
+  }
+  for (const char* f : {"compare.json", "compare.md", "compare.csv", "response.gp", "montecarlo.csv", "montecarlo.gp"})
+    EXPECT_TRUE(fs::exists(dir / "cmp" / f)) << f;
+  fs::remove_all(dir);
+}
+
+TEST(CompareCli, BadTunedReportsExitTwo) {
+  const fs::path dir = fs::temp_directory_path() / ("armtune_compare_bad_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string src = ARMTUNE_SOURCE_DIR;
+  std::ofstream(dir / "corrupt.json") << "{\"command\": \"tune\", \"gains\": ";
+  std::ofstream(dir / "simulate.json") << "[{\"controller\": \"pid\"}]";
+  const std::pair<std::string, std::string> cases[] = {
+      {"missing.json", "missing.json"},
+      {"corrupt.json", "corrupt.json"},
+      {"simulate.json", "not a tuning report"},
+      {"'" + src + "/results/set1/tune-pid/report.json'", "another problem"},
+  };
+  for (const auto& [file, mention] : cases) {
+    const Result r = RunArmtune("compare --problem '" + src + "/problems/set2.toml' --tuned " + file + " --out out", dir);
+    EXPECT_EQ(r.status, 2) << file << r.err;
+    EXPECT_NE(r.err.find(mention), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out")) << file;
+  }
+  const Result s = RunArmtune("compare --problem '" + src + "/problems/set2.toml' --scenarios nominal,earthquake", dir);
+  EXPECT_EQ(s.status, 2);
+  EXPECT_NE(s.err.find("earthquake"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+}  // namespace
