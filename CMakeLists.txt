@@ -62,14 +62,16 @@ endif()
 # --- armtune_tune: one adapter per optimization library, on top of the core.
 find_package(NLopt REQUIRED)
 find_package(Ceres REQUIRED)
+find_package(Pagmo REQUIRED)
 add_library(armtune_tune STATIC
   src/tune/tuner.cc
   src/tune/nlopt_tuner.cc
   src/tune/ceres_tuner.cc
   src/tune/versions.cc
   src/report/tune_report.cc
+  src/pareto/pareto.cc
 )
-target_link_libraries(armtune_tune PUBLIC armtune_core PRIVATE NLopt::nlopt Ceres::ceres)
+target_link_libraries(armtune_tune PUBLIC armtune_core PRIVATE NLopt::nlopt Ceres::ceres Pagmo::pagmo)
 armtune_set_warnings(armtune_tune)
 
 # --- the command-line tool
@@ -80,6 +82,7 @@ add_executable(armtune
   src/cli/cmd_tune.cc
   src/cli/progress.cc
   src/cli/cmd_compare.cc
+  src/cli/cmd_pareto.cc
 )
 target_link_libraries(armtune PRIVATE armtune_tune CLI11::CLI11)
 target_compile_definitions(armtune PRIVATE ARMTUNE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -21,6 +21,7 @@ add_executable(armtune_tests
   tune/objective_test.cc
   tune/tune_test.cc
   compare/compare_test.cc
+  pareto/pareto_test.cc
 )
 target_link_libraries(armtune_tests PRIVATE armtune_testsupport armtune_tune GTest::gtest_main)
 target_compile_definitions(armtune_tests PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -294,6 +294,45 @@ void ReadCompare(const toml::table& t, std::string_view source, CompareSpec* out
   out->threads = static_cast<int>(r.GetNumber("threads", 0, "(a whole number >= 0; 0 = all cores)", Whole));
 }
 
+void ReadPareto(const toml::table& t, std::string_view source, ParetoSpec* out) {
+  Reader r(t, "[pareto] ", source,
+           {"objectives", "algorithm", "pop", "gens", "seed", "threads", "constraints", "ref_factor", "eps_points",
+            "eps_evals", "cross_check", "best_under"});
+  if (const toml::node* n = r.Take("objectives", false)) {
+    const toml::array* a = n->as_array();
+    if (!a || a->size() < 2 || a->size() > 4) r.Fail(n, "objectives", "expected an array of 2 to 4 metric names");
+    out->objectives.clear();
+    for (const toml::node& e : *a) {
+      MetricKey k;
+      if (!e.is_string() || !ParseMetricKey(e.as_string()->get(), &k))
+        r.Fail(&e, "objectives", fmt::format("expected metric names, got {}", Reader::Show(e)));
+      out->objectives.push_back(k);
+    }
+  }
+  if (auto s = r.GetString("algorithm", false)) {
+    if (*s != "nsga2" && *s != "moead" && *s != "nspso" && *s != "eps-constraint")
+      r.Fail(r.Take("algorithm", false), "algorithm", "expected nsga2, moead, nspso or eps-constraint");
+    out->algorithm = *s;
+  }
+  out->pop = static_cast<int>(r.GetNumber("pop", 64, "(a whole number >= 8)", [](double v) { return Whole(v) && v >= 8 && v <= 1e5; }));
+  out->gens = static_cast<int>(r.GetNumber("gens", 100, "(a whole number >= 1)", PositiveWhole));
+  out->seed = static_cast<std::uint64_t>(r.GetNumber("seed", 1, "(a whole number >= 0)", Whole));
+  out->threads = static_cast<int>(r.GetNumber("threads", 0, "(a whole number >= 0)", Whole));
+  out->ref_factor = r.GetNumber("ref_factor", 2.0, "> 1", AboveOne);
+  out->eps_points = static_cast<int>(r.GetNumber("eps_points", 40, "(a whole number >= 2)", [](double v) { return Whole(v) && v >= 2 && v <= 1000; }));
+  out->eps_evals = static_cast<long>(r.GetNumber("eps_evals", 1000, "(a whole number >= 50)", [](double v) { return Whole(v) && v >= 50 && v <= 1e7; }));
+  if (auto b = r.GetBool("cross_check")) out->cross_check = *b;
+  TuningSpec scratch;
+  if (const toml::table* c = r.GetTable("constraints", false)) {
+    ReadMetricTable(r, *c, "constraints", true, &scratch);
+    out->constraints = scratch.constraints;
+  }
+  if (const toml::table* c = r.GetTable("best_under", false)) {
+    ReadMetricTable(r, *c, "best_under", true, &scratch);
+    out->best_under = scratch.constraints;
+  }
+}
+
 }  // namespace
 
 ControllerGains ProblemSpec::RequireGains(ControllerKind kind) const {
@@ -319,7 +358,7 @@ ProblemSpec ParseProblem(std::string_view text, std::string_view source) {
   spec.stem = std::filesystem::path(spec.source).stem().string();
   spec.text = std::string(text);
 
-  Reader top(root, "", source, {"name", "robot", "task", "gains", "simulation", "nominal", "actuators", "tuning", "compare"});
+  Reader top(root, "", source, {"name", "robot", "task", "gains", "simulation", "nominal", "actuators", "tuning", "compare", "pareto"});
   spec.name = *top.GetString("name", true);
 
   Reader robot(*top.GetTable("robot", true), "[robot] ", source, {"m", "l", "g", "model"});
@@ -385,6 +424,7 @@ ProblemSpec ParseProblem(std::string_view text, std::string_view source) {
   }
   if (const toml::table* tun = top.GetTable("tuning", false)) ReadTuning(*tun, source, &spec.tuning);
   if (const toml::table* cmp = top.GetTable("compare", false)) ReadCompare(*cmp, source, &spec.compare);
+  if (const toml::table* par = top.GetTable("pareto", false)) ReadPareto(*par, source, &spec.pareto);
   return spec;
 }
 

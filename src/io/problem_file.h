@@ -29,6 +29,7 @@
 #include <string_view>
 
 #include "compare/compare_spec.h"
+#include "pareto/pareto_spec.h"
 #include "control/controller.h"
 #include "control/gains.h"
 #include "model/arm_params.h"
@@ -53,6 +54,7 @@ struct ProblemSpec {
   SimConfig sim;             // duration_s mirrors the task's duration
   TuningSpec tuning;         // [tuning]: what `armtune tune` optimizes
   CompareSpec compare;       // [compare]: the scenarios of `armtune compare`
+  ParetoSpec pareto;         // [pareto]: what `armtune pareto` explores
 
   ArmParams NominalOrRobot() const { return nominal ? *nominal : robot; }
   // The reference gains of `kind`; throws InputError naming the missing

@@ -201,3 +201,34 @@ TEST(CompareCli, BadTunedReportsExitTwo) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(ParetoCli, WritesTheFrontAndItsPointsResimulate) {
+  const fs::path dir = fs::temp_directory_path() / ("armtune_pareto_cli_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string src = ARMTUNE_SOURCE_DIR;
+  const Result r = RunArmtune("pareto --problem '" + src + "/problems/set2.toml' --pop 16 --gens 4 --no-check --out p", dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("pareto gen 4/4"), std::string::npos);  // progress per generation on stderr
+  for (const char* f : {"front.json", "front.csv", "pareto.md", "front.gp", "hypervolume.csv"})
+    EXPECT_TRUE(fs::exists(dir / "p" / f)) << f;
+  const auto j = nlohmann::json::parse(Slurp(dir / "p" / "front.json"));
+  ASSERT_FALSE(j["front"].empty());
+  EXPECT_EQ(j["reference_point"].size(), 2u);
+  const auto& pt = j["front"][0];
+  std::ofstream(dir / "g.json") << pt["gains"].dump();
+  const Result s = RunArmtune("simulate --problem '" + src + "/problems/set2.toml' --gains g.json --json --out s", dir);
+  ASSERT_EQ(s.status, 0) << s.err;
+  const auto sj = nlohmann::json::parse(s.out);
+  EXPECT_EQ(sj["metrics"]["ise"], pt["objectives"]["ise"]);
+  EXPECT_EQ(sj["metrics"]["peak_torque"], pt["objectives"]["peak_torque"]);
+  for (const std::string bad : {"--objectives ise", "--objectives ise,speed", "--algorithm sa", "--pop 18"}) {
+    const Result b = RunArmtune("pareto --problem '" + src + "/problems/set2.toml' " + bad + " --gens 1 --out q", dir);
+    EXPECT_EQ(b.status, 2) << bad << b.err;
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace

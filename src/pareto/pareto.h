@@ -1,0 +1,73 @@
+// Pareto fronts of 2 to 4 metrics with pagmo (NSGA-II, MOEA/D, NSPSO) or an
+// epsilon-constraint sweep (NLopt through Tune), with hypervolume and
+// decision support in control terms.
+//
+// Objectives are raw metric values (SI units, lower is better). A candidate
+// that does not complete, does not settle or breaks a [pareto] constraint
+// gets every objective 1000 x the paper's value times (1 + violation), which
+// every feasible point dominates (NSGA-II takes no constraints).
+// Hypervolume reference point: ref_factor (2) x the paper gains' objectives;
+// points outside that box do not count towards the hypervolume. The same
+// point is used for the front, the epsilon-constraint front and their union.
+// Knee (2 objectives): the front point farthest from the line through the
+// two extreme points, in objectives normalized to [0, 1] over the front;
+// (3-4 objectives): the point closest to the ideal point in that space.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "io/problem_file.h"
+#include "tune/objective.h"
+
+namespace armtune {
+
+struct FrontPoint {
+  std::vector<double> x;     // decision space
+  ControllerGains gains;
+  std::vector<double> f;     // objectives
+  Metrics metrics;
+  int rank = 0;              // non-domination rank in the final population (0 = front)
+  bool feasible = false;
+};
+
+struct ParetoOptions {
+  std::string algorithm = "nsga2";
+  int pop = 64, gens = 100;
+  std::uint64_t seed = 1;
+  int threads = 1;
+  bool cross_check = true;
+  // Called after each generation with (generation, hypervolume, front size).
+  std::function<void(int, double, size_t)> on_generation;
+};
+
+struct ParetoResult {
+  std::vector<MetricKey> objectives;
+  std::vector<double> paper;          // the paper gains' objectives
+  std::vector<double> ref_point;
+  std::vector<FrontPoint> population; // final population, sorted by rank then first objective
+  std::vector<FrontPoint> front;      // rank 0, feasible, sorted by first objective
+  double hypervolume = 0;
+  std::vector<double> hv_history;     // per generation
+  std::vector<size_t> front_size_history;
+  std::vector<FrontPoint> eps_front;  // epsilon-constraint cross-check (2 objectives)
+  double eps_hypervolume = 0, union_hypervolume = 0;
+  int knee = -1;                      // index into front
+  int best_under = -1;                // index into front, -1 if none meets the limits
+  int dominates_paper = -1;           // index into front of the most balanced dominating point
+  long evaluations = 0;
+  nlohmann::json settings;
+};
+
+// `spec` gives the [pareto] section; throws InputError on bad settings.
+ParetoResult RunPareto(const ProblemSpec& spec, ControllerKind kind, const ParetoOptions& options);
+
+// Hypervolume of the points that lie inside the reference box.
+double Hypervolume(const std::vector<std::vector<double>>& points, const std::vector<double>& ref);
+
+nlohmann::json ParetoJson(const ProblemSpec& spec, ControllerKind kind, const ParetoResult& r);
+
+}  // namespace armtune

@@ -1,0 +1,91 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+#include "control/factory.h"
+#include "io/problem_file.h"
+#include "pareto/pareto.h"
+
+namespace armtune {
+namespace {
+
+ProblemSpec Set2() { return LoadProblemFile(std::string(ARMTUNE_SOURCE_DIR) + "/problems/set2.toml"); }
+
+ParetoResult Small(const ProblemSpec& spec, int threads, std::uint64_t seed, bool check = false) {
+  ParetoOptions o;
+  o.pop = 16;
+  o.gens = 8;
+  o.seed = seed;
+  o.threads = threads;
+  o.cross_check = check;
+  return RunPareto(spec, ControllerKind::kPidSmc, o);
+}
+
+TEST(Hypervolume, OfAStaircaseWithAKnownArea) {
+  // Boxes to (4, 4): 3 x 1 + 2 x 1 + 1 x 1 = 6; a point outside the box adds nothing.
+  EXPECT_DOUBLE_EQ(Hypervolume({{1, 3}, {2, 2}, {3, 1}, {5, 0.5}}, {4, 4}), 6.0);
+  EXPECT_DOUBLE_EQ(Hypervolume({}, {4, 4}), 0.0);
+  EXPECT_DOUBLE_EQ(Hypervolume({{1, 1, 1}}, {2, 3, 4}), 6.0);
+}
+
+TEST(Pareto, SameSeedSameFrontWhateverTheThreadCount) {
+  const ProblemSpec spec = Set2();
+  const ParetoResult a = Small(spec, 1, 3), b = Small(spec, 2, 3), c = Small(spec, 2, 4);
+  ASSERT_EQ(a.front.size(), b.front.size());
+  for (size_t k = 0; k < a.front.size(); ++k) {
+    EXPECT_EQ(a.front[k].x, b.front[k].x);
+    EXPECT_EQ(a.front[k].f, b.front[k].f);
+  }
+  EXPECT_EQ(a.hypervolume, b.hypervolume);
+  EXPECT_EQ(a.hv_history, b.hv_history);
+  EXPECT_NE(a.hypervolume, c.hypervolume);  // another seed, another search
+}
+
+TEST(Pareto, EveryFrontPointResimulatesToItsObjectives) {
+  const ProblemSpec spec = Set2();
+  const ParetoResult r = Small(spec, 2, 1);
+  ASSERT_FALSE(r.front.empty());
+  const TwoLinkArm plant(spec.robot);
+  for (const FrontPoint& p : r.front) {
+    const auto ctrl = MakeController(plant, spec.qf, spec.limits, p.gains);
+    const SimResult s = Simulate(plant, *ctrl, spec.q0, spec.sim);
+    ASSERT_TRUE(s.status.ok());
+    EXPECT_EQ(p.f[0], s.metrics.ise);
+    EXPECT_EQ(p.f[1], s.metrics.peak_torque);
+  }
+  // The archive's hypervolume never decreases.
+  for (size_t g = 1; g < r.hv_history.size(); ++g) EXPECT_GE(r.hv_history[g], r.hv_history[g - 1]);
+}
+
+TEST(Pareto, PaperGainsAreDominatedAndTheEpsilonCheckRuns) {
+  ProblemSpec spec = Set2();
+  spec.pareto.eps_points = 4;
+  spec.pareto.eps_evals = 120;
+  ParetoOptions o;
+  o.pop = 32;
+  o.gens = 20;
+  o.threads = 2;
+  const ParetoResult r = RunPareto(spec, ControllerKind::kPidSmc, o);
+  ASSERT_GE(r.dominates_paper, 0);
+  const FrontPoint& d = r.front[static_cast<size_t>(r.dominates_paper)];
+  EXPECT_LT(d.f[0], r.paper[0]);
+  EXPECT_LT(d.f[1], r.paper[1]);
+  EXPECT_FALSE(r.eps_front.empty());
+  EXPECT_GE(r.union_hypervolume, r.hypervolume);
+  EXPECT_GE(r.union_hypervolume, r.eps_hypervolume);
+  EXPECT_GE(r.knee, 0);
+}
+
+TEST(Pareto, BadSettingsAreInputErrors) {
+  const ProblemSpec spec = Set2();
+  ParetoOptions o;
+  o.pop = 18;  // NSGA-II needs a multiple of 4
+  EXPECT_THROW(RunPareto(spec, ControllerKind::kPidSmc, o), InputError);
+  o.pop = 16;
+  o.algorithm = "simulated-annealing";
+  EXPECT_THROW(RunPareto(spec, ControllerKind::kPidSmc, o), InputError);
+}
+
+}  // namespace
+}  // namespace armtune
