@@ -33,6 +33,7 @@ add_library(armtune_core STATIC
   src/control/factory.cc
   src/sim/simulator.cc
   src/sim/trajectory_recorder.cc
+  src/sim/problem_run.cc
   src/cost/metrics.cc
   src/io/angle_expr.cc
   src/io/problem_file.cc

@@ -7,7 +7,7 @@
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "common/error.h"
-#include "control/factory.h"
+#include "sim/problem_run.h"
 #include "io/atomic_file.h"
 #include "io/gains_json.h"
 #include "pareto/pareto.h"
@@ -140,10 +140,9 @@ void Run(const ParetoCmdOptions& c) {
     if (!RunGnuplot(dir, "hypervolume.gp", "hypervolume.png", &w)) warnings.push_back(w);
   }
   if (r.knee >= 0) {
-    const TwoLinkArm plant(spec.robot), nominal(spec.NominalOrRobot());
     TrajectoryRecorder ref, knee;
-    Simulate(plant, *MakeController(nominal, spec.qf, spec.limits, spec.RequireGains(kind)), spec.q0, spec.sim, &ref);
-    Simulate(plant, *MakeController(nominal, spec.qf, spec.limits, r.front[static_cast<size_t>(r.knee)].gains), spec.q0, spec.sim, &knee);
+    SimulateProblem(spec, spec.RequireGains(kind), &ref);
+    SimulateProblem(spec, r.front[static_cast<size_t>(r.knee)].gains, &knee);
     WriteFileAtomic(dir / "trajectory-paper.csv", ref.ToCsv());
     WriteFileAtomic(dir / "trajectory-knee.csv", knee.ToCsv());
     WriteFileAtomic(dir / "response.gp", ResponseFigureScript({{"trajectory-paper.csv", "paper gains"}, {"trajectory-knee.csv", "knee point"}},

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "common/error.h"
+#include "common/parallel.h"
 #include "common/random.h"
 #include "control/factory.h"
 #include "io/gains_json.h"
@@ -43,18 +44,6 @@ RunOutcome RunOne(const ProblemSpec& spec, const GainSet& row, const Condition& 
   return out;
 }
 
-// Runs fn(i) for i in [0, n) on `threads` threads.
-template <class Fn>
-void ParallelFor(long n, int threads, Fn fn) {
-  std::atomic<long> next{0};
-  auto work = [&] {
-    for (long i; (i = next.fetch_add(1)) < n;) fn(i);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::max(1, threads); ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-}
 
 std::vector<Scenario> MakeScenarios(const ProblemSpec& spec, const std::vector<std::string>& names,
                                     const Vec2& paper_peak) {

@@ -19,6 +19,7 @@
 #include <pagmo/utils/multi_objective.hpp>
 
 #include "common/error.h"
+#include "common/parallel.h"
 #include "io/gains_json.h"
 #include "io/sha256.h"
 #include "tune/optimizer.h"
@@ -61,17 +62,6 @@ struct ArmUdp {
   std::string get_name() const { return "armtune 2-DOF arm"; }
 };
 
-template <class Fn>
-void ParallelFor(long n, int threads, Fn fn) {
-  std::atomic<long> next{0};
-  auto work = [&] {
-    for (long i; (i = next.fetch_add(1)) < n;) fn(i);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::max(1, threads); ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-}
 
 // Batch fitness evaluation on our own threads; each fitness lands at its
 // index, so the thread count cannot change a result.
@@ -119,7 +109,16 @@ std::vector<std::vector<double>> Objectives(const std::vector<FrontPoint>& pts) 
   return v;
 }
 
-int Knee(const std::vector<FrontPoint>& front) {
+int Knee(const std::vector<FrontPoint>& all, const std::vector<double>& ref) {
+  // Only points inside the reference box count: a front can run out to
+  // torques no actuator has, and its knee should not be there.
+  std::vector<FrontPoint> front;
+  std::vector<int> index;
+  for (size_t k = 0; k < all.size(); ++k) {
+    bool in = true;
+    for (size_t i = 0; i < ref.size(); ++i) in = in && all[k].f[i] < ref[i];
+    if (in) front.push_back(all[k]), index.push_back(static_cast<int>(k));
+  }
   if (front.empty()) return -1;
   const size_t m = front[0].f.size();
   std::array<double, 4> lo, hi;  // at most 4 objectives
@@ -142,7 +141,7 @@ int Knee(const std::vector<FrontPoint>& front) {
     }
     if (s > score) score = s, best = static_cast<int>(k);
   }
-  return best;
+  return index[static_cast<size_t>(best)];
 }
 
 FrontPoint MakePoint(const Objective& obj, const std::vector<double>& x, const std::vector<MetricKey>& objs,
@@ -314,7 +313,7 @@ ParetoResult RunPareto(const ProblemSpec& spec_in, ControllerKind kind, const Pa
     res.union_hypervolume = Hypervolume(Objectives(NonDominated(all)), res.ref_point);
   }
 
-  res.knee = Knee(res.front);
+  res.knee = Knee(res.front, res.ref_point);
   double best = std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < res.front.size(); ++k) {
     bool ok = true;

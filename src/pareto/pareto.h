@@ -9,9 +9,10 @@
 // Hypervolume reference point: ref_factor (2) x the paper gains' objectives;
 // points outside that box do not count towards the hypervolume. The same
 // point is used for the front, the epsilon-constraint front and their union.
-// Knee (2 objectives): the front point farthest from the line through the
-// two extreme points, in objectives normalized to [0, 1] over the front;
-// (3-4 objectives): the point closest to the ideal point in that space.
+// Knee, among the front points inside the reference box (2 objectives): the
+// point farthest from the line through the two extreme points, in objectives
+// normalized to [0, 1] over those points; (3-4 objectives): the point
+// closest to the ideal point in that space.
 #pragma once
 
 #include <functional>

@@ -5,7 +5,7 @@
 #include <fmt/format.h>
 
 #include "common/error.h"
-#include "control/factory.h"
+#include "sim/problem_run.h"
 #include "io/atomic_file.h"
 #include "io/gains_json.h"
 #include "io/sha256.h"
@@ -23,12 +23,6 @@ std::string Fixed(const nlohmann::json& v, int prec = 6) {
   return fmt::format("{:.{}f}", v.get<double>(), prec);
 }
 
-SimResult Run(const ProblemSpec& spec, const ControllerGains& gains, GridObserver* obs) {
-  const TwoLinkArm plant(spec.robot);
-  const TwoLinkArm nominal(spec.NominalOrRobot());
-  const auto ctrl = MakeController(nominal, spec.qf, spec.limits, gains);
-  return Simulate(plant, *ctrl, spec.q0, spec.sim, obs);
-}
 
 }  // namespace
 
@@ -156,8 +150,8 @@ std::vector<std::string> WriteTuneReport(const std::filesystem::path& dir, const
                         num(h.best_feasible));
   WriteFileAtomic(dir / "history.csv", hist);
   TrajectoryRecorder ref, tuned;
-  Run(obj.spec(), obj.reference_gains(), &ref);
-  Run(obj.spec(), in.result->gains, &tuned);
+  SimulateProblem(obj.spec(), obj.reference_gains(), &ref);
+  SimulateProblem(obj.spec(), in.result->gains, &tuned);
   WriteFileAtomic(dir / "trajectory-reference.csv", ref.ToCsv());
   WriteFileAtomic(dir / "trajectory-tuned.csv", tuned.ToCsv());
   const std::string ctrl(ToString(obj.kind()));
@@ -231,7 +225,7 @@ std::vector<std::string> VerifyTuneReport(const nlohmann::json& r, const std::st
   if (GainsToJson(ref) != GainsToJson(spec.RequireGains(kind)))
     fails.push_back("gains.reference: not the reference gains of the embedded problem");
   for (const auto& [name, gains] : {std::pair{"reference", ref}, std::pair{"tuned", tuned}}) {
-    const SimResult s = Run(spec, gains, nullptr);
+    const SimResult s = SimulateProblem(spec, gains);
     const nlohmann::json want = r["metrics"][name];
     if (!s.status.ok()) {
       if (!want.is_null()) fails.push_back(fmt::format("metrics.{}: the run did not complete ({})", name, s.status.reason));

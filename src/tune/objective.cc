@@ -6,7 +6,7 @@
 #include <fmt/format.h>
 
 #include "common/error.h"
-#include "control/factory.h"
+#include "sim/problem_run.h"
 
 namespace armtune {
 
@@ -17,13 +17,9 @@ double Evaluation::MaxViolation() const {
 }
 
 namespace {
-Evaluation EvaluateRaw(const ProblemSpec& spec, const ControllerGains& gains, const SimConfig& cfg,
-                       GridObserver* obs, SimResult* out) {
-  const TwoLinkArm plant(spec.robot);
-  const TwoLinkArm nominal(spec.NominalOrRobot());
-  const auto ctrl = MakeController(nominal, spec.qf, spec.limits, gains);
-  *out = Simulate(plant, *ctrl, spec.q0, cfg, obs);
-  return {};
+void EvaluateRaw(const ProblemSpec& spec, const ControllerGains& gains, const SimConfig& cfg, GridObserver* obs,
+                 SimResult* out) {
+  *out = SimulateProblem(spec, gains, obs, &cfg);
 }
 
 // Writes e_i(t_k) sqrt(w_k h) of every grid point into a caller-owned buffer,
