@@ -51,7 +51,10 @@ std::string FrontScript(const ParetoResult& r, const std::string& title, const s
     for (size_t b = a + 1; b < m; ++b) {
       const size_t ca = ng + 1 + a, cb = ng + 1 + b;  // columns of the objectives in front.csv
       const std::string xa(ToString(r.objectives[a])), yb(ToString(r.objectives[b]));
-      s += fmt::format("set xlabel '{}'\nset ylabel '{}'\n", xa, yb);
+      // Zoomed to the hypervolume reference box (the region of interest);
+      // front.csv holds the points beyond it.
+      s += fmt::format("set xlabel '{}'\nset ylabel '{}'\nset xrange [0:{:.6g}]\nset yrange [0:{:.6g}]\n", xa, yb,
+                       1.05 * r.ref_point[a], 1.05 * r.ref_point[b]);
       s += fmt::format("plot 'front.csv' using (column({4})==1 ? ${0} : 1/0):{1} every ::1 with points pt 7 ps 0.5 lc rgb '#bbbbbb' title 'final population', \\\n"
                        "     'front.csv' using (column({5})==1 ? ${0} : 1/0):{1} every ::1 with linespoints pt 7 ps 0.8 lc rgb '#1f5fbf' title 'Pareto front ({2})', \\\n",
                        ca, cb, r.settings.value("algorithm", "?"), 0, ng + m + AllMetricKeys().size() + 2,
@@ -127,7 +130,7 @@ void Run(const ParetoCmdOptions& c) {
   WriteFileAtomic(dir / "hypervolume.csv", hv);
   std::vector<std::string> warnings;
   std::string w;
-  const std::string title = fmt::format("{}: {} Pareto front", spec.name, ToString(kind));
+  const std::string title = fmt::format("{}: {} Pareto front (inside the hypervolume reference box)", spec.name, ToString(kind));
   WriteFileAtomic(dir / "front.gp", FrontScript(r, title, codec.names()));
   if (!RunGnuplot(dir, "front.gp", "front.png", &w)) warnings.push_back(w);
   if (!r.hv_history.empty()) {

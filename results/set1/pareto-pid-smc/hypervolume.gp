@@ -5,6 +5,6 @@ set datafile separator ','
 set grid
 set xlabel 'generation'
 set ylabel 'hypervolume'
-set title 'Parameter set 1 (paper, Table I): pid-smc Pareto front: hypervolume per generation'
+set title 'Parameter set 1 (paper, Table I): pid-smc Pareto front (inside the hypervolume reference box): hypervolume per generation'
 plot 'hypervolume.csv' using 1:2 every ::1 with lines lw 2 notitle
 set output

@@ -4,7 +4,7 @@ set output "response.png.tmp"
 set datafile separator ','
 set key top right
 set grid
-set multiplot layout 2,2 title "Parameter set 2 (paper, Table I): pid-smc Pareto front: response of the knee point"
+set multiplot layout 2,2 title "Parameter set 2 (paper, Table I): pid-smc Pareto front (inside the hypervolume reference box): response of the knee point"
 set title "(a) error of theta1"
 set xlabel 't [s]'
 set ylabel "e1 [rad]"

@@ -4,9 +4,11 @@ set output 'front.png.tmp'
 set datafile separator ','
 set grid
 set key top right
-set title "Parameter set 2 (paper, Table I): pid-smc Pareto front"
+set title "Parameter set 2 (paper, Table I): pid-smc Pareto front (inside the hypervolume reference box)"
 set xlabel 'ise'
 set ylabel 'peak_torque'
+set xrange [0:4.03338]
+set yrange [0:148.766]
 plot 'front.csv' using (column(20)==1 ? $9 : 1/0):10 every ::1 with points pt 7 ps 0.5 lc rgb '#bbbbbb' title 'final population', \
      'front.csv' using (column(21)==1 ? $9 : 1/0):10 every ::1 with linespoints pt 7 ps 0.8 lc rgb '#1f5fbf' title 'Pareto front (nsga2)', \
      'eps.csv' using 9:10 every ::1 with points pt 2 ps 1.5 lw 2 lc rgb '#cc3333' title 'epsilon-constraint', \
@@ -14,6 +16,6 @@ plot 'front.csv' using (column(20)==1 ? $9 : 1/0):10 every ::1 with points pt 7 
      '-' using 1:2 with points pt 6 ps 3 lw 2 lc rgb '#22aa22' title 'knee'
 1.920656212,70.84105645
 e
-0.249208851,222.4063301
+1.024602524,23.09776177
 e
 set output
