@@ -1,3 +1,5 @@
+#include <unistd.h>
+
 #include <iostream>
 #include <sstream>
 #include <thread>
@@ -95,10 +97,15 @@ void Run(const ParetoCmdOptions& c) {
   o.threads = c.threads > 0 ? c.threads : (ps.threads > 0 ? ps.threads : hw);
   o.cross_check = ps.cross_check && !c.no_check;
   const auto t0 = std::chrono::steady_clock::now();
+  // Every generation on a terminal (one live line), every 10% otherwise.
+  const bool tty = isatty(STDERR_FILENO) == 1;
   o.on_generation = [&](int g, double hv, size_t n) {
-    if (g == 1 || g % std::max(1, o.gens / 10) == 0 || g == o.gens)
-      std::cerr << fmt::format("armtune: pareto gen {}/{}: hypervolume {:.6g}, front {} points, {:.1f} s\n", g, o.gens, hv, n,
-                               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    const std::string line = fmt::format("pareto gen {}/{}: hypervolume {:.6g}, front {} points, {:.1f} s", g, o.gens, hv, n,
+                                         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    if (tty)
+      std::cerr << "\r" << line << "\033[K" << (g == o.gens ? "\n" : "") << std::flush;
+    else if (g == 1 || g % std::max(1, o.gens / 10) == 0 || g == o.gens)
+      std::cerr << "armtune: " << line << "\n";
   };
   const ParetoResult r = RunPareto(spec, kind, o);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
