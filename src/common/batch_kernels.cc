@@ -47,25 +47,49 @@ ARMTUNE_CLONES void ComputedTorque(const double* __restrict q2, const double* __
 ARMTUNE_CLONES void JointBlockSums(const double* __restrict e, const double* __restrict q,
                                    const double* __restrict tau, int n, double t0, double h,
                                    double band, double dir, double qf, JointBlock* out) {
-  double se2 = 0, sae = 0, stae = 0, over = out->max_over, peak = out->peak, tv = 0;
-  long outside = -1;
+  // Per-point terms first (vectorized), then sums in four interleaved partial
+  // accumulators: a fixed summation order, the same on every ISA clone.
+  constexpr int kMax = 64;  // callers pass PointBatch blocks (kBatch = 64)
+  alignas(64) double e2[kMax], ae[kMax], tae[kMax], ov[kMax], at[kMax];
   for (int k = 0; k < n; ++k) {
-    const double ae = std::abs(e[k]);
-    se2 += e[k] * e[k];
-    sae += ae;
-    stae += (t0 + k * h) * ae;
-    const double o = (q[k] - qf) * dir;
-    over = o > over ? o : over;
-    const double at = std::abs(tau[k]);
-    peak = at > peak ? at : peak;
-    outside = ae > band ? k : outside;
+    ae[k] = std::abs(e[k]);
+    e2[k] = e[k] * e[k];
+    tae[k] = (t0 + k * h) * ae[k];
+    ov[k] = (q[k] - qf) * dir;
+    at[k] = std::abs(tau[k]);
   }
-  for (int k = 1; k < n; ++k) tv += std::abs(tau[k] - tau[k - 1]);
-  out->sum_e2 = se2;
-  out->sum_ae = sae;
-  out->sum_tae = stae;
-  out->max_over = over;
-  out->peak = peak;
+  double s2[4] = {0, 0, 0, 0}, sa[4] = {0, 0, 0, 0}, st[4] = {0, 0, 0, 0};
+  double mo[4] = {out->max_over, out->max_over, out->max_over, out->max_over};
+  double mp[4] = {out->peak, out->peak, out->peak, out->peak};
+  int k = 0;
+  for (; k + 4 <= n; k += 4)
+    for (int j = 0; j < 4; ++j) {
+      s2[j] += e2[k + j];
+      sa[j] += ae[k + j];
+      st[j] += tae[k + j];
+      mo[j] = ov[k + j] > mo[j] ? ov[k + j] : mo[j];
+      mp[j] = at[k + j] > mp[j] ? at[k + j] : mp[j];
+    }
+  for (int j = 0; k < n; ++k, ++j) {
+    s2[j] += e2[k];
+    sa[j] += ae[k];
+    st[j] += tae[k];
+    mo[j] = ov[k] > mo[j] ? ov[k] : mo[j];
+    mp[j] = at[k] > mp[j] ? at[k] : mp[j];
+  }
+  long outside = -1;
+  for (int i = n - 1; i >= 0; --i)
+    if (ae[i] > band) {
+      outside = i;
+      break;
+    }
+  double tv = 0;
+  for (int i = 1; i < n; ++i) tv += std::abs(tau[i] - tau[i - 1]);
+  out->sum_e2 = (s2[0] + s2[1]) + (s2[2] + s2[3]);
+  out->sum_ae = (sa[0] + sa[1]) + (sa[2] + sa[3]);
+  out->sum_tae = (st[0] + st[1]) + (st[2] + st[3]);
+  out->max_over = std::max(std::max(mo[0], mo[1]), std::max(mo[2], mo[3]));
+  out->peak = std::max(std::max(mp[0], mp[1]), std::max(mp[2], mp[3]));
   out->tv = tv;
   out->last_outside = outside;
 }
