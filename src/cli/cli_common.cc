@@ -1,6 +1,7 @@
 #include "cli/cli_common.h"
 
 #include <fstream>
+#include <thread>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -34,6 +35,12 @@ ProblemSpec LoadProblem(const ProblemArgs& args) {
 
 std::filesystem::path DefaultOutDir(const ProblemSpec& spec, std::string_view command) {
   return std::filesystem::path("results") / spec.stem / std::string(command);
+}
+
+int ResolveThreads(int flag, int from_file) {
+  if (flag > 0) return flag;
+  if (from_file > 0) return from_file;
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 nlohmann::json ReadJsonFile(const std::string& path, std::string_view flag) {

@@ -27,6 +27,10 @@ ProblemSpec LoadProblem(const ProblemArgs& args);
 // results/<problem stem>/<command>, relative to the working directory.
 std::filesystem::path DefaultOutDir(const ProblemSpec& spec, std::string_view command);
 
+// The thread count: the flag if given (> 0), else the problem file's (> 0),
+// else every core.
+int ResolveThreads(int flag, int from_file);
+
 // Parses a JSON file; throws InputError naming `flag` and the file.
 nlohmann::json ReadJsonFile(const std::string& path, std::string_view flag);
 

@@ -77,8 +77,7 @@ void Run(const CompareOptions& o) {
     std::stringstream ss(o.scenarios);
     for (std::string item; std::getline(ss, item, ',');) scenarios.push_back(item);
   }
-  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int threads = o.threads > 0 ? o.threads : (spec.compare.threads > 0 ? spec.compare.threads : hw);
+  const int threads = ResolveThreads(o.threads, spec.compare.threads);
   const auto t0 = std::chrono::steady_clock::now();
   std::cerr << fmt::format("armtune: compare {}: {} gain sets x {} scenarios on {} threads\n", spec.stem, rows.size(),
                            scenarios.size(), threads);

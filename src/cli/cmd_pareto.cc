@@ -93,8 +93,7 @@ void Run(const ParetoCmdOptions& c) {
   o.pop = c.pop > 0 ? c.pop : ps.pop;
   o.gens = c.gens > 0 ? c.gens : ps.gens;
   o.seed = c.seed >= 0 ? static_cast<std::uint64_t>(c.seed) : ps.seed;
-  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  o.threads = c.threads > 0 ? c.threads : (ps.threads > 0 ? ps.threads : hw);
+  o.threads = ResolveThreads(c.threads, ps.threads);
   o.cross_check = ps.cross_check && !c.no_check;
   const auto t0 = std::chrono::steady_clock::now();
   // Every generation on a terminal (one live line), every 10% otherwise.

@@ -68,8 +68,7 @@ void Run(const TuneCmdOptions& c) {
   o.optimizer = c.optimizer.empty() ? spec.tuning.optimizer : c.optimizer;
   o.max_evals = c.max_evals >= 0 ? c.max_evals : spec.tuning.max_evals;
   o.seed = c.seed >= 0 ? static_cast<std::uint64_t>(c.seed) : spec.tuning.seed;
-  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  o.threads = c.threads > 0 ? c.threads : (spec.tuning.threads > 0 ? spec.tuning.threads : hw);
+  o.threads = ResolveThreads(c.threads, spec.tuning.threads);
   o.restarts = spec.tuning.restarts;
   o.stop = &g_stop;
   const long budget = PlannedBudget(o);

@@ -1,10 +1,8 @@
 #include "compare/compare.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
-#include <thread>
 
 #include <fmt/format.h>
 
@@ -114,23 +112,24 @@ std::vector<Scenario> MakeScenarios(const ProblemSpec& spec, const std::vector<s
   return out;
 }
 
-nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
-const RunOutcome* PaperRun(const CompareResult& r, const ScenarioResult& s, size_t row) {
+// The row of the paper's gains for the same controller as `row`, if any.
+const GainSet* PaperRowOf(const CompareResult& r, size_t row, size_t* index) {
   for (size_t k = 0; k < r.rows.size(); ++k)
-    if (r.rows[k].source == "paper" && r.rows[k].kind == r.rows[row].kind && !s.runs.empty()) return &s.runs[k];
+    if (r.rows[k].source == "paper" && r.rows[k].kind == r.rows[row].kind) return *index = k, &r.rows[k];
   return nullptr;
 }
-
+const RunOutcome* PaperRun(const CompareResult& r, const ScenarioResult& s, size_t row) {
+  size_t k;
+  return PaperRowOf(r, row, &k) && !s.runs.empty() ? &s.runs[k] : nullptr;
+}
 const McSummary* PaperSummary(const CompareResult& r, const ScenarioResult& s, size_t row) {
-  for (size_t k = 0; k < r.rows.size(); ++k)
-    if (r.rows[k].source == "paper" && r.rows[k].kind == r.rows[row].kind && !s.summary.empty()) return &s.summary[k];
-  return nullptr;
+  size_t k;
+  return PaperRowOf(r, row, &k) && !s.summary.empty() ? &s.summary[k] : nullptr;
 }
 
 nlohmann::json Change(double v, double ref) {
   if (!std::isfinite(v) || !std::isfinite(ref)) return nullptr;
-  return {{"abs", v - ref}, {"pct", ref != 0 ? Num(100.0 * (v - ref) / ref) : nlohmann::json(nullptr)}};
+  return {{"abs", v - ref}, {"pct", ref != 0 ? FiniteOrNull(100.0 * (v - ref) / ref) : nlohmann::json(nullptr)}};
 }
 
 }  // namespace
@@ -184,10 +183,9 @@ CompareResult RunCompare(const ProblemSpec& spec, const std::vector<GainSet>& ro
       for (size_t r = 0; r < rows.size(); ++r) tasks.push_back({s, r, -1});
     }
   }
-  std::vector<std::string> errors(tasks.size());
-  ParallelFor(static_cast<long>(tasks.size()), threads, [&](long i) {
-    const Task& t = tasks[static_cast<size_t>(i)];
-    try {
+  try {
+    ParallelFor(static_cast<long>(tasks.size()), threads, [&](long i) {
+      const Task& t = tasks[static_cast<size_t>(i)];
       const Condition c = scen[t.s].make(t.draw);
       if (t.draw < 0) {
         GridObserver* obs = record_nominal && scen[t.s].name == "nominal" ? &res.nominal_trajectories[t.row] : nullptr;
@@ -195,12 +193,12 @@ CompareResult RunCompare(const ProblemSpec& spec, const std::vector<GainSet>& ro
       } else {
         res.scenarios[t.s].samples[t.row][static_cast<size_t>(t.draw)] = RunOne(spec, rows[t.row], c, nullptr);
       }
-    } catch (const std::exception& e) {
-      errors[static_cast<size_t>(i)] = e.what();
-    }
-  });
-  for (const std::string& e : errors)
-    if (!e.empty()) throw InputError(e);
+    });
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(e.what());
+  }
   const std::vector<MetricKey> keys = AllMetricKeys();
   for (ScenarioResult& sr : res.scenarios) {
     if (!sr.monte_carlo) continue;
@@ -263,9 +261,9 @@ nlohmann::json CompareJson(const ProblemSpec& spec, const CompareResult& r) {
         const McSummary* p = PaperSummary(r, s, row);
         for (size_t k = 0; k < keys.size(); ++k) {
           const std::string key(ToString(keys[k]));
-          med[key] = Num(m.metric[k].median);
-          p95[key] = Num(m.metric[k].p95);
-          worst[key] = Num(m.metric[k].worst);
+          med[key] = FiniteOrNull(m.metric[k].median);
+          p95[key] = FiniteOrNull(m.metric[k].p95);
+          worst[key] = FiniteOrNull(m.metric[k].worst);
           ch[key] = p ? Change(m.metric[k].median, p->metric[k].median) : nlohmann::json(nullptr);
         }
         e["median"] = med;

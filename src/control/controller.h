@@ -42,7 +42,7 @@ class Controller {
 
   // Joint torque [N m] for the state (q, dq, z); also returns e in *e.
   Vec2 Torque(const Vec2& q, const Vec2& dq, const Vec2& z, Vec2* e) const {
-    return Torque(q, ArmTrig::Of(q).c2, dq, z, e);
+    return Torque(q, FastCos(q[1]), dq, z, e);
   }
   // The same with cos(q2) already at hand (the simulator's hot path).
   Vec2 Torque(const Vec2& q, double cos_q2, const Vec2& dq, const Vec2& z, Vec2* e) const;

@@ -16,11 +16,9 @@ Vec2 PidController::Command(const Vec2& e, const Vec2& dq, const Vec2& z) const 
       .matrix();
 }
 
-void PidSurfaceBatch(const PidGains& g, const PointBatch& b, double (*out)[kBatch]) {
+void PidController::CommandBatch(PointBatch& b) const {
   for (int j = 0; j < 2; ++j)
-    kernels::PidSurface(b.e[j], b.dq[j], b.x[j], b.n, g.kp[j], g.kd[j], g.ki[j], out[j]);
+    kernels::PidSurface(b.e[j], b.dq[j], b.x[j], b.n, g_.kp[j], g_.kd[j], g_.ki[j], b.f[j]);
 }
-
-void PidController::CommandBatch(PointBatch& b) const { PidSurfaceBatch(g_, b, b.f); }
 
 }  // namespace armtune

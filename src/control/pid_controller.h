@@ -21,7 +21,4 @@ class PidController final : public Controller {
   PidGains g_;
 };
 
-// The PID surface s (shared by PID and PID-SMC) for b.n points into out[2][*].
-void PidSurfaceBatch(const PidGains& g, const PointBatch& b, double (*out)[kBatch]);
-
 }  // namespace armtune

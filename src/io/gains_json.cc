@@ -80,6 +80,8 @@ ControllerGains GainsFromJson(const nlohmann::json& j, ControllerKind kind, std:
   return out;
 }
 
+nlohmann::json FiniteOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
 nlohmann::json MetricsToJson(const Metrics& m) {
   nlohmann::json j;
   j["ise"] = m.ise;

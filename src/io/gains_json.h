@@ -22,4 +22,7 @@ ControllerGains GainsFromJson(const nlohmann::json& j, ControllerKind kind, std:
 
 nlohmann::json MetricsToJson(const Metrics& m);
 
+// v as a JSON number, or null when it is not finite (JSON has no inf/NaN).
+nlohmann::json FiniteOrNull(double v);
+
 }  // namespace armtune

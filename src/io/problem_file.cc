@@ -157,7 +157,7 @@ bool OpenUnit(double v) { return v > 0 && v < 1; }
 bool Sigma(double v) { return v > 0 && v <= 1; }
 bool AtLeast100(double v) { return v >= 100 && v <= 1e12; }
 
-ArmParams ReadArm(Reader& r, bool with_model, std::string_view file) {
+ArmParams ReadArm(Reader& r, bool with_model) {
   ArmParams p;
   p.m = *r.GetVec2("m", true, "> 0 (kg)", Positive);
   p.l = *r.GetVec2("l", true, "> 0 (m)", Positive);
@@ -169,7 +169,6 @@ ArmParams ReadArm(Reader& r, bool with_model, std::string_view file) {
         r.Fail(n, "model", fmt::format("expected \"lagrange\" or \"paper-printed\", got {}", Reader::Show(*n)));
     }
   }
-  (void)file;
   return p;
 }
 
@@ -362,7 +361,7 @@ ProblemSpec ParseProblem(std::string_view text, std::string_view source) {
   spec.name = *top.GetString("name", true);
 
   Reader robot(*top.GetTable("robot", true), "[robot] ", source, {"m", "l", "g", "model"});
-  spec.robot = ReadArm(robot, true, source);
+  spec.robot = ReadArm(robot, true);
 
   Reader task(*top.GetTable("task", true), "[task] ", source, {"q0", "qf", "duration"});
   spec.q0 = *task.GetVec2("q0", true, "(rad)", Any, true);
@@ -413,7 +412,7 @@ ProblemSpec ParseProblem(std::string_view text, std::string_view source) {
 
   if (const toml::table* nom = top.GetTable("nominal", false)) {
     Reader r(*nom, "[nominal] ", source, {"m", "l"});
-    ArmParams p = ReadArm(r, false, source);
+    ArmParams p = ReadArm(r, false);
     p.g = spec.robot.g;
     p.model = spec.robot.model;
     spec.nominal = p;

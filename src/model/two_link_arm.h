@@ -6,6 +6,7 @@
 // built from validated ArmParams. Angles in rad, rates in rad/s, torques in N*m.
 #pragma once
 
+#include "common/fast_math.h"
 #include "common/vec.h"
 #include "model/arm_params.h"
 
@@ -28,7 +29,7 @@ class TwoLinkArm {
   // Mass (inertia) matrix B(q) [kg m^2], symmetric positive definite:
   //   B11 = (m1+m2) l1^2 + m2 l2^2 + 2 m2 l1 l2 cos q2
   //   B12 = B21 = m2 l2^2 + m2 l1 l2 cos q2,   B22 = m2 l2^2
-  Mat2 MassMatrix(const Vec2& q) const { return MassMatrixFromCos(ArmTrig::Of(q).c2); }
+  Mat2 MassMatrix(const Vec2& q) const { return MassMatrixFromCos(FastCos(q[1])); }
   // The same from cos(q2) alone (B depends on q only through it).
   Mat2 MassMatrixFromCos(double cos_q2) const;
 

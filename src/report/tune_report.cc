@@ -15,8 +15,6 @@
 namespace armtune {
 namespace {
 
-nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
 std::string Fixed(const nlohmann::json& v, int prec = 6) {
   if (v.is_null()) return "—";
   if (v.is_array()) return Fixed(v[0], prec) + ", " + Fixed(v[1], prec);
@@ -69,14 +67,14 @@ nlohmann::json TuneReportJson(const TuneReportInput& in) {
   const Evaluation& ref = obj.reference();
   j["metrics"] = {{"reference", MetricsToJson(ref.metrics)},
                   {"tuned", res.best.ok ? MetricsToJson(res.best.metrics) : nlohmann::json(nullptr)}};
-  j["cost"] = {{"reference", ref.cost}, {"tuned", Finite(res.best.cost)}};
+  j["cost"] = {{"reference", ref.cost}, {"tuned", FiniteOrNull(res.best.cost)}};
   nlohmann::json cj = nlohmann::json::array();
   const auto names = obj.ConstraintNames();
   for (size_t k = 0; k < names.size(); ++k) {
     const bool is_settle = k + 1 == names.size();
     nlohmann::json e{{"name", names[k]},
-                     {"g_reference", Finite(ref.g[k])},
-                     {"g_tuned", res.best.ok ? Finite(res.best.g[k]) : nlohmann::json(nullptr)},
+                     {"g_reference", FiniteOrNull(ref.g[k])},
+                     {"g_tuned", res.best.ok ? FiniteOrNull(res.best.g[k]) : nlohmann::json(nullptr)},
                      {"satisfied", res.best.ok && res.best.g[k] <= 0}};
     if (!is_settle) e["binding"] = res.best.ok && res.best.g[k] >= -1e-3;
     cj.push_back(e);
@@ -84,7 +82,7 @@ nlohmann::json TuneReportJson(const TuneReportInput& in) {
   j["constraints"] = cj;
   nlohmann::json sens = nlohmann::json::array();
   for (const Sensitivity& x : in.sensitivity)
-    sens.push_back({{"constraint", x.constraint}, {"binding", x.binding}, {"cost_with_limit_x1.1", Finite(x.relaxed_cost)}});
+    sens.push_back({{"constraint", x.constraint}, {"binding", x.binding}, {"cost_with_limit_x1.1", FiniteOrNull(x.relaxed_cost)}});
   j["sensitivity"] = sens;
   j["libraries"] = in.libraries;
   return j;

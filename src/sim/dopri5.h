@@ -208,7 +208,7 @@ Dopri5Result IntegrateDopri5(Rhs&& rhs, std::array<double, N>& y, double t0, dou
     t = tnew;
     y = ynew;
     k1 = k7;
-    if (!sink(static_cast<const DenseStep<N>&>(dense))) {
+    if (!sink(dense)) {
       res.outcome = Dopri5Outcome::kStoppedBySink;
       res.t = t;
       res.next_h = absh;

@@ -6,11 +6,11 @@
 // thread count changes only the wall time.
 #include <algorithm>
 #include <random>
-#include <thread>
 
 #include <fmt/format.h>
 
 #include "common/error.h"
+#include "common/parallel.h"
 #include "tune/optimizer.h"
 
 namespace armtune {
@@ -144,25 +144,9 @@ TuneResult Tune(const Objective& obj, const TuneOptions& o) {
                                                    : RunNlopt(box, algorithm, budget, seed, o.stop, &t.settings_);
     t.stop_reason_ = out.stop_reason;
   };
-  std::atomic<int> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mu;
-  auto worker = [&] {
-    for (int r; (r = next.fetch_add(1)) < plan.restarts;) {
-      try {
-        run_one(*trackers[r], starts[r], per_restart, o.seed + static_cast<std::uint64_t>(r), plan.algorithm);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(failure_mu);
-        if (!failure) failure = std::current_exception();
-      }
-    }
-  };
-  const int threads = std::max(1, std::min(o.threads, plan.restarts));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& th : pool) th.join();
-  if (failure) std::rethrow_exception(failure);
+  ParallelFor(plan.restarts, o.threads, [&](long r) {
+    run_one(*trackers[r], starts[r], per_restart, o.seed + static_cast<std::uint64_t>(r), plan.algorithm);
+  });
 
   // Best over restarts, ties to the lower restart index.
   int best = 0;
