@@ -22,34 +22,39 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(OpenSSL REQUIRED)
 
-# --- armtune_core: model, control, simulation, metrics, problem files, reports.
-# It links no optimizer library; optimizer adapters live in their own target.
+option(ARMTUNE_WITH_NLOPT "Build the NLopt adapter (the default tuning pipeline and the epsilon-constraint sweep)" ON)
+option(ARMTUNE_WITH_CERES "Build the Ceres adapter (--optimizer ceres)" ON)
+option(ARMTUNE_WITH_PAGMO "Build armtune pareto (pagmo2)" ON)
+
+# Layers, each a target named after its folder(s); a layer includes only the
+# ones before it (tests/layering_test.cc checks the #includes):
+#   armtune_core     common io model control cost sim   (no optimizer, no report)
+#   armtune_tune     tune      (+ NLopt and Ceres adapters when enabled)
+#   armtune_compare  compare
+#   armtune_pareto   pareto    (pagmo)
+#   armtune_problem  problem   the problem file: the one header with every section
+#   armtune_report   report    every file a command writes
+#   armtune          cli
 add_library(armtune_core STATIC
   src/common/batch_kernels.cc
+  src/io/angle_expr.cc
+  src/io/toml_archive.cc
+  src/io/atomic_file.cc
+  src/io/sha256.cc
   src/model/two_link_arm.cc
   src/control/controller.cc
   src/control/pid_controller.cc
   src/control/pid_smc_controller.cc
   src/control/factory.cc
+  src/cost/metrics.cc
+  src/cost/metric_key.cc
   src/sim/simulator.cc
   src/sim/trajectory_recorder.cc
-  src/sim/problem_run.cc
-  src/cost/metrics.cc
-  src/io/angle_expr.cc
-  src/io/problem_file.cc
-  src/io/gains_json.cc
-  src/io/atomic_file.cc
-  src/io/sha256.cc
-  src/report/simulate_report.cc
-  src/report/gnuplot.cc
-  src/tune/tuning_spec.cc
-  src/tune/gain_codec.cc
-  src/tune/objective.cc
-  src/compare/compare.cc
+  src/sim/run_case.cc
 )
 target_include_directories(armtune_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(armtune_core PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
-                                   PRIVATE tomlplusplus::tomlplusplus OpenSSL::Crypto)
+target_link_libraries(armtune_core PUBLIC Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus
+                                   PRIVATE OpenSSL::Crypto)
 target_compile_definitions(armtune_core PUBLIC ARMTUNE_VERSION="${PROJECT_VERSION}")
 armtune_set_warnings(armtune_core)
 # -fno-trapping-math lets GCC if-convert the comparisons in common/fast_math.h
@@ -60,20 +65,64 @@ if(ARMTUNE_NATIVE)
   target_compile_options(armtune_core PUBLIC -march=native)
 endif()
 
-# --- armtune_tune: one adapter per optimization library, on top of the core.
-find_package(NLopt REQUIRED)
-find_package(Ceres REQUIRED)
-find_package(Pagmo REQUIRED)
+# --- armtune_tune: tuning spec, decision vector, objective, tuner; one adapter
+# file per optimization library, each behind its option.
 add_library(armtune_tune STATIC
+  src/tune/tuning_spec.cc
+  src/tune/gain_codec.cc
+  src/tune/objective.cc
   src/tune/tuner.cc
-  src/tune/nlopt_tuner.cc
-  src/tune/ceres_tuner.cc
   src/tune/versions.cc
-  src/report/tune_report.cc
-  src/pareto/pareto.cc
+  src/tune/adapters_missing.cc
 )
-target_link_libraries(armtune_tune PUBLIC armtune_core PRIVATE NLopt::nlopt Ceres::ceres Pagmo::pagmo)
+target_link_libraries(armtune_tune PUBLIC armtune_core nlohmann_json::nlohmann_json)
+if(ARMTUNE_WITH_NLOPT)
+  find_package(NLopt REQUIRED)
+  target_sources(armtune_tune PRIVATE src/tune/nlopt_tuner.cc)
+  target_link_libraries(armtune_tune PRIVATE NLopt::nlopt)
+  target_compile_definitions(armtune_tune PUBLIC ARMTUNE_HAVE_NLOPT)
+endif()
+if(ARMTUNE_WITH_CERES)
+  find_package(Ceres REQUIRED)
+  target_sources(armtune_tune PRIVATE src/tune/ceres_tuner.cc)
+  target_link_libraries(armtune_tune PRIVATE Ceres::ceres)
+  target_compile_definitions(armtune_tune PUBLIC ARMTUNE_HAVE_CERES)
+endif()
 armtune_set_warnings(armtune_tune)
+
+add_library(armtune_compare STATIC src/compare/compare_spec.cc src/compare/compare.cc)
+target_link_libraries(armtune_compare PUBLIC armtune_core nlohmann_json::nlohmann_json)
+armtune_set_warnings(armtune_compare)
+
+# The [pareto] spec has no pagmo in it: problem files parse in every build.
+add_library(armtune_pareto_spec STATIC src/pareto/pareto_spec.cc)
+target_link_libraries(armtune_pareto_spec PUBLIC armtune_tune)
+armtune_set_warnings(armtune_pareto_spec)
+if(ARMTUNE_WITH_PAGMO)
+  find_package(Pagmo REQUIRED)
+  add_library(armtune_pareto STATIC src/pareto/pareto.cc)
+  target_link_libraries(armtune_pareto PUBLIC armtune_pareto_spec armtune_tune PRIVATE Pagmo::pagmo)
+  armtune_set_warnings(armtune_pareto)
+endif()
+
+add_library(armtune_problem STATIC src/problem/problem_file.cc)
+target_link_libraries(armtune_problem PUBLIC armtune_core armtune_tune armtune_compare armtune_pareto_spec)
+armtune_set_warnings(armtune_problem)
+
+add_library(armtune_report STATIC
+  src/report/report_folder.cc
+  src/report/gnuplot.cc
+  src/report/gains_json.cc
+  src/report/simulate_report.cc
+  src/report/tune_report.cc
+  src/report/compare_report.cc
+)
+target_link_libraries(armtune_report PUBLIC armtune_problem nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto)
+if(ARMTUNE_WITH_PAGMO)
+  target_sources(armtune_report PRIVATE src/report/pareto_report.cc)
+  target_link_libraries(armtune_report PUBLIC armtune_pareto)
+endif()
+armtune_set_warnings(armtune_report)
 
 # --- the command-line tool
 add_executable(armtune
@@ -83,10 +132,13 @@ add_executable(armtune
   src/cli/cmd_tune.cc
   src/cli/progress.cc
   src/cli/cmd_compare.cc
-  src/cli/cmd_pareto.cc
 )
-target_link_libraries(armtune PRIVATE armtune_tune CLI11::CLI11)
+target_link_libraries(armtune PRIVATE armtune_report CLI11::CLI11)
 target_compile_definitions(armtune PRIVATE ARMTUNE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+if(ARMTUNE_WITH_PAGMO)
+  target_sources(armtune PRIVATE src/cli/cmd_pareto.cc)
+  target_compile_definitions(armtune PRIVATE ARMTUNE_HAVE_PAGMO)
+endif()
 armtune_set_warnings(armtune)
 
 if(ARMTUNE_BUILD_TESTS)

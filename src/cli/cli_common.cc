@@ -1,6 +1,9 @@
 #include "cli/cli_common.h"
 
+#include <csignal>
 #include <fstream>
+#include <iostream>
+#include <unistd.h>
 #include <thread>
 #include <sstream>
 
@@ -42,6 +45,24 @@ int ResolveThreads(int flag, int from_file) {
   if (from_file > 0) return from_file;
   return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
+
+void PrintWarnings(const ReportFolder& out) {
+  for (const std::string& w : out.warnings()) std::cerr << "armtune: warning: " << w << "\n";
+}
+
+namespace {
+std::atomic<bool> g_stop{false};
+extern "C" void OnSigint(int) {
+  if (g_stop.exchange(true)) _exit(130);
+}
+}  // namespace
+
+const std::atomic<bool>* CatchInterrupt() {
+  std::signal(SIGINT, OnSigint);
+  return &g_stop;
+}
+
+bool Interrupted() { return g_stop.load(); }
 
 nlohmann::json ReadJsonFile(const std::string& path, std::string_view flag) {
   std::ifstream in(path, std::ios::binary);

@@ -2,6 +2,7 @@
 // FILE), the default output folder, reading JSON files given on the command line.
 #pragma once
 
+#include <atomic>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -9,7 +10,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "io/problem_file.h"
+#include "problem/problem_file.h"
+#include "report/report_folder.h"
 
 namespace armtune::cli {
 
@@ -33,5 +35,13 @@ int ResolveThreads(int flag, int from_file);
 
 // Parses a JSON file; throws InputError naming `flag` and the file.
 nlohmann::json ReadJsonFile(const std::string& path, std::string_view flag);
+
+// "armtune: warning: ..." on stderr for each warning of the folder (e.g. no gnuplot).
+void PrintWarnings(const ReportFolder& out);
+
+// Ctrl-C: the first SIGINT sets the returned flag, which long commands poll
+// to stop cleanly; a second one ends the process at once (exit 130).
+const std::atomic<bool>* CatchInterrupt();
+bool Interrupted();
 
 }  // namespace armtune::cli

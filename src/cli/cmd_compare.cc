@@ -7,10 +7,9 @@
 #include "cli/commands.h"
 #include "common/error.h"
 #include "compare/compare.h"
-#include "io/atomic_file.h"
-#include "io/gains_json.h"
 #include "io/sha256.h"
-#include "report/gnuplot.h"
+#include "report/compare_report.h"
+#include "report/gains_json.h"
 
 namespace armtune::cli {
 namespace {
@@ -41,25 +40,6 @@ GainSet FromReport(const ProblemSpec& spec, const std::string& path) {
           GainsFromJson(r["gains"]["tuned"], kind, "--tuned " + path + " (gains.tuned)")};
 }
 
-std::string MonteCarloScript(const CompareResult& r, const std::string& title) {
-  std::string s = "# Written by armtune; rerun with: gnuplot montecarlo.gp\n"
-                  "set terminal pngcairo size 1400,900 noenhanced font 'Sans,10'\nset output 'montecarlo.png.tmp'\n"
-                  "set datafile separator ','\nset style fill solid 0.35 border -1\nset style boxplot outliers pointtype 7\n"
-                  "set style data boxplot\nset boxwidth 0.5\nset grid ytics\nunset key\nset xtics rotate by -20\n";
-  s += "set xtics (";
-  for (size_t k = 0; k < r.rows.size(); ++k) s += fmt::format("{}\"{}\" {}", k ? ", " : "", r.rows[k].label, k + 1);
-  s += fmt::format(")\nset xrange [0.3:{}.7]\n", r.rows.size());
-  s += "set multiplot layout 2,2 title \"" + title + "\"\n";
-  const char* names[] = {"ise [rad^2 s]", "settling_time [s]", "peak_torque [N m]", "chattering_tv [N m]"};
-  for (int c = 0; c < 4; ++c) {
-    s += fmt::format("set title '{}'\nplot ", names[c]);
-    for (size_t k = 0; k < r.rows.size(); ++k)
-      s += fmt::format("{}'montecarlo.csv' using ({}):(column(1)=={} ? column({}) : 1/0) every ::1", k ? ", " : "", k + 1, k, c + 2);
-    s += "\n";
-  }
-  return s + "unset multiplot\nset output\n";
-}
-
 void Run(const CompareOptions& o) {
   const ProblemSpec spec = LoadProblem(o.problem);
   std::vector<GainSet> rows = PaperGainSets(spec);
@@ -78,51 +58,25 @@ void Run(const CompareOptions& o) {
     for (std::string item; std::getline(ss, item, ',');) scenarios.push_back(item);
   }
   const int threads = ResolveThreads(o.threads, spec.compare.threads);
+  ReportFolder out(o.out.empty() ? DefaultOutDir(spec, "compare") : std::filesystem::path(o.out));
   const auto t0 = std::chrono::steady_clock::now();
   std::cerr << fmt::format("armtune: compare {}: {} gain sets x {} scenarios on {} threads\n", spec.stem, rows.size(),
                            scenarios.size(), threads);
-  const CompareResult res = RunCompare(spec, rows, scenarios, threads, true);
+  const CompareResult res = RunCompare(spec.Case(), spec.compare, rows, scenarios, threads, true, CatchInterrupt());
+  if (res.interrupted) {
+    std::cerr << "armtune: compare interrupted: nothing written\n";
+    throw ExitFailure();
+  }
+  WriteCompareReport(out, spec, res);
+  out.Commit();
+  PrintWarnings(out);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-  const std::filesystem::path dir = o.out.empty() ? DefaultOutDir(spec, "compare") : std::filesystem::path(o.out);
-  const nlohmann::json j = CompareJson(spec, res);
-  std::vector<PlotSeries> series;
-  for (size_t k = 0; k < rows.size(); ++k) {
-    if (res.nominal_trajectories[k].rows().empty()) continue;
-    const std::string csv = fmt::format("trajectory-{}.csv", k + 1);
-    WriteFileAtomic(dir / csv, res.nominal_trajectories[k].ToCsv());
-    series.push_back({csv, rows[k].label});
-  }
-  std::vector<std::string> warnings;
-  std::string w;
-  if (!series.empty()) {
-    WriteFileAtomic(dir / "response.gp", ResponseFigureScript(series, "response.png", spec.name + ": nominal responses"));
-    if (!RunGnuplot(dir, "response.gp", "response.png", &w)) warnings.push_back(w);
-  }
-  for (const ScenarioResult& s : res.scenarios) {
-    if (!s.monte_carlo) continue;
-    std::string mc = "gain_set,ise,settling_time,peak_torque,chattering_tv\n";
-    for (size_t k = 0; k < s.samples.size(); ++k)
-      for (const RunOutcome& x : s.samples[k]) {
-        if (!x.ok) continue;
-        const auto st = x.metrics.settling_time;
-        mc += fmt::format("{},{:.10g},{},{:.10g},{:.10g}\n", k, x.metrics.ise, st ? fmt::format("{:.10g}", *st) : "NaN",
-                          x.metrics.peak_torque, x.metrics.chattering_tv);
-      }
-    WriteFileAtomic(dir / "montecarlo.csv", mc);
-    WriteFileAtomic(dir / "montecarlo.gp", MonteCarloScript(res, spec.name + ": " + s.description));
-    if (!RunGnuplot(dir, "montecarlo.gp", "montecarlo.png", &w)) warnings.push_back(w);
-  }
-  WriteFileAtomic(dir / "compare.csv", CompareCsv(res));
-  WriteFileAtomic(dir / "compare.md", CompareMarkdown(spec, res));
-  WriteFileAtomic(dir / "compare.json", j.dump(2) + "\n");
-  for (const auto& x : warnings) std::cerr << "armtune: warning: " << x << "\n";
   if (o.json) {
-    std::cout << j.dump() << "\n";
+    std::cout << CompareJson(spec, res).dump() << "\n";
   } else {
     std::cout << CompareMarkdown(spec, res);
   }
-  std::cerr << fmt::format("armtune: wrote {}/ in {:.1f} s\n", dir.string(), secs);
+  std::cerr << fmt::format("armtune: wrote {}/ in {:.1f} s\n", out.target().string(), secs);
 }
 
 }  // namespace

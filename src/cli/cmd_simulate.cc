@@ -6,8 +6,7 @@
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "common/error.h"
-#include "control/factory.h"
-#include "io/gains_json.h"
+#include "report/gains_json.h"
 #include "report/simulate_report.h"
 
 namespace armtune::cli {
@@ -22,13 +21,9 @@ struct SimulateOptions {
   bool json = false;
 };
 
-SimulateRun RunOne(const ProblemSpec& spec, const ArmParams& plant_params, const SimConfig& cfg,
-                   ControllerKind kind, const ControllerGains& gains, std::string label) {
-  const TwoLinkArm plant(plant_params);
-  const TwoLinkArm nominal(spec.NominalOrRobot());
-  const auto ctrl = MakeController(nominal, spec.qf, spec.limits, gains);
-  SimulateRun run{std::move(label), kind, gains, cfg, plant_params.model, {}, {}};
-  run.result = Simulate(plant, *ctrl, spec.q0, cfg, &run.trajectory);
+SimulateRun RunOne(const RunCase& c, ControllerKind kind, const ControllerGains& gains, std::string label) {
+  SimulateRun run{std::move(label), kind, gains, c.sim, c.plant.model, {}, {}};
+  run.result = SimulateCase(c, gains, &run.trajectory);
   return run;
 }
 
@@ -37,9 +32,10 @@ void Run(const SimulateOptions& o) {
   ControllerKind kind;
   ParseControllerKind(o.controller, &kind);
 
-  ArmParams plant = spec.robot;
+  RunCase run_case = spec.Case();  // the flags override the problem's plant model and settings
+  ArmParams& plant = run_case.plant;
+  SimConfig& cfg = run_case.sim;
   if (!o.model.empty()) ParseDynamicsModel(o.model, &plant.model);
-  SimConfig cfg = spec.sim;
   if (!o.mode.empty()) ParseSimMode(o.mode, &cfg.mode);
   if (o.rtol > 0) cfg.rtol = o.rtol;
   if (o.atol > 0) cfg.atol = o.atol;
@@ -56,23 +52,25 @@ void Run(const SimulateOptions& o) {
       gains = GainsFromJson(j, kind, "--gains " + o.gains_file);
     label = fmt::format("{} ({})", ToString(kind), std::filesystem::path(o.gains_file).filename().string());
   } else {
-    gains = spec.RequireGains(kind);
+    gains = spec.PaperGains(kind);
   }
 
   std::vector<SimulateRun> runs;
-  runs.push_back(RunOne(spec, plant, cfg, kind, gains, label));
+  runs.push_back(RunOne(run_case, kind, gains, label));
   // The figure overlays PID and PID-SMC, as the paper's do: the other
   // controller runs with the problem's reference gains when it has them.
   const ControllerKind other = kind == ControllerKind::kPid ? ControllerKind::kPidSmc : ControllerKind::kPid;
-  if ((other == ControllerKind::kPid && spec.pid) || (other == ControllerKind::kPidSmc && spec.pid_smc))
-    runs.push_back(RunOne(spec, plant, cfg, other, spec.RequireGains(other),
+  if (spec.HasGains(other))
+    runs.push_back(RunOne(run_case, other, spec.PaperGains(other),
                           fmt::format("{} (paper gains)", ToString(other))));
   if (runs.size() == 2 && kind == ControllerKind::kPidSmc) std::swap(runs[0], runs[1]);
 
   std::vector<const SimulateRun*> ptrs;
   for (const auto& r : runs) ptrs.push_back(&r);
-  const std::filesystem::path dir = o.out.empty() ? DefaultOutDir(spec, "simulate") : std::filesystem::path(o.out);
-  for (const std::string& w : WriteSimulateReport(dir, spec, ptrs)) std::cerr << "armtune: warning: " << w << "\n";
+  ReportFolder out(o.out.empty() ? DefaultOutDir(spec, "simulate") : std::filesystem::path(o.out));
+  WriteSimulateReport(out, spec, ptrs);
+  out.Commit();
+  PrintWarnings(out);
 
   const SimulateRun& main_run = runs[0].kind == kind ? runs[0] : runs[1];
   if (o.json) {
@@ -86,7 +84,7 @@ void Run(const SimulateOptions& o) {
     if (!r.result.status.ok())
       std::cerr << fmt::format("armtune: {} diverged at t = {:.4f} s: {}\n", r.label, r.result.status.t,
                                r.result.status.reason);
-  std::cerr << "armtune: wrote " << dir.string() << "/\n";
+  std::cerr << "armtune: wrote " << out.target().string() << "/\n";
 }
 
 }  // namespace

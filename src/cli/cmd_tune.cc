@@ -1,4 +1,3 @@
-#include <csignal>
 #include <iostream>
 #include <thread>
 
@@ -8,15 +7,12 @@
 #include "cli/commands.h"
 #include "cli/progress.h"
 #include "common/error.h"
-#include "io/gains_json.h"
+#include "report/gains_json.h"
 #include "report/tune_report.h"
 #include "tune/versions.h"
 
 namespace armtune::cli {
 namespace {
-
-std::atomic<bool> g_stop{false};
-extern "C" void OnSigint(int) { g_stop.store(true); }
 
 struct TuneCmdOptions {
   ProblemArgs problem;
@@ -31,7 +27,8 @@ struct TuneCmdOptions {
 
 // What relaxing each binding constraint by 10% buys: a COBYLA polish from the
 // tuned point under the looser limit.
-std::vector<Sensitivity> Sensitivities(const Objective& obj, const TuneResult& res, const TuneOptions& base) {
+std::vector<Sensitivity> Sensitivities(const RunCase& run, const Objective& obj, const TuneResult& res,
+                                       const TuneOptions& base) {
   std::vector<Sensitivity> out;
   const auto names = obj.ConstraintNames();
   for (size_t j = 0; j < obj.limits().size(); ++j) {
@@ -40,9 +37,9 @@ std::vector<Sensitivity> Sensitivities(const Objective& obj, const TuneResult& r
     s.binding = res.best.ok && res.best.g[j] >= -1e-3;
     s.relaxed_cost = res.best.feasible ? res.best.cost : std::nan("");
     if (s.binding && !(base.stop && base.stop->load())) {
-      ProblemSpec relaxed = obj.spec();
-      relaxed.tuning.constraints[j].value *= 1.1;
-      const Objective o2(relaxed, obj.kind());
+      TuningSpec relaxed = obj.tuning();
+      relaxed.constraints[j].value *= 1.1;
+      const Objective o2(run, obj.paper_gains(), relaxed);
       TuneOptions o = base;
       o.optimizer = "nlopt:LN_COBYLA";
       o.restarts = 1;
@@ -62,7 +59,11 @@ void Run(const TuneCmdOptions& c) {
   const ProblemSpec spec = LoadProblem(c.problem);
   ControllerKind kind;
   ParseControllerKind(c.controller, &kind);
-  const Objective obj(spec, kind);
+  const RunCase run = spec.Case();
+  const Objective obj(run, spec.PaperGains(kind), spec.tuning);
+  const std::filesystem::path dir = c.out.empty() ? DefaultOutDir(spec, "tune-" + std::string(ToString(kind)))
+                                                  : std::filesystem::path(c.out);
+  auto out = std::make_unique<ReportFolder>(dir);  // a bad --out fails now, not after the search
 
   TuneOptions o;
   o.optimizer = c.optimizer.empty() ? spec.tuning.optimizer : c.optimizer;
@@ -70,31 +71,33 @@ void Run(const TuneCmdOptions& c) {
   o.seed = c.seed >= 0 ? static_cast<std::uint64_t>(c.seed) : spec.tuning.seed;
   o.threads = ResolveThreads(c.threads, spec.tuning.threads);
   o.restarts = spec.tuning.restarts;
-  o.stop = &g_stop;
+  if (!IsKnownOptimizer(o.optimizer))
+    throw InputError(fmt::format("--optimizer {}: expected {}", o.optimizer, KnownOptimizersText()));
+  o.stop = CatchInterrupt();
   const long budget = PlannedBudget(o);
   TuneProgressPrinter progress(budget, fmt::format("tune {} {}", spec.stem, ToString(kind)));
   o.progress = &progress;
 
-  std::signal(SIGINT, OnSigint);
   const auto t0 = std::chrono::steady_clock::now();
   TuneResult res = Tune(obj, o);
-  std::vector<Sensitivity> sens = Sensitivities(obj, res, o);
+  std::vector<Sensitivity> sens = Sensitivities(run, obj, res, o);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   progress.Finish();
-  std::signal(SIGINT, SIG_DFL);
-  res.interrupted = res.interrupted || g_stop.load();
+  res.interrupted = res.interrupted || Interrupted();
 
   const nlohmann::json timing{{"wall_seconds", seconds}, {"threads", o.threads},
                               {"evaluations", res.evaluations},
                               {"evaluations_per_second", static_cast<double>(res.evaluations) / std::max(seconds, 1e-9)}};
-  const TuneReportInput in{&obj, &res, o.seed, sens, LibraryVersions()};
-  const std::filesystem::path dir = c.out.empty() ? DefaultOutDir(spec, "tune-" + std::string(ToString(kind)))
-                                                  : std::filesystem::path(c.out);
-  for (const std::string& w : WriteTuneReport(dir, in, timing)) std::cerr << "armtune: warning: " << w << "\n";
+  const TuneReportInput in{&spec, &obj, &res, o.seed, sens, LibraryVersions()};
+  // An interrupted run's best-so-far report goes beside a complete one, never over it.
+  if (res.interrupted) out = std::make_unique<ReportFolder>(dir.string() + ".interrupted");
+  WriteTuneReport(*out, in, timing);
+  out->Commit();
+  PrintWarnings(*out);
   if (c.json) {
     std::cout << TuneReportJson(in).dump() << "\n";
   } else {
-    const Metrics& a = obj.reference_metrics();
+    const Metrics& a = obj.paper_metrics();
     const Metrics& b = res.best.metrics;
     std::cout << fmt::format("{} ({}), {}: {} evaluations in {:.1f} s, {}\n", spec.name, spec.source, ToString(kind),
                              res.evaluations, seconds, res.found_feasible ? "feasible" : "NO FEASIBLE POINT");
@@ -111,7 +114,8 @@ void Run(const TuneCmdOptions& c) {
     }
     std::cout << "  tuned gains: " << GainsToJson(res.gains).dump() << "\n";
   }
-  std::cerr << "armtune: wrote " << dir.string() << "/" << (res.interrupted ? " (interrupted: best so far)" : "") << "\n";
+  std::cerr << "armtune: wrote " << out->target().string() << "/" << (res.interrupted ? " (interrupted: best so far)" : "")
+            << "\n";
   if (res.interrupted) throw ExitFailure();
 }
 

@@ -6,6 +6,7 @@
 
 #include "cli/commands.h"
 #include "common/error.h"
+#include "report/report_folder.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"armtune: measured, reproducible gain tuning for PID and PID-SMC control of a 2-DOF arm"};
@@ -15,7 +16,14 @@ int main(int argc, char** argv) {
   armtune::cli::SetupTune(app);
   armtune::cli::SetupVerify(app);
   armtune::cli::SetupCompare(app);
+#ifdef ARMTUNE_HAVE_PAGMO
   armtune::cli::SetupPareto(app);
+#else
+  if (argc > 1 && std::string_view(argv[1]) == "pareto") {
+    std::cerr << "armtune: pareto: this armtune was built without pagmo (rebuild with -DARMTUNE_WITH_PAGMO=ON)\n";
+    return 2;
+  }
+#endif
   bool known = false;
   for (const CLI::App* sub : app.get_subcommands({}))
     known = known || (argc > 1 && sub->get_name() == argv[1]);
@@ -34,6 +42,9 @@ int main(int argc, char** argv) {
   } catch (const armtune::InputError& e) {
     std::cerr << "armtune: error: " << e.what() << "\n";
     return 2;
+  } catch (const armtune::OutputError& e) {
+    std::cerr << "armtune: error: " << e.what() << "\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "armtune: internal error: " << e.what() << "\n";
     return 1;

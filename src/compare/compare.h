@@ -21,6 +21,7 @@
 // so the thread count does not change them.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -28,9 +29,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "compare/compare_spec.h"
 #include "control/gains.h"
 #include "cost/metrics.h"
-#include "io/problem_file.h"
+#include "sim/run_case.h"
 #include "sim/trajectory_recorder.h"
 
 namespace armtune {
@@ -71,19 +73,17 @@ struct CompareResult {
   std::vector<GainSet> rows;
   std::vector<ScenarioResult> scenarios;
   std::vector<TrajectoryRecorder> nominal_trajectories;  // one per row (if recorded)
+  bool interrupted = false;  // `stop` was set: the results are incomplete
 };
 
-// The paper's gains of every controller the problem defines.
-std::vector<GainSet> PaperGainSets(const ProblemSpec& spec);
-
-// Throws InputError for an unknown scenario name.
-CompareResult RunCompare(const ProblemSpec& spec, const std::vector<GainSet>& rows,
-                         const std::vector<std::string>& scenarios, int threads,
-                         bool record_nominal);
-
-nlohmann::json CompareJson(const ProblemSpec& spec, const CompareResult& r);
-std::string CompareMarkdown(const ProblemSpec& spec, const CompareResult& r);
-std::string CompareCsv(const CompareResult& r);
+// Runs every scenario of `scenarios` (names as in CompareSpec) on every row,
+// each scenario a variation of `base` with the settings of `spec`. The rows
+// whose source is "paper" set the default torque limit. Throws InputError
+// for an unknown scenario name. When *stop becomes true, the tasks not yet
+// started are skipped and the result is marked interrupted.
+CompareResult RunCompare(const RunCase& base, const CompareSpec& spec, const std::vector<GainSet>& rows,
+                         const std::vector<std::string>& scenarios, int threads, bool record_nominal,
+                         const std::atomic<bool>* stop = nullptr);
 
 // Linear-interpolation percentile of v (0 <= p <= 100); v is sorted in place.
 double Percentile(std::vector<double>& v, double p);

@@ -7,29 +7,48 @@
 #include <string>
 #include <vector>
 
+#include "common/name_value.h"
 #include "common/vec.h"
 
 namespace armtune {
 
+// Every scenario name, in the order compare runs them by default.
+const std::vector<std::string>& CompareScenarioNames();
+
 struct CompareSpec {
-  std::vector<std::string> scenarios{"nominal", "sampled", "paper-printed", "torque-limit", "mismatch", "noise"};
-  std::vector<double> sample_rates_hz{1000.0, 200.0};
+  std::vector<std::string> scenarios = CompareScenarioNames();
+  std::vector<double> sample_rates_hz{1000.0, 200.0};  // [Hz], > 0
   std::optional<Vec2> torque_limit;  // [N m]; unset = torque_limit_ratio x the paper gains' smallest peak
-  double torque_limit_ratio = 0.8;
-  int draws = 200;
+  double torque_limit_ratio = 0.8;   // > 0
+  int draws = 200;                   // Monte Carlo draws, >= 1
   double mass_tolerance = 0.2;       // relative, in [0, 1)
   double length_tolerance = 0.2;     // relative, in [0, 1)
-  std::optional<double> payload_max; // [kg]; unset = 0.2 m2
-  std::uint64_t seed = 1;
-  double noise_q = 1e-3;             // [rad]
-  double noise_dq = 1e-2;            // [rad/s]
-  double noise_rate_hz = 1000.0;
+  std::optional<double> payload_max_kg;  // [kg], >= 0; unset = 0.2 m2
+  std::uint64_t seed = 1;            // Monte Carlo and noise seed
+  double noise_q_rad = 1e-3;         // measurement noise standard deviation on q [rad]
+  double noise_dq_rad_s = 1e-2;      // on dq [rad/s]
+  double noise_rate_hz = 1000.0;     // sample rate of the noise scenario [Hz]
   int threads = 0;                   // 0 = all cores
-};
 
-inline const std::vector<std::string>& CompareScenarioNames() {
-  static const std::vector<std::string> names{"nominal", "sampled", "paper-printed", "torque-limit", "mismatch", "noise"};
-  return names;
-}
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Field("scenarios", &scenarios));
+    a->Visit(Field("sample_rates_hz", &sample_rates_hz));
+    a->Visit(Field("torque_limit", &torque_limit));
+    a->Visit(Field("torque_limit_ratio", &torque_limit_ratio));
+    a->Visit(Field("draws", &draws));
+    a->Visit(Field("mass_tolerance", &mass_tolerance));
+    a->Visit(Field("length_tolerance", &length_tolerance));
+    a->Visit(Field("payload_max", &payload_max_kg));
+    a->Visit(Field("seed", &seed));
+    a->Visit(Field("noise_q", &noise_q_rad));
+    a->Visit(Field("noise_dq", &noise_dq_rad_s));
+    a->Visit(Field("noise_rate_hz", &noise_rate_hz));
+    a->Visit(Field("threads", &threads));
+  }
+  bool operator==(const CompareSpec&) const = default;
+  // "" or a sentence that begins with the offending key.
+  std::string Validate() const;
+};
 
 }  // namespace armtune

@@ -20,6 +20,11 @@ bool ParseControllerKind(std::string_view text, ControllerKind* out) {
   return false;
 }
 
+std::span<const EnumName<ControllerKind>> EnumNames(ControllerKind) {
+  static constexpr EnumName<ControllerKind> kNames[] = {{ControllerKind::kPid, "pid"}, {ControllerKind::kPidSmc, "pid-smc"}};
+  return kNames;
+}
+
 namespace {
 std::string CheckNonNegative(const char* name, const Vec2& v) {
   for (int i = 0; i < 2; ++i)

@@ -13,7 +13,7 @@
 
 #include "common/vec.h"
 #include "control/gains.h"
-#include "control/point_batch.h"
+#include "common/point_batch.h"
 #include "model/two_link_arm.h"
 
 namespace armtune {

@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "common/vec.h"
-#include "control/point_batch.h"
+#include "common/point_batch.h"
 
 namespace armtune {
 

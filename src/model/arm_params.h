@@ -5,9 +5,11 @@
 // straight up and gravity pulls it away from there.
 #pragma once
 
+#include <span>
 #include <string>
 #include <string_view>
 
+#include "common/name_value.h"
 #include "common/vec.h"
 
 namespace armtune {
@@ -22,12 +24,23 @@ enum class DynamicsModel { kLagrange, kPaperPrinted };
 std::string_view ToString(DynamicsModel model);
 // Parses "lagrange" or "paper-printed"; returns false for anything else.
 bool ParseDynamicsModel(std::string_view text, DynamicsModel* out);
+std::span<const EnumName<DynamicsModel>> EnumNames(DynamicsModel);
 
 struct ArmParams {
   Vec2 m{1.0, 1.0};   // point masses [kg], > 0
   Vec2 l{1.0, 1.0};   // link lengths [m], > 0
   double g = 9.81;    // gravitational acceleration [m/s^2], >= 0
   DynamicsModel model = DynamicsModel::kLagrange;
+
+  // [robot] keys: m, l (required), g, model.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Field("m", &m).Required());
+    a->Visit(Field("l", &l).Required());
+    a->Visit(Field("g", &g));
+    a->Visit(Field("model", &model));
+  }
+  bool operator==(const ArmParams&) const = default;
 
   // Empty if the parameters are physically valid, otherwise a sentence naming
   // the field, its value and the rule it breaks.

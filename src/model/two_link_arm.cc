@@ -19,6 +19,12 @@ bool ParseDynamicsModel(std::string_view text, DynamicsModel* out) {
   return false;
 }
 
+std::span<const EnumName<DynamicsModel>> EnumNames(DynamicsModel) {
+  static constexpr EnumName<DynamicsModel> kNames[] = {{DynamicsModel::kLagrange, "lagrange"},
+                                                       {DynamicsModel::kPaperPrinted, "paper-printed"}};
+  return kNames;
+}
+
 std::string ArmParams::Validate() const {
   for (int i = 0; i < 2; ++i) {
     if (!std::isfinite(m[i]) || m[i] <= 0)

@@ -19,8 +19,6 @@
 
 #include "common/error.h"
 #include "common/parallel.h"
-#include "io/gains_json.h"
-#include "io/sha256.h"
 #include "tune/optimizer.h"
 
 namespace armtune {
@@ -168,159 +166,169 @@ double Hypervolume(const std::vector<std::vector<double>>& points, const std::ve
   return pagmo::hypervolume(inside).compute(ref);
 }
 
-ParetoResult RunPareto(const ProblemSpec& spec_in, ControllerKind kind, const ParetoOptions& o) {
-  const ParetoSpec& ps = spec_in.pareto;
-  if (ps.objectives.size() < 2 || ps.objectives.size() > 4) throw InputError("--objectives: give 2 to 4 metrics");
-  // The objective carries the [pareto] constraints (the objectives themselves stay free).
-  ProblemSpec spec = spec_in;
-  spec.tuning.cost = {{ps.objectives[0], 1.0}};
-  spec.tuning.constraints = ps.constraints;
-  auto obj = std::make_shared<const Objective>(spec, kind);
+namespace {
 
+// The state one run carries from phase to phase.
+struct Run {
+  const ParetoSpec& ps;
+  const ParetoOptions& o;
+  std::shared_ptr<const Objective> obj;  // objective 1 as cost, the [pareto] constraints
   ParetoResult res;
-  res.objectives = ps.objectives;
-  for (MetricKey k : ps.objectives) res.paper.push_back(MetricValue(obj->reference_metrics(), k));
-  for (double v : res.paper) res.ref_point.push_back(ps.ref_factor * v);
-  std::atomic<long> evals{0};
+  bool Stopped() const { return o.stop && o.stop->load(); }
+};
 
-  if (o.algorithm != "eps-constraint") {
-    if (o.algorithm == "nsga2" && (o.pop < 8 || o.pop % 4 != 0))
-      throw InputError(fmt::format("--pop {}: NSGA-II needs a population that is a multiple of 4 and at least 8", o.pop));
-    auto counter = std::make_shared<std::atomic<long>>(0);
-    pagmo::problem prob{ArmUdp{obj, ps.objectives, res.paper, counter}};
-    const unsigned seed = static_cast<unsigned>(o.seed);
-    pagmo::population pop(prob, pagmo::bfe{PoolBfe{o.threads}}, static_cast<pagmo::population::size_type>(o.pop - 1), seed);
-    pop.push_back(obj->start());  // the paper's gains join the initial population
-    pagmo::algorithm algo;
-    if (o.algorithm == "nsga2") {
-      pagmo::nsga2 a(1u, 0.95, 10., 0.01, 50., seed);
-      a.set_bfe(pagmo::bfe{PoolBfe{o.threads}});
-      algo = pagmo::algorithm{a};
-    } else if (o.algorithm == "nspso") {
-      pagmo::nspso a(1u, 0.6, 2.0, 2.0, 1.0, 0.5, 60u, "crowding distance", false, seed);
-      a.set_bfe(pagmo::bfe{PoolBfe{o.threads}});
-      algo = pagmo::algorithm{a};
-    } else if (o.algorithm == "moead") {
-      algo = pagmo::algorithm{pagmo::moead(1u, "grid", "tchebycheff", std::min<pagmo::population::size_type>(20u, static_cast<pagmo::population::size_type>(o.pop - 1)),
-                                           1.0, 0.5, 20., 0.9, 2u, true, seed)};
-    } else {
-      throw InputError(fmt::format("--algorithm {}: expected nsga2, moead, nspso or eps-constraint", o.algorithm));
-    }
-    // An external archive keeps every non-dominated point seen: NSGA-II's
-    // crowding truncation drops front points once the front fills the
-    // population, the archive never does (its hypervolume is monotone).
-    std::vector<FrontPoint> archive;
-    for (int g = 0; g < o.gens; ++g) {
-      pop = algo.evolve(pop);
-      std::vector<FrontPoint> pts = archive;
-      const auto xs = pop.get_x();
-      const auto fs = pop.get_f();
-      for (size_t i = 0; i < fs.size(); ++i) {
-        FrontPoint p;
-        p.x = xs[i];
-        p.f = fs[i];
-        p.feasible = fs[i][0] < kFailFactor * res.paper[0];
-        pts.push_back(p);
-      }
-      archive = NonDominated(pts);
-      res.hv_history.push_back(Hypervolume(Objectives(archive), res.ref_point));
-      res.front_size_history.push_back(archive.size());
-      if (o.on_generation) o.on_generation(g + 1, res.hv_history.back(), archive.size());
-    }
-    res.evaluations = counter->load();
-    // Final population with full metrics (re-evaluated: the fitness keeps only objectives).
+pagmo::algorithm MakeAlgorithm(const ParetoOptions& o) {
+  const unsigned seed = static_cast<unsigned>(o.seed);
+  if (o.algorithm == "nsga2") {
+    pagmo::nsga2 a(1u, 0.95, 10., 0.01, 50., seed);
+    a.set_bfe(pagmo::bfe{PoolBfe{o.threads}});
+    return pagmo::algorithm{a};
+  }
+  if (o.algorithm == "nspso") {
+    pagmo::nspso a(1u, 0.6, 2.0, 2.0, 1.0, 0.5, 60u, "crowding distance", false, seed);
+    a.set_bfe(pagmo::bfe{PoolBfe{o.threads}});
+    return pagmo::algorithm{a};
+  }
+  if (o.algorithm == "moead")
+    return pagmo::algorithm{pagmo::moead(1u, "grid", "tchebycheff",
+                                         std::min<pagmo::population::size_type>(20u, static_cast<pagmo::population::size_type>(o.pop - 1)),
+                                         1.0, 0.5, 20., 0.9, 2u, true, seed)};
+  throw InputError(fmt::format("--algorithm {}: expected nsga2, moead, nspso or eps-constraint", o.algorithm));
+}
+
+// Phase 1: evolution, with an external archive of every non-dominated point.
+void Evolve(Run& run) {
+  const ParetoOptions& o = run.o;
+  ParetoResult& res = run.res;
+  const Objective& obj = *run.obj;
+  if (o.algorithm == "nsga2" && (o.pop < 8 || o.pop % 4 != 0))
+    throw InputError(fmt::format("--pop {}: NSGA-II needs a population that is a multiple of 4 and at least 8", o.pop));
+  pagmo::algorithm algo = MakeAlgorithm(o);
+  auto counter = std::make_shared<std::atomic<long>>(0);
+  pagmo::problem prob{ArmUdp{run.obj, run.ps.objectives, res.paper, counter}};
+  pagmo::population pop(prob, pagmo::bfe{PoolBfe{o.threads}}, static_cast<pagmo::population::size_type>(o.pop - 1),
+                        static_cast<unsigned>(o.seed));
+  pop.push_back(obj.start());  // the paper's gains join the initial population
+  // NSGA-II's crowding truncation drops front points once the front fills
+  // the population; the archive never does (its hypervolume is monotone).
+  std::vector<FrontPoint> archive;
+  for (int g = 0; g < o.gens && !run.Stopped(); ++g) {
+    pop = algo.evolve(pop);
+    std::vector<FrontPoint> pts = archive;
     const auto xs = pop.get_x();
-    res.population.resize(xs.size());
-    ParallelFor(static_cast<long>(xs.size()), o.threads, [&](long i) {
-      res.population[static_cast<size_t>(i)] = MakePoint(*obj, xs[static_cast<size_t>(i)], ps.objectives, res.paper);
-    });
-    std::vector<pagmo::vector_double> fs;
-    for (const auto& p : res.population) fs.push_back(p.f);
-    const auto ranks = std::get<3>(pagmo::fast_non_dominated_sorting(fs));
-    for (size_t i = 0; i < res.population.size(); ++i) res.population[i].rank = static_cast<int>(ranks[i]);
-    std::stable_sort(res.population.begin(), res.population.end(), [](const FrontPoint& a, const FrontPoint& b) {
-      return a.rank != b.rank ? a.rank < b.rank : a.f < b.f;
-    });
-    // The front is the archive, re-evaluated for its full metrics.
-    res.front.resize(archive.size());
-    ParallelFor(static_cast<long>(archive.size()), o.threads, [&](long i) {
-      res.front[static_cast<size_t>(i)] = MakePoint(*obj, archive[static_cast<size_t>(i)].x, ps.objectives, res.paper);
-    });
-    res.front = NonDominated(res.front);
-    res.hypervolume = Hypervolume(Objectives(res.front), res.ref_point);
-    res.settings = {{"algorithm", o.algorithm}, {"library", "pagmo " PAGMO_VERSION}, {"pop", o.pop}, {"gens", o.gens},
-                    {"seed", o.seed}, {"initial_population", "seeded uniform in the bounds, plus the paper's gains"},
-                    {"front", "external archive of every non-dominated point evaluated"}};
-    if (o.algorithm == "nsga2") res.settings["parameters"] = {{"cr", 0.95}, {"eta_c", 10.0}, {"m", 0.01}, {"eta_m", 50.0}};
+    const auto fs = pop.get_f();
+    for (size_t i = 0; i < fs.size(); ++i) {
+      FrontPoint p;
+      p.x = xs[i];
+      p.f = fs[i];
+      p.feasible = fs[i][0] < kFailFactor * res.paper[0];
+      pts.push_back(p);
+    }
+    archive = NonDominated(pts);
+    res.hv_history.push_back(Hypervolume(Objectives(archive), res.ref_point));
+    res.front_size_history.push_back(archive.size());
+    if (o.on_generation) o.on_generation(g + 1, res.hv_history.back(), archive.size());
   }
+  res.evaluations = counter->load();
+  // Final population with full metrics (re-evaluated: the fitness keeps only objectives).
+  const auto xs = pop.get_x();
+  res.population.resize(xs.size());
+  ParallelFor(static_cast<long>(xs.size()), o.threads, [&](long i) {
+    res.population[static_cast<size_t>(i)] = MakePoint(obj, xs[static_cast<size_t>(i)], run.ps.objectives, res.paper);
+  });
+  std::vector<pagmo::vector_double> fs;
+  for (const auto& p : res.population) fs.push_back(p.f);
+  const auto ranks = std::get<3>(pagmo::fast_non_dominated_sorting(fs));
+  for (size_t i = 0; i < res.population.size(); ++i) res.population[i].rank = static_cast<int>(ranks[i]);
+  std::stable_sort(res.population.begin(), res.population.end(), [](const FrontPoint& a, const FrontPoint& b) {
+    return a.rank != b.rank ? a.rank < b.rank : a.f < b.f;
+  });
+  // The front is the archive, re-evaluated for its full metrics.
+  res.front.resize(archive.size());
+  ParallelFor(static_cast<long>(archive.size()), o.threads, [&](long i) {
+    res.front[static_cast<size_t>(i)] = MakePoint(obj, archive[static_cast<size_t>(i)].x, run.ps.objectives, res.paper);
+  });
+  res.front = NonDominated(res.front);
+  res.hypervolume = Hypervolume(Objectives(res.front), res.ref_point);
+  res.settings = {{"algorithm", o.algorithm}, {"library", "pagmo " PAGMO_VERSION}, {"pop", o.pop}, {"gens", o.gens},
+                  {"seed", o.seed}, {"initial_population", "seeded uniform in the bounds, plus the paper's gains"},
+                  {"front", "external archive of every non-dominated point evaluated"}};
+  if (o.algorithm == "nsga2") res.settings["parameters"] = {{"cr", 0.95}, {"eta_c", 10.0}, {"m", 0.01}, {"eta_m", 50.0}};
+}
 
-  // Epsilon-constraint: minimize objective 1 subject to objective 2 <= eps
-  // (and the [pareto] constraints), eps spread over the range of the front.
-  const bool eps_main = o.algorithm == "eps-constraint";
-  if (ps.objectives.size() == 2 && (eps_main || o.cross_check)) {
-    double lo, hi;
-    if (!res.front.empty()) {
-      lo = res.front.front().f[1];
-      hi = res.front.back().f[1];
-      for (const auto& p : res.front) lo = std::min(lo, p.f[1]), hi = std::max(hi, p.f[1]);
-    } else {
-      lo = 0.5 * res.paper[1];
-      hi = 1.5 * res.paper[1];
-    }
-    hi = std::min(hi, res.ref_point[1]);
-    std::vector<FrontPoint> eps_pts(static_cast<size_t>(ps.eps_points));
-    std::vector<long> used(eps_pts.size());
-    // Bounds spaced evenly over the front's range of objective 2, solved by
-    // continuation from the tightest bound up: each
-    // point starts from the previous point's solution (restart 0) and from
-    // seeded random points (restarts 1..2, on threads). Independent of the
-    // evolutionary front except for the range of bounds it sweeps.
-    std::vector<double> warm = obj->start();
-    for (int k = 0; k < ps.eps_points; ++k) {
-      const double eps = lo + (hi - lo) * static_cast<double>(k) / static_cast<double>(ps.eps_points - 1);
-      ProblemSpec s2 = spec;
-      s2.tuning.cost = {{ps.objectives[0], 1.0}};
-      s2.tuning.constraints = ps.constraints;
-      s2.tuning.constraints.push_back({ps.objectives[1], eps, false});
-      const Objective o2(s2, kind);
-      TuneOptions to;
-      to.optimizer = "default";
-      to.max_evals = ps.eps_evals;
-      to.restarts = 3;
-      to.threads = o.threads;
-      to.seed = o.seed + static_cast<std::uint64_t>(k);
-      to.start = warm;
-      const TuneResult tr = Tune(o2, to);
-      FrontPoint& p = eps_pts[static_cast<size_t>(k)];
-      p = MakePoint(*obj, tr.x, ps.objectives, res.paper);
-      p.feasible = tr.found_feasible && p.feasible;
-      if (p.feasible) warm = tr.x;
-      used[static_cast<size_t>(k)] = tr.evaluations;
-    }
-    for (long u : used) res.evaluations += u;
-    res.eps_front = NonDominated(eps_pts);
-    res.eps_hypervolume = Hypervolume(Objectives(res.eps_front), res.ref_point);
-    if (eps_main) {
-      res.front = res.eps_front;
-      res.population = eps_pts;
-      res.hypervolume = res.eps_hypervolume;
-      res.settings = {{"algorithm", "eps-constraint"}, {"points", ps.eps_points}, {"evaluations_per_point", ps.eps_evals},
-                      {"solver", "armtune default pipeline (COBYLA restarts + AUGLAG polish), continuation from the tightest bound"}};
-    }
-    std::vector<FrontPoint> all = res.front;
-    all.insert(all.end(), res.eps_front.begin(), res.eps_front.end());
-    res.union_hypervolume = Hypervolume(Objectives(NonDominated(all)), res.ref_point);
+// Phase 2: minimize objective 1 subject to objective 2 <= eps (and the
+// [pareto] constraints), eps spaced evenly over the front's range of
+// objective 2, solved by continuation from the tightest bound up: each point
+// starts from the previous point's solution (restart 0) and from seeded
+// random points (restarts 1..2, on threads). Independent of the evolutionary
+// front except for the range of bounds it sweeps.
+void EpsilonSweep(Run& run, const RunCase& rc, const ControllerGains& paper, const TuningSpec& tuning) {
+  const ParetoSpec& ps = run.ps;
+  const ParetoOptions& o = run.o;
+  ParetoResult& res = run.res;
+  double lo, hi;
+  if (!res.front.empty()) {
+    lo = res.front.front().f[1];
+    hi = res.front.back().f[1];
+    for (const auto& p : res.front) lo = std::min(lo, p.f[1]), hi = std::max(hi, p.f[1]);
+  } else {
+    lo = 0.5 * res.paper[1];
+    hi = 1.5 * res.paper[1];
   }
+  hi = std::min(hi, res.ref_point[1]);
+  std::vector<FrontPoint> eps_pts;
+  long used = 0;
+  std::vector<double> warm = run.obj->start();
+  for (int k = 0; k < ps.eps_points && !run.Stopped(); ++k) {
+    const double eps = lo + (hi - lo) * static_cast<double>(k) / static_cast<double>(ps.eps_points - 1);
+    TuningSpec t2 = tuning;
+    t2.cost = {{ps.objectives[0], 1.0}};
+    t2.constraints = ps.constraints;
+    t2.constraints.push_back({ps.objectives[1], eps, false});
+    const Objective o2(rc, paper, t2);
+    TuneOptions to;
+    to.optimizer = "default";
+    to.max_evals = ps.eps_evals;
+    to.restarts = 3;
+    to.threads = o.threads;
+    to.seed = o.seed + static_cast<std::uint64_t>(k);
+    to.start = warm;
+    to.stop = o.stop;
+    const TuneResult tr = Tune(o2, to);
+    FrontPoint p = MakePoint(*run.obj, tr.x, ps.objectives, res.paper);
+    p.feasible = tr.found_feasible && p.feasible;
+    if (p.feasible) warm = tr.x;
+    eps_pts.push_back(p);
+    used += tr.evaluations;
+    if (o.on_eps_point) o.on_eps_point(k + 1, ps.eps_points);
+  }
+  res.evaluations += used;
+  res.eps_front = NonDominated(eps_pts);
+  res.eps_hypervolume = Hypervolume(Objectives(res.eps_front), res.ref_point);
+  if (o.algorithm == "eps-constraint") {
+    res.front = res.eps_front;
+    res.population = eps_pts;
+    res.hypervolume = res.eps_hypervolume;
+    res.settings = {{"algorithm", "eps-constraint"}, {"points", ps.eps_points}, {"evaluations_per_point", ps.eps_evals},
+                    {"solver", "armtune default pipeline (COBYLA restarts + AUGLAG polish), continuation from the tightest bound"}};
+  }
+  std::vector<FrontPoint> all = res.front;
+  all.insert(all.end(), res.eps_front.begin(), res.eps_front.end());
+  res.union_hypervolume = Hypervolume(Objectives(NonDominated(all)), res.ref_point);
+}
 
+// Phase 3: knee, lowest first objective under limits, dominance of the paper's gains.
+void DecisionSupport(Run& run) {
+  ParetoResult& res = run.res;
   res.knee = Knee(res.front, res.ref_point);
   double best = std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < res.front.size(); ++k) {
     bool ok = true;
-    for (const MetricLimit& l : ps.best_under) {
-      const double limit = l.relative ? l.value * MetricValue(obj->reference_metrics(), l.metric) : l.value;
+    for (const MetricLimit& l : run.ps.best_under) {
+      const double limit = l.relative ? l.value * MetricValue(run.obj->paper_metrics(), l.metric) : l.value;
       ok = ok && MetricValue(res.front[k].metrics, l.metric) <= limit;
     }
-    if (ok && !ps.best_under.empty() && res.front[k].f[0] < best) best = res.front[k].f[0], res.best_under = static_cast<int>(k);
+    if (ok && !run.ps.best_under.empty() && res.front[k].f[0] < best) best = res.front[k].f[0], res.best_under = static_cast<int>(k);
   }
   double balance = -std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < res.front.size(); ++k) {
@@ -329,51 +337,30 @@ ParetoResult RunPareto(const ProblemSpec& spec_in, ControllerKind kind, const Pa
     for (size_t i = 0; i < res.paper.size(); ++i) worst = std::min(worst, (res.paper[i] - res.front[k].f[i]) / res.paper[i]);
     if (worst > balance) balance = worst, res.dominates_paper = static_cast<int>(k);
   }
-  return res;
 }
 
-nlohmann::json ParetoJson(const ProblemSpec& spec, ControllerKind kind, const ParetoResult& r) {
-  auto point = [&](const FrontPoint& p) {
-    nlohmann::json f;
-    for (size_t i = 0; i < r.objectives.size(); ++i) f[std::string(ToString(r.objectives[i]))] = p.f[i];
-    return nlohmann::json{{"gains", GainsToJson(p.gains)}, {"objectives", f}, {"metrics", MetricsToJson(p.metrics)},
-                          {"rank", p.rank}, {"feasible", p.feasible}};
-  };
-  nlohmann::json j;
-  j["command"] = "pareto";
-  j["problem"] = {{"source", spec.source}, {"name", spec.name}, {"sha256", Sha256Hex(spec.text)}};
-  j["controller"] = std::string(ToString(kind));
-  std::vector<std::string> names;
-  for (MetricKey k : r.objectives) names.emplace_back(ToString(k));
-  j["objectives"] = names;
-  j["settings"] = r.settings;
-  j["paper"] = nlohmann::json::object();
-  for (size_t i = 0; i < names.size(); ++i) j["paper"][names[i]] = r.paper[i];
-  j["reference_point"] = r.ref_point;
-  j["reference_point_rule"] = fmt::format("{:g} x the paper gains' objectives", spec.pareto.ref_factor);
-  j["hypervolume"] = r.hypervolume;
-  j["hypervolume_history"] = r.hv_history;
-  j["front_size_history"] = r.front_size_history;
-  j["evaluations"] = r.evaluations;
-  j["front"] = nlohmann::json::array();
-  for (const auto& p : r.front) j["front"].push_back(point(p));
-  if (!r.eps_front.empty()) {
-    j["eps_constraint"] = {{"hypervolume", r.eps_hypervolume}, {"union_hypervolume", r.union_hypervolume},
-                           {"front", nlohmann::json::array()}};
-    for (const auto& p : r.eps_front) j["eps_constraint"]["front"].push_back(point(p));
-  }
-  j["knee"] = r.knee >= 0 ? nlohmann::json(r.knee) : nlohmann::json(nullptr);
-  j["best_under"] = r.best_under >= 0 ? nlohmann::json(r.best_under) : nlohmann::json(nullptr);
-  nlohmann::json dom{{"dominated", r.dominates_paper >= 0}};
-  if (r.dominates_paper >= 0) {
-    dom["by_front_point"] = r.dominates_paper;
-    for (size_t i = 0; i < names.size(); ++i) {
-      const double v = r.front[static_cast<size_t>(r.dominates_paper)].f[i];
-      dom["improvement"][names[i]] = {{"abs", r.paper[i] - v}, {"pct", 100.0 * (r.paper[i] - v) / r.paper[i]}};
-    }
-  }
-  j["paper_dominated"] = dom;
-  return j;
+}  // namespace
+
+ParetoResult RunPareto(const RunCase& rc, const ControllerGains& paper, const TuningSpec& tuning, const ParetoSpec& ps,
+                       const ParetoOptions& o) {
+  if (ps.objectives.size() < 2 || ps.objectives.size() > 4) throw InputError("--objectives: give 2 to 4 metrics");
+  if (o.algorithm == "eps-constraint" && ps.objectives.size() != 2)
+    throw InputError(fmt::format("--algorithm eps-constraint: needs exactly 2 objectives, got {}", ps.objectives.size()));
+  // The objective carries the [pareto] constraints (the objectives themselves stay free).
+  TuningSpec t = tuning;
+  t.cost = {{ps.objectives[0], 1.0}};
+  t.constraints = ps.constraints;
+  Run run{ps, o, std::make_shared<const Objective>(rc, paper, t), {}};
+  ParetoResult& res = run.res;
+  res.objectives = ps.objectives;
+  for (MetricKey k : ps.objectives) res.paper.push_back(MetricValue(run.obj->paper_metrics(), k));
+  for (double v : res.paper) res.ref_point.push_back(ps.ref_factor * v);
+  if (o.algorithm != "eps-constraint") Evolve(run);
+  if (ps.objectives.size() == 2 && (o.algorithm == "eps-constraint" || o.cross_check) && !run.Stopped())
+    EpsilonSweep(run, rc, paper, tuning);
+  DecisionSupport(run);
+  res.interrupted = run.Stopped();
+  return std::move(res);
 }
 
 }  // namespace armtune

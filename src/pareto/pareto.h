@@ -15,14 +15,17 @@
 // closest to the ideal point in that space.
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
-#include "io/problem_file.h"
+#include "pareto/pareto_spec.h"
+#include "sim/run_case.h"
 #include "tune/objective.h"
+#include "tune/tuning_spec.h"
 
 namespace armtune {
 
@@ -41,8 +44,13 @@ struct ParetoOptions {
   std::uint64_t seed = 1;
   int threads = 1;
   bool cross_check = true;
-  // Called after each generation with (generation, hypervolume, front size).
+  // Called after each generation with (generation, hypervolume, front size),
+  // and after each epsilon-constraint point with (point, points).
   std::function<void(int, double, size_t)> on_generation;
+  std::function<void(int, int)> on_eps_point;
+  // When it becomes true, the run stops at the next generation or epsilon
+  // point and RunPareto returns what it has, marked interrupted.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 struct ParetoResult {
@@ -60,15 +68,17 @@ struct ParetoResult {
   int best_under = -1;                // index into front, -1 if none meets the limits
   int dominates_paper = -1;           // index into front of the most balanced dominating point
   long evaluations = 0;
+  bool interrupted = false;
   nlohmann::json settings;
 };
 
-// `spec` gives the [pareto] section; throws InputError on bad settings.
-ParetoResult RunPareto(const ProblemSpec& spec, ControllerKind kind, const ParetoOptions& options);
+// The front of `spec`'s objectives for gains around `paper` on `run`, with
+// `tuning`'s bounds and scaling (its cost and constraints are replaced by the
+// objectives and [pareto] constraints). Throws InputError on bad settings.
+ParetoResult RunPareto(const RunCase& run, const ControllerGains& paper, const TuningSpec& tuning,
+                       const ParetoSpec& spec, const ParetoOptions& options);
 
 // Hypervolume of the points that lie inside the reference box.
 double Hypervolume(const std::vector<std::vector<double>>& points, const std::vector<double>& ref);
-
-nlohmann::json ParetoJson(const ProblemSpec& spec, ControllerKind kind, const ParetoResult& r);
 
 }  // namespace armtune

@@ -5,12 +5,14 @@
 #include <string>
 #include <vector>
 
+#include "common/name_value.h"
+#include "cost/metric_key.h"
 #include "tune/tuning_spec.h"
 
 namespace armtune {
 
 struct ParetoSpec {
-  std::vector<MetricKey> objectives{MetricKey::kIse, MetricKey::kPeakTorque};  // 2 to 4
+  std::vector<MetricKey> objectives{MetricKey::kIse, MetricKey::kPeakTorque};  // 2 to 4, distinct
   std::string algorithm = "nsga2";       // nsga2 | moead | nspso | eps-constraint
   int pop = 64;                          // population (nsga2: a multiple of 4, >= 8)
   int gens = 100;                        // generations
@@ -22,6 +24,30 @@ struct ParetoSpec {
   long eps_evals = 1000;                 // evaluations per epsilon-constraint point
   bool cross_check = true;               // run the epsilon-constraint check after an evolutionary front
   std::vector<MetricLimit> best_under;   // decision support: "lowest first objective with these limits"
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    std::map<MetricKey, Limit> cons = ToLimitTable(constraints), best = ToLimitTable(best_under);
+    a->Visit(Field("objectives", &objectives));
+    a->Visit(Field("algorithm", &algorithm));
+    a->Visit(Field("pop", &pop));
+    a->Visit(Field("gens", &gens));
+    a->Visit(Field("seed", &seed));
+    a->Visit(Field("threads", &threads));
+    a->Visit(Field("constraints", &cons));
+    a->Visit(Field("ref_factor", &ref_factor));
+    a->Visit(Field("eps_points", &eps_points));
+    a->Visit(Field("eps_evals", &eps_evals));
+    a->Visit(Field("cross_check", &cross_check));
+    a->Visit(Field("best_under", &best));
+    if constexpr (Archive::kReading) {
+      constraints = FromLimitTable(cons);
+      best_under = FromLimitTable(best);
+    }
+  }
+  bool operator==(const ParetoSpec&) const = default;
+  // "" or a sentence that begins with the offending key.
+  std::string Validate() const;
 };
 
 }  // namespace armtune

@@ -6,29 +6,38 @@
 
 namespace armtune {
 namespace {
-std::string Quote(const std::string& s) {
+// A shell single-quoted word.
+std::string ShellQuote(const std::string& s) {
   std::string out = "'";
   for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
 }
-std::string GpString(const std::string& s) {
+}  // namespace
+
+GnuplotScript::GnuplotScript(const std::string& png, int width, int height) : png_(png) {
+  text_ = "# Written by armtune; rerun with: gnuplot " + png.substr(0, png.rfind('.')) + ".gp\n";
+  text_ += fmt::format("set terminal pngcairo size {},{} noenhanced font 'Sans,10'\n", width, height);
+  text_ += "set output " + Str(png + ".tmp") + "\n";
+  text_ += "set datafile separator ','\n";
+}
+
+std::string GnuplotScript::Str(std::string_view s) {
   std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') out += '\\', out += c;
+    else if (c == '\n') out += "\\n";
+    else if (c == '\t') out += "\\t";
+    else if (u < 0x20 || u == 0x7f) out += fmt::format("\\{:03o}", u);
+    else out += c;
   }
   return out + "\"";
 }
-}  // namespace
 
-std::string ResponseFigureScript(const std::vector<PlotSeries>& series, const std::string& png,
-                                 const std::string& title) {
-  std::string s;
-  s += "# Written by armtune; rerun with: gnuplot " + png.substr(0, png.rfind('.')) + ".gp\n";
-  s += "set terminal pngcairo size 1400,900 noenhanced font 'Sans,10'\n";
-  s += "set output " + GpString(png + ".tmp") + "\n";
-  s += "set datafile separator ','\nset key top right\nset grid\n";
-  s += "set multiplot layout 2,2 title " + GpString(title) + "\n";
+GnuplotScript ResponseFigure(const std::vector<PlotSeries>& series, const std::string& png, const std::string& title) {
+  GnuplotScript s(png, 1400, 900);
+  s << "set key top right\nset grid\n";
+  s << "set multiplot layout 2,2 title " + GnuplotScript::Str(title) + "\n";
   const struct { int col; const char* name; const char* ylabel; } panels[] = {
       {10, "(a) error of theta1", "e1 [rad]"},
       {11, "(b) error of theta2", "e2 [rad]"},
@@ -36,35 +45,33 @@ std::string ResponseFigureScript(const std::vector<PlotSeries>& series, const st
       {9, "(d) torque of joint 2", "tau2 [N m]"},
   };
   for (const auto& p : panels) {
-    s += fmt::format("set title {}\nset xlabel 't [s]'\nset ylabel {}\nplot ", GpString(p.name),
-                     GpString(p.ylabel));
+    s << fmt::format("set title {}\nset xlabel 't [s]'\nset ylabel {}\nplot ", GnuplotScript::Str(p.name),
+                     GnuplotScript::Str(p.ylabel));
     for (size_t i = 0; i < series.size(); ++i)
-      s += fmt::format("{}{} using 1:{} every ::1 with lines lw 1.5 title {}", i ? ", " : "",
-                       GpString(series[i].csv), p.col, GpString(series[i].title));
-    s += "\n";
+      s << fmt::format("{}{} using 1:{} every ::1 with lines lw 1.5 title {}", i ? ", " : "",
+                       GnuplotScript::Str(series[i].csv), p.col, GnuplotScript::Str(series[i].title));
+    s << "\n";
   }
-  s += "unset multiplot\nset output\n";
+  s << "unset multiplot\n";
   return s;
 }
 
 bool RunGnuplot(const std::filesystem::path& dir, const std::string& script, const std::string& png,
                 std::string* warning) {
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
-    *warning = fmt::format("gnuplot not found: wrote {} but no {} (install gnuplot-nox)",
-                           (dir / script).string(), png);
+    *warning = fmt::format("gnuplot not found: wrote {} but no {} (install gnuplot-nox)", script, png);
     return false;
   }
-  const std::string cmd =
-      fmt::format("cd {} && gnuplot {} >/dev/null 2>&1", Quote(dir.string()), Quote(script));
+  const std::string cmd = fmt::format("cd {} && gnuplot {} >/dev/null 2>&1", ShellQuote(dir.string()), ShellQuote(script));
   std::error_code ec;
   if (std::system(cmd.c_str()) != 0 || !std::filesystem::exists(dir / (png + ".tmp"))) {
-    *warning = fmt::format("gnuplot failed on {}", (dir / script).string());
+    *warning = fmt::format("gnuplot failed on {}", script);
     std::filesystem::remove(dir / (png + ".tmp"), ec);
     return false;
   }
   std::filesystem::rename(dir / (png + ".tmp"), dir / png, ec);
   if (ec) {
-    *warning = fmt::format("cannot rename {}", (dir / (png + ".tmp")).string());
+    *warning = fmt::format("cannot rename {}.tmp", png);
     return false;
   }
   return true;

@@ -2,13 +2,43 @@
 // runs gnuplot (pngcairo) on it. The script is kept, so a user can restyle a
 // figure without rerunning anything. Without gnuplot, data and script are
 // still written and one warning is printed.
+//
+// Every string a script embeds (titles, labels, legend entries, file names)
+// goes through GnuplotScript::Str, which escapes it for a gnuplot
+// double-quoted string; the terminal is `noenhanced`, so no character of a
+// problem's name is markup.
 #pragma once
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace armtune {
+
+class GnuplotScript {
+ public:
+  // A script that draws `png` (written as "<png>.tmp" and renamed by
+  // RunGnuplot) at width x height pixels, reading comma-separated data.
+  GnuplotScript(const std::string& png, int width, int height);
+
+  // A gnuplot string literal of s: "..." with \ and " escaped and control
+  // characters written as escapes.
+  static std::string Str(std::string_view s);
+
+  // Appends gnuplot code; user text in it must come from Str().
+  GnuplotScript& operator<<(std::string_view code) {
+    text_ += code;
+    return *this;
+  }
+  // The whole script, closed with `set output`.
+  std::string Text() const { return text_ + "set output\n"; }
+  const std::string& png() const { return png_; }
+
+ private:
+  std::string png_;
+  std::string text_;
+};
 
 struct PlotSeries {
   std::string csv;    // file name inside the output folder (columns of TrajectoryRecorder)
@@ -17,8 +47,7 @@ struct PlotSeries {
 
 // A 2x2 figure in the layout of the paper's Figs. 2-5: error of q1 (a) and
 // q2 (b), torque of joint 1 (c) and joint 2 (d), all series overlaid.
-std::string ResponseFigureScript(const std::vector<PlotSeries>& series, const std::string& png,
-                                 const std::string& title);
+GnuplotScript ResponseFigure(const std::vector<PlotSeries>& series, const std::string& png, const std::string& title);
 
 // Runs `gnuplot <script>` inside dir; the script must write "<png>.tmp",
 // which is renamed to <png> on success. Returns false (and sets *warning)

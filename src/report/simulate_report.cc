@@ -2,8 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "io/atomic_file.h"
-#include "io/gains_json.h"
+#include "report/gains_json.h"
 #include "report/gnuplot.h"
 
 namespace armtune {
@@ -69,15 +68,12 @@ std::string MetricsTable(const std::vector<const SimulateRun*>& runs) {
   return out;
 }
 
-std::vector<std::string> WriteSimulateReport(const std::filesystem::path& dir,
-                                             const ProblemSpec& spec,
-                                             const std::vector<const SimulateRun*>& runs) {
-  std::vector<std::string> warnings;
+void WriteSimulateReport(ReportFolder& out, const ProblemSpec& spec, const std::vector<const SimulateRun*>& runs) {
   nlohmann::json all = nlohmann::json::array();
   std::vector<PlotSeries> series;
   for (const SimulateRun* r : runs) {
     const std::string csv = fmt::format("trajectory-{}.csv", ToString(r->kind));
-    WriteFileAtomic(dir / csv, r->trajectory.ToCsv());
+    out.Write(csv, r->trajectory.ToCsv());
     nlohmann::json j = SimulateJson(spec, *r);
     j["label"] = r->label;
     j["rtol"] = r->config.rtol;
@@ -88,15 +84,12 @@ std::vector<std::string> WriteSimulateReport(const std::filesystem::path& dir,
     all.push_back(j);
     series.push_back({csv, r->label});
   }
-  WriteFileAtomic(dir / "metrics.json", all.dump(2) + "\n");
-  WriteFileAtomic(dir / "problem.resolved.toml", DumpResolvedProblem(spec));
+  out.Write("metrics.json", all.dump(2) + "\n");
+  out.Write("problem.resolved.toml", DumpResolvedProblem(spec));
   const std::string title =
       fmt::format("{}: model {}, mode {}, rtol {:g}, atol {:g}", spec.name, ToString(runs.front()->model),
                   ToString(runs.front()->config.mode), runs.front()->config.rtol, runs.front()->config.atol);
-  WriteFileAtomic(dir / "response.gp", ResponseFigureScript(series, "response.png", title));
-  std::string warning;
-  if (!RunGnuplot(dir, "response.gp", "response.png", &warning)) warnings.push_back(warning);
-  return warnings;
+  out.Figure(ResponseFigure(series, "response.png", title));
 }
 
 }  // namespace armtune

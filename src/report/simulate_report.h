@@ -15,7 +15,8 @@
 #include <nlohmann/json.hpp>
 
 #include "control/gains.h"
-#include "io/problem_file.h"
+#include "problem/problem_file.h"
+#include "report/report_folder.h"
 #include "sim/simulator.h"
 #include "sim/trajectory_recorder.h"
 
@@ -37,9 +38,7 @@ nlohmann::json SimulateJson(const ProblemSpec& spec, const SimulateRun& run);
 // A fixed-precision table of every metric, one column per run.
 std::string MetricsTable(const std::vector<const SimulateRun*>& runs);
 
-// Writes the folder described above. Returns warnings (e.g. no gnuplot).
-std::vector<std::string> WriteSimulateReport(const std::filesystem::path& dir,
-                                             const ProblemSpec& spec,
-                                             const std::vector<const SimulateRun*>& runs);
+// Writes the files described above into `out`.
+void WriteSimulateReport(ReportFolder& out, const ProblemSpec& spec, const std::vector<const SimulateRun*>& runs);
 
 }  // namespace armtune

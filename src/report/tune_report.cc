@@ -5,9 +5,7 @@
 #include <fmt/format.h>
 
 #include "common/error.h"
-#include "sim/problem_run.h"
-#include "io/atomic_file.h"
-#include "io/gains_json.h"
+#include "report/gains_json.h"
 #include "io/sha256.h"
 #include "report/gnuplot.h"
 #include "sim/trajectory_recorder.h"
@@ -27,7 +25,7 @@ std::string Fixed(const nlohmann::json& v, int prec = 6) {
 nlohmann::json TuneReportJson(const TuneReportInput& in) {
   const Objective& obj = *in.objective;
   const TuneResult& res = *in.result;
-  const ProblemSpec& s = obj.spec();
+  const ProblemSpec& s = *in.problem;
   nlohmann::json j;
   j["armtune_version"] = ARMTUNE_VERSION;
   j["command"] = "tune";
@@ -44,7 +42,7 @@ nlohmann::json TuneReportJson(const TuneReportInput& in) {
   for (size_t i = 0; i < s.tuning.constraints.size(); ++i) {
     const MetricLimit& c = s.tuning.constraints[i];
     nlohmann::json e{{"metric", ToString(c.metric)}, {"limit", obj.limits()[i]}};
-    if (c.relative) e["ratio_to_reference"] = c.value;
+    if (c.relative) e["ratio_to_paper"] = c.value;
     cons.push_back(e);
   }
   const std::vector<double> start = obj.start();
@@ -56,24 +54,24 @@ nlohmann::json TuneReportJson(const TuneReportInput& in) {
                     {"start", unit(start[i])}});
   }
   j["tuning"] = {{"cost", cost}, {"constraints", cons}, {"decision_variables", vars},
-                 {"cost_definition", "sum of weight * metric / metric(reference gains)"}};
+                 {"cost_definition", "sum of weight * metric / metric(paper gains)"}};
   j["optimizer"] = res.settings;
   j["seed"] = in.seed;
   j["evaluations"] = res.evaluations;
   j["stop_reason"] = res.stop_reason;
   j["interrupted"] = res.interrupted;
   j["feasible"] = res.found_feasible;
-  j["gains"] = {{"reference", GainsToJson(obj.reference_gains())}, {"tuned", GainsToJson(res.gains)}};
-  const Evaluation& ref = obj.reference();
-  j["metrics"] = {{"reference", MetricsToJson(ref.metrics)},
+  j["gains"] = {{"paper", GainsToJson(obj.paper_gains())}, {"tuned", GainsToJson(res.gains)}};
+  const Evaluation& ref = obj.paper();
+  j["metrics"] = {{"paper", MetricsToJson(ref.metrics)},
                   {"tuned", res.best.ok ? MetricsToJson(res.best.metrics) : nlohmann::json(nullptr)}};
-  j["cost"] = {{"reference", ref.cost}, {"tuned", FiniteOrNull(res.best.cost)}};
+  j["cost"] = {{"paper", ref.cost}, {"tuned", FiniteOrNull(res.best.cost)}};
   nlohmann::json cj = nlohmann::json::array();
   const auto names = obj.ConstraintNames();
   for (size_t k = 0; k < names.size(); ++k) {
     const bool is_settle = k + 1 == names.size();
     nlohmann::json e{{"name", names[k]},
-                     {"g_reference", FiniteOrNull(ref.g[k])},
+                     {"g_paper", FiniteOrNull(ref.g[k])},
                      {"g_tuned", res.best.ok ? FiniteOrNull(res.best.g[k]) : nlohmann::json(nullptr)},
                      {"satisfied", res.best.ok && res.best.g[k] <= 0}};
     if (!is_settle) e["binding"] = res.best.ok && res.best.g[k] >= -1e-3;
@@ -94,19 +92,19 @@ std::string TuneReportMarkdown(const TuneReportInput& in, const nlohmann::json& 
                                j["controller"].get<std::string>());
   md += fmt::format("Problem `{}` (sha256 `{}`), model `{}`, mode `{}`, rtol {:g}, atol {:g}, metric step {:g} s.\n\n",
                     j["problem"]["source"].get<std::string>(), j["problem"]["sha256"].get<std::string>().substr(0, 16),
-                    j["model"].get<std::string>(), j["mode"].get<std::string>(), obj.spec().sim.rtol,
-                    obj.spec().sim.atol, obj.spec().sim.metric_step_s);
+                    j["model"].get<std::string>(), j["mode"].get<std::string>(), in.problem->sim.rtol,
+                    in.problem->sim.atol, in.problem->sim.metric_step_s);
   md += fmt::format("Optimizer `{}`, seed {}, {} evaluations, stop: {}{}. Result: **{}**.\n\n",
                     j["optimizer"]["optimizer"].get<std::string>(), in.seed, in.result->evaluations,
                     in.result->stop_reason, in.result->interrupted ? " (INTERRUPTED: best so far)" : "",
                     in.result->found_feasible ? "feasible" : "no feasible point found");
   md += "## Gains\n\n| gain | paper | tuned |\n|---|---|---|\n";
-  const auto& gr = j["gains"]["reference"];
+  const auto& gr = j["gains"]["paper"];
   const auto& gt = j["gains"]["tuned"];
   for (auto it = gr.begin(); it != gr.end(); ++it)
     md += fmt::format("| {} | {} | {} |\n", it.key(), Fixed(*it, 4), Fixed(gt[it.key()], 4));
   md += "\n## Metrics\n\n| metric | paper | tuned | change |\n|---|---|---|---|\n";
-  const auto& mr = j["metrics"]["reference"];
+  const auto& mr = j["metrics"]["paper"];
   const auto& mt = j["metrics"]["tuned"];
   for (MetricKey k : AllMetricKeys()) {
     const std::string key(ToString(k));
@@ -119,7 +117,7 @@ std::string TuneReportMarkdown(const TuneReportInput& in, const nlohmann::json& 
   }
   md += "\n## Constraints (g = metric / limit − 1, satisfied when ≤ 0)\n\n| constraint | paper g | tuned g | binding |\n|---|---|---|---|\n";
   for (const auto& c : j["constraints"])
-    md += fmt::format("| {} | {} | {} | {} |\n", c["name"].get<std::string>(), Fixed(c["g_reference"], 4),
+    md += fmt::format("| {} | {} | {} | {} |\n", c["name"].get<std::string>(), Fixed(c["g_paper"], 4),
                       Fixed(c["g_tuned"], 4), c.contains("binding") ? (c["binding"].get<bool>() ? "yes" : "no") : "");
   if (!j["sensitivity"].empty()) {
     md += fmt::format("\n## Sensitivity: the cost if one limit were 10% looser (tuned cost {})\n\n"
@@ -131,14 +129,12 @@ std::string TuneReportMarkdown(const TuneReportInput& in, const nlohmann::json& 
   }
   md += "\n## Figures\n\n![paper vs tuned](response.png)\n\n![convergence](convergence.png)\n\n";
   md += "Verify this report: `armtune verify report.json`. Simulate the tuned gains: "
-        "`armtune simulate --problem " + obj.spec().source + " --controller " + std::string(ToString(obj.kind())) +
+        "`armtune simulate --problem " + in.problem->source + " --controller " + std::string(ToString(obj.kind())) +
         " --gains report.json`.\n";
   return md;
 }
 
-std::vector<std::string> WriteTuneReport(const std::filesystem::path& dir, const TuneReportInput& in,
-                                         const nlohmann::json& timing) {
-  std::vector<std::string> warnings;
+void WriteTuneReport(ReportFolder& out, const TuneReportInput& in, const nlohmann::json& timing) {
   const nlohmann::json j = TuneReportJson(in);
   const Objective& obj = *in.objective;
   std::string hist = "eval,restart,cost,max_violation,feasible,best_feasible\n";
@@ -146,35 +142,29 @@ std::vector<std::string> WriteTuneReport(const std::filesystem::path& dir, const
   for (const HistoryPoint& h : in.result->history)
     hist += fmt::format("{},{},{},{},{},{}\n", h.eval, h.restart, num(h.cost), num(h.max_violation), h.feasible ? 1 : 0,
                         num(h.best_feasible));
-  WriteFileAtomic(dir / "history.csv", hist);
-  TrajectoryRecorder ref, tuned;
-  SimulateProblem(obj.spec(), obj.reference_gains(), &ref);
-  SimulateProblem(obj.spec(), in.result->gains, &tuned);
-  WriteFileAtomic(dir / "trajectory-reference.csv", ref.ToCsv());
-  WriteFileAtomic(dir / "trajectory-tuned.csv", tuned.ToCsv());
+  out.Write("history.csv", hist);
+  TrajectoryRecorder paper, tuned;
+  const RunCase run = in.problem->Case();
+  SimulateCase(run, obj.paper_gains(), &paper);
+  SimulateCase(run, in.result->gains, &tuned);
+  out.Write("trajectory-paper.csv", paper.ToCsv());
+  out.Write("trajectory-tuned.csv", tuned.ToCsv());
   const std::string ctrl(ToString(obj.kind()));
-  WriteFileAtomic(dir / "response.gp",
-                  ResponseFigureScript({{"trajectory-reference.csv", ctrl + " (paper gains)"},
-                                        {"trajectory-tuned.csv", ctrl + " (tuned)"}},
-                                       "response.png", obj.spec().name + ": paper vs tuned " + ctrl));
-  std::string w;
-  if (!RunGnuplot(dir, "response.gp", "response.png", &w)) warnings.push_back(w);
-  const std::string conv =
-      "# Written by armtune; rerun with: gnuplot convergence.gp\n"
-      "set terminal pngcairo size 1000,600 noenhanced font 'Sans,10'\nset output 'convergence.png.tmp'\n"
-      "set datafile separator ','\nset grid\nset logscale y\nset key top right\n"
-      "set title " + fmt::format("'{}: convergence of {} ({})'", obj.spec().name, ctrl,
-                                 j["optimizer"]["optimizer"].get<std::string>()) + "\n"
-      "set xlabel 'evaluation'\nset ylabel 'cost (1 = paper gains)'\n"
-      "plot 'history.csv' using 1:($5==1 ? $3 : 1/0) every ::1 with points pt 7 ps 0.3 lc rgb '#9999cc' title 'feasible evaluations', \\\n"
-      "     'history.csv' using 1:6 every ::1 with lines lw 2 lc rgb '#cc3333' title 'best feasible so far'\n"
-      "set output\n";
-  WriteFileAtomic(dir / "convergence.gp", conv);
-  if (!RunGnuplot(dir, "convergence.gp", "convergence.png", &w)) warnings.push_back(w);
-  WriteFileAtomic(dir / "timing.json", timing.dump(2) + "\n");
-  WriteFileAtomic(dir / "report.md", TuneReportMarkdown(in, j));
-  WriteFileAtomic(dir / "report.json", j.dump(2) + "\n");
-  return warnings;
+  out.Figure(ResponseFigure({{"trajectory-paper.csv", ctrl + " (paper gains)"}, {"trajectory-tuned.csv", ctrl + " (tuned)"}},
+                            "response.png", in.problem->name + ": paper vs tuned " + ctrl));
+  GnuplotScript conv("convergence.png", 1000, 600);
+  conv << "set grid\nset logscale y\nset key top right\n"
+       << "set title " +
+              GnuplotScript::Str(fmt::format("{}: convergence of {} ({})", in.problem->name, ctrl,
+                                             j["optimizer"]["optimizer"].get<std::string>())) +
+              "\n"
+       << "set xlabel 'evaluation'\nset ylabel 'cost (1 = paper gains)'\n"
+          "plot 'history.csv' using 1:($5==1 ? $3 : 1/0) every ::1 with points pt 7 ps 0.3 lc rgb '#9999cc' title 'feasible evaluations', \\\n"
+          "     'history.csv' using 1:6 every ::1 with lines lw 2 lc rgb '#cc3333' title 'best feasible so far'\n";
+  out.Figure(conv);
+  out.Write("timing.json", timing.dump(2) + "\n");
+  out.Write("report.md", TuneReportMarkdown(in, j));
+  out.Write("report.json", j.dump(2) + "\n");
 }
 
 namespace {
@@ -207,8 +197,10 @@ std::vector<std::string> VerifyTuneReport(const nlohmann::json& r, const std::st
   need(r.contains("problem") && r["problem"].contains("text") && r["problem"]["text"].is_string() &&
            r["problem"].contains("sha256") && r["problem"].contains("source"),
        "no embedded problem");
-  need(r.contains("gains") && r["gains"].contains("reference") && r["gains"].contains("tuned"), "no gains");
-  need(r.contains("metrics") && r["metrics"].contains("reference") && r["metrics"].contains("tuned"), "no metrics");
+  need(r.contains("gains") && r["gains"].is_object() && r["gains"].contains("paper") && r["gains"].contains("tuned"),
+       "no gains");
+  need(r.contains("metrics") && r["metrics"].is_object() && r["metrics"].contains("paper") && r["metrics"].contains("tuned"),
+       "no metrics");
   ControllerKind kind;
   need(r.contains("controller") && r["controller"].is_string() && ParseControllerKind(r["controller"].get<std::string>(), &kind),
        "no controller");
@@ -218,12 +210,13 @@ std::vector<std::string> VerifyTuneReport(const nlohmann::json& r, const std::st
     fails.push_back(fmt::format("problem.sha256: report {} but the embedded problem hashes to {}",
                                 r["problem"]["sha256"].dump(), Sha256Hex(text)));
   const ProblemSpec spec = ParseProblem(text, r["problem"]["source"].get<std::string>());
-  const ControllerGains ref = GainsFromJson(r["gains"]["reference"], kind, where + " gains.reference");
+  const ControllerGains ref = GainsFromJson(r["gains"]["paper"], kind, where + " gains.paper");
   const ControllerGains tuned = GainsFromJson(r["gains"]["tuned"], kind, where + " gains.tuned");
-  if (GainsToJson(ref) != GainsToJson(spec.RequireGains(kind)))
-    fails.push_back("gains.reference: not the reference gains of the embedded problem");
-  for (const auto& [name, gains] : {std::pair{"reference", ref}, std::pair{"tuned", tuned}}) {
-    const SimResult s = SimulateProblem(spec, gains);
+  if (GainsToJson(ref) != GainsToJson(spec.PaperGains(kind)))
+    fails.push_back("gains.paper: not the paper's gains of the embedded problem");
+  const RunCase run = spec.Case();
+  for (const auto& [name, gains] : {std::pair{"paper", ref}, std::pair{"tuned", tuned}}) {
+    const SimResult s = SimulateCase(run, gains);
     const nlohmann::json want = r["metrics"][name];
     if (!s.status.ok()) {
       if (!want.is_null()) fails.push_back(fmt::format("metrics.{}: the run did not complete ({})", name, s.status.reason));

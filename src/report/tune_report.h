@@ -6,15 +6,15 @@
 //   report.md       the same for people: tables and figures
 //   history.csv     every evaluation: eval, restart, cost, max_violation, feasible, best_feasible
 //   timing.json     wall time, evaluations per second, threads (kept apart: not reproducible)
-//   trajectory-reference.csv, trajectory-tuned.csv, response.gp/.png   paper vs tuned
+//   trajectory-paper.csv, trajectory-tuned.csv, response.gp/.png       paper vs tuned
 //   convergence.gp/.png                                               best feasible cost per evaluation
 //
 // report.json keys: armtune_version, command, problem {source, name, sha256,
 // text (the file's exact bytes), resolved}, controller, model, mode,
 // simulation {...}, tuning {cost, constraints, decision_variables}, optimizer
 // {...}, seed, evaluations, stop_reason, interrupted, feasible, gains
-// {reference, tuned} (each readable by `simulate --gains`), metrics
-// {reference, tuned}, constraints [...], sensitivity [...], libraries {...}.
+// {paper, tuned} (each readable by `simulate --gains`), metrics
+// {paper, tuned}, constraints [...], sensitivity [...], libraries {...}.
 #pragma once
 
 #include <filesystem>
@@ -23,6 +23,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "problem/problem_file.h"
+#include "report/report_folder.h"
 #include "tune/objective.h"
 #include "tune/optimizer.h"
 
@@ -36,6 +38,7 @@ struct Sensitivity {
 };
 
 struct TuneReportInput {
+  const ProblemSpec* problem;
   const Objective* objective;
   const TuneResult* result;
   std::uint64_t seed;
@@ -46,11 +49,10 @@ struct TuneReportInput {
 nlohmann::json TuneReportJson(const TuneReportInput& in);
 std::string TuneReportMarkdown(const TuneReportInput& in, const nlohmann::json& report);
 
-// Writes the folder above; timing is written to timing.json only.
-std::vector<std::string> WriteTuneReport(const std::filesystem::path& dir, const TuneReportInput& in,
-                                         const nlohmann::json& timing);
+// Writes the files above into `out`; timing goes to timing.json only.
+void WriteTuneReport(ReportFolder& out, const TuneReportInput& in, const nlohmann::json& timing);
 
-// Re-simulates the reference and tuned gains of a report from its embedded
+// Re-simulates the paper's and the tuned gains of a report from its embedded
 // problem and checks the problem hash and every metric (relative 1e-9).
 // Returns the list of failures (empty = verified). Throws InputError if the
 // report cannot be read as a tuning report.

@@ -21,6 +21,11 @@ bool ParseSimMode(std::string_view text, SimMode* out) {
   return false;
 }
 
+std::span<const EnumName<SimMode>> EnumNames(SimMode) {
+  static constexpr EnumName<SimMode> kNames[] = {{SimMode::kContinuous, "continuous"}, {SimMode::kSampled, "sampled"}};
+  return kNames;
+}
+
 std::string SimConfig::Validate() const {
   if (!std::isfinite(duration_s) || duration_s <= 0)
     return fmt::format("duration = {} must be a finite time > 0 s", duration_s);
@@ -28,12 +33,13 @@ std::string SimConfig::Validate() const {
     return fmt::format("rtol = {} must lie in (0, 1)", rtol);
   if (!std::isfinite(atol) || atol <= 0) return fmt::format("atol = {} must be > 0", atol);
   if (!std::isfinite(sample_time_s) || sample_time_s <= 0 || sample_time_s > duration_s)
-    return fmt::format("sample_time = {} must lie in (0, duration]", sample_time_s);
+    return fmt::format("sample_time = {} must lie in (0, duration = {}] s", sample_time_s, duration_s);
   if (!std::isfinite(metric_step_s) || metric_step_s <= 0 || metric_step_s > duration_s)
-    return fmt::format("metric_step = {} must lie in (0, duration]", metric_step_s);
+    return fmt::format("metric_step = {} must lie in (0, duration = {}] s", metric_step_s, duration_s);
   if (!std::isfinite(max_step_s) || max_step_s < 0)
     return fmt::format("max_step = {} must be >= 0 (0 = default)", max_step_s);
-  if (max_rhs_evals < 100) return fmt::format("max_rhs_evals = {} must be >= 100", max_rhs_evals);
+  if (max_rhs_evals < 100 || max_rhs_evals > 1'000'000'000'000)
+    return fmt::format("max_rhs_evals = {} must lie in [100, 1e12]", max_rhs_evals);
   if (!(noise_q_std >= 0) || !(noise_dq_std >= 0) || !std::isfinite(noise_q_std) || !std::isfinite(noise_dq_std))
     return fmt::format("noise standard deviations ({}, {}) must be finite and >= 0", noise_q_std, noise_dq_std);
   if ((noise_q_std > 0 || noise_dq_std > 0) && mode != SimMode::kSampled)

@@ -19,9 +19,10 @@
 #include <cstdint>
 #include <string>
 
+#include "common/name_value.h"
 #include "common/vec.h"
 #include "control/controller.h"
-#include "control/point_batch.h"
+#include "common/point_batch.h"
 #include "cost/metrics.h"
 #include "model/two_link_arm.h"
 
@@ -30,6 +31,7 @@ namespace armtune {
 enum class SimMode { kContinuous, kSampled };
 std::string_view ToString(SimMode mode);
 bool ParseSimMode(std::string_view text, SimMode* out);
+std::span<const EnumName<SimMode>> EnumNames(SimMode);
 
 struct SimConfig {
   SimMode mode = SimMode::kContinuous;
@@ -48,7 +50,22 @@ struct SimConfig {
   double noise_dq_std = 0.0;   // [rad/s], >= 0
   std::uint64_t noise_seed = 0;
 
-  // Empty if valid, else a sentence naming the field, its value and the rule.
+  // [simulation] keys. The horizon is [task] duration, and the noise fields
+  // are set by `compare`'s noise scenario, so neither is a [simulation] key.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Field("mode", &mode));
+    a->Visit(Field("rtol", &rtol));
+    a->Visit(Field("atol", &atol));
+    a->Visit(Field("sample_time", &sample_time_s));
+    a->Visit(Field("metric_step", &metric_step_s));
+    a->Visit(Field("max_step", &max_step_s));
+    a->Visit(Field("max_rhs_evals", &max_rhs_evals));
+  }
+  bool operator==(const SimConfig&) const = default;
+
+  // Empty if valid, else a sentence that begins with the field's key and
+  // names its value and the rule.
   std::string Validate() const;
 };
 

@@ -6,7 +6,7 @@
 #include <fmt/format.h>
 
 #include "common/error.h"
-#include "sim/problem_run.h"
+#include "sim/run_case.h"
 
 namespace armtune {
 
@@ -17,10 +17,6 @@ double Evaluation::MaxViolation() const {
 }
 
 namespace {
-void EvaluateRaw(const ProblemSpec& spec, const ControllerGains& gains, const SimConfig& cfg, GridObserver* obs,
-                 SimResult* out) {
-  *out = SimulateProblem(spec, gains, obs, &cfg);
-}
 
 // Writes e_i(t_k) sqrt(w_k h) of every grid point into a caller-owned buffer,
 // w_k = 1/2 at both ends and 1 inside, so the sum of squares is exactly the
@@ -43,34 +39,29 @@ class ErrorResiduals final : public GridObserver {
 };
 }  // namespace
 
-Objective::Objective(const ProblemSpec& spec, ControllerKind kind)
-    : spec_(spec),
-      kind_(kind),
-      reference_gains_(spec.RequireGains(kind)),
-      codec_(reference_gains_, spec.tuning),
-      sim_(spec.sim) {
-  sim_.max_rhs_evals = spec.tuning.max_rhs_evals;
-  grid_points_ = MetricGrid::For(spec.q0, spec.qf, sim_.duration_s, sim_.metric_step_s).n_points;
-  SimResult r;
-  EvaluateRaw(spec_, reference_gains_, spec_.sim, nullptr, &r);
+Objective::Objective(const RunCase& run, const ControllerGains& paper, const TuningSpec& tuning)
+    : run_(run), tuning_(tuning), paper_gains_(paper), codec_(paper_gains_, tuning) {
+  run_.sim.max_rhs_evals = tuning.max_rhs_evals_per_candidate;
+  grid_points_ = MetricGrid::For(run.q0, run.qf, run.sim.duration_s, run.sim.metric_step_s).n_points;
+  SimResult r = SimulateCase(run, paper_gains_);  // the paper's gains run with the problem's own budget
   if (!r.status.ok())
-    throw InputError(fmt::format("{}: the reference {} gains do not complete a run ({} at t = {} s)",
-                                 spec.source, ToString(kind), r.status.reason, r.status.t));
-  for (const MetricLimit& c : spec_.tuning.constraints) {
+    throw InputError(fmt::format("the paper's {} gains do not complete a run ({} at t = {} s)", ToString(kind()),
+                                 r.status.reason, r.status.t));
+  for (const MetricLimit& c : tuning_.constraints) {
     const double ref = MetricValue(r.metrics, c.metric);
     limits_.push_back(c.relative ? c.value * ref : c.value);
   }
-  for (const CostTerm& t : spec_.tuning.cost) {
+  for (const CostTerm& t : tuning_.cost) {
     const double ref = MetricValue(r.metrics, t.metric);
     cost_scale_.push_back(std::isfinite(ref) && ref > 0 ? 1.0 / ref : 1.0);
   }
-  reference_ = Finish(std::move(r));
+  paper_ = Finish(std::move(r));
 }
 
 std::vector<std::string> Objective::ConstraintNames() const {
   std::vector<std::string> names;
   for (size_t j = 0; j < limits_.size(); ++j)
-    names.push_back(fmt::format("{} <= {:.6g}", ToString(spec_.tuning.constraints[j].metric), limits_[j]));
+    names.push_back(fmt::format("{} <= {:.6g}", ToString(tuning_.constraints[j].metric), limits_[j]));
   names.push_back("settled");
   return names;
 }
@@ -88,16 +79,16 @@ Evaluation Objective::Finish(SimResult&& r) const {
   }
   ev.metrics = r.metrics;
   ev.cost = 0;
-  for (size_t t = 0; t < spec_.tuning.cost.size(); ++t) {
-    const CostTerm& term = spec_.tuning.cost[t];
+  for (size_t t = 0; t < tuning_.cost.size(); ++t) {
+    const CostTerm& term = tuning_.cost[t];
     ev.cost += term.weight * MetricValue(ev.metrics, term.metric) * cost_scale_[t];
   }
   ev.g.resize(nc);
   std::string why;
   for (size_t j = 0; j < limits_.size(); ++j) {
-    ev.g[j] = MetricValue(ev.metrics, spec_.tuning.constraints[j].metric) / limits_[j] - 1.0;
+    ev.g[j] = MetricValue(ev.metrics, tuning_.constraints[j].metric) / limits_[j] - 1.0;
     if (ev.g[j] > kFeasibilityTolerance && why.empty())
-      why = fmt::format("{} above its limit", ToString(spec_.tuning.constraints[j].metric));
+      why = fmt::format("{} above its limit", ToString(tuning_.constraints[j].metric));
   }
   ev.g[nc - 1] = ev.metrics.settling_time ? 0.0 : 1.0;
   if (!ev.metrics.settling_time) {
@@ -110,9 +101,7 @@ Evaluation Objective::Finish(SimResult&& r) const {
 }
 
 Evaluation Objective::EvaluateGains(const ControllerGains& gains) const {
-  SimResult r;
-  EvaluateRaw(spec_, gains, sim_, nullptr, &r);
-  return Finish(std::move(r));
+  return Finish(SimulateCase(run_, gains));
 }
 
 Evaluation Objective::Evaluate(const double* x) const { return EvaluateGains(codec_.Decode(x)); }
@@ -120,9 +109,8 @@ Evaluation Objective::Evaluate(const double* x) const { return EvaluateGains(cod
 int Objective::num_residuals() const { return static_cast<int>(2 * grid_points_ + limits_.size() + 1); }
 
 bool Objective::Residuals(const double* x, double penalty, double* r, Evaluation* ev) const {
-  ErrorResiduals obs(r, sim_.metric_step_s, grid_points_);
-  SimResult res;
-  EvaluateRaw(spec_, codec_.Decode(x), sim_, &obs, &res);
+  ErrorResiduals obs(r, run_.sim.metric_step_s, grid_points_);
+  SimResult res = SimulateCase(run_, codec_.Decode(x), &obs);
   const bool ok = res.status.ok();
   *ev = Finish(std::move(res));
   if (!ok) return false;

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "control/gains.h"
-#include "io/problem_file.h"
+#include "sim/run_case.h"
 #include "sim/simulator.h"
 #include "tune/gain_codec.h"
 #include "tune/tuning_spec.h"
@@ -30,7 +30,7 @@ struct Evaluation {
   SimStatus status;
   Metrics metrics;        // meaningful when ok
   long rhs_evals = 0;
-  // cost = sum_m w_m metric_m / metric_m(reference); +inf when not ok.
+  // cost = sum_m w_m metric_m / metric_m(paper gains); +inf when not ok.
   double cost = std::numeric_limits<double>::infinity();
   // g_j = metric_j / limit_j - 1 (feasible when <= 0); +inf when not ok;
   // the last entry is the settling requirement (0 settled, 1 not settled).
@@ -40,24 +40,27 @@ struct Evaluation {
 
 class Objective {
  public:
-  // Simulates the reference gains of `kind` once (for normalization and
-  // ratio limits). Throws InputError if they are missing or do not complete.
-  Objective(const ProblemSpec& spec, ControllerKind kind);
+  // Gains are evaluated on `run` (with the candidate RHS budget of
+  // `tuning`). Simulates the paper's gains once, on `run` as given, for the
+  // normalization and the ratio limits. Throws InputError if they do not
+  // complete or `tuning` does not fit them (bounds).
+  Objective(const RunCase& run, const ControllerGains& paper, const TuningSpec& tuning);
 
-  const ProblemSpec& spec() const { return spec_; }
+  const RunCase& run_case() const { return run_; }
+  const TuningSpec& tuning() const { return tuning_; }
   const GainCodec& codec() const { return codec_; }
   int num_params() const { return codec_.size(); }
-  ControllerKind kind() const { return kind_; }
-  const ControllerGains& reference_gains() const { return reference_gains_; }
-  const Metrics& reference_metrics() const { return reference_.metrics; }
-  const Evaluation& reference() const { return reference_; }
+  ControllerKind kind() const { return KindOf(paper_gains_); }
+  const ControllerGains& paper_gains() const { return paper_gains_; }
+  const Metrics& paper_metrics() const { return paper_.metrics; }
+  const Evaluation& paper() const { return paper_; }
   // The paper's gains in decision space, clamped into the bounds.
-  std::vector<double> start() const { return codec_.EncodeClamped(reference_gains_); }
-  // Absolute limit of each constraint of spec().tuning.constraints.
+  std::vector<double> start() const { return codec_.EncodeClamped(paper_gains_); }
+  // Absolute limit of each constraint of tuning().constraints.
   const std::vector<double>& limits() const { return limits_; }
   // Names of the entries of Evaluation::g ("peak_torque <= 70.84", ..., "settled").
   std::vector<std::string> ConstraintNames() const;
-  const SimConfig& sim_config() const { return sim_; }
+  const SimConfig& sim_config() const { return run_.sim; }
 
   Evaluation Evaluate(const double* x) const;
   Evaluation EvaluateGains(const ControllerGains& gains) const;
@@ -73,12 +76,11 @@ class Objective {
  private:
   Evaluation Finish(SimResult&& r) const;
 
-  ProblemSpec spec_;
-  ControllerKind kind_;
-  ControllerGains reference_gains_;
+  RunCase run_;          // with the candidate RHS budget of tuning_
+  TuningSpec tuning_;
+  ControllerGains paper_gains_;
   GainCodec codec_;
-  SimConfig sim_;        // the problem's, with the tuning RHS budget
-  Evaluation reference_;
+  Evaluation paper_;
   std::vector<double> limits_;
   std::vector<double> cost_scale_;
   long grid_points_ = 0;

@@ -61,7 +61,7 @@ class Tracker {
       return ev.ok;
     };
     p.num_residuals = obj_.num_residuals();
-    const double penalty = 1e3 * obj_.reference_metrics().ise;
+    const double penalty = 1e3 * obj_.paper_metrics().ise;
     p.residuals = [this, penalty](const double* x, double* r) {
       Evaluation ev;
       const bool ok = obj_.Residuals(x, penalty, r, &ev);
@@ -189,7 +189,7 @@ TuneResult Tune(const Objective& obj, const TuneOptions& o) {
   res.settings["budget"] = plan.budget;
   res.settings["restarts"] = plan.restarts;
   res.settings["evaluations_per_restart"] = per_restart;
-  res.settings["start_points"] = "restart 0: the reference gains; others: uniform in the bounds (seeded)";
+  res.settings["start_points"] = "restart 0: the paper gains; others: uniform in the bounds (seeded)";
   if (plan.polish > 0)
     res.settings["polish"] = fmt::format("{} (local LN_SBPLX) from the best point, {} evaluations",
                                          plan.polish_algorithm, plan.polish);

@@ -1,56 +1,69 @@
 #include "tune/tuning_spec.h"
 
-#include <limits>
+#include <cmath>
+
+#include <fmt/format.h>
 
 namespace armtune {
 
 namespace {
-constexpr std::pair<MetricKey, std::string_view> kNames[] = {
-    {MetricKey::kIse, "ise"},
-    {MetricKey::kIae, "iae"},
-    {MetricKey::kItae, "itae"},
-    {MetricKey::kSettlingTime, "settling_time"},
-    {MetricKey::kOvershoot, "overshoot_pct"},
-    {MetricKey::kPeakTorque, "peak_torque"},
-    {MetricKey::kChatteringTv, "chattering_tv"},
-    {MetricKey::kControlEnergy, "control_energy"},
-};
+constexpr std::string_view kNloptAlgorithms[] = {"GN_CRS2_LM", "GN_ISRES",  "GN_DIRECT_L",   "GN_ESCH",    "GN_MLSL_LDS",
+                                                 "LN_BOBYQA",  "LN_SBPLX",  "LN_NELDERMEAD", "LN_COBYLA",  "AUGLAG"};
 }  // namespace
 
-std::string_view ToString(MetricKey key) {
-  for (const auto& [k, n] : kNames)
-    if (k == key) return n;
-  return "?";
+std::map<MetricKey, Limit> ToLimitTable(const std::vector<MetricLimit>& limits) {
+  std::map<MetricKey, Limit> t;
+  for (const MetricLimit& l : limits) t[l.metric] = {l.value, l.relative};
+  return t;
 }
 
-bool ParseMetricKey(std::string_view text, MetricKey* out) {
-  for (const auto& [k, n] : kNames)
-    if (n == text) {
-      *out = k;
-      return true;
-    }
-  return false;
-}
-
-std::vector<MetricKey> AllMetricKeys() {
-  std::vector<MetricKey> v;
-  for (const auto& [k, n] : kNames) v.push_back(k);
+std::vector<MetricLimit> FromLimitTable(const std::map<MetricKey, Limit>& table) {
+  std::vector<MetricLimit> v;
+  for (const auto& [m, l] : table) v.push_back({m, l.value, l.relative});
   return v;
 }
 
-double MetricValue(const Metrics& m, MetricKey key) {
-  switch (key) {
-    case MetricKey::kIse: return m.ise;
-    case MetricKey::kIae: return m.iae;
-    case MetricKey::kItae: return m.itae;
-    case MetricKey::kSettlingTime:
-      return m.settling_time ? *m.settling_time : std::numeric_limits<double>::infinity();
-    case MetricKey::kOvershoot: return m.overshoot_pct;
-    case MetricKey::kPeakTorque: return m.peak_torque;
-    case MetricKey::kChatteringTv: return m.chattering_tv;
-    case MetricKey::kControlEnergy: return m.control_energy;
-  }
-  return 0;
+std::string ValidateLimits(std::string_view key, const std::vector<MetricLimit>& limits) {
+  for (const MetricLimit& l : limits)
+    if (!std::isfinite(l.value) || l.value <= 0)
+      return fmt::format("{}.{} = {} must be a limit > 0 (absolute, or a ratio such as \"1.0x\")", key,
+                         ToString(l.metric), l.value);
+  return {};
+}
+
+std::vector<std::string> NloptAlgorithmNames() { return {std::begin(kNloptAlgorithms), std::end(kNloptAlgorithms)}; }
+
+bool IsKnownOptimizer(std::string_view name) {
+  if (name == "default" || name == "ceres") return true;
+  if (name.starts_with("nlopt:"))
+    for (std::string_view a : kNloptAlgorithms)
+      if (name.substr(6) == a) return true;
+  return false;
+}
+
+std::string KnownOptimizersText() {
+  return fmt::format("default, ceres or nlopt:<ALGORITHM> with ALGORITHM one of {}", fmt::join(kNloptAlgorithms, ", "));
+}
+
+std::string TuningSpec::Validate() const {
+  if (cost.empty()) return "cost = {} must name at least one metric = weight";
+  for (const CostTerm& t : cost)
+    if (!std::isfinite(t.weight) || t.weight < 0)
+      return fmt::format("cost.{} = {} must be a weight >= 0", ToString(t.metric), t.weight);
+  if (std::string e = ValidateLimits("constraints", constraints); !e.empty()) return e;
+  if (!IsKnownOptimizer(optimizer))
+    return fmt::format("optimizer = \"{}\" must be {}", optimizer, KnownOptimizersText());
+  if (max_evals < 0 || max_evals > 100'000'000)
+    return fmt::format("max_evals = {} must lie in [0, 1e8] (0 = the optimizer's default)", max_evals);
+  if (threads < 0 || threads > 1024) return fmt::format("threads = {} must lie in [0, 1024] (0 = all cores)", threads);
+  if (restarts < 0 || restarts > 10'000) return fmt::format("restarts = {} must lie in [0, 10000]", restarts);
+  if (!std::isfinite(bound_factor) || bound_factor <= 1 || bound_factor > 1e6)
+    return fmt::format("bound_factor = {} must lie in (1, 1e6]", bound_factor);
+  if (max_rhs_evals_per_candidate < 100 || max_rhs_evals_per_candidate > 1'000'000'000'000)
+    return fmt::format("max_rhs_evals_per_candidate = {} must lie in [100, 1e12]", max_rhs_evals_per_candidate);
+  for (const auto& [name, b] : bounds)
+    if (!(b.first < b.second)) return fmt::format("bounds.{} = [{}, {}] must have lower < upper", name, b.first, b.second);
+  return {};
 }
 
 }  // namespace armtune

@@ -1,15 +1,15 @@
 // What to tune and how: the [tuning] section of a problem file.
 //
-// The cost is a weighted sum of metrics, each normalized by the reference
-// (paper) gains' value of the same metric, so weights are dimensionless:
-//   cost(x) = sum_m w_m metric_m(x) / metric_m(reference)
+// The cost is a weighted sum of metrics, each normalized by the paper's
+// gains' value of the same metric, so weights are dimensionless:
+//   cost(x) = sum_m w_m metric_m(x) / metric_m(paper gains)
 // Constraints are upper limits g_j(x) = metric_j(x) / limit_j - 1 <= 0, with
-// limit_j absolute or a ratio to the reference gains' value. A run that
-// diverges, exceeds its RHS budget or does not settle is infeasible.
+// limit_j absolute or a ratio to the paper gains' value. A run that diverges,
+// exceeds its RHS budget or does not settle is infeasible.
 //
 // [tuning] keys (README.md "Tuning" has the table):
 //   cost         = { ise = 1.0, ... }              default { ise = 1.0 }
-//   constraints  = { peak_torque = "1.0x", ... }   "<r>x" = r times the reference value,
+//   constraints  = { peak_torque = "1.0x", ... }   "<r>x" = r times the paper gains' value,
 //                                                  a number = absolute limit;
 //                  default peak_torque, chattering_tv, overshoot_pct <= 1.0x
 //   optimizer    = "default"                       see TuneOptions (src/tune/optimizer.h)
@@ -19,46 +19,47 @@
 //   restarts     = 0                               0 = the optimizer's default
 //   log_scale    = true                            search log10 of Kp, Kd, Ki, K_sal
 //   per_joint_smc = false                          separate K_sal and sigma per joint
-//   bound_factor = 10                              default bounds [ref/f, ref*f]
-//   max_rhs_evals = 200000                         per-candidate RHS budget (stiff gains stop early)
+//   bound_factor = 10                              default bounds [paper/f, paper*f]
+//   max_rhs_evals_per_candidate = 200000           RHS budget of one candidate run (stiff gains stop
+//                                                  early); [simulation] max_rhs_evals is that of the
+//                                                  paper gains' and every other run
 //   [tuning.bounds] Kp1 = [lo, hi], ...            explicit bounds per decision variable
 #pragma once
 
 #include <cstdint>
 #include <map>
-#include <optional>
 #include <string>
-#include <string_view>
 #include <utility>
 #include <vector>
 
-#include "cost/metrics.h"
+#include "common/name_value.h"
+#include "cost/metric_key.h"
 
 namespace armtune {
-
-enum class MetricKey { kIse, kIae, kItae, kSettlingTime, kOvershoot, kPeakTorque, kChatteringTv, kControlEnergy };
-
-// The SPEC section 4 key ("ise", "settling_time", "overshoot_pct", ...).
-std::string_view ToString(MetricKey key);
-bool ParseMetricKey(std::string_view text, MetricKey* out);
-std::vector<MetricKey> AllMetricKeys();
-// The scalar value of a metric (settling time: +inf when not settled).
-double MetricValue(const Metrics& m, MetricKey key);
 
 struct CostTerm {
   MetricKey metric;
   double weight;  // >= 0
+  bool operator==(const CostTerm&) const = default;
 };
 
 struct MetricLimit {
   MetricKey metric;
   double value;   // > 0: the limit, or the ratio when relative
-  bool relative;  // true: value x the reference gains' metric
+  bool relative;  // true: value x the paper gains' metric
+  bool operator==(const MetricLimit&) const = default;
 };
+
+// Files write limits as a table { metric = limit, ... }; the code keeps them
+// as a list in MetricKey order.
+std::map<MetricKey, Limit> ToLimitTable(const std::vector<MetricLimit>& limits);
+std::vector<MetricLimit> FromLimitTable(const std::map<MetricKey, Limit>& table);
+// "" or a sentence "<key>.<metric> = v must be ..." for a limit that is not > 0.
+std::string ValidateLimits(std::string_view key, const std::vector<MetricLimit>& limits);
 
 struct TuningSpec {
   std::vector<CostTerm> cost{{MetricKey::kIse, 1.0}};
-  // In MetricKey order (the loader sorts a file's entries the same way).
+  // In MetricKey order.
   std::vector<MetricLimit> constraints{{MetricKey::kOvershoot, 1.0, true},
                                        {MetricKey::kPeakTorque, 1.0, true},
                                        {MetricKey::kChatteringTv, 1.0, true}};
@@ -70,8 +71,41 @@ struct TuningSpec {
   bool log_scale = true;
   bool per_joint_smc = false;
   double bound_factor = 10.0;
-  long max_rhs_evals = 200'000;
-  std::map<std::string, std::pair<double, double>> bounds;  // by decision-variable name
+  long max_rhs_evals_per_candidate = 200'000;
+  std::map<std::string, std::pair<double, double>> bounds;  // by decision-variable name, gain units
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    std::map<MetricKey, double> cost_table;
+    for (const CostTerm& t : cost) cost_table[t.metric] = t.weight;
+    std::map<MetricKey, Limit> limit_table = ToLimitTable(constraints);
+    a->Visit(Field("cost", &cost_table));
+    a->Visit(Field("constraints", &limit_table));
+    a->Visit(Field("optimizer", &optimizer));
+    a->Visit(Field("max_evals", &max_evals));
+    a->Visit(Field("seed", &seed));
+    a->Visit(Field("threads", &threads));
+    a->Visit(Field("restarts", &restarts));
+    a->Visit(Field("log_scale", &log_scale));
+    a->Visit(Field("per_joint_smc", &per_joint_smc));
+    a->Visit(Field("bound_factor", &bound_factor));
+    a->Visit(Field("max_rhs_evals_per_candidate", &max_rhs_evals_per_candidate));
+    a->Visit(Field("bounds", &bounds));
+    if constexpr (Archive::kReading) {
+      cost.clear();
+      for (const auto& [m, w] : cost_table) cost.push_back({m, w});
+      constraints = FromLimitTable(limit_table);
+    }
+  }
+  bool operator==(const TuningSpec&) const = default;
+  // "" or a sentence that begins with the offending key.
+  std::string Validate() const;
 };
+
+// Optimizer names a problem file or --optimizer may give (whether this build
+// has the library behind each is checked when tuning starts).
+bool IsKnownOptimizer(std::string_view name);
+std::vector<std::string> NloptAlgorithmNames();
+std::string KnownOptimizersText();
 
 }  // namespace armtune

@@ -1,21 +1,30 @@
 #include "tune/versions.h"
 
 #include <Eigen/Core>
-#include <ceres/version.h>
 #include <fmt/format.h>
+#ifdef ARMTUNE_HAVE_CERES
+#include <ceres/version.h>
+#endif
+#ifdef ARMTUNE_HAVE_NLOPT
 #include <nlopt.hpp>
+#endif
 
 namespace armtune {
 
 nlohmann::json LibraryVersions() {
+  nlohmann::json j{{"armtune", ARMTUNE_VERSION}};
+#ifdef ARMTUNE_HAVE_NLOPT
   int a = 0, b = 0, c = 0;
   nlopt::version(a, b, c);
-  return {{"armtune", ARMTUNE_VERSION},
-          {"nlopt", fmt::format("{}.{}.{}", a, b, c)},
-          {"ceres", CERES_VERSION_STRING},
-          {"eigen", fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION)},
-          {"fmt", FMT_VERSION},
-          {"compiler", fmt::format("g++ {}.{}.{}", __GNUC__, __GNUC_MINOR__, __GNUC_PATCHLEVEL__)}};
+  j["nlopt"] = fmt::format("{}.{}.{}", a, b, c);
+#endif
+#ifdef ARMTUNE_HAVE_CERES
+  j["ceres"] = CERES_VERSION_STRING;
+#endif
+  j["eigen"] = fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION);
+  j["fmt"] = FMT_VERSION;
+  j["compiler"] = fmt::format("g++ {}.{}.{}", __GNUC__, __GNUC_MINOR__, __GNUC_PATCHLEVEL__);
+  return j;
 }
 
 }  // namespace armtune

@@ -1,4 +1,4 @@
-#include "io/gains_json.h"
+#include "report/gains_json.h"
 
 #include <cmath>
 #include <set>

@@ -1,0 +1,41 @@
+#include "compare/compare_spec.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace armtune {
+
+const std::vector<std::string>& CompareScenarioNames() {
+  static const std::vector<std::string> names{"nominal", "sampled", "paper-printed", "torque-limit", "mismatch", "noise"};
+  return names;
+}
+
+std::string CompareSpec::Validate() const {
+  if (scenarios.empty()) return "scenarios = [] must name at least one scenario";
+  for (const std::string& s : scenarios)
+    if (std::find(CompareScenarioNames().begin(), CompareScenarioNames().end(), s) == CompareScenarioNames().end())
+      return fmt::format("scenarios: \"{}\" is not a scenario (expected names from {})", s,
+                         fmt::join(CompareScenarioNames(), ", "));
+  if (sample_rates_hz.empty()) return "sample_rates_hz = [] must hold at least one rate";
+  for (double hz : sample_rates_hz)
+    if (!(hz > 0) || !std::isfinite(hz) || hz > 1e6) return fmt::format("sample_rates_hz: {} must lie in (0, 1e6] Hz", hz);
+  if (torque_limit)
+    for (int i = 0; i < 2; ++i)
+      if (!((*torque_limit)[i] > 0)) return fmt::format("torque_limit[{}] = {} must be > 0 N m", i + 1, (*torque_limit)[i]);
+  if (!(torque_limit_ratio > 0)) return fmt::format("torque_limit_ratio = {} must be > 0", torque_limit_ratio);
+  if (draws < 1 || draws > 1'000'000) return fmt::format("draws = {} must lie in [1, 1e6]", draws);
+  if (!(mass_tolerance >= 0 && mass_tolerance < 1))
+    return fmt::format("mass_tolerance = {} must lie in [0, 1)", mass_tolerance);
+  if (!(length_tolerance >= 0 && length_tolerance < 1))
+    return fmt::format("length_tolerance = {} must lie in [0, 1)", length_tolerance);
+  if (payload_max_kg && !(*payload_max_kg >= 0)) return fmt::format("payload_max = {} must be >= 0 kg", *payload_max_kg);
+  if (!(noise_q_rad >= 0)) return fmt::format("noise_q = {} must be >= 0 rad", noise_q_rad);
+  if (!(noise_dq_rad_s >= 0)) return fmt::format("noise_dq = {} must be >= 0 rad/s", noise_dq_rad_s);
+  if (!(noise_rate_hz > 0) || noise_rate_hz > 1e6) return fmt::format("noise_rate_hz = {} must lie in (0, 1e6] Hz", noise_rate_hz);
+  if (threads < 0 || threads > 1024) return fmt::format("threads = {} must lie in [0, 1024] (0 = all cores)", threads);
+  return {};
+}
+
+}  // namespace armtune

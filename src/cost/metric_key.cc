@@ -1,0 +1,57 @@
+#include "cost/metric_key.h"
+
+#include <limits>
+
+namespace armtune {
+
+std::span<const EnumName<MetricKey>> EnumNames(MetricKey) {
+  static constexpr EnumName<MetricKey> kNames[] = {
+      {MetricKey::kIse, "ise"},
+      {MetricKey::kIae, "iae"},
+      {MetricKey::kItae, "itae"},
+      {MetricKey::kSettlingTime, "settling_time"},
+      {MetricKey::kOvershoot, "overshoot_pct"},
+      {MetricKey::kPeakTorque, "peak_torque"},
+      {MetricKey::kChatteringTv, "chattering_tv"},
+      {MetricKey::kControlEnergy, "control_energy"},
+  };
+  return kNames;
+}
+
+std::string_view ToString(MetricKey key) {
+  for (const auto& e : EnumNames(key))
+    if (e.value == key) return e.name;
+  return "?";
+}
+
+bool ParseMetricKey(std::string_view text, MetricKey* out) {
+  for (const auto& e : EnumNames(MetricKey{}))
+    if (e.name == text) {
+      *out = e.value;
+      return true;
+    }
+  return false;
+}
+
+std::vector<MetricKey> AllMetricKeys() {
+  std::vector<MetricKey> v;
+  for (const auto& e : EnumNames(MetricKey{})) v.push_back(e.value);
+  return v;
+}
+
+double MetricValue(const Metrics& m, MetricKey key) {
+  switch (key) {
+    case MetricKey::kIse: return m.ise;
+    case MetricKey::kIae: return m.iae;
+    case MetricKey::kItae: return m.itae;
+    case MetricKey::kSettlingTime:
+      return m.settling_time ? *m.settling_time : std::numeric_limits<double>::infinity();
+    case MetricKey::kOvershoot: return m.overshoot_pct;
+    case MetricKey::kPeakTorque: return m.peak_torque;
+    case MetricKey::kChatteringTv: return m.chattering_tv;
+    case MetricKey::kControlEnergy: return m.control_energy;
+  }
+  return 0;
+}
+
+}  // namespace armtune

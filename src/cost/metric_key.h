@@ -1,0 +1,24 @@
+// Names of the SPEC section 4 metrics, for configuration (cost terms,
+// limits, Pareto objectives) and reports.
+#pragma once
+
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "common/name_value.h"
+#include "cost/metrics.h"
+
+namespace armtune {
+
+enum class MetricKey { kIse, kIae, kItae, kSettlingTime, kOvershoot, kPeakTorque, kChatteringTv, kControlEnergy };
+
+// The SPEC section 4 key ("ise", "settling_time", "overshoot_pct", ...).
+std::string_view ToString(MetricKey key);
+bool ParseMetricKey(std::string_view text, MetricKey* out);
+std::span<const EnumName<MetricKey>> EnumNames(MetricKey);
+std::vector<MetricKey> AllMetricKeys();
+// The scalar value of a metric (settling time: +inf when not settled).
+double MetricValue(const Metrics& m, MetricKey key);
+
+}  // namespace armtune

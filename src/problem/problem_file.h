@@ -1,0 +1,150 @@
+// Problem files (problems/*.toml, SPEC section 6): the one header that
+// includes every section's spec. Each section is a typed struct that lists
+// its keys once, in its Serialize (common/name_value.h); reading is strict
+// (io/toml_archive.h: unknown keys first, with did-you-mean; types; then each
+// struct's Validate), and the resolved dump writes every key from the same
+// lists, so it reads back to an equal problem by construction.
+//
+// Sections (units SI, angles rad; README.md "Problem files" has the table):
+//   name                          string, required
+//   [robot]        ArmParams      m, l (required), g, model
+//   [task]         TaskSpec       q0, qf (angles), duration, all required
+//   [gains.pid]    PidGains       the paper's gains of each controller; required
+//   [gains.pid-smc] PidSmcGains   only when that controller is used (PaperGains)
+//   [simulation]   SimConfig      mode, rtol, atol, sample_time, metric_step,
+//                                 max_step, max_rhs_evals
+//   [nominal]      NominalArm     m, l: the controller's model (default: [robot])
+//   [actuators]    ActuatorSpec   torque_limit (default: none)
+//   [tuning]       TuningSpec     tune/tuning_spec.h
+//   [compare]      CompareSpec    compare/compare_spec.h
+//   [pareto]       ParetoSpec     pareto/pareto_spec.h
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "common/name_value.h"
+#include "common/vec.h"
+#include "compare/compare_spec.h"
+#include "control/gains.h"
+#include "model/arm_params.h"
+#include "pareto/pareto_spec.h"
+#include "sim/run_case.h"
+#include "sim/simulator.h"
+#include "tune/tuning_spec.h"
+
+namespace armtune {
+
+// [task]: the move the arm makes, from rest.
+struct TaskSpec {
+  Vec2 q0{0, 0};          // start angles [rad]
+  Vec2 qf{0, 0};          // target angles [rad]
+  double duration_s = 0;  // horizon T [s], in (0, 1e5]
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Field("q0", &q0).Required().Angle());
+    a->Visit(Field("qf", &qf).Required().Angle());
+    a->Visit(Field("duration", &duration_s).Required());
+  }
+  bool operator==(const TaskSpec&) const = default;
+  std::string Validate() const;
+};
+
+// [gains]: the paper's gains, per controller.
+struct GainsSpec {
+  std::optional<PidGains> pid;
+  std::optional<PidSmcGains> pid_smc;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Field("pid", &pid));
+    a->Visit(Field("pid-smc", &pid_smc));
+  }
+  bool operator==(const GainsSpec&) const = default;
+};
+
+// [nominal]: the controller's model of the arm; g and model are the plant's.
+struct NominalArm {
+  Vec2 m{1, 1};  // [kg], > 0
+  Vec2 l{1, 1};  // [m], > 0
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Field("m", &m).Required());
+    a->Visit(Field("l", &l).Required());
+  }
+  bool operator==(const NominalArm&) const = default;
+  std::string Validate() const;
+};
+
+// [actuators]
+struct ActuatorSpec {
+  std::optional<Vec2> torque_limit_Nm;  // symmetric saturation per joint, > 0
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Field("torque_limit", &torque_limit_Nm));
+  }
+  bool operator==(const ActuatorSpec&) const = default;
+  std::string Validate() const;
+};
+
+// Everything a problem file says.
+struct ProblemConfig {
+  std::string name;  // human-readable title
+  ArmParams robot;   // the simulated plant
+  TaskSpec task;
+  GainsSpec gains;   // the paper's gains
+  SimConfig sim;     // sim.duration_s mirrors task.duration_s
+  std::optional<NominalArm> nominal;
+  ActuatorSpec actuators;
+  TuningSpec tuning;    // what `armtune tune` optimizes
+  CompareSpec compare;  // the scenarios of `armtune compare`
+  ParetoSpec pareto;    // what `armtune pareto` explores
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Field("name", &name).Required());
+    a->Visit(Field("robot", &robot).Required());
+    a->Visit(Field("task", &task).Required());
+    if constexpr (Archive::kReading) sim.duration_s = task.duration_s;  // before [simulation] is validated
+    a->Visit(Field("gains", &gains));
+    a->Visit(Field("simulation", &sim));
+    a->Visit(Field("nominal", &nominal));
+    a->Visit(Field("actuators", &actuators));
+    a->Visit(Field("tuning", &tuning));
+    a->Visit(Field("compare", &compare));
+    a->Visit(Field("pareto", &pareto));
+  }
+  bool operator==(const ProblemConfig&) const = default;
+  // Rules across sections (a section's own rules are in its Validate).
+  std::string Validate() const;
+};
+
+// A problem file as loaded: its configuration and where it came from.
+struct ProblemSpec : ProblemConfig {
+  std::string source;  // the file it came from, as given (messages, reports)
+  std::string stem;    // file name without .toml: names the results folder
+  std::string text;    // the file's exact bytes (hashed and embedded in reports)
+
+  ArmParams NominalOrRobot() const;
+  // The run the problem describes: [robot], [nominal], [actuators], [task], [simulation].
+  RunCase Case() const;
+  // The paper's gains of `kind`; throws InputError naming the missing table.
+  ControllerGains PaperGains(ControllerKind kind) const;
+  bool HasGains(ControllerKind kind) const;
+};
+
+// Reads and parses a file. Throws InputError (unreadable file, syntax, keys).
+ProblemSpec LoadProblemFile(const std::filesystem::path& path);
+// Parses TOML text; `source` names it in messages.
+ProblemSpec ParseProblem(std::string_view text, std::string_view source);
+
+// The problem with every key written out (defaults filled in), as TOML that
+// ParseProblem reads back to an equal ProblemConfig.
+std::string DumpResolvedProblem(const ProblemSpec& spec);
+
+}  // namespace armtune

@@ -1,0 +1,30 @@
+// What `armtune pareto` writes.
+//
+// Output folder (default results/<problem>/pareto-<controller>[-<objectives>]/):
+//   front.csv        final population: gains, objectives, every metric, rank, feasible, on_front
+//   eps.csv          the epsilon-constraint points (same columns)
+//   front.json       the front with full metrics, settings, seed, hypervolume and its history,
+//                    reference point, the epsilon-front, knee, dominance, library versions
+//   pareto.md        the same for people
+//   hypervolume.csv  per generation
+//   front.gp/.png, hypervolume.gp/.png, response.gp/.png (knee vs paper), trajectory-*.csv
+//   timing.json      wall time and threads (kept apart: not reproducible)
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "pareto/pareto.h"
+#include "problem/problem_file.h"
+#include "report/report_folder.h"
+
+namespace armtune {
+
+nlohmann::json ParetoJson(const ProblemSpec& spec, ControllerKind kind, const ParetoResult& r);
+
+// Writes the files above into `out`; returns pareto.md's text.
+std::string WriteParetoReport(ReportFolder& out, const ProblemSpec& spec, ControllerKind kind, const ParetoResult& r,
+                              const ParetoOptions& o, const nlohmann::json& libraries, const nlohmann::json& timing);
+
+}  // namespace armtune

@@ -1,0 +1,14 @@
+#include "sim/run_case.h"
+
+#include "control/factory.h"
+
+namespace armtune {
+
+SimResult SimulateCase(const RunCase& c, const ControllerGains& gains, GridObserver* observer) {
+  const TwoLinkArm plant(c.plant);
+  const TwoLinkArm nominal(c.nominal);
+  const auto ctrl = MakeController(nominal, c.qf, c.limits, gains);
+  return Simulate(plant, *ctrl, c.q0, c.sim, observer);
+}
+
+}  // namespace armtune

@@ -1,0 +1,28 @@
+// RunCase: everything one closed-loop run needs except the gains: the
+// simulated plant, the controller's own model of it, the actuator limits,
+// the start and target angles and the simulator settings. A problem file
+// resolves to one; compare's scenarios and robust tuning vary its plant or
+// settings, and the objective of tuning evaluates gains on it.
+#pragma once
+
+#include "control/controller.h"
+#include "control/gains.h"
+#include "model/arm_params.h"
+#include "sim/simulator.h"
+
+namespace armtune {
+
+struct RunCase {
+  ArmParams plant;      // the arm that is simulated
+  ArmParams nominal;    // the controller's model B^ of it (tau = B^(q) f)
+  TorqueLimits limits;  // actuator saturation (none by default)
+  Vec2 q0{0, 0};        // start angles [rad]; the arm starts at rest
+  Vec2 qf{0, 0};        // target angles [rad]
+  SimConfig sim;        // mode, horizon, tolerances, metric grid, RHS budget
+};
+
+// One run of `gains` on `c`. Throws InputError for invalid gains or settings;
+// divergence is a status in the result.
+SimResult SimulateCase(const RunCase& c, const ControllerGains& gains, GridObserver* observer = nullptr);
+
+}  // namespace armtune
