@@ -7,7 +7,11 @@ add_library(armtune_testsupport STATIC support/boost_reference.cc)
 target_include_directories(armtune_testsupport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(armtune_testsupport PUBLIC armtune_core Boost::headers)
 
-add_executable(armtune_tests
+# The core's tests: model, metrics, integrator, simulator, problem files,
+# reports, the layering rule and the simulate command. They build and pass
+# with every optimizer library switched off (ARMTUNE_WITH_*=OFF).
+add_executable(armtune_core_tests
+  layering_test.cc
   common/fast_math_test.cc
   model/two_link_arm_test.cc
   cost/metrics_test.cc
@@ -15,26 +19,39 @@ add_executable(armtune_tests
   sim/simulator_test.cc
   sim/reference_test.cc
   io/problem_file_test.cc
+  report/report_test.cc
   cli/cli_test.cc
-  cli/tune_cli_test.cc
-  tune/adapters_test.cc
-  tune/objective_test.cc
-  tune/tune_test.cc
-  compare/compare_test.cc
-  pareto/pareto_test.cc
 )
-target_link_libraries(armtune_tests PRIVATE armtune_testsupport armtune_tune GTest::gtest_main)
-target_compile_definitions(armtune_tests PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                                 ARMTUNE_BIN="$<TARGET_FILE:armtune>")
-add_dependencies(armtune_tests armtune)
-gtest_discover_tests(armtune_tests DISCOVERY_TIMEOUT 60)
+target_link_libraries(armtune_core_tests PRIVATE armtune_testsupport armtune_report GTest::gtest_main)
+target_compile_definitions(armtune_core_tests PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                      ARMTUNE_BIN="$<TARGET_FILE:armtune>")
+add_dependencies(armtune_core_tests armtune)
+gtest_discover_tests(armtune_core_tests DISCOVERY_TIMEOUT 60)
 
 # Its own binary: it replaces the global operator new to count allocations.
 add_executable(armtune_noalloc_test sim/no_alloc_test.cc)
-target_link_libraries(armtune_noalloc_test PRIVATE armtune_core GTest::gtest_main)
+target_link_libraries(armtune_noalloc_test PRIVATE armtune_problem GTest::gtest_main)
 target_compile_definitions(armtune_noalloc_test PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(armtune_noalloc_test)
 
-add_executable(armtune_bench bench/bench_main.cc)
-target_link_libraries(armtune_bench PRIVATE armtune_testsupport armtune_tune benchmark::benchmark)
-target_compile_definitions(armtune_bench PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Tuning, compare and Pareto: they need the optimizer libraries.
+if(ARMTUNE_WITH_NLOPT AND ARMTUNE_WITH_CERES AND ARMTUNE_WITH_PAGMO)
+  add_executable(armtune_tests
+    cli/tune_cli_test.cc
+    cli/results_test.cc
+    tune/adapters_test.cc
+    tune/objective_test.cc
+    tune/tune_test.cc
+    compare/compare_test.cc
+    pareto/pareto_test.cc
+  )
+  target_link_libraries(armtune_tests PRIVATE armtune_testsupport armtune_report GTest::gtest_main)
+  target_compile_definitions(armtune_tests PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                   ARMTUNE_BIN="$<TARGET_FILE:armtune>")
+  add_dependencies(armtune_tests armtune)
+  gtest_discover_tests(armtune_tests DISCOVERY_TIMEOUT 60)
+
+  add_executable(armtune_bench bench/bench_main.cc)
+  target_link_libraries(armtune_bench PRIVATE armtune_testsupport armtune_problem benchmark::benchmark)
+  target_compile_definitions(armtune_bench PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

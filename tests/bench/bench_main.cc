@@ -14,8 +14,10 @@
 //                            tuning bounds, set 2 PID-SMC, as the tuner sees them).
 #include <benchmark/benchmark.h>
 
+#include "support/problems.h"
+
 #include "control/factory.h"
-#include "io/problem_file.h"
+#include "problem/problem_file.h"
 #include "sim/simulator.h"
 #include "support/boost_reference.h"
 #include "tune/objective.h"
@@ -25,6 +27,7 @@
 #include <thread>
 
 namespace {
+using armtune::testing::ObjectiveOf;
 using namespace armtune;
 
 const ProblemSpec& Set2() {
@@ -35,11 +38,11 @@ const ProblemSpec& Set2() {
 void BM_EvaluateSet2PidSmc(benchmark::State& state) {
   const ProblemSpec& spec = Set2();
   const TwoLinkArm plant(spec.robot);
-  const ControllerGains gains = spec.RequireGains(ControllerKind::kPidSmc);
+  const ControllerGains gains = spec.PaperGains(ControllerKind::kPidSmc);
   long evals = 0;
   for (auto _ : state) {
-    const auto ctrl = MakeController(plant, spec.qf, spec.limits, gains);
-    const SimResult r = Simulate(plant, *ctrl, spec.q0, spec.sim);
+    const auto ctrl = MakeController(plant, spec.task.qf, spec.Case().limits, gains);
+    const SimResult r = Simulate(plant, *ctrl, spec.task.q0, spec.sim);
     benchmark::DoNotOptimize(r.metrics.ise);
     evals = r.rhs_evals;
   }
@@ -50,10 +53,10 @@ BENCHMARK(BM_EvaluateSet2PidSmc)->Unit(benchmark::kMillisecond);
 void BM_EvaluateSet2PidSmcBoost(benchmark::State& state) {
   const ProblemSpec& spec = Set2();
   const TwoLinkArm plant(spec.robot);
-  const auto ctrl = MakeController(plant, spec.qf, spec.limits, spec.RequireGains(ControllerKind::kPidSmc));
+  const auto ctrl = MakeController(plant, spec.task.qf, spec.Case().limits, spec.PaperGains(ControllerKind::kPidSmc));
   long evals = 0;
   for (auto _ : state) {
-    const auto r = testing::SimulateWithBoost(plant, *ctrl, spec.q0, spec.duration_s,
+    const auto r = testing::SimulateWithBoost(plant, *ctrl, spec.task.q0, spec.task.duration_s,
                                               spec.sim.metric_step_s, spec.sim.rtol, spec.sim.atol);
     benchmark::DoNotOptimize(r.metrics.ise);
     evals = r.rhs_evals;
@@ -67,10 +70,10 @@ void BM_EvaluateSet2PidSmcSampled(benchmark::State& state) {
   const TwoLinkArm plant(spec.robot);
   SimConfig cfg = spec.sim;
   cfg.mode = SimMode::kSampled;
-  const auto ctrl = MakeController(plant, spec.qf, spec.limits, spec.RequireGains(ControllerKind::kPidSmc));
+  const auto ctrl = MakeController(plant, spec.task.qf, spec.Case().limits, spec.PaperGains(ControllerKind::kPidSmc));
   long evals = 0;
   for (auto _ : state) {
-    const SimResult r = Simulate(plant, *ctrl, spec.q0, cfg);
+    const SimResult r = Simulate(plant, *ctrl, spec.task.q0, cfg);
     benchmark::DoNotOptimize(r.metrics.ise);
     evals = r.rhs_evals;
   }
@@ -79,7 +82,7 @@ void BM_EvaluateSet2PidSmcSampled(benchmark::State& state) {
 BENCHMARK(BM_EvaluateSet2PidSmcSampled)->Unit(benchmark::kMillisecond);
 
 void BM_TuneObjectiveThroughput(benchmark::State& state) {
-  const Objective obj(Set2(), ControllerKind::kPidSmc);
+  const Objective obj = ObjectiveOf(Set2(), ControllerKind::kPidSmc);
   // 64 fixed candidates: the start point and seeded points near it (within
   // 0.15 decades), the region a search spends most of its evaluations in.
   std::mt19937_64 rng(1);

@@ -44,11 +44,11 @@ TEST_F(TuneCli, JsonHasTheReportObjectAndFilesAreWritten) {
   const auto j = nlohmann::json::parse(first_.out);
   for (const char* k : {"gains", "metrics", "problem", "optimizer", "seed", "evaluations", "stop_reason", "libraries"})
     EXPECT_TRUE(j.contains(k)) << k;
-  EXPECT_TRUE(j["gains"].contains("reference") && j["gains"].contains("tuned"));
+  EXPECT_TRUE(j["gains"].contains("paper") && j["gains"].contains("tuned"));
   EXPECT_TRUE(j["metrics"]["tuned"].contains("settling_time"));
   EXPECT_EQ(j["problem"]["sha256"].get<std::string>().size(), 64u);
   for (const char* f : {"report.json", "report.md", "history.csv", "timing.json", "trajectory-tuned.csv",
-                        "trajectory-reference.csv", "response.gp", "convergence.gp"})
+                        "trajectory-paper.csv", "response.gp", "convergence.gp"})
     EXPECT_TRUE(fs::exists(dir_ / "a" / f)) << f;
   EXPECT_NE(first_.err.find("evals/s"), std::string::npos);  // progress went to stderr
 }

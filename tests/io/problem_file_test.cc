@@ -1,11 +1,17 @@
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
 #include <numbers>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
 #include "common/error.h"
 #include "io/angle_expr.h"
-#include "io/problem_file.h"
+#include "io/toml_archive.h"
+#include "problem/problem_file.h"
 
 namespace armtune {
 namespace {
@@ -31,12 +37,12 @@ TEST(ProblemFile, LoadsTheShippedSetsWithTheirTableValues) {
   EXPECT_EQ(s2.stem, "set2");
   EXPECT_EQ(s2.robot.m, Vec2(5, 5));
   EXPECT_EQ(s2.robot.l, Vec2(0.34, 0.34));
-  EXPECT_DOUBLE_EQ(s2.q0[0], kPi);
-  EXPECT_DOUBLE_EQ(s2.qf[1], kPi);
-  ASSERT_TRUE(s2.pid_smc);
-  EXPECT_EQ(s2.pid_smc->pid.kd, Vec2(12, 22));
-  EXPECT_EQ(s2.pid_smc->k_sal, Vec2(5, 5));
-  EXPECT_FALSE(s2.pid_smc->per_joint);
+  EXPECT_DOUBLE_EQ(s2.task.q0[0], kPi);
+  EXPECT_DOUBLE_EQ(s2.task.qf[1], kPi);
+  ASSERT_TRUE(s2.gains.pid_smc);
+  EXPECT_EQ(s2.gains.pid_smc->pid.kd, Vec2(12, 22));
+  EXPECT_EQ(s2.gains.pid_smc->k_sal, Vec2(5, 5));
+  EXPECT_FALSE(s2.gains.pid_smc->per_joint);
   EXPECT_EQ(s2.sim.mode, SimMode::kContinuous);
   EXPECT_DOUBLE_EQ(s2.sim.rtol, 1e-8);
 }
@@ -57,21 +63,195 @@ duration = 3
   EXPECT_DOUBLE_EQ(s.sim.atol, 1e-10);
   EXPECT_DOUBLE_EQ(s.sim.metric_step_s, 1e-3);
   EXPECT_DOUBLE_EQ(s.sim.duration_s, 3.0);
-  EXPECT_FALSE(s.pid.has_value());
-  EXPECT_THROW(s.RequireGains(ControllerKind::kPid), InputError);
+  EXPECT_FALSE(s.gains.pid.has_value());
+  EXPECT_THROW(s.PaperGains(ControllerKind::kPid), InputError);
 }
 
-TEST(ProblemFile, ResolvedDumpReadsBackToTheSameSpec) {
-  const ProblemSpec a = LoadProblemFile(std::string(ARMTUNE_SOURCE_DIR) + "/problems/set1.toml");
-  const ProblemSpec b = ParseProblem(DumpResolvedProblem(a), "resolved.toml");
-  EXPECT_EQ(a.name, b.name);
-  EXPECT_EQ(a.q0, b.q0);
-  EXPECT_EQ(a.qf, b.qf);
-  EXPECT_EQ(a.robot.m, b.robot.m);
-  EXPECT_EQ(a.pid_smc->sigma, b.pid_smc->sigma);
-  EXPECT_EQ(a.sim.rtol, b.sim.rtol);
-  EXPECT_EQ(DumpResolvedProblem(b).substr(DumpResolvedProblem(b).find('\n')),
-            DumpResolvedProblem(a).substr(DumpResolvedProblem(a).find('\n')));
+// Every key of every section, each set to a value other than its default
+// (the test below checks that this holds, key by key).
+const char* kAllKeys = R"(name = "every key: O'Brien \"arm\" \\ test"
+[robot]
+m = [1.5, 2.5]
+l = [0.5, 0.75]
+g = 9.5
+model = "paper-printed"
+[task]
+q0 = ["pi/3", "-pi/4"]
+qf = [0.25, "3*pi/4"]
+duration = 4.5
+[gains.pid]
+kp = [11, 12]
+kd = [3, 4]
+ki = [5, 6]
+[gains.pid-smc]
+kp = [21, 22]
+kd = [7, 8]
+ki = [9, 10]
+k_sal = [2, 3]
+sigma = [0.4, 0.6]
+[simulation]
+mode = "sampled"
+rtol = 1e-7
+atol = 1e-9
+sample_time = 0.002
+metric_step = 0.0025
+max_step = 0.05
+max_rhs_evals = 2000000
+[nominal]
+m = [1.4, 2.4]
+l = [0.55, 0.7]
+[actuators]
+torque_limit = [80, 40]
+[tuning]
+cost = { ise = 0.5, peak_torque = 0.25 }
+constraints = { chattering_tv = "1.5x", settling_time = 6.0 }
+optimizer = "nlopt:LN_SBPLX"
+max_evals = 1234
+seed = 7
+threads = 3
+restarts = 5
+log_scale = false
+per_joint_smc = true
+bound_factor = 4.0
+max_rhs_evals_per_candidate = 123456
+bounds = { Kp1 = [1.0, 100.0], sigma1 = [0.1, 0.9] }
+[compare]
+scenarios = ["nominal", "mismatch"]
+sample_rates_hz = [500]
+torque_limit = [30, 20]
+torque_limit_ratio = 0.7
+draws = 17
+mass_tolerance = 0.1
+length_tolerance = 0.15
+payload_max = 0.3
+seed = 9
+noise_q = 0.002
+noise_dq = 0.03
+noise_rate_hz = 400
+threads = 2
+[pareto]
+objectives = ["ise", "chattering_tv", "peak_torque"]
+algorithm = "moead"
+pop = 30
+gens = 12
+seed = 11
+threads = 2
+constraints = { overshoot_pct = "2x" }
+ref_factor = 3.0
+eps_points = 9
+eps_evals = 300
+cross_check = false
+best_under = { peak_torque = 60.0 }
+)";
+
+// Leaf key paths of a TOML text ("tuning.cost.ise") with their values as text.
+void Flatten(const toml::table& t, const std::string& prefix, std::map<std::string, std::string>* out) {
+  for (auto&& [k, v] : t) {
+    const std::string path = prefix + std::string(k.str());
+    if (v.is_table()) {
+      if (v.as_table()->empty()) (*out)[path] = "{}";
+      Flatten(*v.as_table(), path + ".", out);
+    } else {
+      std::ostringstream os;
+      v.visit([&](auto&& x) { os << x; });
+      (*out)[path] = os.str();
+    }
+  }
+}
+
+TEST(ProblemFile, TheAllKeysFileSetsEveryKeyToANonDefaultValue) {
+  const ProblemSpec all = ParseProblem(kAllKeys, "all.toml");
+  ProblemConfig defaults;  // with the optional sections present, so that their keys count too
+  defaults.gains.pid.emplace();
+  defaults.gains.pid_smc.emplace();
+  defaults.nominal.emplace();
+  std::map<std::string, std::string> a, d;
+  Flatten(toml::parse(WriteToml(static_cast<const ProblemConfig&>(all))), "", &a);
+  Flatten(toml::parse(WriteToml(defaults)), "", &d);
+  // Keys whose value is a table of metric = value are compared whole.
+  const std::string maps[] = {"tuning.cost", "tuning.constraints", "tuning.bounds", "pareto.constraints", "pareto.best_under"};
+  auto map_of = [&](const std::string& key) -> std::string {
+    for (const std::string& m : maps)
+      if (key.rfind(m, 0) == 0) return m;
+    return {};
+  };
+  auto whole = [&](std::map<std::string, std::string>& f, const std::string& m) {
+    std::string s;
+    for (const auto& [k, v] : f)
+      if (k.rfind(m, 0) == 0) s += k + "=" + v + ";";
+    return s;
+  };
+  for (const auto& [key, value] : d) {
+    if (const std::string m = map_of(key); !m.empty()) {
+      EXPECT_NE(whole(a, m), whole(d, m)) << m << " keeps its default value";
+      continue;
+    }
+    ASSERT_TRUE(a.count(key)) << key << " is not set by the all-keys file";
+    EXPECT_NE(a[key], value) << key << " keeps its default value";
+  }
+  // The keys that are unset (absent) by default are set too.
+  for (const char* key : {"actuators.torque_limit", "compare.torque_limit", "compare.payload_max", "tuning.bounds.Kp1",
+                          "pareto.best_under.peak_torque", "pareto.constraints.overshoot_pct"})
+    EXPECT_TRUE(a.count(key)) << key;
+}
+
+TEST(ProblemFile, ParseDumpParseGivesAnEqualTypedProblem) {
+  std::vector<std::pair<std::string, std::string>> files{{"all.toml", kAllKeys}};
+  for (const auto& e : std::filesystem::directory_iterator(std::string(ARMTUNE_SOURCE_DIR) + "/problems")) {
+    if (e.path().extension() != ".toml") continue;
+    std::ifstream in(e.path());
+    std::stringstream ss;
+    ss << in.rdbuf();
+    files.emplace_back(e.path().string(), ss.str());
+  }
+  ASSERT_GE(files.size(), 4u);
+  for (const auto& [name, text] : files) {
+    const ProblemSpec a = ParseProblem(text, name);
+    const ProblemSpec b = ParseProblem(DumpResolvedProblem(a), "resolved.toml");
+    EXPECT_TRUE(static_cast<const ProblemConfig&>(a) == static_cast<const ProblemConfig&>(b)) << name;
+    // The comparison sees a difference in any one section.
+    ProblemSpec c = b;
+    c.pareto.eps_points += 1;
+    EXPECT_FALSE(static_cast<const ProblemConfig&>(a) == static_cast<const ProblemConfig&>(c)) << name;
+  }
+}
+
+TEST(ProblemFile, ADumpDoublesReadBackBitForBit) {
+  ProblemSpec s = ParseProblem(kAllKeys, "all.toml");
+  s.task.q0 = Vec2(0.1 + 0.2, std::nextafter(1.0, 2.0));
+  s.robot.g = 9.81 * (1 + 1e-15);
+  const ProblemSpec b = ParseProblem(DumpResolvedProblem(s), "resolved.toml");
+  EXPECT_EQ(b.task.q0[0], s.task.q0[0]);
+  EXPECT_EQ(b.task.q0[1], s.task.q0[1]);
+  EXPECT_EQ(b.robot.g, s.robot.g);
+}
+
+TEST(ProblemFile, BadValuesNameTheirKeyAndLine) {
+  const std::string base = kAllKeys;
+  const std::pair<std::string, std::string> cases[] = {
+      {"threads = 3", "threads = 1e10"},
+      {"bound_factor = 4.0", "bound_factor = 0.5"},
+      {"optimizer = \"nlopt:LN_SBPLX\"", "optimizer = \"bogus\""},
+      {"draws = 17", "draws = 0"},
+      {"cost = { ise = 0.5, peak_torque = 0.25 }", "cost = { ise = -1 }"},
+      {"constraints = { chattering_tv = \"1.5x\", settling_time = 6.0 }", "constraints = { chattering_tv = \"abcx\" }"},
+      {"objectives = [\"ise\", \"chattering_tv\", \"peak_torque\"]", "objectives = [\"ise\", \"ise\"]"},
+  };
+  for (const auto& [from, to] : cases) {
+    std::string text = base;
+    text.replace(text.find(from), from.size(), to);
+    const std::string key = to.substr(0, to.find(' '));
+    try {
+      ParseProblem(text, "bad.toml");
+      ADD_FAILURE() << to << " was accepted";
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(key), std::string::npos) << msg;
+      // The line of the key itself.
+      const size_t line = static_cast<size_t>(std::count(text.begin(), text.begin() + static_cast<long>(text.find(to)), '\n') + 1);
+      EXPECT_NE(msg.find("bad.toml:" + std::to_string(line) + ":"), std::string::npos) << msg;
+    }
+  }
 }
 
 TEST(ProblemFile, PerJointSwitchingParameters) {
@@ -90,9 +270,9 @@ ki = [0, 0]
 k_sal = [2, 3]
 sigma = 0.5
 )", "pj.toml");
-  EXPECT_EQ(s.pid_smc->k_sal, Vec2(2, 3));
-  EXPECT_EQ(s.pid_smc->sigma, Vec2(0.5, 0.5));
-  EXPECT_TRUE(s.pid_smc->per_joint);
+  EXPECT_EQ(s.gains.pid_smc->k_sal, Vec2(2, 3));
+  EXPECT_EQ(s.gains.pid_smc->sigma, Vec2(0.5, 0.5));
+  EXPECT_TRUE(s.gains.pid_smc->per_joint);
 }
 
 }  // namespace

@@ -4,7 +4,7 @@
 
 #include "common/error.h"
 #include "control/factory.h"
-#include "io/problem_file.h"
+#include "problem/problem_file.h"
 #include "pareto/pareto.h"
 
 namespace armtune {
@@ -19,7 +19,7 @@ ParetoResult Small(const ProblemSpec& spec, int threads, std::uint64_t seed, boo
   o.seed = seed;
   o.threads = threads;
   o.cross_check = check;
-  return RunPareto(spec, ControllerKind::kPidSmc, o);
+  return RunPareto(spec.Case(), spec.PaperGains(ControllerKind::kPidSmc), spec.tuning, spec.pareto, o);
 }
 
 TEST(Hypervolume, OfAStaircaseWithAKnownArea) {
@@ -48,8 +48,8 @@ TEST(Pareto, EveryFrontPointResimulatesToItsObjectives) {
   ASSERT_FALSE(r.front.empty());
   const TwoLinkArm plant(spec.robot);
   for (const FrontPoint& p : r.front) {
-    const auto ctrl = MakeController(plant, spec.qf, spec.limits, p.gains);
-    const SimResult s = Simulate(plant, *ctrl, spec.q0, spec.sim);
+    const auto ctrl = MakeController(plant, spec.task.qf, spec.Case().limits, p.gains);
+    const SimResult s = Simulate(plant, *ctrl, spec.task.q0, spec.sim);
     ASSERT_TRUE(s.status.ok());
     EXPECT_EQ(p.f[0], s.metrics.ise);
     EXPECT_EQ(p.f[1], s.metrics.peak_torque);
@@ -66,7 +66,7 @@ TEST(Pareto, PaperGainsAreDominatedAndTheEpsilonCheckRuns) {
   o.pop = 32;
   o.gens = 20;
   o.threads = 2;
-  const ParetoResult r = RunPareto(spec, ControllerKind::kPidSmc, o);
+  const ParetoResult r = RunPareto(spec.Case(), spec.PaperGains(ControllerKind::kPidSmc), spec.tuning, spec.pareto, o);
   ASSERT_GE(r.dominates_paper, 0);
   const FrontPoint& d = r.front[static_cast<size_t>(r.dominates_paper)];
   EXPECT_LT(d.f[0], r.paper[0]);
@@ -81,10 +81,10 @@ TEST(Pareto, BadSettingsAreInputErrors) {
   const ProblemSpec spec = Set2();
   ParetoOptions o;
   o.pop = 18;  // NSGA-II needs a multiple of 4
-  EXPECT_THROW(RunPareto(spec, ControllerKind::kPidSmc, o), InputError);
+  EXPECT_THROW(RunPareto(spec.Case(), spec.PaperGains(ControllerKind::kPidSmc), spec.tuning, spec.pareto, o), InputError);
   o.pop = 16;
   o.algorithm = "simulated-annealing";
-  EXPECT_THROW(RunPareto(spec, ControllerKind::kPidSmc, o), InputError);
+  EXPECT_THROW(RunPareto(spec.Case(), spec.PaperGains(ControllerKind::kPidSmc), spec.tuning, spec.pareto, o), InputError);
 }
 
 }  // namespace

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "control/factory.h"
-#include "io/problem_file.h"
+#include "problem/problem_file.h"
 #include "sim/simulator.h"
 
 namespace {
@@ -30,12 +30,12 @@ TEST(NoAllocation, SimulateAllocatesNothingInBothModes) {
   const ProblemSpec spec = LoadProblemFile(std::string(ARMTUNE_SOURCE_DIR) + "/problems/set2.toml");
   const TwoLinkArm plant(spec.robot);
   for (ControllerKind kind : AllControllerKinds()) {
-    const auto ctrl = MakeController(plant, spec.qf, spec.limits, spec.RequireGains(kind));
+    const auto ctrl = MakeController(plant, spec.task.qf, spec.Case().limits, spec.PaperGains(kind));
     for (SimMode mode : {SimMode::kContinuous, SimMode::kSampled}) {
       SimConfig cfg = spec.sim;
       cfg.mode = mode;
       const long before = g_allocations.load();
-      const SimResult r = Simulate(plant, *ctrl, spec.q0, cfg);
+      const SimResult r = Simulate(plant, *ctrl, spec.task.q0, cfg);
       const long after = g_allocations.load();
       ASSERT_TRUE(r.status.ok());
       EXPECT_EQ(after - before, 0) << ToString(kind) << " " << ToString(mode);

@@ -11,7 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "control/factory.h"
-#include "io/problem_file.h"
+#include "problem/problem_file.h"
 #include "sim/simulator.h"
 #include "support/boost_reference.h"
 
@@ -42,13 +42,13 @@ class PaperExperiment : public ::testing::TestWithParam<Expected> {
     const Expected& x = GetParam();
     spec_ = LoadProblemFile(std::string(ARMTUNE_SOURCE_DIR) + "/problems/set" + std::to_string(x.set) + ".toml");
     plant_ = std::make_unique<TwoLinkArm>(spec_.robot);
-    ctrl_ = MakeController(*plant_, spec_.qf, spec_.limits, spec_.RequireGains(x.kind));
+    ctrl_ = MakeController(*plant_, spec_.task.qf, spec_.Case().limits, spec_.PaperGains(x.kind));
   }
   Metrics Armtune(double rtol, double atol) {
     SimConfig cfg = spec_.sim;
     cfg.rtol = rtol;
     cfg.atol = atol;
-    const SimResult r = Simulate(*plant_, *ctrl_, spec_.q0, cfg);
+    const SimResult r = Simulate(*plant_, *ctrl_, spec_.task.q0, cfg);
     EXPECT_TRUE(r.status.ok());
     return r.metrics;
   }
@@ -61,7 +61,7 @@ double Rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 
 
 TEST_P(PaperExperiment, AgreesWithBoostDopri5ToOnePartPerMillion) {
   const Metrics m = Armtune(1e-10, 1e-12);
-  const auto ref = testing::SimulateWithBoost(*plant_, *ctrl_, spec_.q0, spec_.duration_s,
+  const auto ref = testing::SimulateWithBoost(*plant_, *ctrl_, spec_.task.q0, spec_.task.duration_s,
                                               spec_.sim.metric_step_s, 1e-12, 1e-14);
   EXPECT_LE(Rel(m.ise, ref.metrics.ise), 1e-6);
   EXPECT_LE(Rel(m.iae, ref.metrics.iae), 1e-6);

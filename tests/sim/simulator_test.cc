@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "control/factory.h"
-#include "io/problem_file.h"
+#include "problem/problem_file.h"
 #include "sim/simulator.h"
 #include "sim/trajectory_recorder.h"
 
@@ -24,9 +24,9 @@ struct SimRun {
 
 SimRun Sim(const ProblemSpec& spec, ControllerKind kind, SimConfig cfg) {
   const TwoLinkArm plant(spec.robot);
-  const auto ctrl = MakeController(plant, spec.qf, spec.limits, spec.RequireGains(kind));
+  const auto ctrl = MakeController(plant, spec.task.qf, spec.Case().limits, spec.PaperGains(kind));
   SimRun r;
-  r.result = Simulate(plant, *ctrl, spec.q0, cfg, &r.traj);
+  r.result = Simulate(plant, *ctrl, spec.task.q0, cfg, &r.traj);
   return r;
 }
 
@@ -107,9 +107,9 @@ TEST(Simulator, DivergenceIsAStatusNotACrash) {
   g.kp = {0, 0};
   g.kd = {0, 0};
   g.ki = {1e6, 1e6};  // an integrator-only loop with huge gain: unstable
-  const auto ctrl = MakeController(plant, spec.qf, spec.limits, g);
+  const auto ctrl = MakeController(plant, spec.task.qf, spec.Case().limits, g);
   SimConfig cfg = spec.sim;
-  const SimResult r = Simulate(plant, *ctrl, spec.q0, cfg);
+  const SimResult r = Simulate(plant, *ctrl, spec.task.q0, cfg);
   EXPECT_FALSE(r.status.ok());
   EXPECT_LT(r.status.t, cfg.duration_s);
   EXPECT_FALSE(r.status.reason.empty());
@@ -128,13 +128,13 @@ TEST(ControllerContract, EveryKindGivesZeroCommandAtRestOnTargetAndFiniteTorque)
   const ProblemSpec spec = Load(2);
   const TwoLinkArm arm(spec.robot);
   for (ControllerKind kind : AllControllerKinds()) {
-    const auto ctrl = MakeController(arm, spec.qf, spec.limits, spec.RequireGains(kind));
+    const auto ctrl = MakeController(arm, spec.task.qf, spec.Case().limits, spec.PaperGains(kind));
     EXPECT_EQ(ctrl->kind(), kind);
     EXPECT_EQ(ctrl->Command(Vec2::Zero(), Vec2::Zero(), Vec2::Zero()), Vec2::Zero());
     Vec2 e;
     const Vec2 tau = ctrl->Torque(Vec2(0.3, -2.0), Vec2(4.0, -1.0), Vec2(0.1, 0.2), &e);
     EXPECT_TRUE(tau.allFinite());
-    EXPECT_EQ(e, spec.qf - Vec2(0.3, -2.0));
+    EXPECT_EQ(e, spec.task.qf - Vec2(0.3, -2.0));
     // Batch and scalar paths agree.
     PointBatch b;
     b.n = 3;
@@ -161,9 +161,9 @@ TEST(ControllerContract, TorqueLimitsSaturate) {
   TorqueLimits lim;
   lim.max_abs = {20, 5};
   for (ControllerKind kind : AllControllerKinds()) {
-    const auto ctrl = MakeController(arm, spec.qf, lim, spec.RequireGains(kind));
+    const auto ctrl = MakeController(arm, spec.task.qf, lim, spec.PaperGains(kind));
     Vec2 e;
-    const Vec2 tau = ctrl->Torque(spec.q0, Vec2::Zero(), Vec2::Zero(), &e);
+    const Vec2 tau = ctrl->Torque(spec.task.q0, Vec2::Zero(), Vec2::Zero(), &e);
     EXPECT_DOUBLE_EQ(std::abs(tau[0]), 20.0);
     EXPECT_LE(std::abs(tau[1]), 5.0);
     SimConfig cfg = spec.sim;

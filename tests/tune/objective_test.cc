@@ -4,12 +4,15 @@
 
 #include <gtest/gtest.h>
 
+#include "support/problems.h"
+
 #include "common/error.h"
-#include "io/problem_file.h"
+#include "problem/problem_file.h"
 #include "tune/objective.h"
 
 namespace armtune {
 namespace {
+using armtune::testing::ObjectiveOf;
 
 ProblemSpec Load(int set) {
   return LoadProblemFile(std::string(ARMTUNE_SOURCE_DIR) + "/problems/set" + std::to_string(set) + ".toml");
@@ -17,14 +20,14 @@ ProblemSpec Load(int set) {
 
 TEST(GainCodec, NamesOrderBoundsAndRoundTrip) {
   const ProblemSpec s = Load(2);
-  const GainCodec c(*s.pid_smc, s.tuning);
+  const GainCodec c(*s.gains.pid_smc, s.tuning);
   EXPECT_EQ(c.names(), (std::vector<std::string>{"Kp1", "Kd1", "Ki1", "Kp2", "Kd2", "Ki2", "Ksal", "sigma"}));
   EXPECT_TRUE(c.log_scaled(0));
   EXPECT_FALSE(c.log_scaled(7));
   EXPECT_NEAR(c.lower()[0], std::log10(3.0), 1e-15);  // Kp1 = 30 / 10
   EXPECT_NEAR(c.upper()[0], std::log10(300.0), 1e-15);
   EXPECT_DOUBLE_EQ(c.lower()[7], 0.05);
-  const std::vector<double> x = c.Encode(*s.pid_smc);
+  const std::vector<double> x = c.Encode(*s.gains.pid_smc);
   const auto g = std::get<PidSmcGains>(c.Decode(x.data()));
   EXPECT_NEAR(g.pid.kd[1], 22, 1e-12);
   EXPECT_NEAR(g.k_sal[0], 5, 1e-12);
@@ -33,16 +36,16 @@ TEST(GainCodec, NamesOrderBoundsAndRoundTrip) {
   TuningSpec pj = s.tuning;
   pj.per_joint_smc = true;
   pj.bounds["Ksal2"] = {1, 2};
-  const GainCodec c2(*s.pid_smc, pj);
+  const GainCodec c2(*s.gains.pid_smc, pj);
   EXPECT_EQ(c2.size(), 10);
   EXPECT_DOUBLE_EQ(c2.upper()[7], std::log10(2.0));
   pj.bounds["Kq1"] = {1, 2};
-  EXPECT_THROW(GainCodec(*s.pid_smc, pj), InputError);
+  EXPECT_THROW(GainCodec(*s.gains.pid_smc, pj), InputError);
 }
 
 TEST(Objective, ReferenceGainsAreFeasibleWithUnitCost) {
-  const Objective obj(Load(2), ControllerKind::kPidSmc);
-  const Evaluation& ref = obj.reference();
+  const Objective obj = ObjectiveOf(Load(2), ControllerKind::kPidSmc);
+  const Evaluation& ref = obj.paper();
   EXPECT_TRUE(ref.feasible) << ref.reason;
   EXPECT_DOUBLE_EQ(ref.cost, 1.0);  // ISE / ISE(reference)
   for (double g : ref.g) EXPECT_EQ(g, 0.0);  // every limit is 1.0x its own value
@@ -51,7 +54,7 @@ TEST(Objective, ReferenceGainsAreFeasibleWithUnitCost) {
 }
 
 TEST(Objective, DivergingAndUnsettledGainsAreInfeasibleNeverNaN) {
-  const Objective obj(Load(1), ControllerKind::kPid);
+  const Objective obj = ObjectiveOf(Load(1), ControllerKind::kPid);
   PidGains wild;
   wild.kp = {0, 0};
   wild.kd = {0, 0};
@@ -76,8 +79,8 @@ TEST(Objective, DivergingAndUnsettledGainsAreInfeasibleNeverNaN) {
 
 TEST(Objective, StiffCandidatesHitTheStepBudget) {
   ProblemSpec s = Load(2);
-  s.tuning.max_rhs_evals = 300;
-  const Objective obj(s, ControllerKind::kPidSmc);  // the reference runs with the full budget
+  s.tuning.max_rhs_evals_per_candidate = 300;
+  const Objective obj = ObjectiveOf(s, ControllerKind::kPidSmc);  // the reference runs with the full budget
   const Evaluation e = obj.Evaluate(obj.start().data());
   EXPECT_FALSE(e.ok);
   EXPECT_EQ(e.reason, "rhs budget exceeded");
@@ -85,20 +88,20 @@ TEST(Objective, StiffCandidatesHitTheStepBudget) {
 }
 
 TEST(Objective, ResidualSumOfSquaresIsTheTrapezoidIse) {
-  const Objective obj(Load(2), ControllerKind::kPidSmc);
+  const Objective obj = ObjectiveOf(Load(2), ControllerKind::kPidSmc);
   std::vector<double> r(obj.num_residuals());
   Evaluation ev;
   const std::vector<double> x = obj.start();
   ASSERT_TRUE(obj.Residuals(x.data(), 100.0, r.data(), &ev));
   double ss = 0;
   for (int k = 0; k < obj.num_residuals() - 4; ++k) ss += r[k] * r[k];
-  EXPECT_NEAR(ss, obj.reference_metrics().ise, 1e-12 * ss);
+  EXPECT_NEAR(ss, obj.paper_metrics().ise, 1e-12 * ss);
   // Feasible: no penalty, up to the last-bit change of the log10 round trip.
   for (int k = obj.num_residuals() - 4; k < obj.num_residuals(); ++k) EXPECT_NEAR(r[k], 0.0, 1e-9);
 }
 
 TEST(Objective, ConcurrentEvaluationsAreIdentical) {
-  const Objective obj(Load(2), ControllerKind::kPidSmc);
+  const Objective obj = ObjectiveOf(Load(2), ControllerKind::kPidSmc);
   std::vector<double> x = obj.start();
   x[0] += 0.1;
   x[7] = 0.6;

@@ -2,12 +2,15 @@
 // under the seed and independence from the thread count.
 #include <gtest/gtest.h>
 
+#include "support/problems.h"
+
 #include "common/error.h"
-#include "io/problem_file.h"
+#include "problem/problem_file.h"
 #include "tune/optimizer.h"
 
 namespace armtune {
 namespace {
+using armtune::testing::ObjectiveOf;
 
 ProblemSpec Set2() { return LoadProblemFile(std::string(ARMTUNE_SOURCE_DIR) + "/problems/set2.toml"); }
 
@@ -21,20 +24,20 @@ TuneResult RunTune(const Objective& obj, const std::string& optimizer, long eval
 }
 
 TEST(Tune, DefaultImprovesOnThePaperWithinTheLimits) {
-  const Objective obj(Set2(), ControllerKind::kPidSmc);
+  const Objective obj = ObjectiveOf(Set2(), ControllerKind::kPidSmc);
   const TuneResult r = RunTune(obj, "default", 600, 2, 1);
   ASSERT_TRUE(r.found_feasible);
   EXPECT_LT(r.best.cost, 0.8);  // even a small budget buys > 20% lower ISE
-  EXPECT_LE(r.best.metrics.peak_torque, obj.reference_metrics().peak_torque);
-  EXPECT_LE(r.best.metrics.chattering_tv, obj.reference_metrics().chattering_tv);
-  EXPECT_LE(r.best.metrics.overshoot_pct, obj.reference_metrics().overshoot_pct);
+  EXPECT_LE(r.best.metrics.peak_torque, obj.paper_metrics().peak_torque);
+  EXPECT_LE(r.best.metrics.chattering_tv, obj.paper_metrics().chattering_tv);
+  EXPECT_LE(r.best.metrics.overshoot_pct, obj.paper_metrics().overshoot_pct);
   EXPECT_EQ(r.evaluations, static_cast<long>(r.history.size()));
   // best_feasible is monotone
   for (size_t k = 1; k < r.history.size(); ++k) EXPECT_LE(r.history[k].best_feasible, r.history[k - 1].best_feasible);
 }
 
 TEST(Tune, SameSeedSameResultAndThreadCountDoesNotMatter) {
-  const Objective obj(Set2(), ControllerKind::kPidSmc);
+  const Objective obj = ObjectiveOf(Set2(), ControllerKind::kPidSmc);
   const TuneResult a = RunTune(obj, "default", 400, 1, 5);
   const TuneResult b = RunTune(obj, "default", 400, 2, 5);
   const TuneResult c = RunTune(obj, "default", 400, 2, 5);
@@ -49,17 +52,17 @@ TEST(Tune, SameSeedSameResultAndThreadCountDoesNotMatter) {
 }
 
 TEST(Tune, CeresAndAGlobalNloptMethodRunOnTheArm) {
-  const Objective obj(Set2(), ControllerKind::kPid);
+  const Objective obj = ObjectiveOf(Set2(), ControllerKind::kPid);
   const TuneResult c = RunTune(obj, "ceres", 120, 1, 1);
   EXPECT_GT(c.evaluations, 0);
-  EXPECT_LT(c.best.metrics.ise, obj.reference_metrics().ise);  // ISE is what Ceres minimizes
+  EXPECT_LT(c.best.metrics.ise, obj.paper_metrics().ise);  // ISE is what Ceres minimizes
   const TuneResult g = RunTune(obj, "nlopt:GN_ISRES", 1000, 1, 1);
   EXPECT_TRUE(g.found_feasible);
   EXPECT_LT(g.best.cost, 1.0);
 }
 
 TEST(Tune, UnknownOptimizerIsAnInputError) {
-  const Objective obj(Set2(), ControllerKind::kPid);
+  const Objective obj = ObjectiveOf(Set2(), ControllerKind::kPid);
   EXPECT_THROW(RunTune(obj, "nlopt:GN_MAGIC", 10, 1, 1), InputError);
   EXPECT_THROW(RunTune(obj, "optuna", 10, 1, 1), InputError);
 }

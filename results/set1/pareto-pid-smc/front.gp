@@ -1,6 +1,6 @@
 # Written by armtune; rerun with: gnuplot front.gp
 set terminal pngcairo size 1200,900 noenhanced font 'Sans,10'
-set output 'front.png.tmp'
+set output "front.png.tmp"
 set datafile separator ','
 set grid
 set key top right

@@ -1,0 +1,194 @@
+// Every committed output under results/ is re-checked here, so none can
+// drift unnoticed (tuning reports are re-verified in tune_cli_test):
+//   simulate*/metrics.json  each run re-simulated from its problem and settings
+//   compare/compare.json    the whole comparison recomputed from its rows
+//   pareto*/front.json      every front and epsilon-front point re-simulated
+// Numbers must agree to 1e-9 relative (they are deterministic on one build;
+// the tolerance only absorbs FMA differences between CPUs).
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "compare/compare.h"
+#include "cost/metric_key.h"
+#include "problem/problem_file.h"
+#include "report/compare_report.h"
+#include "report/gains_json.h"
+#include "sim/run_case.h"
+#include "support/run_cli.h"
+
+namespace armtune {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const fs::path kSrc = ARMTUNE_SOURCE_DIR;
+
+json ReadJson(const fs::path& p) {
+  std::ifstream in(p);
+  return json::parse(in);
+}
+
+// Walks two JSON values: numbers to 1e-9 relative, everything else equal.
+void ExpectSame(const json& want, const json& got, const std::string& path, int* numbers) {
+  if (want.is_number() && got.is_number()) {
+    const double a = want.get<double>(), b = got.get<double>();
+    EXPECT_LE(std::abs(a - b), 1e-9 * std::max(std::abs(a), std::abs(b)) + 1e-300) << path << ": " << a << " vs " << b;
+    ++*numbers;
+    return;
+  }
+  ASSERT_EQ(want.type(), got.type()) << path << ": " << want.dump() << " vs " << got.dump();
+  if (want.is_object()) {
+    ASSERT_EQ(want.size(), got.size()) << path;
+    for (auto it = want.begin(); it != want.end(); ++it) {
+      if (it.key() == "source" && path == "problem") continue;  // the path as the command was given it
+      ASSERT_TRUE(got.contains(it.key())) << path << "." << it.key();
+      ExpectSame(*it, got[it.key()], path.empty() ? it.key() : path + "." + it.key(), numbers);
+    }
+  } else if (want.is_array()) {
+    ASSERT_EQ(want.size(), got.size()) << path;
+    for (size_t i = 0; i < want.size(); ++i) ExpectSame(want[i], got[i], path + "[" + std::to_string(i) + "]", numbers);
+  } else {
+    EXPECT_EQ(want, got) << path;
+  }
+}
+
+std::vector<fs::path> Committed(const std::string& file) {
+  std::vector<fs::path> out;
+  for (const auto& e : fs::recursive_directory_iterator(kSrc / "results"))
+    if (e.path().filename() == file && e.path().string().find(".interrupted") == std::string::npos) out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+ControllerKind Kind(const json& j) {
+  ControllerKind k;
+  EXPECT_TRUE(ParseControllerKind(j.get<std::string>(), &k));
+  return k;
+}
+
+TEST(CommittedResults, SimulateMetricsResimulate) {
+  const auto files = Committed("metrics.json");
+  ASSERT_GE(files.size(), 6u);
+  for (const fs::path& f : files) {
+    for (const json& run : ReadJson(f)) {
+      const ProblemSpec spec = LoadProblemFile(kSrc / run["problem"].get<std::string>());
+      RunCase c = spec.Case();
+      ASSERT_TRUE(ParseDynamicsModel(run["model"].get<std::string>(), &c.plant.model));
+      ASSERT_TRUE(ParseSimMode(run["mode"].get<std::string>(), &c.sim.mode));
+      c.sim.rtol = run["rtol"];
+      c.sim.atol = run["atol"];
+      c.sim.metric_step_s = run["metric_step"];
+      if (run.contains("sample_time")) c.sim.sample_time_s = run["sample_time"];
+      const ControllerKind kind = Kind(run["controller"]);
+      const SimResult r = SimulateCase(c, GainsFromJson(run["gains"], kind, f.string()));
+      ASSERT_TRUE(r.status.ok()) << f;
+      int n = 0;
+      ExpectSame(run["metrics"], MetricsToJson(r.metrics), f.string() + ": metrics", &n);
+      EXPECT_GT(n, 10);
+      EXPECT_EQ(run["rhs_evals"].get<long>(), r.rhs_evals) << f;
+    }
+  }
+}
+
+TEST(CommittedResults, CompareTablesRecompute) {
+  const auto files = Committed("compare.json");
+  ASSERT_GE(files.size(), 3u);
+  for (const fs::path& f : files) {
+    const json want = ReadJson(f);
+    const ProblemSpec spec = LoadProblemFile(kSrc / want["problem"]["source"].get<std::string>());
+    std::vector<GainSet> rows;
+    for (const json& r : want["rows"]) {
+      const ControllerKind kind = Kind(r["controller"]);
+      rows.push_back({r["label"], r["source"], kind, GainsFromJson(r["gains"], kind, f.string())});
+    }
+    const CompareResult res = RunCompare(spec.Case(), spec.compare, rows, spec.compare.scenarios, 2, false);
+    int n = 0;
+    ExpectSame(want, CompareJson(spec, res), "", &n);
+    EXPECT_GT(n, 500) << f;
+  }
+}
+
+TEST(CommittedResults, ParetoFrontPointsResimulateToTheirObjectives) {
+  const auto files = Committed("front.json");
+  ASSERT_GE(files.size(), 4u);
+  for (const fs::path& f : files) {
+    const json j = ReadJson(f);
+    const ProblemSpec spec = LoadProblemFile(kSrc / j["problem"]["source"].get<std::string>());
+    const ControllerKind kind = Kind(j["controller"]);
+    const RunCase c = spec.Case();
+    std::vector<json> points(j["front"].begin(), j["front"].end());
+    if (j.contains("eps_constraint")) points.insert(points.end(), j["eps_constraint"]["front"].begin(), j["eps_constraint"]["front"].end());
+    ASSERT_GT(points.size(), 10u) << f;
+    for (const json& p : points) {
+      const SimResult r = SimulateCase(c, GainsFromJson(p["gains"], kind, f.string()));
+      ASSERT_TRUE(r.status.ok());
+      int n = 0;
+      ExpectSame(p["metrics"], MetricsToJson(r.metrics), f.string() + ": metrics", &n);
+      for (auto it = p["objectives"].begin(); it != p["objectives"].end(); ++it) {
+        MetricKey k;
+        ASSERT_TRUE(ParseMetricKey(it.key(), &k));
+        ExpectSame(*it, json(MetricValue(r.metrics, k)), f.string() + ": objective " + it.key(), &n);
+      }
+    }
+  }
+}
+
+TEST(CommittedResults, OnlyCheckableFilesAreCommittedAndTheyStayUnder8MB) {
+  const std::string cmd = "git -C '" + kSrc.string() + "' ls-files results > /dev/null 2>&1";
+  if (std::system(cmd.c_str()) != 0) GTEST_SKIP() << "not a git checkout";
+  const fs::path list = fs::temp_directory_path() / "armtune_results_files.txt";
+  ASSERT_EQ(std::system(("git -C '" + kSrc.string() + "' ls-files results > '" + list.string() + "'").c_str()), 0);
+  std::ifstream in(list);
+  std::uintmax_t bytes = 0;
+  int files = 0;
+  for (std::string line; std::getline(in, line);) {
+    const fs::path p = kSrc / line;
+    if (!fs::exists(p)) continue;
+    ++files;
+    bytes += fs::file_size(p);
+    const std::string name = p.filename().string();
+    EXPECT_FALSE(name.rfind("trajectory", 0) == 0) << line << ": trajectories are regenerated, not committed";
+    EXPECT_NE(name, "timing.json") << line << ": wall times are not results";
+  }
+  EXPECT_GT(files, 20);
+  EXPECT_LT(bytes, 8u << 20) << bytes << " bytes";
+}
+
+// ', " and \ in a problem's name reach every figure title: each command's
+// figures must still be drawn.
+TEST(Figures, EveryCommandDrawsItsFiguresWhateverTheProblemName) {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot is not installed";
+  const fs::path d = fs::temp_directory_path() / "armtune_figures_name";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  std::ifstream in(kSrc / "problems/set2.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  text.replace(0, text.find('\n'), R"(name = "O'Brien \"arm\" \\ 'test' \\\"")");
+  text += "\n[compare]\nscenarios = [\"nominal\", \"mismatch\"]\ndraws = 4\n"
+          "[pareto]\npop = 8\ngens = 3\neps_points = 2\neps_evals = 60\n";
+  std::ofstream(d / "p.toml") << text;
+  using testing::RunArmtune;
+  auto ok = [&](const std::string& args) {
+    const auto r = RunArmtune(args, d);
+    EXPECT_EQ(r.status, 0) << args << ": " << r.err;
+    EXPECT_EQ(r.err.find("warning"), std::string::npos) << args << ": " << r.err;
+  };
+  ok("simulate --problem p.toml --out s");
+  ok("tune --problem p.toml --max-evals 60 --out t");
+  ok("compare --problem p.toml --tuned t/report.json --out c");
+  ok("pareto --problem p.toml --out pa");
+  for (const char* png : {"s/response.png", "t/response.png", "t/convergence.png", "c/response.png", "c/montecarlo.png",
+                          "pa/front.png", "pa/hypervolume.png"})
+    EXPECT_TRUE(fs::exists(d / png)) << png;
+  fs::remove_all(d);
+}
+
+}  // namespace
+}  // namespace armtune

@@ -1,0 +1,52 @@
+// The layering rule of README "Layout", checked on the sources: a file may
+// include its own folder and the folders of lower layers only. In particular
+// io/ includes nothing but common/ (it knows no armtune type), and no folder
+// of the core (common io model control cost sim) reaches up into tuning,
+// compare, pareto, the problem file, reports or the CLI.
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Lower rank = lower layer. Folders of equal rank may not include each other.
+const std::map<std::string, int> kRank = {
+    {"common", 0}, {"io", 1},      {"model", 2},   {"control", 3}, {"cost", 4},   {"sim", 5},
+    {"tune", 6},   {"compare", 6}, {"pareto", 7},  {"problem", 8}, {"report", 9}, {"cli", 10},
+};
+
+TEST(Layering, NoFileIncludesAFolderAboveItsOwn) {
+  const fs::path src = fs::path(ARMTUNE_SOURCE_DIR) / "src";
+  const std::regex include(R"re(^\s*#\s*include\s+"([a-z_]+)/[^"]+")re");
+  int files = 0, edges = 0;
+  for (const auto& e : fs::recursive_directory_iterator(src)) {
+    if (!e.is_regular_file()) continue;
+    const std::string ext = e.path().extension().string();
+    if (ext != ".h" && ext != ".cc") continue;
+    const std::string folder = fs::relative(e.path(), src).begin()->string();
+    ASSERT_TRUE(kRank.count(folder)) << "src/" << folder << " has no layer: add it to kRank and README's layout";
+    ++files;
+    std::ifstream in(e.path());
+    std::string line;
+    for (int n = 1; std::getline(in, line); ++n) {
+      std::smatch m;
+      if (!std::regex_search(line, m, include)) continue;
+      const std::string to = m[1];
+      ++edges;
+      ASSERT_TRUE(kRank.count(to)) << e.path() << ":" << n << " includes unknown folder " << to;
+      EXPECT_TRUE(to == folder || kRank.at(to) < kRank.at(folder))
+          << fs::relative(e.path(), src).string() << ":" << n << " (layer " << folder << ") includes " << to
+          << "/, which is not below it";
+    }
+  }
+  EXPECT_GT(files, 50);  // the scan saw the tree
+  EXPECT_GT(edges, 100);
+}
+
+}  // namespace

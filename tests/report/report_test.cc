@@ -1,0 +1,110 @@
+// The report layer: transactional output folders and figures whose titles
+// hold characters that gnuplot and shells treat specially.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "report/gnuplot.h"
+#include "report/report_folder.h"
+#include "support/run_cli.h"
+
+namespace armtune {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path Fresh(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("armtune_report_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string Read(const fs::path& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+bool HaveGnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
+
+TEST(ReportFolder, CommitReplacesTheWholeSetAndLeavesNoStaging) {
+  const fs::path d = Fresh("commit");
+  {
+    ReportFolder a(d / "out");
+    a.Write("one.txt", "1");
+    a.Write("old-only.txt", "x");
+    a.Commit();
+  }
+  {
+    ReportFolder b(d / "out");
+    b.Write("one.txt", "2");
+    EXPECT_EQ(Read(d / "out" / "one.txt"), "1");  // nothing is visible before the commit
+    b.Commit();
+  }
+  EXPECT_EQ(Read(d / "out" / "one.txt"), "2");
+  EXPECT_FALSE(fs::exists(d / "out" / "old-only.txt")) << "the old set is replaced, not merged";
+  int entries = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(d)) ++entries;
+  EXPECT_EQ(entries, 1) << "only out/ remains beside it";
+}
+
+TEST(ReportFolder, AnUncommittedFolderChangesNothing) {
+  const fs::path d = Fresh("uncommitted");
+  {
+    ReportFolder a(d / "out");
+    a.Write("f.txt", "complete");
+    a.Commit();
+  }
+  {
+    ReportFolder b(d / "out");
+    b.Write("f.txt", "half");
+  }  // an error or Ctrl-C before Commit
+  EXPECT_EQ(Read(d / "out" / "f.txt"), "complete");
+  int entries = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(d)) ++entries;
+  EXPECT_EQ(entries, 1);
+}
+
+TEST(ReportFolder, StagingLeftByADeadProcessIsRemovedByTheNextRun) {
+  const fs::path d = Fresh("stale");
+  fs::create_directories(d / ".out.staging-999999999");  // no such process
+  ReportFolder a(d / "out");
+  EXPECT_FALSE(fs::exists(d / ".out.staging-999999999"));
+}
+
+TEST(ReportFolder, AnUnwritableTargetIsAnOutputErrorNamingThePath) {
+  const fs::path d = Fresh("unwritable");
+  std::ofstream(d / "file") << "x";
+  try {
+    ReportFolder a(d / "file");
+    ADD_FAILURE();
+  } catch (const OutputError& e) {
+    EXPECT_NE(std::string(e.what()).find((d / "file").string()), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ReportFolder(d / "file" / "below"), OutputError);
+}
+
+TEST(Gnuplot, StringsAreEscapedForGnuplot) {
+  EXPECT_EQ(GnuplotScript::Str("O'Brien \"arm\" \\ x"), "\"O'Brien \\\"arm\\\" \\\\ x\"");
+  EXPECT_EQ(GnuplotScript::Str("a\nb"), "\"a\\nb\"");
+}
+
+// A problem name with ', " and \ gives a figure (gnuplot parses the script).
+TEST(Gnuplot, SimulateDrawsItsFigureWhateverTheProblemName) {
+  if (!HaveGnuplot()) GTEST_SKIP() << "gnuplot is not installed";
+  const fs::path d = Fresh("name");
+  std::ifstream in(std::string(ARMTUNE_SOURCE_DIR) + "/problems/set2.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  text.replace(0, text.find('\n'), R"(name = "O'Brien \"arm\" \\ 'test'")");
+  std::ofstream(d / "p.toml") << text;
+  const auto r = testing::RunArmtune("simulate --problem p.toml --out out", d);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(d / "out" / "response.png")) << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace armtune
