@@ -39,7 +39,6 @@ add_library(armtune_core STATIC
   src/common/batch_kernels.cc
   src/io/angle_expr.cc
   src/io/toml_archive.cc
-  src/io/atomic_file.cc
   src/io/sha256.cc
   src/model/two_link_arm.cc
   src/control/controller.cc

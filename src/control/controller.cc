@@ -56,9 +56,9 @@ Controller::Controller(const TwoLinkArm& nominal, const Vec2& target, const Torq
       throw InputError(fmt::format("torque_limit[{}] = {} must be > 0 N m", i + 1, limits.max_abs[i]));
 }
 
-Vec2 Controller::Torque(const Vec2& q, double cos_q2, const Vec2& dq, const Vec2& z, Vec2* e) const {
+Vec2 Controller::Torque(const Vec2& q, double cos_q2, const Vec2& dq, const Vec2& x, Vec2* e) const {
   *e = target_ - q;
-  const Vec2 f = Command(*e, dq, z);
+  const Vec2 f = Command(*e, dq, x);
   Vec2 tau = nominal_.MassMatrixFromCos(cos_q2) * f;
   if (limits_.active()) tau = tau.cwiseMax(-limits_.max_abs).cwiseMin(limits_.max_abs);
   return tau;

@@ -35,17 +35,17 @@ class Controller {
   static constexpr int num_states() { return 2; }
 
   // Acceleration-level command f [rad/s^2] from the error e = qf - q [rad],
-  // the joint rates dq [rad/s] and the error integrals z [rad s].
-  virtual Vec2 Command(const Vec2& e, const Vec2& dq, const Vec2& z) const = 0;
+  // the joint rates dq [rad/s] and the error integrals x [rad s].
+  virtual Vec2 Command(const Vec2& e, const Vec2& dq, const Vec2& x) const = 0;
   // The same for b.n points: reads b.e, b.dq, b.x; writes b.f.
   virtual void CommandBatch(PointBatch& b) const = 0;
 
-  // Joint torque [N m] for the state (q, dq, z); also returns e in *e.
-  Vec2 Torque(const Vec2& q, const Vec2& dq, const Vec2& z, Vec2* e) const {
-    return Torque(q, FastCos(q[1]), dq, z, e);
+  // Joint torque [N m] for the state (q, dq, x); also returns e in *e.
+  Vec2 Torque(const Vec2& q, const Vec2& dq, const Vec2& x, Vec2* e) const {
+    return Torque(q, FastCos(q[1]), dq, x, e);
   }
   // The same with cos(q2) already at hand (the simulator's hot path).
-  Vec2 Torque(const Vec2& q, double cos_q2, const Vec2& dq, const Vec2& z, Vec2* e) const;
+  Vec2 Torque(const Vec2& q, double cos_q2, const Vec2& dq, const Vec2& x, Vec2* e) const;
   // The same for b.n points: reads b.q, b.dq, b.x; writes b.e, b.f, b.tau.
   void TorqueBatch(PointBatch& b) const;
 

@@ -11,8 +11,8 @@ PidController::PidController(const TwoLinkArm& nominal, const Vec2& target,
   if (std::string err = g_.Validate(); !err.empty()) throw InputError("pid gains: " + err);
 }
 
-Vec2 PidController::Command(const Vec2& e, const Vec2& dq, const Vec2& z) const {
-  return (g_.kp.array() * e.array() - g_.kd.array() * dq.array() + g_.ki.array() * z.array())
+Vec2 PidController::Command(const Vec2& e, const Vec2& dq, const Vec2& x) const {
+  return (g_.kp.array() * e.array() - g_.kd.array() * dq.array() + g_.ki.array() * x.array())
       .matrix();
 }
 

@@ -14,7 +14,7 @@ class PidController final : public Controller {
 
   ControllerKind kind() const override { return ControllerKind::kPid; }
   ControllerGains gains() const override { return g_; }
-  Vec2 Command(const Vec2& e, const Vec2& dq, const Vec2& z) const override;
+  Vec2 Command(const Vec2& e, const Vec2& dq, const Vec2& x) const override;
   void CommandBatch(PointBatch& b) const override;
 
  private:

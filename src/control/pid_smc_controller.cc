@@ -14,10 +14,10 @@ PidSmcController::PidSmcController(const TwoLinkArm& nominal, const Vec2& target
   if (std::string err = g_.Validate(); !err.empty()) throw InputError("pid-smc gains: " + err);
 }
 
-Vec2 PidSmcController::Command(const Vec2& e, const Vec2& dq, const Vec2& z) const {
+Vec2 PidSmcController::Command(const Vec2& e, const Vec2& dq, const Vec2& x) const {
   Vec2 f;
   for (int i = 0; i < 2; ++i) {
-    const double s = g_.pid.kp[i] * e[i] - g_.pid.kd[i] * dq[i] + g_.pid.ki[i] * z[i];
+    const double s = g_.pid.kp[i] * e[i] - g_.pid.kd[i] * dq[i] + g_.pid.ki[i] * x[i];
     f[i] = s + g_.k_sal[i] * std::copysign(FastPowNonNeg(std::abs(s), g_.sigma[i]), s);
   }
   return f;

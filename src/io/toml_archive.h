@@ -34,6 +34,7 @@
 #include <utility>
 #include <vector>
 
+#include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include "common/name_value.h"
@@ -122,7 +123,7 @@ std::string ReadScalar(const toml::node& n, E* out, bool) {
     }
     all += (all.empty() ? "" : ", ") + std::string(e.name);
   }
-  return "expected one of " + all;
+  return fmt::format("expected one of {}", all);
 }
 
 // ---- writing a value ----
@@ -130,10 +131,10 @@ inline std::string WriteScalar(double v) { return FormatDouble(v); }
 inline std::string WriteScalar(bool v) { return v ? "true" : "false"; }
 inline std::string WriteScalar(const std::string& v) { return Quote(v); }
 inline std::string WriteScalar(const Limit& v) {
-  return v.relative ? Quote(FormatDouble(v.value) + "x") : FormatDouble(v.value);
+  return v.relative ? Quote(fmt::format("{}x", FormatDouble(v.value))) : FormatDouble(v.value);
 }
 inline std::string WriteScalar(const std::pair<double, double>& v) {
-  return "[" + FormatDouble(v.first) + ", " + FormatDouble(v.second) + "]";
+  return fmt::format("[{}, {}]", FormatDouble(v.first), FormatDouble(v.second));
 }
 template <std::integral I>
   requires(!std::same_as<I, bool>)
@@ -185,65 +186,63 @@ class TomlReader {
     using toml_archive::Fail;
     if constexpr (toml_archive::Serializable<U>) {
       if (!n.is_table()) Fail(w_, &n, t_, nv.name, "expected a table");
-      std::string sub = w_.section.empty() ? std::string(nv.name)
-                                           : w_.section.substr(1, w_.section.size() - 3) + "." + std::string(nv.name);
-      ReadTomlTable(*n.as_table(), toml_archive::Where{w_.file, "[" + sub + "] "}, out);
+      const std::string sub = w_.section.empty() ? std::string(nv.name)
+                                                 : fmt::format("{}.{}", w_.section.substr(1, w_.section.size() - 3), nv.name);
+      ReadTomlTable(*n.as_table(), toml_archive::Where{w_.file, fmt::format("[{}] ", sub)}, out);
     } else if constexpr (std::is_same_v<U, Vec2>) {
-      const std::string expect = std::string("expected ") + (nv.scalar ? "a number or " : "") +
-                                 "an array of 2 finite numbers" +
-                                 (nv.angle ? " (a number or an angle string such as \"pi/2\")" : "");
+      const std::string expect = fmt::format("expected {}an array of 2 finite numbers{}", nv.scalar ? "a number or " : "",
+                                             nv.angle ? " (a number or an angle string such as \"pi/2\")" : "");
       std::string why;
       if (nv.scalar && !n.is_array()) {
         const auto v = toml_archive::NumberOrAngle(n, nv.angle, &why);
-        if (!v || !std::isfinite(*v)) Fail(w_, &n, t_, nv.name, expect + ", got " + toml_archive::Show(n));
+        if (!v || !std::isfinite(*v)) Fail(w_, &n, t_, nv.name, fmt::format("{}, got {}", expect, toml_archive::Show(n)));
         *out = Vec2(*v, *v);
         *nv.scalar = true;
         return;
       }
       const toml::array* a = n.as_array();
-      if (!a || a->size() != 2) Fail(w_, &n, t_, nv.name, expect + ", got " + toml_archive::Show(n));
+      if (!a || a->size() != 2) Fail(w_, &n, t_, nv.name, fmt::format("{}, got {}", expect, toml_archive::Show(n)));
       for (size_t i = 0; i < 2; ++i) {
         const auto v = toml_archive::NumberOrAngle(*a->get(i), nv.angle, &why);
         if (!v || !std::isfinite(*v))
           Fail(w_, &n, t_, nv.name,
-               expect + "; element " + std::to_string(i + 1) + " is " + toml_archive::Show(*a->get(i)) +
-                   (why.empty() ? "" : " (" + why + ")"));
+               fmt::format("{}; element {} is {}{}", expect, i + 1, toml_archive::Show(*a->get(i)),
+                           why.empty() ? std::string() : fmt::format(" ({})", why)));
         (*out)[static_cast<int>(i)] = *v;
       }
       if (nv.scalar) *nv.scalar = false;
     } else if constexpr (toml_archive::IsVector<U>::value) {
       const toml::array* a = n.as_array();
-      if (!a) Fail(w_, &n, t_, nv.name, "expected an array, got " + toml_archive::Show(n));
+      if (!a) Fail(w_, &n, t_, nv.name, fmt::format("expected an array, got {}", toml_archive::Show(n)));
       out->clear();
       for (size_t i = 0; i < a->size(); ++i) {
         typename U::value_type v{};
         if (std::string e = toml_archive::ReadScalar(*a->get(i), &v, nv.angle); !e.empty())
-          Fail(w_, a->get(i), t_, nv.name,
-               "element " + std::to_string(i + 1) + ": " + e + ", got " + toml_archive::Show(*a->get(i)));
+          Fail(w_, a->get(i), t_, nv.name, fmt::format("element {}: {}, got {}", i + 1, e, toml_archive::Show(*a->get(i))));
         out->push_back(std::move(v));
       }
     } else if constexpr (toml_archive::IsMap<U>::value) {
       const toml::table* tt = n.as_table();
-      if (!tt) Fail(w_, &n, t_, nv.name, "expected a table { key = value, ... }, got " + toml_archive::Show(n));
+      if (!tt) Fail(w_, &n, t_, nv.name, fmt::format("expected a table {{ key = value, ... }}, got {}", toml_archive::Show(n)));
       out->clear();
       for (auto&& [k, v] : *tt) {
         typename U::key_type key{};
-        const std::string path = std::string(nv.name) + "." + std::string(k.str());
+        const std::string path = fmt::format("{}.{}", nv.name, k.str());
         if constexpr (std::is_same_v<typename U::key_type, std::string>) {
           key = std::string(k.str());
         } else {
           const toml::value<std::string> kn(std::string(k.str()));
           if (std::string e = toml_archive::ReadScalar(kn, &key, false); !e.empty())
-            Fail(w_, &v, t_, path, "unknown key (" + e + ")");
+            Fail(w_, &v, t_, path, fmt::format("unknown key ({})", e));
         }
         typename U::mapped_type val{};
         if (std::string e = toml_archive::ReadScalar(v, &val, false); !e.empty())
-          Fail(w_, &v, t_, path, e + ", got " + toml_archive::Show(v));
+          Fail(w_, &v, t_, path, fmt::format("{}, got {}", e, toml_archive::Show(v)));
         (*out)[key] = std::move(val);
       }
     } else {
       if (std::string e = toml_archive::ReadScalar(n, out, nv.angle); !e.empty())
-        Fail(w_, &n, t_, nv.name, e + ", got " + toml_archive::Show(n));
+        Fail(w_, &n, t_, nv.name, fmt::format("{}, got {}", e, toml_archive::Show(n)));
     }
   }
 
@@ -290,7 +289,7 @@ class TomlWriter {
   // set), its key-values, then its sub-tables.
   std::string Text(bool force_header) const {
     std::string out;
-    if (!path_.empty() && (force_header || !lines_.empty())) out += "\n[" + path_ + "]\n";
+    if (!path_.empty() && (force_header || !lines_.empty())) out += fmt::format("\n[{}]\n", path_);
     out += lines_;
     for (const std::string& c : children_) out += c;
     return out;
@@ -302,18 +301,21 @@ class TomlWriter {
     using namespace toml_archive;
     const std::string key = Key(nv.name);
     if constexpr (Serializable<U>) {
-      TomlWriter sub(path_.empty() ? key : path_ + "." + key);
+      TomlWriter sub(path_.empty() ? key : fmt::format("{}.{}", path_, key));
       const_cast<U&>(v).Serialize(&sub);  // Serialize is shared with reading; writing does not modify
       children_.push_back(sub.Text(optional_set));
     } else if constexpr (std::is_same_v<U, Vec2>) {
       if (nv.scalar && *nv.scalar)
-        lines_ += key + " = " + FormatDouble(v[0]) + "\n";
+        lines_ += fmt::format("{} = {}\n", key, FormatDouble(v[0]));
       else
-        lines_ += key + " = [" + FormatDouble(v[0]) + ", " + FormatDouble(v[1]) + "]\n";
+        lines_ += fmt::format("{} = [{}, {}]\n", key, FormatDouble(v[0]), FormatDouble(v[1]));
     } else if constexpr (IsVector<U>::value) {
       std::string s;
-      for (const auto& e : v) s += (s.empty() ? "" : ", ") + WriteScalar(e);
-      lines_ += key + " = [" + s + "]\n";
+      for (const auto& e : v) {
+        if (!s.empty()) s += ", ";
+        s += WriteScalar(e);
+      }
+      lines_ += fmt::format("{} = [{}]\n", key, s);
     } else if constexpr (IsMap<U>::value) {
       std::string s;
       for (const auto& [k, e] : v) {
@@ -322,11 +324,11 @@ class TomlWriter {
           ks = Key(k);
         else
           ks = Key(EnumText(k));
-        s += (s.empty() ? " " : ", ") + ks + " = " + WriteScalar(e);
+        s += fmt::format("{}{} = {}", s.empty() ? " " : ", ", ks, WriteScalar(e));
       }
-      lines_ += key + " = {" + s + (s.empty() ? "}" : " }") + "\n";
+      lines_ += fmt::format("{} = {{{}{}\n", key, s, s.empty() ? "}" : " }");
     } else {
-      lines_ += key + " = " + WriteScalar(v) + "\n";
+      lines_ += fmt::format("{} = {}\n", key, WriteScalar(v));
     }
   }
 

@@ -21,7 +21,7 @@ void RemoveStale(const fs::path& parent, const std::string& name) {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(parent, ec)) {
     const std::string n = e.path().filename().string();
-    for (const std::string prefix : {"." + name + ".staging-", "." + name + ".old-"}) {
+    for (const std::string& prefix : {"." + name + ".staging-", "." + name + ".old-"}) {
       if (n.rfind(prefix, 0) != 0) continue;
       const std::string pid_text = n.substr(prefix.size());
       char* end = nullptr;

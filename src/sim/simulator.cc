@@ -88,7 +88,7 @@ class GridFeeder {
   // final) from the 4-state plant interpolant, with the held torque.
   template <class SampleOf>
   void FromSampledStep(const DenseStep<4>& s, bool final, long k, SampleOf sample_of,
-                       const Vec2& integral, const Vec2& tau) {
+                       const Vec2& x, const Vec2& tau) {
     const double t1 = s.t0 + s.h, tol = 1e-9 * grid_.h;
     while (!done() && sample_of(next_) == k && (final || time(next_) <= t1 + tol)) {
       const int j = b_.n;
@@ -97,7 +97,7 @@ class GridFeeder {
       for (int i = 0; i < 2; ++i) {
         b_.q[i][j] = s.Eval(i, th);
         b_.dq[i][j] = s.Eval(2 + i, th);
-        b_.x[i][j] = integral[i];
+        b_.x[i][j] = x[i];
         b_.e[i][j] = ctrl_.target()[i] - b_.q[i][j];
         b_.f[i][j] = 0.0;
         b_.tau[i][j] = tau[i];
@@ -226,7 +226,7 @@ SimResult SimulateSampled(const TwoLinkArm& plant, const Controller& ctrl, const
     return static_cast<long>(std::floor(static_cast<double>(j) * grid.h / ts + 1e-9));
   };
   std::array<double, 4> y{q0[0], q0[1], 0.0, 0.0};
-  Vec2 integral(0.0, 0.0), tau(0.0, 0.0), e(0.0, 0.0);
+  Vec2 x(0.0, 0.0), tau(0.0, 0.0), e(0.0, 0.0);
   auto rhs = [&](double, const double* s, double* ds) {
     const Vec2 ddq = plant.ForwardDynamics(Vec2(s[0], s[1]), Vec2(s[2], s[3]), tau);
     ds[0] = s[2];
@@ -247,14 +247,14 @@ SimResult SimulateSampled(const TwoLinkArm& plant, const Controller& ctrl, const
         dqm[i] += cfg.noise_dq_std * Gaussian(cfg.noise_seed, k, 2 + i);
       }
     }
-    tau = ctrl.Torque(qm, dqm, integral, &e);
+    tau = ctrl.Torque(qm, dqm, x, &e);
     if (te - tk <= 1e-12 * tf) {
       // The horizon ends on this sample instant: its grid points are at y.
       DenseStep<4> here;
       here.t0 = tk;
       here.h = 1.0;
       here.y0 = y;
-      feeder.FromSampledStep(here, true, k, sample_of, integral, tau);
+      feeder.FromSampledStep(here, true, k, sample_of, x, tau);
       break;
     }
     Dopri5Options opt;
@@ -265,7 +265,7 @@ SimResult SimulateSampled(const TwoLinkArm& plant, const Controller& ctrl, const
     opt.max_rhs_evals = cfg.max_rhs_evals - out.rhs_evals;
     auto sink = [&](const DenseStep<4>& s) {
       if (!StateSane(&y[0], &y[2], &why)) return false;
-      feeder.FromSampledStep(s, s.t0 + s.h >= te, k, sample_of, integral, tau);
+      feeder.FromSampledStep(s, s.t0 + s.h >= te, k, sample_of, x, tau);
       return true;
     };
     const Dopri5Result r = IntegrateDopri5<4>(rhs, y, tk, te, opt, sink);
@@ -277,7 +277,7 @@ SimResult SimulateSampled(const TwoLinkArm& plant, const Controller& ctrl, const
       out.status = StatusFrom(r, why);
       return out;
     }
-    integral += ts * e;
+    x += ts * e;
   }
   feeder.Flush(false);
   out.status.t = tf;

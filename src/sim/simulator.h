@@ -8,7 +8,7 @@
 //                grid values come from the integrator's dense output.
 //   kSampled     the controller runs at t_k = k Ts with zero-order hold:
 //                tau_k = sat(B^(q_k) f_k) is held on [t_k, t_k+1) and
-//                I_{k+1} = I_k + Ts e_k; the plant [q dq] is integrated with
+//                x_{k+1} = x_k + Ts e_k; the plant [q dq] is integrated with
 //                the same integrator between samples, restarted at each one.
 //
 // Divergence (non-finite state, step-size underflow, |q| > 1e3 rad or
