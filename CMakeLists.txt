@@ -50,6 +50,7 @@ add_library(armtune_core STATIC
   src/sim/simulator.cc
   src/sim/trajectory_recorder.cc
   src/sim/run_case.cc
+  src/sim/uncertainty.cc
 )
 target_include_directories(armtune_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(armtune_core PUBLIC Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus

@@ -36,7 +36,7 @@ GainSet FromReport(const ProblemSpec& spec, const std::string& path) {
     throw InputError(fmt::format("--tuned {}: tuned for another problem ({}, sha256 {}...), not {} (sha256 {}...)", path,
                                  r["problem"].value("source", "?"), r["problem"]["sha256"].get<std::string>().substr(0, 12),
                                  spec.source, sha.substr(0, 12)));
-  return {fmt::format("{} (tuned)", ToString(kind)), path, kind,
+  return {fmt::format("{} ({})", ToString(kind), r.contains("robust") ? "robust" : "tuned"), path, kind,
           GainsFromJson(r["gains"]["tuned"], kind, "--tuned " + path + " (gains.tuned)")};
 }
 
@@ -45,12 +45,18 @@ void Run(const CompareOptions& o) {
   std::vector<GainSet> rows = PaperGainSets(spec);
   std::vector<std::string> reports = o.tuned;
   if (reports.empty()) {
-    for (const char* c : {"pid", "pid-smc"}) {
+    for (const char* c : {"pid", "pid-smc", "pid-robust", "pid-smc-robust"}) {
       const auto p = DefaultOutDir(spec, std::string("tune-") + c) / "report.json";
       if (std::filesystem::exists(p)) reports.push_back(p.string());
     }
   }
-  for (const std::string& p : reports) rows.push_back(FromReport(spec, p));
+  for (const std::string& p : reports) {
+    rows.push_back(FromReport(spec, p));
+    // Two reports of one controller: tell their rows apart.
+    int same = 0;
+    for (const GainSet& g : rows) same += g.label.rfind(rows.back().label, 0) == 0;
+    if (same > 1) rows.back().label += fmt::format(" #{}", same);
+  }
   std::vector<std::string> scenarios = spec.compare.scenarios;
   if (!o.scenarios.empty()) {
     scenarios.clear();
@@ -62,7 +68,7 @@ void Run(const CompareOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   std::cerr << fmt::format("armtune: compare {}: {} gain sets x {} scenarios on {} threads\n", spec.stem, rows.size(),
                            scenarios.size(), threads);
-  const CompareResult res = RunCompare(spec.Case(), spec.compare, rows, scenarios, threads, true, CatchInterrupt());
+  const CompareResult res = RunCompare(spec.Case(), spec.compare, spec.uncertainty, rows, scenarios, threads, true, CatchInterrupt());
   if (res.interrupted) {
     std::cerr << "armtune: compare interrupted: nothing written\n";
     throw ExitFailure();

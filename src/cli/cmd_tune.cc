@@ -1,4 +1,5 @@
 #include <iostream>
+#include <optional>
 #include <thread>
 
 #include <fmt/format.h>
@@ -23,6 +24,7 @@ struct TuneCmdOptions {
   int threads = -1;
   std::string out;
   bool json = false;
+  bool robust = false;
 };
 
 // What relaxing each binding constraint by 10% buys: a COBYLA polish from the
@@ -60,13 +62,20 @@ void Run(const TuneCmdOptions& c) {
   ControllerKind kind;
   ParseControllerKind(c.controller, &kind);
   const RunCase run = spec.Case();
-  const Objective obj(run, spec.PaperGains(kind), spec.tuning);
-  const std::filesystem::path dir = c.out.empty() ? DefaultOutDir(spec, "tune-" + std::string(ToString(kind)))
-                                                  : std::filesystem::path(c.out);
+  const std::string optimizer = c.optimizer.empty() ? spec.tuning.optimizer : c.optimizer;
+  if (c.robust && optimizer == "ceres")
+    throw InputError("--robust: the ceres optimizer tunes the nominal plant only (use default or nlopt:<ALGORITHM>)");
+  const PlantSet plants = c.robust ? TrainingPlantSet(run, spec.uncertainty, spec.tuning.robust) : NominalPlantSet(run);
+  if (c.robust)
+    std::cerr << fmt::format("armtune: robust tuning on {} training runs ({} aggregate)\n", plants.cases.size(),
+                             ToString(plants.aggregate));
+  const Objective obj(plants, spec.PaperGains(kind), spec.tuning);
+  const std::string name = "tune-" + std::string(ToString(kind)) + (c.robust ? "-robust" : "");
+  const std::filesystem::path dir = c.out.empty() ? DefaultOutDir(spec, name) : std::filesystem::path(c.out);
   auto out = std::make_unique<ReportFolder>(dir);  // a bad --out fails now, not after the search
 
   TuneOptions o;
-  o.optimizer = c.optimizer.empty() ? spec.tuning.optimizer : c.optimizer;
+  o.optimizer = optimizer;
   o.max_evals = c.max_evals >= 0 ? c.max_evals : spec.tuning.max_evals;
   o.seed = c.seed >= 0 ? static_cast<std::uint64_t>(c.seed) : spec.tuning.seed;
   o.threads = ResolveThreads(c.threads, spec.tuning.threads);
@@ -80,7 +89,14 @@ void Run(const TuneCmdOptions& c) {
 
   const auto t0 = std::chrono::steady_clock::now();
   TuneResult res = Tune(obj, o);
-  std::vector<Sensitivity> sens = Sensitivities(run, obj, res, o);
+  // The sensitivity study re-tunes per binding limit: nominal tuning only
+  // (on the training set it would cost as much as the search itself).
+  std::vector<Sensitivity> sens = c.robust ? std::vector<Sensitivity>{} : Sensitivities(run, obj, res, o);
+  std::optional<RobustCheck> robust;
+  if (c.robust && !Interrupted()) {
+    std::cerr << fmt::format("armtune: validating on {} unseen plants\n", spec.tuning.robust.validate_draws);
+    robust = CheckRobust(spec, obj, res.gains, o.threads);
+  }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   progress.Finish();
   res.interrupted = res.interrupted || Interrupted();
@@ -88,7 +104,7 @@ void Run(const TuneCmdOptions& c) {
   const nlohmann::json timing{{"wall_seconds", seconds}, {"threads", o.threads},
                               {"evaluations", res.evaluations},
                               {"evaluations_per_second", static_cast<double>(res.evaluations) / std::max(seconds, 1e-9)}};
-  const TuneReportInput in{&spec, &obj, &res, o.seed, sens, LibraryVersions()};
+  const TuneReportInput in{&spec, &obj, &res, o.seed, sens, LibraryVersions(), robust ? &*robust : nullptr};
   // An interrupted run's best-so-far report goes beside a complete one, never over it.
   if (res.interrupted) out = std::make_unique<ReportFolder>(dir.string() + ".interrupted");
   WriteTuneReport(*out, in, timing);
@@ -101,6 +117,9 @@ void Run(const TuneCmdOptions& c) {
     const Metrics& b = res.best.metrics;
     std::cout << fmt::format("{} ({}), {}: {} evaluations in {:.1f} s, {}\n", spec.name, spec.source, ToString(kind),
                              res.evaluations, seconds, res.found_feasible ? "feasible" : "NO FEASIBLE POINT");
+    if (obj.robust())
+      std::cout << fmt::format("  (the {} over the {} training runs)\n", ToString(obj.plant_set().aggregate),
+                               obj.plant_set().cases.size());
     auto row = [&](const char* name, double x, double y) {
       std::cout << fmt::format("  {:<16} paper {:>12.6f}   tuned {:>12.6f}   {:+7.1f}%\n", name, x, y,
                                x != 0 ? 100 * (y - x) / x : 0.0);
@@ -113,6 +132,18 @@ void Run(const TuneCmdOptions& c) {
       row("chattering_tv", a.chattering_tv, b.chattering_tv);
     }
     std::cout << "  tuned gains: " << GainsToJson(res.gains).dump() << "\n";
+    if (robust) {
+      const ScenarioResult& v = robust->validation.scenarios.at(0);
+      std::cout << fmt::format("  validation on {} unseen plants (paper -> tuned):\n", v.summary[0].draws);
+      std::cout << fmt::format("    settled share     {:>10.1f}% -> {:.1f}%\n", 100.0 * v.summary[0].settled / v.summary[0].draws,
+                               100.0 * v.summary[1].settled / v.summary[1].draws);
+      const std::vector<MetricKey> keys = AllMetricKeys();
+      for (size_t k = 0; k < keys.size(); ++k)
+        if (keys[k] == MetricKey::kIse || keys[k] == MetricKey::kPeakTorque || keys[k] == MetricKey::kChatteringTv)
+          std::cout << fmt::format("    p95 {:<14}{:>11.4f} -> {:.4f} ({:+.1f}%)\n", ToString(keys[k]),
+                                   v.summary[0].metric[k].p95, v.summary[1].metric[k].p95,
+                                   100.0 * (v.summary[1].metric[k].p95 / v.summary[0].metric[k].p95 - 1.0));
+    }
   }
   std::cerr << "armtune: wrote " << out->target().string() << "/" << (res.interrupted ? " (interrupted: best so far)" : "")
             << "\n";
@@ -133,6 +164,8 @@ void SetupTune(CLI::App& app) {
   cmd->add_option("--threads", o->threads, "Threads for restarts (default: all cores)")->check(CLI::PositiveNumber);
   cmd->add_option("--out", o->out, "Output folder (default results/<problem>/tune-<controller>)");
   cmd->add_flag("--json", o->json, "Print the report object on stdout");
+  cmd->add_flag("--robust", o->robust,
+                "Robust tuning over the [uncertainty] plants with [tuning.robust] (default output tune-<controller>-robust)");
   cmd->callback([o] { Run(*o); });
 }
 

@@ -31,8 +31,8 @@ RunOutcome RunOne(const GainSet& row, const RunCase& c, GridObserver* obs) {
 }
 
 
-std::vector<Scenario> MakeScenarios(const RunCase& base, const CompareSpec& cs, const std::vector<std::string>& names,
-                                    const Vec2& paper_peak) {
+std::vector<Scenario> MakeScenarios(const RunCase& base, const CompareSpec& cs, const UncertaintySpec& uncertainty,
+                                    const std::vector<std::string>& names, const Vec2& paper_peak) {
   std::vector<Scenario> out;
   for (const std::string& name : names) {
     if (name == "nominal") {
@@ -58,8 +58,8 @@ std::vector<Scenario> MakeScenarios(const RunCase& base, const CompareSpec& cs, 
                      fmt::format("actuators saturate at +-{:.2f} / +-{:.2f} N m", c.limits.max_abs[0], c.limits.max_abs[1]),
                      {{"torque_limit", {c.limits.max_abs[0], c.limits.max_abs[1]}}}, 0, [c](long) { return c; }});
     } else if (name == "mismatch") {
-      const double payload = cs.payload_max_kg ? *cs.payload_max_kg : 0.2 * base.plant.m[1];
-      const double tm = cs.mass_tolerance, tl = cs.length_tolerance;
+      const double payload = uncertainty.PayloadMax(base.plant);
+      const double tm = uncertainty.mass_tolerance, tl = uncertainty.length_tolerance;
       const std::uint64_t seed = cs.seed;
       out.push_back({"mismatch",
                      fmt::format("plant masses and lengths x U(1-{0:g}, 1+{0:g}) / U(1-{1:g}, 1+{1:g}), payload U(0, {2:g}) kg "
@@ -67,14 +67,9 @@ std::vector<Scenario> MakeScenarios(const RunCase& base, const CompareSpec& cs, 
                                  tm, tl, payload, cs.draws),
                      {{"draws", cs.draws}, {"mass_tolerance", tm}, {"length_tolerance", tl}, {"payload_max", payload},
                       {"seed", seed}},
-                     cs.draws, [base, tm, tl, payload, seed](long d) {
+                     cs.draws, [base, uncertainty, seed](long d) {
                        RunCase c = base;
-                       auto u = [&](int ch) { return 2.0 * Uniform01(seed, d, ch) - 1.0; };
-                       for (int i = 0; i < 2; ++i) {
-                         c.plant.m[i] *= 1.0 + tm * u(i);
-                         c.plant.l[i] *= 1.0 + tl * u(2 + i);
-                       }
-                       c.plant.m[1] += payload * Uniform01(seed, d, 4);
+                       c.plant = DrawPlant(base.plant, uncertainty, seed, d, PlantStream::kValidation);
                        return c;
                      }});
     } else if (name == "noise") {
@@ -111,7 +106,8 @@ double Percentile(std::vector<double>& v, double p) {
   return v[lo] + f * (v[hi] - v[lo]);
 }
 
-CompareResult RunCompare(const RunCase& base, const CompareSpec& spec, const std::vector<GainSet>& rows,
+CompareResult RunCompare(const RunCase& base, const CompareSpec& spec, const UncertaintySpec& uncertainty,
+                         const std::vector<GainSet>& rows,
                          const std::vector<std::string>& names, int threads, bool record_nominal,
                          const std::atomic<bool>* stop) {
   CompareResult res;
@@ -123,7 +119,7 @@ CompareResult RunCompare(const RunCase& base, const CompareSpec& spec, const std
     const RunOutcome o = RunOne(g, base, nullptr);
     if (o.ok) paper_peak = paper_peak.cwiseMin(o.metrics.peak_torque_per_joint);
   }
-  const std::vector<Scenario> scen = MakeScenarios(base, spec, names, paper_peak);
+  const std::vector<Scenario> scen = MakeScenarios(base, spec, uncertainty, names, paper_peak);
   res.scenarios.resize(scen.size());
   if (record_nominal) res.nominal_trajectories.resize(rows.size());
   // Flatten (scenario, row, draw) into one task list.
@@ -165,31 +161,32 @@ CompareResult RunCompare(const RunCase& base, const CompareSpec& spec, const std
     res.interrupted = true;
     return res;
   }
-  const std::vector<MetricKey> keys = AllMetricKeys();
   for (ScenarioResult& sr : res.scenarios) {
     if (!sr.monte_carlo) continue;
-    for (const auto& draws : sr.samples) {
-      McSummary m;
-      m.draws = static_cast<int>(draws.size());
-      for (const RunOutcome& o : draws) {
-        m.completed += o.ok;
-        m.settled += o.ok && o.metrics.settling_time.has_value();
-      }
-      for (MetricKey k : keys) {
-        std::vector<double> v;
-        for (const RunOutcome& o : draws)
-          if (o.ok) v.push_back(MetricValue(o.metrics, k));
-        MetricSummary s;
-        std::vector<double> w = v;
-        s.median = Percentile(w, 50);
-        s.p95 = Percentile(w, 95);
-        s.worst = v.empty() ? std::nan("") : *std::max_element(v.begin(), v.end());
-        m.metric.push_back(s);
-      }
-      sr.summary.push_back(m);
-    }
+    for (const auto& draws : sr.samples) sr.summary.push_back(SummarizeDraws(draws));
   }
   return res;
+}
+
+McSummary SummarizeDraws(const std::vector<RunOutcome>& draws) {
+  McSummary m;
+  m.draws = static_cast<int>(draws.size());
+  for (const RunOutcome& o : draws) {
+    m.completed += o.ok;
+    m.settled += o.ok && o.metrics.settling_time.has_value();
+  }
+  for (MetricKey k : AllMetricKeys()) {
+    std::vector<double> v;
+    for (const RunOutcome& o : draws)
+      if (o.ok) v.push_back(MetricValue(o.metrics, k));
+    MetricSummary s;
+    std::vector<double> w = v;
+    s.median = Percentile(w, 50);
+    s.p95 = Percentile(w, 95);
+    s.worst = v.empty() ? std::nan("") : *std::max_element(v.begin(), v.end());
+    m.metric.push_back(s);
+  }
+  return m;
 }
 
 }  // namespace armtune

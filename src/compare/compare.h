@@ -8,10 +8,11 @@
 //   torque-limit   symmetric actuator saturation: torque_limit [N m] per joint,
 //                  default torque_limit_ratio (0.8) x the smallest peak torque
 //                  of the paper's gains, per joint (so every gain set saturates)
-//   mismatch       Monte Carlo over the plant: masses and lengths each x
-//                  U(1 - tol, 1 + tol) (tol 0.2), plus a payload U(0, payload_max)
-//                  at the end of link 2 (default 0.2 m2); the controller keeps
-//                  the nominal model B^. Every gain set meets the same draws.
+//   mismatch       Monte Carlo over the plant as [uncertainty] describes it
+//                  (sim/uncertainty.h: masses and lengths each x U(1 - tol, 1 + tol),
+//                  a payload U(0, payload_max) at the end of link 2); the
+//                  controller keeps the nominal model B^. Every gain set meets
+//                  the same draws: plants 0..draws-1 of the validation stream.
 //   noise          sampled at noise_rate_hz (1000) with Gaussian noise on the
 //                  measured q and dq (noise_q 1e-3 rad, noise_dq 1e-2 rad/s)
 // Monte Carlo results are summarized per metric as median, 95th percentile
@@ -33,6 +34,7 @@
 #include "control/gains.h"
 #include "cost/metrics.h"
 #include "sim/run_case.h"
+#include "sim/uncertainty.h"
 #include "sim/trajectory_recorder.h"
 
 namespace armtune {
@@ -81,11 +83,16 @@ struct CompareResult {
 // whose source is "paper" set the default torque limit. Throws InputError
 // for an unknown scenario name. When *stop becomes true, the tasks not yet
 // started are skipped and the result is marked interrupted.
-CompareResult RunCompare(const RunCase& base, const CompareSpec& spec, const std::vector<GainSet>& rows,
+CompareResult RunCompare(const RunCase& base, const CompareSpec& spec, const UncertaintySpec& uncertainty,
+                         const std::vector<GainSet>& rows,
                          const std::vector<std::string>& scenarios, int threads, bool record_nominal,
                          const std::atomic<bool>* stop = nullptr);
 
 // Linear-interpolation percentile of v (0 <= p <= 100); v is sorted in place.
 double Percentile(std::vector<double>& v, double p);
+
+// Median, 95th percentile and worst of every metric over the runs that
+// completed, and how many completed and settled.
+McSummary SummarizeDraws(const std::vector<RunOutcome>& draws);
 
 }  // namespace armtune

@@ -26,11 +26,6 @@ std::string CompareSpec::Validate() const {
       if (!((*torque_limit)[i] > 0)) return fmt::format("torque_limit[{}] = {} must be > 0 N m", i + 1, (*torque_limit)[i]);
   if (!(torque_limit_ratio > 0)) return fmt::format("torque_limit_ratio = {} must be > 0", torque_limit_ratio);
   if (draws < 1 || draws > 1'000'000) return fmt::format("draws = {} must lie in [1, 1e6]", draws);
-  if (!(mass_tolerance >= 0 && mass_tolerance < 1))
-    return fmt::format("mass_tolerance = {} must lie in [0, 1)", mass_tolerance);
-  if (!(length_tolerance >= 0 && length_tolerance < 1))
-    return fmt::format("length_tolerance = {} must lie in [0, 1)", length_tolerance);
-  if (payload_max_kg && !(*payload_max_kg >= 0)) return fmt::format("payload_max = {} must be >= 0 kg", *payload_max_kg);
   if (!(noise_q_rad >= 0)) return fmt::format("noise_q = {} must be >= 0 rad", noise_q_rad);
   if (!(noise_dq_rad_s >= 0)) return fmt::format("noise_dq = {} must be >= 0 rad/s", noise_dq_rad_s);
   if (!(noise_rate_hz > 0) || noise_rate_hz > 1e6) return fmt::format("noise_rate_hz = {} must lie in (0, 1e6] Hz", noise_rate_hz);

@@ -20,10 +20,7 @@ struct CompareSpec {
   std::vector<double> sample_rates_hz{1000.0, 200.0};  // [Hz], > 0
   std::optional<Vec2> torque_limit;  // [N m]; unset = torque_limit_ratio x the paper gains' smallest peak
   double torque_limit_ratio = 0.8;   // > 0
-  int draws = 200;                   // Monte Carlo draws, >= 1
-  double mass_tolerance = 0.2;       // relative, in [0, 1)
-  double length_tolerance = 0.2;     // relative, in [0, 1)
-  std::optional<double> payload_max_kg;  // [kg], >= 0; unset = 0.2 m2
+  int draws = 200;                   // mismatch Monte Carlo draws ([uncertainty] says how plants vary), >= 1
   std::uint64_t seed = 1;            // Monte Carlo and noise seed
   double noise_q_rad = 1e-3;         // measurement noise standard deviation on q [rad]
   double noise_dq_rad_s = 1e-2;      // on dq [rad/s]
@@ -37,9 +34,6 @@ struct CompareSpec {
     a->Visit(Field("torque_limit", &torque_limit));
     a->Visit(Field("torque_limit_ratio", &torque_limit_ratio));
     a->Visit(Field("draws", &draws));
-    a->Visit(Field("mass_tolerance", &mass_tolerance));
-    a->Visit(Field("length_tolerance", &length_tolerance));
-    a->Visit(Field("payload_max", &payload_max_kg));
     a->Visit(Field("seed", &seed));
     a->Visit(Field("noise_q", &noise_q_rad));
     a->Visit(Field("noise_dq", &noise_dq_rad_s));

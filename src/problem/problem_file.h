@@ -15,6 +15,7 @@
 //                                 max_step, max_rhs_evals
 //   [nominal]      NominalArm     m, l: the controller's model (default: [robot])
 //   [actuators]    ActuatorSpec   torque_limit (default: none)
+//   [uncertainty]  UncertaintySpec how the real arm may differ (compare's mismatch, robust tuning)
 //   [tuning]       TuningSpec     tune/tuning_spec.h
 //   [compare]      CompareSpec    compare/compare_spec.h
 //   [pareto]       ParetoSpec     pareto/pareto_spec.h
@@ -33,6 +34,7 @@
 #include "pareto/pareto_spec.h"
 #include "sim/run_case.h"
 #include "sim/simulator.h"
+#include "sim/uncertainty.h"
 #include "tune/tuning_spec.h"
 
 namespace armtune {
@@ -101,6 +103,7 @@ struct ProblemConfig {
   SimConfig sim;     // sim.duration_s mirrors task.duration_s
   std::optional<NominalArm> nominal;
   ActuatorSpec actuators;
+  UncertaintySpec uncertainty;  // how the real arm may differ from [robot]
   TuningSpec tuning;    // what `armtune tune` optimizes
   CompareSpec compare;  // the scenarios of `armtune compare`
   ParetoSpec pareto;    // what `armtune pareto` explores
@@ -115,6 +118,7 @@ struct ProblemConfig {
     a->Visit(Field("simulation", &sim));
     a->Visit(Field("nominal", &nominal));
     a->Visit(Field("actuators", &actuators));
+    a->Visit(Field("uncertainty", &uncertainty));
     a->Visit(Field("tuning", &tuning));
     a->Visit(Field("compare", &compare));
     a->Visit(Field("pareto", &pareto));

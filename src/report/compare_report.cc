@@ -34,25 +34,6 @@ nlohmann::json Change(double v, double ref) {
 
 
 
-GnuplotScript MonteCarloFigure(const CompareResult& r, const std::string& title) {
-  GnuplotScript s("montecarlo.png", 1400, 900);
-  s << "set style fill solid 0.35 border -1\nset style boxplot outliers pointtype 7\n"
-       "set style data boxplot\nset boxwidth 0.5\nset grid ytics\nunset key\nset xtics rotate by -20\n";
-  s << "set xtics (";
-  for (size_t k = 0; k < r.rows.size(); ++k) s << fmt::format("{}{} {}", k ? ", " : "", GnuplotScript::Str(r.rows[k].label), k + 1);
-  s << fmt::format(")\nset xrange [0.3:{}.7]\n", r.rows.size());
-  s << "set multiplot layout 2,2 title " + GnuplotScript::Str(title) + "\n";
-  const char* names[] = {"ise [rad^2 s]", "settling_time [s]", "peak_torque [N m]", "chattering_tv [N m]"};
-  for (int c = 0; c < 4; ++c) {
-    s << fmt::format("set title {}\nplot ", GnuplotScript::Str(names[c]));
-    for (size_t k = 0; k < r.rows.size(); ++k)
-      s << fmt::format("{}'montecarlo.csv' using ({}):(column(1)=={} ? column({}) : 1/0) every ::1", k ? ", " : "", k + 1, k, c + 2);
-    s << "\n";
-  }
-  s << "unset multiplot\n";
-  return s;
-}
-
 }  // namespace
 
 std::vector<GainSet> PaperGainSets(const ProblemSpec& spec) {
@@ -212,16 +193,17 @@ void WriteCompareReport(ReportFolder& out, const ProblemSpec& spec, const Compar
   if (!series.empty()) out.Figure(ResponseFigure(series, "response.png", spec.name + ": nominal responses"));
   for (const ScenarioResult& s : res.scenarios) {
     if (!s.monte_carlo) continue;
-    std::string mc = "gain_set,ise,settling_time,peak_torque,chattering_tv\n";
+    std::string mc = BoxPlotHeader();
     for (size_t k = 0; k < s.samples.size(); ++k)
       for (const RunOutcome& x : s.samples[k]) {
         if (!x.ok) continue;
-        const auto st = x.metrics.settling_time;
-        mc += fmt::format("{},{:.10g},{},{:.10g},{:.10g}\n", k, x.metrics.ise, st ? fmt::format("{:.10g}", *st) : "NaN",
-                          x.metrics.peak_torque, x.metrics.chattering_tv);
+        const auto& st = x.metrics.settling_time;
+        mc += BoxPlotRow(k, x.metrics.ise, st ? &*st : nullptr, x.metrics.peak_torque, x.metrics.chattering_tv);
       }
     out.Write("montecarlo.csv", mc);
-    out.Figure(MonteCarloFigure(res, spec.name + ": " + s.description));
+    std::vector<std::string> labels;
+    for (const GainSet& g : res.rows) labels.push_back(g.label);
+    out.Figure(BoxPlotFigure("montecarlo.png", "montecarlo.csv", labels, spec.name + ": " + s.description));
   }
   out.Write("compare.csv", CompareCsv(res));
   out.Write("compare.md", CompareMarkdown(spec, res));

@@ -56,6 +56,34 @@ GnuplotScript ResponseFigure(const std::vector<PlotSeries>& series, const std::s
   return s;
 }
 
+GnuplotScript BoxPlotFigure(const std::string& png, const std::string& csv, const std::vector<std::string>& groups,
+                            const std::string& title) {
+  GnuplotScript s(png, 1400, 900);
+  s << "set style fill solid 0.35 border -1\nset style boxplot outliers pointtype 7\n"
+       "set style data boxplot\nset boxwidth 0.5\nset grid ytics\nunset key\nset xtics rotate by -20\n";
+  s << "set xtics (";
+  for (size_t k = 0; k < groups.size(); ++k) s << fmt::format("{}{} {}", k ? ", " : "", GnuplotScript::Str(groups[k]), k + 1);
+  s << fmt::format(")\nset xrange [0.3:{}.7]\n", groups.size());
+  s << "set multiplot layout 2,2 title " + GnuplotScript::Str(title) + "\n";
+  const char* names[] = {"ise [rad^2 s]", "settling_time [s]", "peak_torque [N m]", "chattering_tv [N m]"};
+  for (int c = 0; c < 4; ++c) {
+    s << fmt::format("set title {}\nplot ", GnuplotScript::Str(names[c]));
+    for (size_t k = 0; k < groups.size(); ++k)
+      s << fmt::format("{}{} using ({}):(column(1)=={} ? column({}) : 1/0) every ::1", k ? ", " : "",
+                       GnuplotScript::Str(csv), k + 1, k, c + 2);
+    s << "\n";
+  }
+  s << "unset multiplot\n";
+  return s;
+}
+
+std::string BoxPlotHeader() { return "gain_set,ise,settling_time,peak_torque,chattering_tv\n"; }
+
+std::string BoxPlotRow(size_t group, double ise, const double* settling_time, double peak_torque, double chattering_tv) {
+  return fmt::format("{},{:.10g},{},{:.10g},{:.10g}\n", group, ise,
+                     settling_time ? fmt::format("{:.10g}", *settling_time) : "NaN", peak_torque, chattering_tv);
+}
+
 bool RunGnuplot(const std::filesystem::path& dir, const std::string& script, const std::string& png,
                 std::string* warning) {
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {

@@ -49,6 +49,15 @@ struct PlotSeries {
 // q2 (b), torque of joint 1 (c) and joint 2 (d), all series overlaid.
 GnuplotScript ResponseFigure(const std::vector<PlotSeries>& series, const std::string& png, const std::string& title);
 
+// Box plots of ISE, settling time, peak torque and chattering TV, one box per
+// group: `csv` has the columns group (0-based), ise, settling_time,
+// peak_torque, chattering_tv (see BoxPlotRows).
+GnuplotScript BoxPlotFigure(const std::string& png, const std::string& csv, const std::vector<std::string>& groups,
+                            const std::string& title);
+// The header and rows of such a csv.
+std::string BoxPlotHeader();
+std::string BoxPlotRow(size_t group, double ise, const double* settling_time, double peak_torque, double chattering_tv);
+
 // Runs `gnuplot <script>` inside dir; the script must write "<png>.tmp",
 // which is renamed to <png> on success. Returns false (and sets *warning)
 // if gnuplot is missing or fails.

@@ -1,10 +1,12 @@
 #include "report/tune_report.h"
 
 #include <cmath>
+#include <thread>
 
 #include <fmt/format.h>
 
 #include "common/error.h"
+#include "cost/metric_key.h"
 #include "report/gains_json.h"
 #include "io/sha256.h"
 #include "report/gnuplot.h"
@@ -18,9 +20,71 @@ std::string Fixed(const nlohmann::json& v, int prec = 6) {
   if (v.is_array()) return Fixed(v[0], prec) + ", " + Fixed(v[1], prec);
   return fmt::format("{:.{}f}", v.get<double>(), prec);
 }
+nlohmann::json SummaryJson(const McSummary& m) {
+  nlohmann::json med, p95, worst;
+  const std::vector<MetricKey> keys = AllMetricKeys();
+  for (size_t k = 0; k < keys.size(); ++k) {
+    const std::string key(ToString(keys[k]));
+    med[key] = FiniteOrNull(m.metric[k].median);
+    p95[key] = FiniteOrNull(m.metric[k].p95);
+    worst[key] = FiniteOrNull(m.metric[k].worst);
+  }
+  return {{"runs", m.draws}, {"completed", m.completed},
+          {"settled_share", static_cast<double>(m.settled) / std::max(1, m.draws)},
+          {"median", med}, {"p95", p95}, {"worst", worst}};
+}
 
+// The nominal plant's metrics of `gains` (a robust report's metrics.* stay nominal).
+nlohmann::json NominalMetrics(const ProblemSpec& spec, const ControllerGains& gains) {
+  const SimResult r = SimulateCase(spec.Case(), gains);
+  return r.status.ok() ? MetricsToJson(r.metrics) : nlohmann::json(nullptr);
+}
+
+McSummary TrainingSummary(const Objective& obj, const ControllerGains& gains) {
+  std::vector<RunOutcome> runs;
+  for (const auto& m : obj.PerPlant(gains)) runs.push_back({m.has_value(), m ? "" : "did not complete", m ? *m : Metrics{}});
+  return SummarizeDraws(runs);
+}
 
 }  // namespace
+
+RobustCheck CheckRobust(const ProblemSpec& spec, const Objective& obj, const ControllerGains& tuned, int threads) {
+  RobustCheck c;
+  c.train_paper = TrainingSummary(obj, obj.paper_gains());
+  c.train_tuned = TrainingSummary(obj, tuned);
+  c.tuned_aggregate = obj.EvaluateGains(tuned);
+  CompareSpec cs;
+  cs.draws = spec.tuning.robust.validate_draws;
+  cs.seed = spec.tuning.robust.seed;
+  const ControllerKind kind = obj.kind();
+  const std::vector<GainSet> rows{{fmt::format("{} (paper)", ToString(kind)), "paper", kind, obj.paper_gains()},
+                                  {fmt::format("{} (robust)", ToString(kind)), "tuned", kind, tuned}};
+  c.validation = RunCompare(spec.Case(), cs, spec.uncertainty, rows, {"mismatch"}, threads, false);
+  return c;
+}
+
+nlohmann::json RobustJson(const ProblemSpec& spec, const Objective& obj, const RobustCheck& c) {
+  const RobustSpec& r = spec.tuning.robust;
+  const UncertaintySpec& u = spec.uncertainty;
+  nlohmann::json j;
+  j["settings"] = {{"draws", r.draws}, {"aggregate", ToString(r.aggregate)}, {"alpha", r.alpha},
+                   {"include_nominal", r.include_nominal}, {"validate_draws", r.validate_draws}, {"seed", r.seed},
+                   {"sample_rates_hz", r.sample_rates_hz},
+                   {"uncertainty", {{"mass_tolerance", u.mass_tolerance}, {"length_tolerance", u.length_tolerance},
+                                    {"payload_max", u.PayloadMax(spec.robot)}}}};
+  j["training"] = {{"runs", obj.plant_set().cases.size()},
+                   {"stream", "training (plants 0..draws-1), plus the nominal plant"},
+                   {"aggregate", {{"paper", MetricsToJson(obj.paper().metrics)},
+                                  {"tuned", c.tuned_aggregate.ok ? MetricsToJson(c.tuned_aggregate.metrics) : nlohmann::json(nullptr)}}},
+                   {"paper", SummaryJson(c.train_paper)},
+                   {"tuned", SummaryJson(c.train_tuned)}};
+  const ScenarioResult& v = c.validation.scenarios.at(0);
+  j["validation"] = {{"plants", r.validate_draws},
+                     {"stream", "validation (never seen by the optimizer; the stream of compare's mismatch scenario)"},
+                     {"paper", SummaryJson(v.summary.at(0))},
+                     {"tuned", SummaryJson(v.summary.at(1))}};
+  return j;
+}
 
 nlohmann::json TuneReportJson(const TuneReportInput& in) {
   const Objective& obj = *in.objective;
@@ -63,8 +127,12 @@ nlohmann::json TuneReportJson(const TuneReportInput& in) {
   j["feasible"] = res.found_feasible;
   j["gains"] = {{"paper", GainsToJson(obj.paper_gains())}, {"tuned", GainsToJson(res.gains)}};
   const Evaluation& ref = obj.paper();
-  j["metrics"] = {{"paper", MetricsToJson(ref.metrics)},
-                  {"tuned", res.best.ok ? MetricsToJson(res.best.metrics) : nlohmann::json(nullptr)}};
+  if (obj.robust())  // the nominal plant's metrics; the training aggregate is in robust.training
+    j["metrics"] = {{"paper", NominalMetrics(s, obj.paper_gains())}, {"tuned", NominalMetrics(s, res.gains)}};
+  else
+    j["metrics"] = {{"paper", MetricsToJson(ref.metrics)},
+                    {"tuned", res.best.ok ? MetricsToJson(res.best.metrics) : nlohmann::json(nullptr)}};
+  if (in.robust) j["robust"] = RobustJson(s, obj, *in.robust);
   j["cost"] = {{"paper", ref.cost}, {"tuned", FiniteOrNull(res.best.cost)}};
   nlohmann::json cj = nlohmann::json::array();
   const auto names = obj.ConstraintNames();
@@ -127,7 +195,30 @@ std::string TuneReportMarkdown(const TuneReportInput& in, const nlohmann::json& 
       md += fmt::format("| {} | {} | {} |\n", s["constraint"].get<std::string>(), s["binding"].get<bool>() ? "yes" : "no",
                         Fixed(s["cost_with_limit_x1.1"], 4));
   }
+  if (j.contains("robust")) {
+    const auto& rb = j["robust"];
+    const auto& st = rb["settings"];
+    md += fmt::format("\n## Robustness: training and unseen validation plants\n\n"
+                      "Training: {} runs (the nominal plant{} and {} plants of the training stream), aggregate `{}`"
+                      " (alpha {}); every candidate met the same plants. Validation: {} plants of a stream the optimizer "
+                      "never saw (seed {}; masses and lengths x U(1 ± {:g}/{:g}), payload up to {:g} kg). Metrics above are "
+                      "the nominal plant's.\n\n",
+                      rb["training"]["runs"].get<long>(), st["include_nominal"].get<bool>() ? "" : " excluded", st["draws"].get<int>(),
+                      st["aggregate"].get<std::string>(), st["alpha"].get<double>(), st["validate_draws"].get<int>(),
+                      st["seed"].get<std::uint64_t>(), st["uncertainty"]["mass_tolerance"].get<double>(),
+                      st["uncertainty"]["length_tolerance"].get<double>(), st["uncertainty"]["payload_max"].get<double>());
+    md += "| | training: paper | training: tuned | validation: paper | validation: tuned |\n|---|---|---|---|---|\n";
+    auto share = [&](const nlohmann::json& x) { return fmt::format("{:.1f}%", 100.0 * x["settled_share"].get<double>()); };
+    md += fmt::format("| settled | {} | {} | {} | {} |\n", share(rb["training"]["paper"]), share(rb["training"]["tuned"]),
+                      share(rb["validation"]["paper"]), share(rb["validation"]["tuned"]));
+    for (const char* stat : {"median", "p95", "worst"})
+      for (const char* key : {"ise", "settling_time", "peak_torque", "chattering_tv"})
+        md += fmt::format("| {} {} | {} | {} | {} | {} |\n", stat, key, Fixed(rb["training"]["paper"][stat][key], 4),
+                          Fixed(rb["training"]["tuned"][stat][key], 4), Fixed(rb["validation"]["paper"][stat][key], 4),
+                          Fixed(rb["validation"]["tuned"][stat][key], 4));
+  }
   md += "\n## Figures\n\n![paper vs tuned](response.png)\n\n![convergence](convergence.png)\n\n";
+  if (j.contains("robust")) md += "![training and validation plants](robust.png)\n\n";
   md += "Verify this report: `armtune verify report.json`. Simulate the tuned gains: "
         "`armtune simulate --problem " + in.problem->source + " --controller " + std::string(ToString(obj.kind())) +
         " --gains report.json`.\n";
@@ -162,6 +253,25 @@ void WriteTuneReport(ReportFolder& out, const TuneReportInput& in, const nlohman
           "plot 'history.csv' using 1:($5==1 ? $3 : 1/0) every ::1 with points pt 7 ps 0.3 lc rgb '#9999cc' title 'feasible evaluations', \\\n"
           "     'history.csv' using 1:6 every ::1 with lines lw 2 lc rgb '#cc3333' title 'best feasible so far'\n";
   out.Figure(conv);
+  if (in.robust) {
+    std::string csv = BoxPlotHeader();
+    auto add = [&](size_t group, const ControllerGains& gains) {
+      for (const auto& m : obj.PerPlant(gains))
+        if (m) csv += BoxPlotRow(group, m->ise, m->settling_time ? &*m->settling_time : nullptr, m->peak_torque, m->chattering_tv);
+    };
+    add(0, obj.paper_gains());
+    add(1, in.result->gains);
+    const ScenarioResult& v = in.robust->validation.scenarios.at(0);
+    for (size_t row = 0; row < 2; ++row)
+      for (const RunOutcome& x : v.samples[row])
+        if (x.ok)
+          csv += BoxPlotRow(2 + row, x.metrics.ise, x.metrics.settling_time ? &*x.metrics.settling_time : nullptr,
+                            x.metrics.peak_torque, x.metrics.chattering_tv);
+    out.Write("robust.csv", csv);
+    out.Figure(BoxPlotFigure("robust.png", "robust.csv",
+                             {"paper, training", "tuned, training", "paper, validation", "tuned, validation"},
+                             in.problem->name + ": " + ctrl + ", training plants and unseen validation plants"));
+  }
   out.Write("timing.json", timing.dump(2) + "\n");
   out.Write("report.md", TuneReportMarkdown(in, j));
   out.Write("report.json", j.dump(2) + "\n");
@@ -174,8 +284,19 @@ void Compare(const nlohmann::json& want, const nlohmann::json& got, const std::s
     for (size_t i = 0; i < want.size(); ++i) Compare(want[i], got[i], fmt::format("{}[{}]", path, i), fails);
     return;
   }
+  if (want.is_object() && got.is_object()) {
+    for (auto it = got.begin(); it != got.end(); ++it) {
+      if (!want.contains(it.key())) fails->push_back(fmt::format("{}.{}: missing in the report", path, it.key()));
+      else Compare(want[it.key()], *it, fmt::format("{}.{}", path, it.key()), fails);
+    }
+    return;
+  }
   if (want.is_null() || got.is_null()) {
     if (want.is_null() != got.is_null()) fails->push_back(fmt::format("{}: report {} but recomputed {}", path, want.dump(), got.dump()));
+    return;
+  }
+  if ((want.is_string() || want.is_boolean()) && want.type() == got.type()) {
+    if (want != got) fails->push_back(fmt::format("{}: report {} but recomputed {}", path, want.dump(), got.dump()));
     return;
   }
   if (!want.is_number() || !got.is_number()) {
@@ -214,6 +335,12 @@ std::vector<std::string> VerifyTuneReport(const nlohmann::json& r, const std::st
   const ControllerGains tuned = GainsFromJson(r["gains"]["tuned"], kind, where + " gains.tuned");
   if (GainsToJson(ref) != GainsToJson(spec.PaperGains(kind)))
     fails.push_back("gains.paper: not the paper's gains of the embedded problem");
+  if (r.contains("robust")) {
+    // Rebuild the training set from the embedded problem and re-run training and validation.
+    const Objective obj(TrainingPlantSet(spec.Case(), spec.uncertainty, spec.tuning.robust), ref, spec.tuning);
+    const RobustCheck check = CheckRobust(spec, obj, tuned, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+    Compare(r["robust"], RobustJson(spec, obj, check), "robust", &fails);
+  }
   const RunCase run = spec.Case();
   for (const auto& [name, gains] : {std::pair{"paper", ref}, std::pair{"tuned", tuned}}) {
     const SimResult s = SimulateCase(run, gains);

@@ -8,6 +8,8 @@
 //   timing.json     wall time, evaluations per second, threads (kept apart: not reproducible)
 //   trajectory-paper.csv, trajectory-tuned.csv, response.gp/.png       paper vs tuned
 //   convergence.gp/.png                                               best feasible cost per evaluation
+//   robust.csv, robust.gp/.png (--robust)  every training and validation run, box plots of
+//                                          paper vs tuned, training vs validation
 //
 // report.json keys: armtune_version, command, problem {source, name, sha256,
 // text (the file's exact bytes), resolved}, controller, model, mode,
@@ -23,6 +25,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "compare/compare.h"
 #include "problem/problem_file.h"
 #include "report/report_folder.h"
 #include "tune/objective.h"
@@ -37,6 +40,19 @@ struct Sensitivity {
   double relaxed_cost = 0;  // best feasible cost with that limit x 1.1 (NaN if none found)
 };
 
+// What robust tuning is judged by (SPEC section 8): the paper's and the
+// tuned gains on every training plant, and on validate_draws plants of the
+// validation stream that the optimizer never saw (compare's mismatch
+// scenario with seed = [tuning.robust] seed, so the two agree exactly).
+struct RobustCheck {
+  McSummary train_paper, train_tuned;  // over the training set's runs
+  Evaluation tuned_aggregate;          // the objective's view of the tuned gains
+  CompareResult validation;            // rows: paper, tuned; one "mismatch" scenario
+};
+RobustCheck CheckRobust(const ProblemSpec& spec, const Objective& objective, const ControllerGains& tuned,
+                        int threads);
+nlohmann::json RobustJson(const ProblemSpec& spec, const Objective& objective, const RobustCheck& check);
+
 struct TuneReportInput {
   const ProblemSpec* problem;
   const Objective* objective;
@@ -44,6 +60,7 @@ struct TuneReportInput {
   std::uint64_t seed;
   std::vector<Sensitivity> sensitivity;
   nlohmann::json libraries;
+  const RobustCheck* robust = nullptr;  // set for `tune --robust`
 };
 
 nlohmann::json TuneReportJson(const TuneReportInput& in);

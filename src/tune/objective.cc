@@ -39,23 +39,101 @@ class ErrorResiduals final : public GridObserver {
 };
 }  // namespace
 
+PlantSet NominalPlantSet(const RunCase& run) { return PlantSet{{run}, Aggregate::kMean, 0.9}; }
+
+PlantSet TrainingPlantSet(const RunCase& run, const UncertaintySpec& uncertainty, const RobustSpec& robust) {
+  PlantSet set{{}, robust.aggregate, robust.alpha};
+  std::vector<RunCase> plants;
+  if (robust.include_nominal) plants.push_back(run);
+  for (long k = 0; k < robust.draws; ++k) {
+    RunCase c = run;
+    c.plant = DrawPlant(run.plant, uncertainty, robust.seed, k, PlantStream::kTraining);
+    plants.push_back(c);
+  }
+  for (const RunCase& c : plants) {
+    set.cases.push_back(c);
+    for (double hz : robust.sample_rates_hz) {
+      RunCase s = c;
+      s.sim.mode = SimMode::kSampled;
+      s.sim.sample_time_s = 1.0 / hz;
+      set.cases.push_back(s);
+    }
+  }
+  return set;
+}
+
+namespace {
+// The per-metric aggregate of runs that all completed. One run: a copy.
+Metrics AggregateMetrics(const std::vector<SimResult>& runs, Aggregate a, double alpha) {
+  if (runs.size() == 1) return runs[0].metrics;
+  Metrics out;
+  std::vector<double> v(runs.size());
+  auto agg = [&](auto get) {
+    for (size_t k = 0; k < runs.size(); ++k) v[k] = get(runs[k].metrics);
+    return AggregateOf(v, a, alpha);
+  };
+  out.ise = agg([](const Metrics& m) { return m.ise; });
+  out.iae = agg([](const Metrics& m) { return m.iae; });
+  out.itae = agg([](const Metrics& m) { return m.itae; });
+  out.overshoot_pct = agg([](const Metrics& m) { return m.overshoot_pct; });
+  out.peak_torque = agg([](const Metrics& m) { return m.peak_torque; });
+  out.chattering_tv = agg([](const Metrics& m) { return m.chattering_tv; });
+  out.control_energy = agg([](const Metrics& m) { return m.control_energy; });
+  for (int i = 0; i < 2; ++i) {
+    out.ise_per_joint[i] = agg([i](const Metrics& m) { return m.ise_per_joint[i]; });
+    out.overshoot_pct_per_joint[i] = agg([i](const Metrics& m) { return m.overshoot_pct_per_joint[i]; });
+    out.peak_torque_per_joint[i] = agg([i](const Metrics& m) { return m.peak_torque_per_joint[i]; });
+    const bool all = std::all_of(runs.begin(), runs.end(), [i](const SimResult& r) {
+      return r.metrics.settling_time_per_joint[static_cast<size_t>(i)].has_value();
+    });
+    if (all) out.settling_time_per_joint[static_cast<size_t>(i)] = agg([i](const Metrics& m) { return *m.settling_time_per_joint[static_cast<size_t>(i)]; });
+  }
+  if (std::all_of(runs.begin(), runs.end(), [](const SimResult& r) { return r.metrics.settling_time.has_value(); }))
+    out.settling_time = agg([](const Metrics& m) { return *m.settling_time; });
+  return out;
+}
+}  // namespace
+
 Objective::Objective(const RunCase& run, const ControllerGains& paper, const TuningSpec& tuning)
-    : run_(run), tuning_(tuning), paper_gains_(paper), codec_(paper_gains_, tuning) {
-  run_.sim.max_rhs_evals = tuning.max_rhs_evals_per_candidate;
+    : Objective(NominalPlantSet(run), paper, tuning) {}
+
+Objective::Objective(const PlantSet& set, const ControllerGains& paper, const TuningSpec& tuning)
+    : set_(set), tuning_(tuning), paper_gains_(paper), codec_(paper_gains_, tuning) {
+  if (set_.cases.empty()) throw InputError("a tuning objective needs at least one plant");
+  paper_budget_ = set_.cases[0].sim.max_rhs_evals;
+  const RunCase& run = set_.cases[0];
   grid_points_ = MetricGrid::For(run.q0, run.qf, run.sim.duration_s, run.sim.metric_step_s).n_points;
-  SimResult r = SimulateCase(run, paper_gains_);  // the paper's gains run with the problem's own budget
-  if (!r.status.ok())
-    throw InputError(fmt::format("the paper's {} gains do not complete a run ({} at t = {} s)", ToString(kind()),
-                                 r.status.reason, r.status.t));
+  // The paper's gains run with the problem's own budget.
+  std::vector<SimResult> runs;
+  for (size_t k = 0; k < set_.cases.size(); ++k) {
+    runs.push_back(SimulateCase(set_.cases[k], paper_gains_));
+    const SimResult& r = runs.back();
+    if (!r.status.ok())
+      throw InputError(fmt::format("the paper's {} gains do not complete a run{} ({} at t = {} s)", ToString(kind()),
+                                   set_.cases.size() > 1 ? fmt::format(" on training plant {}", k) : std::string(),
+                                   r.status.reason, r.status.t));
+  }
+  for (RunCase& c : set_.cases) c.sim.max_rhs_evals = tuning.max_rhs_evals_per_candidate;
+  const Metrics ref = AggregateMetrics(runs, set_.aggregate, set_.alpha);
   for (const MetricLimit& c : tuning_.constraints) {
-    const double ref = MetricValue(r.metrics, c.metric);
-    limits_.push_back(c.relative ? c.value * ref : c.value);
+    const double v = MetricValue(ref, c.metric);
+    limits_.push_back(c.relative ? c.value * v : c.value);
   }
   for (const CostTerm& t : tuning_.cost) {
-    const double ref = MetricValue(r.metrics, t.metric);
-    cost_scale_.push_back(std::isfinite(ref) && ref > 0 ? 1.0 / ref : 1.0);
+    const double v = MetricValue(ref, t.metric);
+    cost_scale_.push_back(std::isfinite(v) && v > 0 ? 1.0 / v : 1.0);
   }
-  paper_ = Finish(std::move(r));
+  paper_ = Finish(std::move(runs));
+}
+
+std::vector<std::optional<Metrics>> Objective::PerPlant(const ControllerGains& gains) const {
+  std::vector<std::optional<Metrics>> out;
+  for (RunCase c : set_.cases) {
+    c.sim.max_rhs_evals = paper_budget_;
+    const SimResult r = SimulateCase(c, gains);
+    out.push_back(r.status.ok() ? std::optional<Metrics>(r.metrics) : std::nullopt);
+  }
+  return out;
 }
 
 std::vector<std::string> Objective::ConstraintNames() const {
@@ -66,23 +144,28 @@ std::vector<std::string> Objective::ConstraintNames() const {
   return names;
 }
 
-Evaluation Objective::Finish(SimResult&& r) const {
+Evaluation Objective::Finish(std::vector<SimResult>&& runs) const {
   Evaluation ev;
-  ev.status = r.status;
-  ev.rhs_evals = r.rhs_evals;
-  ev.ok = r.status.ok();
   const size_t nc = limits_.size() + 1;
-  if (!ev.ok) {
+  for (const SimResult& r : runs) ev.rhs_evals += r.rhs_evals;
+  for (const SimResult& r : runs) {
+    if (r.status.ok()) continue;
+    ev.status = r.status;
     ev.g.assign(nc, std::numeric_limits<double>::infinity());
     ev.reason = r.status.code == SimStatusCode::kBudgetExceeded ? "rhs budget exceeded" : "diverged";
     return ev;
   }
-  ev.metrics = r.metrics;
-  ev.cost = 0;
-  for (size_t t = 0; t < tuning_.cost.size(); ++t) {
-    const CostTerm& term = tuning_.cost[t];
-    ev.cost += term.weight * MetricValue(ev.metrics, term.metric) * cost_scale_[t];
-  }
+  ev.status = runs[0].status;
+  ev.ok = true;
+  ev.metrics = AggregateMetrics(runs, set_.aggregate, set_.alpha);
+  // The cost of each plant, then their aggregate.
+  std::vector<double> costs(runs.size(), 0.0);
+  for (size_t k = 0; k < runs.size(); ++k)
+    for (size_t t = 0; t < tuning_.cost.size(); ++t) {
+      const CostTerm& term = tuning_.cost[t];
+      costs[k] += term.weight * MetricValue(runs[k].metrics, term.metric) * cost_scale_[t];
+    }
+  ev.cost = AggregateOf(costs, set_.aggregate, set_.alpha);
   ev.g.resize(nc);
   std::string why;
   for (size_t j = 0; j < limits_.size(); ++j) {
@@ -92,7 +175,7 @@ Evaluation Objective::Finish(SimResult&& r) const {
   }
   ev.g[nc - 1] = ev.metrics.settling_time ? 0.0 : 1.0;
   if (!ev.metrics.settling_time) {
-    why = "not settled";
+    why = runs.size() > 1 ? "not settled on every training plant" : "not settled";
     ev.cost = std::isfinite(ev.cost) ? ev.cost : 1e3;  // settling time in the cost: keep it finite
   }
   ev.feasible = why.empty();
@@ -101,7 +184,13 @@ Evaluation Objective::Finish(SimResult&& r) const {
 }
 
 Evaluation Objective::EvaluateGains(const ControllerGains& gains) const {
-  return Finish(SimulateCase(run_, gains));
+  std::vector<SimResult> runs;
+  runs.reserve(set_.cases.size());
+  for (const RunCase& c : set_.cases) {
+    runs.push_back(SimulateCase(c, gains));
+    if (!runs.back().status.ok()) break;  // the set is infeasible: skip the rest
+  }
+  return Finish(std::move(runs));
 }
 
 Evaluation Objective::Evaluate(const double* x) const { return EvaluateGains(codec_.Decode(x)); }
@@ -109,9 +198,10 @@ Evaluation Objective::Evaluate(const double* x) const { return EvaluateGains(cod
 int Objective::num_residuals() const { return static_cast<int>(2 * grid_points_ + limits_.size() + 1); }
 
 bool Objective::Residuals(const double* x, double penalty, double* r, Evaluation* ev) const {
-  ErrorResiduals obs(r, run_.sim.metric_step_s, grid_points_);
-  SimResult res = SimulateCase(run_, codec_.Decode(x), &obs);
-  const bool ok = res.status.ok();
+  if (robust()) throw InputError("the least-squares form (--optimizer ceres) tunes the nominal plant only, not --robust");
+  ErrorResiduals obs(r, run_case().sim.metric_step_s, grid_points_);
+  std::vector<SimResult> res{SimulateCase(run_case(), codec_.Decode(x), &obs)};
+  const bool ok = res[0].status.ok();
   *ev = Finish(std::move(res));
   if (!ok) return false;
   double* tail = r + 2 * grid_points_;

@@ -1,18 +1,28 @@
-// Objective: a decision vector -> an Evaluation of the closed loop.
+// Objective: a decision vector -> an Evaluation of the closed loop on a set
+// of plants (one for nominal tuning; the training set for robust tuning).
 //
-// Each call decodes the gains, builds a fresh controller and runs a fresh
-// simulation, so Evaluate is const and safe to call from several threads at
+// On a set of n plants every metric m is aggregated (PlantSet::aggregate)
+// over the plants, and so is the cost: cost = Agg_k sum_t w_t m_t(k) /
+// Agg_k m_t(paper gains, k). A limit in "<r>x" form is r x the paper gains'
+// aggregate on the same plants, and every plant must settle. With one plant
+// every aggregate is that plant's value, exactly, so nominal tuning is the
+// n = 1 case bit for bit.
+//
+// Each call decodes the gains, builds fresh controllers and runs fresh
+// simulations, so Evaluate is const and safe to call from several threads at
 // once. No optimizer type appears here; each adapter (src/tune/*_tuner.cc)
 // decides what an infeasible evaluation becomes for its library.
 #pragma once
 
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "control/gains.h"
 #include "sim/run_case.h"
 #include "sim/simulator.h"
+#include "sim/uncertainty.h"
 #include "tune/gain_codec.h"
 #include "tune/tuning_spec.h"
 
@@ -38,6 +48,19 @@ struct Evaluation {
   double MaxViolation() const;  // max(0, max_j g_j)
 };
 
+// The plants every candidate meets.
+struct PlantSet {
+  std::vector<RunCase> cases;  // >= 1
+  Aggregate aggregate = Aggregate::kMean;
+  double alpha = 0.9;          // for kCvar
+};
+// The nominal run alone.
+PlantSet NominalPlantSet(const RunCase& run);
+// SPEC section 8's training set: the nominal plant (if include_nominal), then
+// plants 0..draws-1 of the training stream; each also at every rate of
+// robust.sample_rates_hz, sampled. The controller keeps run.nominal.
+PlantSet TrainingPlantSet(const RunCase& run, const UncertaintySpec& uncertainty, const RobustSpec& robust);
+
 class Objective {
  public:
   // Gains are evaluated on `run` (with the candidate RHS budget of
@@ -45,8 +68,12 @@ class Objective {
   // normalization and the ratio limits. Throws InputError if they do not
   // complete or `tuning` does not fit them (bounds).
   Objective(const RunCase& run, const ControllerGains& paper, const TuningSpec& tuning);
+  // The same on a set of plants; `run` of the constructor above is set.cases[0].
+  Objective(const PlantSet& set, const ControllerGains& paper, const TuningSpec& tuning);
 
-  const RunCase& run_case() const { return run_; }
+  const RunCase& run_case() const { return set_.cases[0]; }
+  const PlantSet& plant_set() const { return set_; }
+  bool robust() const { return set_.cases.size() > 1; }
   const TuningSpec& tuning() const { return tuning_; }
   const GainCodec& codec() const { return codec_; }
   int num_params() const { return codec_.size(); }
@@ -60,23 +87,28 @@ class Objective {
   const std::vector<double>& limits() const { return limits_; }
   // Names of the entries of Evaluation::g ("peak_torque <= 70.84", ..., "settled").
   std::vector<std::string> ConstraintNames() const;
-  const SimConfig& sim_config() const { return run_.sim; }
+  const SimConfig& sim_config() const { return set_.cases[0].sim; }
 
   Evaluation Evaluate(const double* x) const;
   Evaluation EvaluateGains(const ControllerGains& gains) const;
+  // The metrics of `gains` on every plant of the set (nullopt where the run
+  // did not complete), with the problem's own RHS budget.
+  std::vector<std::optional<Metrics>> PerPlant(const ControllerGains& gains) const;
 
   // Least-squares form: r = [e_1(t_k) sqrt(w_k h), e_2(t_k) sqrt(w_k h) for
   // every grid point (w_k = 1/2 at both ends, else 1), then
   // sqrt(penalty) max(0, g_j) per constraint], so that
   // sum r^2 = ISE (trapezoid, exactly) + penalty sum max(0, g_j)^2. Returns false if the
-  // simulation does not complete. *ev receives the full evaluation.
+  // simulation does not complete. *ev receives the full evaluation. Nominal
+  // tuning only (one plant); throws InputError on a larger set.
   int num_residuals() const;
   bool Residuals(const double* x, double penalty, double* r, Evaluation* ev) const;
 
  private:
-  Evaluation Finish(SimResult&& r) const;
+  Evaluation Finish(std::vector<SimResult>&& runs) const;
 
-  RunCase run_;          // with the candidate RHS budget of tuning_
+  PlantSet set_;         // with the candidate RHS budget of tuning_
+  long paper_budget_ = 0;  // the problem's own RHS budget, for the paper's gains
   TuningSpec tuning_;
   ControllerGains paper_gains_;
   GainCodec codec_;

@@ -1,6 +1,8 @@
 #include "tune/tuning_spec.h"
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include <fmt/format.h>
 
@@ -10,6 +12,49 @@ namespace {
 constexpr std::string_view kNloptAlgorithms[] = {"GN_CRS2_LM", "GN_ISRES",  "GN_DIRECT_L",   "GN_ESCH",    "GN_MLSL_LDS",
                                                  "LN_BOBYQA",  "LN_SBPLX",  "LN_NELDERMEAD", "LN_COBYLA",  "AUGLAG"};
 }  // namespace
+
+std::span<const EnumName<Aggregate>> EnumNames(Aggregate) {
+  static constexpr EnumName<Aggregate> kNames[] = {{Aggregate::kMean, "mean"}, {Aggregate::kWorst, "worst"}, {Aggregate::kCvar, "cvar"}};
+  return kNames;
+}
+
+std::string_view ToString(Aggregate a) {
+  for (const auto& e : EnumNames(a))
+    if (e.value == a) return e.name;
+  return "?";
+}
+
+double AggregateOf(std::vector<double>& v, Aggregate a, double alpha) {
+  if (v.size() == 1) return v[0];
+  switch (a) {
+    case Aggregate::kMean: {
+      double s = 0;
+      for (double x : v) s += x;
+      return s / static_cast<double>(v.size());
+    }
+    case Aggregate::kWorst: return *std::max_element(v.begin(), v.end());
+    case Aggregate::kCvar: {
+      const auto n = static_cast<double>(v.size());
+      const size_t m = std::clamp<size_t>(static_cast<size_t>(std::ceil((1.0 - alpha) * n - 1e-9)), 1, v.size());
+      std::sort(v.begin(), v.end(), std::greater<>());
+      double s = 0;
+      for (size_t i = 0; i < m; ++i) s += v[i];
+      return s / static_cast<double>(m);
+    }
+  }
+  return 0;
+}
+
+std::string RobustSpec::Validate() const {
+  if (draws < 0 || draws > 10'000) return fmt::format("draws = {} must lie in [0, 10000]", draws);
+  if (!(alpha >= 0 && alpha < 1)) return fmt::format("alpha = {} must lie in [0, 1)", alpha);
+  if (validate_draws < 1 || validate_draws > 1'000'000)
+    return fmt::format("validate_draws = {} must lie in [1, 1e6]", validate_draws);
+  if (draws == 0 && !include_nominal) return "include_nominal = false with draws = 0 leaves no training plant";
+  for (double hz : sample_rates_hz)
+    if (!(hz > 0) || hz > 1e6) return fmt::format("sample_rates_hz: {} must lie in (0, 1e6] Hz", hz);
+  return {};
+}
 
 std::map<MetricKey, Limit> ToLimitTable(const std::vector<MetricLimit>& limits) {
   std::map<MetricKey, Limit> t;

@@ -24,10 +24,12 @@
 //                                                  early); [simulation] max_rhs_evals is that of the
 //                                                  paper gains' and every other run
 //   [tuning.bounds] Kp1 = [lo, hi], ...            explicit bounds per decision variable
+//   [tuning.robust] ...                            robust tuning (`tune --robust`), RobustSpec below
 #pragma once
 
 #include <cstdint>
 #include <map>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -57,6 +59,42 @@ std::vector<MetricLimit> FromLimitTable(const std::map<MetricKey, Limit>& table)
 // "" or a sentence "<key>.<metric> = v must be ..." for a limit that is not > 0.
 std::string ValidateLimits(std::string_view key, const std::vector<MetricLimit>& limits);
 
+// How the training set's values of one quantity become one number.
+//   mean   the mean
+//   worst  the maximum (every metric is lower-is-better)
+//   cvar   conditional value at risk: the mean of the ceil((1 - alpha) n) largest
+enum class Aggregate { kMean, kWorst, kCvar };
+std::span<const EnumName<Aggregate>> EnumNames(Aggregate);
+std::string_view ToString(Aggregate a);
+// The aggregate of v (n >= 1); v is reordered. One value gives that value, exactly.
+double AggregateOf(std::vector<double>& v, Aggregate a, double alpha);
+
+// [tuning.robust] (SPEC section 8): every candidate meets the same training
+// plants (plants 0..draws-1 of the training stream of sim/uncertainty.h,
+// plus the nominal one), each at every rate of sample_rates_hz too.
+struct RobustSpec {
+  int draws = 32;                      // training plants besides the nominal one, in [0, 10000]
+  Aggregate aggregate = Aggregate::kCvar;
+  double alpha = 0.9;                  // cvar level, in [0, 1)
+  bool include_nominal = true;         // the nominal plant joins the training set
+  int validate_draws = 1000;           // unseen plants the result is validated on, in [1, 1e6]
+  std::uint64_t seed = 1;              // seed of both plant streams
+  std::vector<double> sample_rates_hz; // also train every plant sampled at these rates [Hz] (default: none)
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Field("draws", &draws));
+    a->Visit(Field("aggregate", &aggregate));
+    a->Visit(Field("alpha", &alpha));
+    a->Visit(Field("include_nominal", &include_nominal));
+    a->Visit(Field("validate_draws", &validate_draws));
+    a->Visit(Field("seed", &seed));
+    a->Visit(Field("sample_rates_hz", &sample_rates_hz));
+  }
+  bool operator==(const RobustSpec&) const = default;
+  std::string Validate() const;
+};
+
 struct TuningSpec {
   std::vector<CostTerm> cost{{MetricKey::kIse, 1.0}};
   // In MetricKey order.
@@ -73,6 +111,7 @@ struct TuningSpec {
   double bound_factor = 10.0;
   long max_rhs_evals_per_candidate = 200'000;
   std::map<std::string, std::pair<double, double>> bounds;  // by decision-variable name, gain units
+  RobustSpec robust;  // used by `tune --robust`
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -91,6 +130,7 @@ struct TuningSpec {
     a->Visit(Field("bound_factor", &bound_factor));
     a->Visit(Field("max_rhs_evals_per_candidate", &max_rhs_evals_per_candidate));
     a->Visit(Field("bounds", &bounds));
+    a->Visit(Field("robust", &robust));
     if constexpr (Archive::kReading) {
       cost.clear();
       for (const auto& [m, w] : cost_table) cost.push_back({m, w});

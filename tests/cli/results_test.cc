@@ -108,7 +108,7 @@ TEST(CommittedResults, CompareTablesRecompute) {
       const ControllerKind kind = Kind(r["controller"]);
       rows.push_back({r["label"], r["source"], kind, GainsFromJson(r["gains"], kind, f.string())});
     }
-    const CompareResult res = RunCompare(spec.Case(), spec.compare, rows, spec.compare.scenarios, 2, false);
+    const CompareResult res = RunCompare(spec.Case(), spec.compare, spec.uncertainty, rows, spec.compare.scenarios, 2, false);
     int n = 0;
     ExpectSame(want, CompareJson(spec, res), "", &n);
     EXPECT_GT(n, 500) << f;

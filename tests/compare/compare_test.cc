@@ -26,7 +26,7 @@ TEST(Compare, PercentileInterpolatesBetweenOrderStatistics) {
 TEST(Compare, NominalScenarioEqualsAPlainSimulation) {
   const ProblemSpec spec = Load(1);
   const auto rows = PaperGainSets(spec);
-  const CompareResult r = RunCompare(spec.Case(), spec.compare, rows, {"nominal"}, 2, false);
+  const CompareResult r = RunCompare(spec.Case(), spec.compare, spec.uncertainty, rows, {"nominal"}, 2, false);
   for (size_t k = 0; k < rows.size(); ++k) {
     const TwoLinkArm plant(spec.robot);
     const auto ctrl = MakeController(plant, spec.task.qf, spec.Case().limits, rows[k].gains);
@@ -40,8 +40,8 @@ TEST(Compare, MonteCarloIsReproducibleAndIndependentOfThreads) {
   ProblemSpec spec = Load(2);
   spec.compare.draws = 24;
   const auto rows = PaperGainSets(spec);
-  const CompareResult a = RunCompare(spec.Case(), spec.compare, rows, {"mismatch", "noise"}, 1, false);
-  const CompareResult b = RunCompare(spec.Case(), spec.compare, rows, {"mismatch", "noise"}, 2, false);
+  const CompareResult a = RunCompare(spec.Case(), spec.compare, spec.uncertainty, rows, {"mismatch", "noise"}, 1, false);
+  const CompareResult b = RunCompare(spec.Case(), spec.compare, spec.uncertainty, rows, {"mismatch", "noise"}, 2, false);
   ASSERT_EQ(a.scenarios[0].samples.size(), 2u);
   for (size_t k = 0; k < 2; ++k)
     for (size_t d = 0; d < 24; ++d) {
@@ -52,7 +52,7 @@ TEST(Compare, MonteCarloIsReproducibleAndIndependentOfThreads) {
   // The draws really differ from one another, and a new seed gives new ones.
   EXPECT_NE(a.scenarios[0].samples[0][0].metrics.ise, a.scenarios[0].samples[0][1].metrics.ise);
   spec.compare.seed = 2;
-  const CompareResult c = RunCompare(spec.Case(), spec.compare, rows, {"mismatch"}, 2, false);
+  const CompareResult c = RunCompare(spec.Case(), spec.compare, spec.uncertainty, rows, {"mismatch"}, 2, false);
   EXPECT_NE(a.scenarios[0].samples[0][0].metrics.ise, c.scenarios[0].samples[0][0].metrics.ise);
   EXPECT_EQ(a.scenarios[0].summary[0].draws, 24);
 }
@@ -60,7 +60,7 @@ TEST(Compare, MonteCarloIsReproducibleAndIndependentOfThreads) {
 TEST(Compare, OffNominalScenariosChangeWhatTheyShould) {
   const ProblemSpec spec = Load(2);
   const auto rows = PaperGainSets(spec);
-  const CompareResult r = RunCompare(spec.Case(), spec.compare, rows, {"nominal", "torque-limit", "noise"}, 2, false);
+  const CompareResult r = RunCompare(spec.Case(), spec.compare, spec.uncertainty, rows, {"nominal", "torque-limit", "noise"}, 2, false);
   const Metrics& nom = r.scenarios[0].runs[1].metrics;
   const Metrics& sat = r.scenarios[1].runs[1].metrics;
   const Metrics& noisy = r.scenarios[2].runs[1].metrics;
@@ -73,7 +73,7 @@ TEST(Compare, OffNominalScenariosChangeWhatTheyShould) {
 
 TEST(Compare, UnknownScenarioIsAnInputError) {
   const ProblemSpec spec = Load(2);
-  EXPECT_THROW(RunCompare(spec.Case(), spec.compare, PaperGainSets(spec), {"earthquake"}, 1, false), InputError);
+  EXPECT_THROW(RunCompare(spec.Case(), spec.compare, spec.uncertainty, PaperGainSets(spec), {"earthquake"}, 1, false), InputError);
 }
 
 }  // namespace

@@ -102,6 +102,10 @@ m = [1.4, 2.4]
 l = [0.55, 0.7]
 [actuators]
 torque_limit = [80, 40]
+[uncertainty]
+mass_tolerance = 0.1
+length_tolerance = 0.15
+payload_max = 0.3
 [tuning]
 cost = { ise = 0.5, peak_torque = 0.25 }
 constraints = { chattering_tv = "1.5x", settling_time = 6.0 }
@@ -121,9 +125,6 @@ sample_rates_hz = [500]
 torque_limit = [30, 20]
 torque_limit_ratio = 0.7
 draws = 17
-mass_tolerance = 0.1
-length_tolerance = 0.15
-payload_max = 0.3
 seed = 9
 noise_q = 0.002
 noise_dq = 0.03
@@ -190,7 +191,7 @@ TEST(ProblemFile, TheAllKeysFileSetsEveryKeyToANonDefaultValue) {
     EXPECT_NE(a[key], value) << key << " keeps its default value";
   }
   // The keys that are unset (absent) by default are set too.
-  for (const char* key : {"actuators.torque_limit", "compare.torque_limit", "compare.payload_max", "tuning.bounds.Kp1",
+  for (const char* key : {"actuators.torque_limit", "compare.torque_limit", "uncertainty.payload_max", "tuning.bounds.Kp1",
                           "pareto.best_under.peak_torque", "pareto.constraints.overshoot_pct"})
     EXPECT_TRUE(a.count(key)) << key;
 }

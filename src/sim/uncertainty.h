@@ -1,0 +1,47 @@
+// The uncertainty of the real arm against its model (SPEC section 8), one
+// description per problem file ([uncertainty]), shared by `compare`'s
+// mismatch scenario and by robust tuning.
+//
+// Plant k of a stream: each mass and length of the nominal plant scaled by
+// U(1 - t, 1 + t) (t = mass_tolerance, length_tolerance), plus a payload
+// U(0, payload_max) kg at the end of the last link. The controller keeps the
+// nominal model B^. Draws come from the counter-based generator of
+// common/random.h, so plant k is a pure function of (seed, stream, k):
+// identical for whoever asks, in any order, on any thread.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "common/name_value.h"
+#include "model/arm_params.h"
+
+namespace armtune {
+
+struct UncertaintySpec {
+  double mass_tolerance = 0.2;           // relative, in [0, 1)
+  double length_tolerance = 0.2;         // relative, in [0, 1)
+  std::optional<double> payload_max_kg;  // [kg], >= 0; unset = 0.2 x the last link's mass
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Field("mass_tolerance", &mass_tolerance));
+    a->Visit(Field("length_tolerance", &length_tolerance));
+    a->Visit(Field("payload_max", &payload_max_kg));
+  }
+  bool operator==(const UncertaintySpec&) const = default;
+  std::string Validate() const;
+
+  double PayloadMax(const ArmParams& nominal) const { return payload_max_kg ? *payload_max_kg : 0.2 * nominal.m[1]; }
+};
+
+// Streams of plants. Validation and `compare`'s mismatch scenario draw from
+// the same stream (so they agree for the same seed); training draws from its
+// own, so the optimizer never meets a validation plant.
+enum class PlantStream : std::uint64_t { kValidation = 0, kTraining = 0x747261696e696e67ULL };
+
+ArmParams DrawPlant(const ArmParams& nominal, const UncertaintySpec& u, std::uint64_t seed, long k,
+                    PlantStream stream = PlantStream::kValidation);
+
+}  // namespace armtune
