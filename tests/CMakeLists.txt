@@ -42,6 +42,8 @@ if(ARMTUNE_WITH_NLOPT AND ARMTUNE_WITH_CERES AND ARMTUNE_WITH_PAGMO)
     tune/adapters_test.cc
     tune/objective_test.cc
     tune/tune_test.cc
+    tune/robust_test.cc
+    cli/robust_cli_test.cc
     compare/compare_test.cc
     pareto/pareto_test.cc
   )

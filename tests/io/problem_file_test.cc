@@ -119,6 +119,14 @@ per_joint_smc = true
 bound_factor = 4.0
 max_rhs_evals_per_candidate = 123456
 bounds = { Kp1 = [1.0, 100.0], sigma1 = [0.1, 0.9] }
+[tuning.robust]
+draws = 8
+aggregate = "worst"
+alpha = 0.8
+include_nominal = false
+validate_draws = 50
+seed = 3
+sample_rates_hz = [250]
 [compare]
 scenarios = ["nominal", "mismatch"]
 sample_rates_hz = [500]
