@@ -111,6 +111,39 @@ void BM_TuneObjectiveThroughput(benchmark::State& state) {
 }
 BENCHMARK(BM_TuneObjectiveThroughput)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// One robust candidate as `tune --set 2 --robust` evaluates it: the paper's
+// PID-SMC gains on the 32 + 1 training plants, cvar aggregate. Required by
+// issue 9: at most 1.1 x 33 single evaluations (BM_EvaluateSet2PidSmc).
+void BM_RobustCandidateSet2(benchmark::State& state) {
+  const ProblemSpec& spec = Set2();
+  const Objective obj(TrainingPlantSet(spec.Case(), spec.uncertainty, spec.tuning.robust),
+                      spec.PaperGains(ControllerKind::kPidSmc), spec.tuning);
+  const std::vector<double> x = obj.start();
+  long rhs = 0;
+  for (auto _ : state) {
+    const Evaluation ev = obj.Evaluate(x.data());
+    benchmark::DoNotOptimize(ev.cost);
+    rhs = ev.rhs_evals;
+  }
+  state.counters["plants"] = static_cast<double>(obj.plant_set().cases.size());
+  state.counters["rhs_evals"] = static_cast<double>(rhs);
+}
+BENCHMARK(BM_RobustCandidateSet2)->Unit(benchmark::kMillisecond);
+
+// The same 33 plants as 33 separate single evaluations (SimulateCase each):
+// the baseline for the robust objective's own overhead. The perturbed plants
+// need more integrator steps than the nominal one, so 33 x BM_EvaluateSet2PidSmc
+// understates this work.
+void BM_RobustPlantsAsSingleRunsSet2(benchmark::State& state) {
+  const ProblemSpec& spec = Set2();
+  PlantSet set = TrainingPlantSet(spec.Case(), spec.uncertainty, spec.tuning.robust);
+  for (RunCase& c : set.cases) c.sim.max_rhs_evals = spec.tuning.max_rhs_evals_per_candidate;
+  const ControllerGains gains = spec.PaperGains(ControllerKind::kPidSmc);
+  for (auto _ : state)
+    for (const RunCase& c : set.cases) benchmark::DoNotOptimize(SimulateCase(c, gains).metrics.ise);
+}
+BENCHMARK(BM_RobustPlantsAsSingleRunsSet2)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();
