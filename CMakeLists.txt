@@ -40,6 +40,7 @@ add_library(armtune_core STATIC
   src/io/angle_expr.cc
   src/io/toml_archive.cc
   src/io/sha256.cc
+  src/io/json_file.cc
   src/model/two_link_arm.cc
   src/control/controller.cc
   src/control/pid_controller.cc
@@ -53,7 +54,7 @@ add_library(armtune_core STATIC
   src/sim/uncertainty.cc
 )
 target_include_directories(armtune_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(armtune_core PUBLIC Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus
+target_link_libraries(armtune_core PUBLIC Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
                                    PRIVATE OpenSSL::Crypto)
 target_compile_definitions(armtune_core PUBLIC ARMTUNE_VERSION="${PROJECT_VERSION}")
 armtune_set_warnings(armtune_core)

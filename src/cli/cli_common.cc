@@ -64,16 +64,4 @@ const std::atomic<bool>* CatchInterrupt() {
 
 bool Interrupted() { return g_stop.load(); }
 
-nlohmann::json ReadJsonFile(const std::string& path, std::string_view flag) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{} {}: cannot open file", flag, path));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  try {
-    return nlohmann::json::parse(ss.str());
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(fmt::format("{} {}: not valid JSON ({})", flag, path, e.what()));
-  }
-}
-
 }  // namespace armtune::cli

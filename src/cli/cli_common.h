@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "io/json_file.h"
 #include "problem/problem_file.h"
 #include "report/report_folder.h"
 
@@ -33,8 +34,6 @@ std::filesystem::path DefaultOutDir(const ProblemSpec& spec, std::string_view co
 // else every core.
 int ResolveThreads(int flag, int from_file);
 
-// Parses a JSON file; throws InputError naming `flag` and the file.
-nlohmann::json ReadJsonFile(const std::string& path, std::string_view flag);
 
 // "armtune: warning: ..." on stderr for each warning of the folder (e.g. no gnuplot).
 void PrintWarnings(const ReportFolder& out);

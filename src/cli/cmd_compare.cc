@@ -27,16 +27,21 @@ struct CompareOptions {
 GainSet FromReport(const ProblemSpec& spec, const std::string& path) {
   const nlohmann::json r = ReadJsonFile(path, "--tuned");
   ControllerKind kind;
-  if (!r.is_object() || r.value("command", "") != "tune" || !r.contains("gains") || !r["gains"].contains("tuned") ||
+  if (!r.is_object() || !r.contains("command") || r["command"] != "tune" || !r.contains("gains") ||
+      !r["gains"].is_object() || !r["gains"].contains("tuned") ||
       !r.contains("controller") || !r["controller"].is_string() || !ParseControllerKind(r["controller"].get<std::string>(), &kind) ||
-      !r.contains("problem") || !r["problem"].contains("sha256"))
+      !r.contains("problem") || !r["problem"].is_object() || !r["problem"].contains("sha256") ||
+      !r["problem"]["sha256"].is_string())
     throw InputError(fmt::format("--tuned {}: not a tuning report written by armtune tune", path));
   const std::string sha = Sha256Hex(spec.text);
   if (r["problem"]["sha256"] != sha)
     throw InputError(fmt::format("--tuned {}: tuned for another problem ({}, sha256 {}...), not {} (sha256 {}...)", path,
-                                 r["problem"].value("source", "?"), r["problem"]["sha256"].get<std::string>().substr(0, 12),
+                                 (r["problem"].contains("source") && r["problem"]["source"].is_string() ? r["problem"]["source"].get<std::string>() : std::string("?")), r["problem"]["sha256"].get<std::string>().substr(0, 12),
                                  spec.source, sha.substr(0, 12)));
-  return {fmt::format("{} ({})", ToString(kind), r.contains("robust") ? "robust" : "tuned"), path, kind,
+  const bool interrupted = r.contains("interrupted") && r["interrupted"] == true;
+  return {fmt::format("{} ({}{})", ToString(kind), r.contains("robust") ? "robust" : "tuned",
+                      interrupted ? ", interrupted: best so far" : ""),
+          path, kind,
           GainsFromJson(r["gains"]["tuned"], kind, "--tuned " + path + " (gains.tuned)")};
 }
 

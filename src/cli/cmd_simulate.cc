@@ -82,8 +82,9 @@ void Run(const SimulateOptions& o) {
   }
   for (const auto& r : runs)
     if (!r.result.status.ok())
-      std::cerr << fmt::format("armtune: {} diverged at t = {:.4f} s: {}\n", r.label, r.result.status.t,
-                               r.result.status.reason);
+      std::cerr << fmt::format("armtune: {} {} at t = {:.4f} s: {}\n", r.label,
+                               r.result.status.code == SimStatusCode::kBudgetExceeded ? "stopped" : "diverged",
+                               r.result.status.t, r.result.status.reason);
   std::cerr << "armtune: wrote " << out.target().string() << "/\n";
 }
 

@@ -70,8 +70,8 @@ void Run(const TuneCmdOptions& c) {
     std::cerr << fmt::format("armtune: robust tuning on {} training runs ({} aggregate)\n", plants.cases.size(),
                              ToString(plants.aggregate));
   const Objective obj(plants, spec.PaperGains(kind), spec.tuning);
-  const std::string name = "tune-" + std::string(ToString(kind)) + (c.robust ? "-robust" : "");
-  const std::filesystem::path dir = c.out.empty() ? DefaultOutDir(spec, name) : std::filesystem::path(c.out);
+  const std::string folder = "tune-" + std::string(ToString(kind)) + (c.robust ? "-robust" : "");
+  const std::filesystem::path dir = c.out.empty() ? DefaultOutDir(spec, folder) : std::filesystem::path(c.out);
   auto out = std::make_unique<ReportFolder>(dir);  // a bad --out fails now, not after the search
 
   TuneOptions o;
@@ -175,9 +175,17 @@ void SetupVerify(CLI::App& app) {
   cmd->add_option("report", *file, "report.json written by armtune tune")->required();
   cmd->callback([file] {
     const nlohmann::json r = ReadJsonFile(*file, "verify");
-    const std::vector<std::string> fails = VerifyTuneReport(r, *file);
+    std::vector<std::string> fails;
+    try {
+      fails = VerifyTuneReport(r, *file);
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(fmt::format("verify {}: not a tuning report ({})", *file, e.what()));
+    }
+    const bool interrupted = r.contains("interrupted") && r["interrupted"] == true;
     if (fails.empty()) {
-      std::cout << "verified " << *file << ": problem hash and every metric of the reference and tuned gains reproduce\n";
+      std::cout << "verified " << *file << ": problem hash and every metric of the paper's and the tuned gains reproduce"
+                << (r.contains("robust") ? ", and so do the robust training and validation" : "")
+                << (interrupted ? " (an INTERRUPTED run: its gains are the best found before Ctrl-C)" : "") << "\n";
       return;
     }
     std::cout << "FAILED " << *file << ":\n";

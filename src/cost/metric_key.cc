@@ -39,6 +39,20 @@ std::vector<MetricKey> AllMetricKeys() {
   return v;
 }
 
+std::string_view UnitOf(MetricKey key) {
+  switch (key) {
+    case MetricKey::kIse: return "rad^2 s";
+    case MetricKey::kIae: return "rad s";
+    case MetricKey::kItae: return "rad s^2";
+    case MetricKey::kSettlingTime: return "s";
+    case MetricKey::kOvershoot: return "%";
+    case MetricKey::kPeakTorque: return "N m";
+    case MetricKey::kChatteringTv: return "N m";
+    case MetricKey::kControlEnergy: return "N^2 m^2 s";
+  }
+  return "";
+}
+
 double MetricValue(const Metrics& m, MetricKey key) {
   switch (key) {
     case MetricKey::kIse: return m.ise;

@@ -18,6 +18,8 @@ std::string_view ToString(MetricKey key);
 bool ParseMetricKey(std::string_view text, MetricKey* out);
 std::span<const EnumName<MetricKey>> EnumNames(MetricKey);
 std::vector<MetricKey> AllMetricKeys();
+// The SI unit of a metric's value, for table headers ("rad^2 s", "N m", "%").
+std::string_view UnitOf(MetricKey key);
 // The scalar value of a metric (settling time: +inf when not settled).
 double MetricValue(const Metrics& m, MetricKey key);
 

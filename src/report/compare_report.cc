@@ -96,8 +96,9 @@ nlohmann::json CompareJson(const ProblemSpec& spec, const CompareResult& r) {
 }
 
 namespace {
-const MetricKey kShown[] = {MetricKey::kIse, MetricKey::kSettlingTime, MetricKey::kOvershoot,
-                            MetricKey::kPeakTorque, MetricKey::kChatteringTv, MetricKey::kControlEnergy};
+const MetricKey kShown[] = {MetricKey::kIse,        MetricKey::kIae,          MetricKey::kItae,
+                            MetricKey::kSettlingTime, MetricKey::kOvershoot,  MetricKey::kPeakTorque,
+                            MetricKey::kChatteringTv, MetricKey::kControlEnergy};
 std::string Cell(double v, double ref, bool show_change) {
   if (!std::isfinite(v)) return "not settled";
   std::string c = fmt::format("{:.4g}", v);
@@ -113,7 +114,7 @@ std::string CompareMarkdown(const ProblemSpec& spec, const CompareResult& r) {
   std::string head = "| gain set |";
   std::string rule = "|---|";
   for (MetricKey k : kShown) {
-    head += fmt::format(" {} |", ToString(k));
+    head += fmt::format(" {} [{}] |", ToString(k), UnitOf(k));
     rule += "---|";
   }
   for (const ScenarioResult& s : r.scenarios) {
@@ -134,7 +135,7 @@ std::string CompareMarkdown(const ProblemSpec& spec, const CompareResult& r) {
     } else {
       md += "Median / 95th percentile / worst over the draws; settled = share of draws that settle.\n\n";
       md += "| gain set | settled |";
-      for (MetricKey k : kShown) md += fmt::format(" {} |", ToString(k));
+      for (MetricKey k : kShown) md += fmt::format(" {} [{}] |", ToString(k), UnitOf(k));
       md += "\n|---|---|";
       for (size_t i = 0; i < std::size(kShown); ++i) md += "---|";
       md += "\n";

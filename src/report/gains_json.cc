@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "common/error.h"
+#include "io/json_file.h"
 
 namespace armtune {
 namespace {
@@ -21,7 +22,7 @@ Vec2 ReadVec2(const nlohmann::json& j, const char* key, std::string_view where, 
   const auto& v = j.at(key);
   auto bad = [&] {
     return InputError(fmt::format("{}: gains key \"{}\": expected {}an array of 2 finite numbers, got {}",
-                                  where, key, scalar_ok ? "a number or " : "", v.dump()));
+                                  where, key, scalar_ok ? "a number or " : "", ShowJson(v)));
   };
   if (scalar_ok && v.is_number()) {
     const double x = v.get<double>();

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <stdio.h>
 #include <unistd.h>
 
@@ -10,6 +11,8 @@
 #include <fstream>
 
 #include <fmt/format.h>
+
+#include "common/error.h"
 
 namespace armtune {
 namespace fs = std::filesystem;
@@ -44,6 +47,23 @@ ReportFolder::ReportFolder(fs::path target) : target_(std::move(target)) {
   if (ec) throw OutputError(fmt::format("cannot create the output folder {}: {}", parent.string(), ec.message()));
   if (fs::exists(target_, ec) && !fs::is_directory(target_, ec))
     throw OutputError(fmt::format("the output path {} exists and is not a folder", target_.string()));
+  const fs::path lock = parent / fmt::format(".{}.lock", name);
+  lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock_fd_ < 0) throw OutputError(fmt::format("cannot create the lock {}: {}", lock.string(), std::strerror(errno)));
+  if (flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+    char buf[32] = {};
+    const ssize_t n = pread(lock_fd_, buf, sizeof buf - 1, 0);
+    ::close(lock_fd_);
+    lock_fd_ = -1;
+    throw InputError(fmt::format("{}: another armtune run{} is writing this output folder (lock {}); wait for it or "
+                                 "choose another --out",
+                                 target_.string(), n > 0 ? fmt::format(" (pid {})", std::string(buf, static_cast<size_t>(n))) : "",
+                                 lock.string()));
+  }
+  const std::string pid = std::to_string(getpid());
+  if (ftruncate(lock_fd_, 0) != 0 || pwrite(lock_fd_, pid.data(), pid.size(), 0) < 0) {
+    // The pid is only for the message of a second run; the lock itself holds.
+  }
   RemoveStale(parent, name);
   staging_ = parent / fmt::format(".{}.staging-{}", name, getpid());
   fs::remove_all(staging_, ec);
@@ -52,9 +72,9 @@ ReportFolder::ReportFolder(fs::path target) : target_(std::move(target)) {
 }
 
 ReportFolder::~ReportFolder() {
-  if (committed_) return;
   std::error_code ec;
-  fs::remove_all(staging_, ec);
+  if (!committed_) fs::remove_all(staging_, ec);
+  if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the lock; the file stays (see the header)
 }
 
 void ReportFolder::Write(std::string_view name, std::string_view content) {

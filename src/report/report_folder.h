@@ -7,6 +7,11 @@
 // set or the complete new set, never a mix. A folder that is never committed
 // (an error, Ctrl-C) is removed by the destructor; staging folders left by a
 // killed process are removed by the next run on the same target.
+//
+// One run at a time per target: the constructor takes an exclusive flock on
+// "<parent>/.<name>.lock" (released when the process ends, however it ends)
+// and a second run on the same target fails at once with an InputError
+// naming the lock and the process that holds it.
 #pragma once
 
 #include <filesystem>
@@ -50,6 +55,7 @@ class ReportFolder {
 
  private:
   std::filesystem::path target_, parent_, staging_;
+  int lock_fd_ = -1;
   std::vector<std::string> warnings_;
   bool committed_ = false;
 };

@@ -31,7 +31,11 @@ std::string MetricsTable(const std::vector<const SimulateRun*>& runs) {
     std::vector<std::string> cells;
     for (const SimulateRun* r : runs)
       cells.push_back(r->result.status.ok() ? fn(r->result.metrics)
-                                            : fmt::format("diverged at t = {:.3f} s", r->result.status.t));
+                                            : fmt::format("{} at t = {:.3f} s",
+                                                          r->result.status.code == SimStatusCode::kBudgetExceeded
+                                                              ? "RHS budget exhausted"
+                                                              : "diverged",
+                                                          r->result.status.t));
     rows.emplace_back(std::move(name), std::move(cells));
   };
   add("ise [rad^2 s]", [](const Metrics& m) { return Num(m.ise); });

@@ -8,6 +8,7 @@
 #include "common/error.h"
 #include "cost/metric_key.h"
 #include "report/gains_json.h"
+#include "io/json_file.h"
 #include "io/sha256.h"
 #include "report/gnuplot.h"
 #include "sim/trajectory_recorder.h"
@@ -292,15 +293,15 @@ void Compare(const nlohmann::json& want, const nlohmann::json& got, const std::s
     return;
   }
   if (want.is_null() || got.is_null()) {
-    if (want.is_null() != got.is_null()) fails->push_back(fmt::format("{}: report {} but recomputed {}", path, want.dump(), got.dump()));
+    if (want.is_null() != got.is_null()) fails->push_back(fmt::format("{}: report {} but recomputed {}", path, ShowJson(want), ShowJson(got)));
     return;
   }
   if ((want.is_string() || want.is_boolean()) && want.type() == got.type()) {
-    if (want != got) fails->push_back(fmt::format("{}: report {} but recomputed {}", path, want.dump(), got.dump()));
+    if (want != got) fails->push_back(fmt::format("{}: report {} but recomputed {}", path, ShowJson(want), ShowJson(got)));
     return;
   }
   if (!want.is_number() || !got.is_number()) {
-    fails->push_back(fmt::format("{}: not a number in the report ({})", path, want.dump()));
+    fails->push_back(fmt::format("{}: not a number in the report ({})", path, ShowJson(want)));
     return;
   }
   const double a = want.get<double>(), b = got.get<double>();
@@ -314,9 +315,10 @@ std::vector<std::string> VerifyTuneReport(const nlohmann::json& r, const std::st
   auto need = [&](bool ok, const char* what) {
     if (!ok) throw InputError(fmt::format("{}: not a tuning report ({})", where, what));
   };
-  need(r.is_object() && r.value("command", "") == "tune", "\"command\" is not \"tune\"");
-  need(r.contains("problem") && r["problem"].contains("text") && r["problem"]["text"].is_string() &&
-           r["problem"].contains("sha256") && r["problem"].contains("source"),
+  need(r.is_object() && r.contains("command") && r["command"].is_string() && r["command"] == "tune",
+       "\"command\" is not \"tune\"");
+  need(r.contains("problem") && r["problem"].is_object() && r["problem"].contains("text") && r["problem"]["text"].is_string() &&
+           r["problem"].contains("sha256") && r["problem"].contains("source") && r["problem"]["source"].is_string(),
        "no embedded problem");
   need(r.contains("gains") && r["gains"].is_object() && r["gains"].contains("paper") && r["gains"].contains("tuned"),
        "no gains");
@@ -329,7 +331,7 @@ std::vector<std::string> VerifyTuneReport(const nlohmann::json& r, const std::st
   const std::string text = r["problem"]["text"].get<std::string>();
   if (Sha256Hex(text) != r["problem"]["sha256"])
     fails.push_back(fmt::format("problem.sha256: report {} but the embedded problem hashes to {}",
-                                r["problem"]["sha256"].dump(), Sha256Hex(text)));
+                                ShowJson(r["problem"]["sha256"]), Sha256Hex(text)));
   const ProblemSpec spec = ParseProblem(text, r["problem"]["source"].get<std::string>());
   const ControllerGains ref = GainsFromJson(r["gains"]["paper"], kind, where + " gains.paper");
   const ControllerGains tuned = GainsFromJson(r["gains"]["tuned"], kind, where + " gains.tuned");

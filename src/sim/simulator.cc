@@ -36,6 +36,12 @@ std::string SimConfig::Validate() const {
     return fmt::format("sample_time = {} must lie in (0, duration = {}] s", sample_time_s, duration_s);
   if (!std::isfinite(metric_step_s) || metric_step_s <= 0 || metric_step_s > duration_s)
     return fmt::format("metric_step = {} must lie in (0, duration = {}] s", metric_step_s, duration_s);
+  if (duration_s / metric_step_s > 1e7)
+    return fmt::format("metric_step = {} gives {:.3g} grid points over duration = {} s; at most 1e7", metric_step_s,
+                       duration_s / metric_step_s, duration_s);
+  if ((mode == SimMode::kSampled || noise_q_std > 0 || noise_dq_std > 0) && duration_s / sample_time_s > 1e8)
+    return fmt::format("sample_time = {} gives {:.3g} samples over duration = {} s; at most 1e8", sample_time_s,
+                       duration_s / sample_time_s, duration_s);
   if (!std::isfinite(max_step_s) || max_step_s < 0)
     return fmt::format("max_step = {} must be >= 0 (0 = default)", max_step_s);
   if (max_rhs_evals < 100 || max_rhs_evals > 1'000'000'000'000)

@@ -14,7 +14,9 @@ namespace {
 struct Residuals {
   const BoxProblem* p;
   long* evals;
+  long max;  // a hard cap: past it nothing is evaluated ("not computable"), and the callback ends the solve
   bool operator()(double const* const* params, double* r) const {
+    if (max > 0 && *evals >= max) return false;
     ++*evals;
     return p->residuals(params[0], r);
   }
@@ -52,7 +54,7 @@ RestartOutcome RunCeres(const BoxProblem& p, long max_evals, const std::atomic<b
   ceres::NumericDiffOptions nd;
   nd.relative_step_size = kRelStep;
   auto* cost = new ceres::DynamicNumericDiffCostFunction<Residuals, ceres::CENTRAL>(
-      new Residuals{&p, &evals}, ceres::TAKE_OWNERSHIP, nd);
+      new Residuals{&p, &evals, max_evals}, ceres::TAKE_OWNERSHIP, nd);
   cost->AddParameterBlock(p.n);
   cost->SetNumResiduals(p.num_residuals);
   ceres::Problem problem;

@@ -34,9 +34,15 @@ struct Cache {
   std::vector<double> g;
   bool ok = false;
   long evals = 0;
+  long max_evals = 0;        // a hard cap: some algorithms (AUGLAG, MLSL) can overshoot maxeval
+  bool budget_hit = false;
   void At(const double* xs) {
     if (!x.empty() && std::equal(x.begin(), x.end(), xs)) return;
     if (stop && stop->load()) throw nlopt::forced_stop();
+    if (max_evals > 0 && evals >= max_evals) {
+      budget_hit = true;
+      throw nlopt::forced_stop();
+    }
     x.assign(xs, xs + p->n);
     ok = p->eval(xs, &cost, &g);
     ++evals;
@@ -79,7 +85,7 @@ RestartOutcome RunNlopt(const BoxProblem& p, const std::string& algorithm, long 
     opt.set_local_optimizer(local);
   }
 
-  Cache cache{&p, stop, {}, 0, {}, false, 0};
+  Cache cache{&p, stop, {}, 0, {}, false, 0, max_evals, false};
   const bool native = algo->constraints;
   using Fn = double (*)(unsigned, const double*, double*, void*);
   Fn objective = native ? static_cast<Fn>([](unsigned, const double* x, double*, void* d) {
@@ -132,7 +138,7 @@ RestartOutcome RunNlopt(const BoxProblem& p, const std::string& algorithm, long 
   } catch (const nlopt::roundoff_limited&) {
     out.stop_reason = "roundoff limited (best point kept)";
   } catch (const nlopt::forced_stop&) {
-    out.stop_reason = "interrupted";
+    out.stop_reason = cache.budget_hit ? "max evaluations reached" : "interrupted";
   }
   out.x = x;
   out.f = f;

@@ -103,16 +103,22 @@ Plan MakePlan(const TuneOptions& o) {
   if (name == "default") {
     const long budget = o.max_evals > 0 ? o.max_evals : 3000;
     const int restarts = o.restarts > 0 ? o.restarts : 8;
-    return {Plan::kNlopt, "LN_COBYLA", budget, restarts, budget / 4, "AUGLAG"};
+    const long polish = budget >= 100 ? budget / 4 : 0;  // a tiny budget is all search
+    return {Plan::kNlopt, "LN_COBYLA", budget, static_cast<int>(std::min<long>(restarts, budget - polish)), polish,
+            "AUGLAG"};
   }
-  if (name == "ceres") return {Plan::kCeres, "", o.max_evals > 0 ? o.max_evals : 600, std::max(1, o.restarts), 0, ""};
+  if (name == "ceres") {
+    const long budget = o.max_evals > 0 ? o.max_evals : 600;
+    return {Plan::kCeres, "", budget, static_cast<int>(std::min<long>(std::max(1, o.restarts), budget)), 0, ""};
+  }
   if (name.rfind("nlopt:", 0) == 0) {
     const std::string algo = name.substr(6);
     const auto all = NloptAlgorithms();
     if (std::find(all.begin(), all.end(), algo) == all.end())
       throw InputError(fmt::format("--optimizer {}: unknown NLopt algorithm (expected nlopt: followed by one of {})",
                                    name, fmt::join(all, ", ")));
-    return {Plan::kNlopt, algo, o.max_evals > 0 ? o.max_evals : 3000, std::max(1, o.restarts), 0, ""};
+    const long budget = o.max_evals > 0 ? o.max_evals : 3000;
+    return {Plan::kNlopt, algo, budget, static_cast<int>(std::min<long>(std::max(1, o.restarts), budget)), 0, ""};
   }
   throw InputError(fmt::format("--optimizer {}: expected default, ceres or nlopt:<ALGORITHM>", name));
 }
@@ -133,7 +139,10 @@ TuneResult Tune(const Objective& obj, const TuneOptions& o) {
       x[i] = std::uniform_real_distribution<double>(obj.codec().lower()[i], obj.codec().upper()[i])(rng);
     starts.push_back(x);
   }
-  const long per_restart = std::max(20L, (plan.budget - plan.polish) / plan.restarts);
+  // The budget is honoured exactly: restarts never get fewer than one
+  // evaluation each (so a tiny budget means fewer restarts), and the
+  // adapters stop every run at its share.
+  const long per_restart = std::max(1L, (plan.budget - plan.polish) / plan.restarts);
   std::vector<std::unique_ptr<Tracker>> trackers;
   for (int r = 0; r < plan.restarts; ++r) trackers.push_back(std::make_unique<Tracker>(obj, r, o));
 

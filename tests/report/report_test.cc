@@ -1,5 +1,8 @@
 // The report layer: transactional output folders and figures whose titles
 // hold characters that gnuplot and shells treat specially.
+#include <unistd.h>
+
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -7,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/error.h"
 #include "report/gnuplot.h"
 #include "report/report_folder.h"
 #include "support/run_cli.h"
@@ -28,6 +32,13 @@ std::string Read(const fs::path& p) {
   return {std::istreambuf_iterator<char>(in), {}};
 }
 
+std::vector<std::string> Entries(const fs::path& d) {
+  std::vector<std::string> v;
+  for (const auto& e : fs::directory_iterator(d)) v.push_back(e.path().filename().string());
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
 bool HaveGnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
 TEST(ReportFolder, CommitReplacesTheWholeSetAndLeavesNoStaging) {
@@ -46,9 +57,7 @@ TEST(ReportFolder, CommitReplacesTheWholeSetAndLeavesNoStaging) {
   }
   EXPECT_EQ(Read(d / "out" / "one.txt"), "2");
   EXPECT_FALSE(fs::exists(d / "out" / "old-only.txt")) << "the old set is replaced, not merged";
-  int entries = 0;
-  for ([[maybe_unused]] const auto& e : fs::directory_iterator(d)) ++entries;
-  EXPECT_EQ(entries, 1) << "only out/ remains beside it";
+  EXPECT_EQ(Entries(d), std::vector<std::string>({".out.lock", "out"})) << "only out/ (and its lock file) remain";
 }
 
 TEST(ReportFolder, AnUncommittedFolderChangesNothing) {
@@ -63,9 +72,20 @@ TEST(ReportFolder, AnUncommittedFolderChangesNothing) {
     b.Write("f.txt", "half");
   }  // an error or Ctrl-C before Commit
   EXPECT_EQ(Read(d / "out" / "f.txt"), "complete");
-  int entries = 0;
-  for ([[maybe_unused]] const auto& e : fs::directory_iterator(d)) ++entries;
-  EXPECT_EQ(entries, 1);
+  EXPECT_EQ(Entries(d), std::vector<std::string>({".out.lock", "out"}));
+}
+
+TEST(ReportFolder, ASecondWriterOfTheSameTargetIsRefusedNamingTheLock) {
+  const fs::path d = Fresh("lock");
+  ReportFolder a(d / "out");
+  try {
+    ReportFolder b(d / "out");
+    ADD_FAILURE() << "two writers";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(".out.lock"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(std::to_string(getpid())), std::string::npos) << e.what();
+  }
+  ReportFolder other(d / "elsewhere");  // another target is free
 }
 
 TEST(ReportFolder, StagingLeftByADeadProcessIsRemovedByTheNextRun) {
