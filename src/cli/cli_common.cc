@@ -20,12 +20,19 @@ void AddProblemOptions(CLI::App* cmd, ProblemArgs* args) {
   set->excludes(prob);
 }
 
+namespace {
+// A value echoed in a message, cut to a readable length.
+std::string Shorten(const std::string& s) { return s.size() > 200 ? s.substr(0, 200) + "..." : s; }
+}  // namespace
+
 ProblemSpec LoadProblem(const ProblemArgs& args) {
   if (args.set == 0 && args.problem.empty())
     throw InputError("give the problem: --set N (problems/setN.toml) or --problem FILE");
   if (!args.problem.empty()) {
-    if (!std::filesystem::exists(args.problem))
-      throw InputError(fmt::format("--problem {}: no such file", args.problem));
+    std::error_code ec;
+    if (!std::filesystem::exists(args.problem, ec))
+      throw InputError(fmt::format("--problem {}: no such file{}", Shorten(args.problem),
+                                   ec ? " (" + ec.message() + ")" : std::string()));
     return LoadProblemFile(args.problem);
   }
   const std::string rel = fmt::format("problems/set{}.toml", args.set);

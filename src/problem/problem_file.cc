@@ -86,6 +86,7 @@ ProblemSpec ParseProblem(std::string_view text, std::string_view source) {
 }
 
 ProblemSpec LoadProblemFile(const std::filesystem::path& path) {
+  if (path.string().size() > 4096) throw InputError(fmt::format("{}...: no such problem file (name too long)", path.string().substr(0, 200)));
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(status)) throw InputError(fmt::format("{}: no such problem file", path.string()));
