@@ -45,6 +45,7 @@ if(ARMTUNE_WITH_NLOPT AND ARMTUNE_WITH_CERES AND ARMTUNE_WITH_PAGMO)
     tune/robust_test.cc
     cli/robust_cli_test.cc
     cli/reliability_test.cc
+    cli/kill_test.cc
     compare/compare_test.cc
     pareto/pareto_test.cc
   )
