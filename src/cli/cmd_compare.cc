@@ -7,7 +7,6 @@
 #include "cli/commands.h"
 #include "common/error.h"
 #include "compare/compare.h"
-#include "io/sha256.h"
 #include "report/compare_report.h"
 #include "report/gains_json.h"
 
@@ -33,7 +32,7 @@ GainSet FromReport(const ProblemSpec& spec, const std::string& path) {
       !r.contains("problem") || !r["problem"].is_object() || !r["problem"].contains("sha256") ||
       !r["problem"]["sha256"].is_string())
     throw InputError(fmt::format("--tuned {}: not a tuning report written by armtune tune", path));
-  const std::string sha = Sha256Hex(spec.text);
+  const std::string sha = spec.IdentityHash();
   if (r["problem"]["sha256"] != sha)
     throw InputError(fmt::format("--tuned {}: tuned for another problem ({}, sha256 {}...), not {} (sha256 {}...)", path,
                                  (r["problem"].contains("source") && r["problem"]["source"].is_string() ? r["problem"]["source"].get<std::string>() : std::string("?")), r["problem"]["sha256"].get<std::string>().substr(0, 12),

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "common/error.h"
+#include "io/sha256.h"
 #include "io/toml_archive.h"
 
 namespace armtune {
@@ -74,6 +75,20 @@ ControllerGains ProblemSpec::PaperGains(ControllerKind kind) const {
   if (!gains.pid_smc)
     throw InputError(fmt::format("{}: [gains.pid-smc] is missing (needed for controller pid-smc)", source));
   return *gains.pid_smc;
+}
+
+std::string ProblemSpec::IdentityHash() const {
+  toml::table t = ParseTomlText(text, source);
+  t.erase("name");
+  t.erase("compare");
+  t.erase("pareto");
+  if (toml::table* tun = t["tuning"].as_table()) {
+    tun->erase("threads");
+    if (tun->empty()) t.erase("tuning");  // [tuning] with only threads says nothing more than no [tuning]
+  }
+  std::ostringstream os;
+  os << t;  // toml++'s canonical form: keys sorted, one layout
+  return Sha256Hex(os.str());
 }
 
 ProblemSpec ParseProblem(std::string_view text, std::string_view source) {

@@ -140,6 +140,12 @@ struct ProblemSpec : ProblemConfig {
   // The paper's gains of `kind`; throws InputError naming the missing table.
   ControllerGains PaperGains(ControllerKind kind) const;
   bool HasGains(ControllerKind kind) const;
+  // The problem's identity, which reports carry and `compare` and `verify`
+  // check: the sha256 of what the file says (parsed, so comments and layout
+  // do not count) without what cannot change a tuned result: name,
+  // [compare], [pareto] and [tuning] threads. Adding a key to armtune does
+  // not change the identity of an existing file.
+  std::string IdentityHash() const;
 };
 
 // Reads and parses a file. Throws InputError (unreadable file, syntax, keys).

@@ -6,7 +6,6 @@
 #include <fmt/format.h>
 
 #include "cost/metric_key.h"
-#include "io/sha256.h"
 #include "report/gains_json.h"
 
 namespace armtune {
@@ -46,7 +45,7 @@ std::vector<GainSet> PaperGainSets(const ProblemSpec& spec) {
 nlohmann::json CompareJson(const ProblemSpec& spec, const CompareResult& r) {
   nlohmann::json j;
   j["command"] = "compare";
-  j["problem"] = {{"source", spec.source}, {"name", spec.name}, {"sha256", Sha256Hex(spec.text)}};
+  j["problem"] = {{"source", spec.source}, {"name", spec.name}, {"sha256", spec.IdentityHash()}};
   j["model"] = std::string(ToString(spec.robot.model));
   j["rows"] = nlohmann::json::array();
   for (const GainSet& g : r.rows)

@@ -6,7 +6,6 @@
 #include <fmt/format.h>
 
 #include "cost/metric_key.h"
-#include "io/sha256.h"
 #include "report/gains_json.h"
 #include "sim/trajectory_recorder.h"
 #include "tune/gain_codec.h"
@@ -67,7 +66,7 @@ nlohmann::json ParetoJson(const ProblemSpec& spec, ControllerKind kind, const Pa
   };
   nlohmann::json j;
   j["command"] = "pareto";
-  j["problem"] = {{"source", spec.source}, {"name", spec.name}, {"sha256", Sha256Hex(spec.text)}};
+  j["problem"] = {{"source", spec.source}, {"name", spec.name}, {"sha256", spec.IdentityHash()}};
   j["controller"] = std::string(ToString(kind));
   std::vector<std::string> names;
   for (MetricKey k : r.objectives) names.emplace_back(ToString(k));

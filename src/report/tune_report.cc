@@ -9,7 +9,6 @@
 #include "cost/metric_key.h"
 #include "report/gains_json.h"
 #include "io/json_file.h"
-#include "io/sha256.h"
 #include "report/gnuplot.h"
 #include "sim/trajectory_recorder.h"
 
@@ -94,7 +93,7 @@ nlohmann::json TuneReportJson(const TuneReportInput& in) {
   nlohmann::json j;
   j["armtune_version"] = ARMTUNE_VERSION;
   j["command"] = "tune";
-  j["problem"] = {{"source", s.source}, {"name", s.name}, {"sha256", Sha256Hex(s.text)},
+  j["problem"] = {{"source", s.source}, {"name", s.name}, {"sha256", s.IdentityHash()},
                   {"text", s.text}, {"resolved", DumpResolvedProblem(s)}};
   j["controller"] = std::string(ToString(obj.kind()));
   j["model"] = std::string(ToString(s.robot.model));
@@ -311,7 +310,7 @@ void Compare(const nlohmann::json& want, const nlohmann::json& got, const std::s
 }
 }  // namespace
 
-std::vector<std::string> VerifyTuneReport(const nlohmann::json& r, const std::string& where) {
+ParsedTuneReport ParseTuneReport(const nlohmann::json& r, const std::string& where) try {
   auto need = [&](bool ok, const char* what) {
     if (!ok) throw InputError(fmt::format("{}: not a tuning report ({})", where, what));
   };
@@ -324,17 +323,28 @@ std::vector<std::string> VerifyTuneReport(const nlohmann::json& r, const std::st
        "no gains");
   need(r.contains("metrics") && r["metrics"].is_object() && r["metrics"].contains("paper") && r["metrics"].contains("tuned"),
        "no metrics");
-  ControllerKind kind;
+  ControllerKind kind = ControllerKind::kPidSmc;
   need(r.contains("controller") && r["controller"].is_string() && ParseControllerKind(r["controller"].get<std::string>(), &kind),
        "no controller");
-  std::vector<std::string> fails;
   const std::string text = r["problem"]["text"].get<std::string>();
-  if (Sha256Hex(text) != r["problem"]["sha256"])
-    fails.push_back(fmt::format("problem.sha256: report {} but the embedded problem hashes to {}",
-                                ShowJson(r["problem"]["sha256"]), Sha256Hex(text)));
-  const ProblemSpec spec = ParseProblem(text, r["problem"]["source"].get<std::string>());
-  const ControllerGains ref = GainsFromJson(r["gains"]["paper"], kind, where + " gains.paper");
+  ProblemSpec spec = ParseProblem(text, r["problem"]["source"].get<std::string>());
+  const ControllerGains paper = GainsFromJson(r["gains"]["paper"], kind, where + " gains.paper");
   const ControllerGains tuned = GainsFromJson(r["gains"]["tuned"], kind, where + " gains.tuned");
+  return {std::move(spec), kind, paper, tuned};
+} catch (const nlohmann::json::exception& e) {
+  throw InputError(fmt::format("{}: not a tuning report ({})", where, e.what()));
+}
+
+std::vector<std::string> VerifyTuneReport(const nlohmann::json& r, const std::string& where) {
+  const ParsedTuneReport in = ParseTuneReport(r, where);
+  const ProblemSpec& spec = in.spec;
+  const ControllerKind kind = in.kind;
+  const ControllerGains& ref = in.paper;
+  const ControllerGains& tuned = in.tuned;
+  std::vector<std::string> fails;
+  if (spec.IdentityHash() != r["problem"]["sha256"])
+    fails.push_back(fmt::format("problem.sha256: report {} but the embedded problem's identity is {}",
+                                ShowJson(r["problem"]["sha256"]), spec.IdentityHash()));
   if (GainsToJson(ref) != GainsToJson(spec.PaperGains(kind)))
     fails.push_back("gains.paper: not the paper's gains of the embedded problem");
   if (r.contains("robust")) {

@@ -69,6 +69,16 @@ std::string TuneReportMarkdown(const TuneReportInput& in, const nlohmann::json& 
 // Writes the files above into `out`; timing goes to timing.json only.
 void WriteTuneReport(ReportFolder& out, const TuneReportInput& in, const nlohmann::json& timing);
 
+// What a tuning report says, read and checked for shape (no simulation):
+// the embedded problem, the controller and both gain sets. Throws
+// InputError for anything that is not a tuning report.
+struct ParsedTuneReport {
+  ProblemSpec spec;
+  ControllerKind kind;
+  ControllerGains paper, tuned;
+};
+ParsedTuneReport ParseTuneReport(const nlohmann::json& report, const std::string& where);
+
 // Re-simulates the paper's and the tuned gains of a report from its embedded
 // problem and checks the problem hash and every metric (relative 1e-9).
 // Returns the list of failures (empty = verified). Throws InputError if the

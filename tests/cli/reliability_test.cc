@@ -138,6 +138,22 @@ TEST_F(Reliability, TwoRunsOnOneOutputFolder) {
   EXPECT_EQ(Slurp(dir_ / "d" / "report.json"), Slurp(dir_ / "same" / "report.json"));
 }
 
+TEST_F(Reliability, TheProblemHashCoversOnlyWhatCanChangeATunedResult) {
+  Write("p.toml", set2_);
+  ASSERT_EQ(RunArmtune("tune --problem p.toml --max-evals 40 --out t", dir_).status, 0);
+  // Settings of other commands, the name, thread counts and comments: the same problem.
+  std::string same = "# a comment\n" + set2_ + "\n[compare]\ndraws = 7\n[pareto]\ngens = 3\n[tuning]\nthreads = 1\n";
+  same.replace(same.find("Parameter set 2"), 15, "Renamed problem");
+  Write("q.toml", same);
+  const auto ok = RunArmtune("compare --problem q.toml --tuned t/report.json --scenarios nominal --out c", dir_);
+  EXPECT_EQ(ok.status, 0) << ok.err;
+  // A different arm is a different problem.
+  std::string other = set2_;
+  other.replace(other.find("m = [5.0, 5.0]"), 14, "m = [5.0, 5.5]");
+  Write("r.toml", other);
+  ExpectInputError("compare --problem r.toml --tuned t/report.json --scenarios nominal --out c2", "another problem");
+}
+
 TEST_F(Reliability, ReportsAndTablesSayWhatTheyAre) {
   ASSERT_EQ(RunArmtune("tune --set 2 --max-evals 60 --out t1", dir_).status, 0);
   ASSERT_EQ(RunArmtune("tune --set 2 --max-evals 80 --out t2", dir_).status, 0);
