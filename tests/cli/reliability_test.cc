@@ -154,6 +154,40 @@ TEST_F(Reliability, TheProblemHashCoversOnlyWhatCanChangeATunedResult) {
   ExpectInputError("compare --problem r.toml --tuned t/report.json --scenarios nominal --out c2", "another problem");
 }
 
+TEST_F(Reliability, InterruptedReportsAreMarkedWhereverTheyAreRead) {
+  ASSERT_EQ(RunArmtune("tune --set 2 --max-evals 40 --out t", dir_).status, 0);
+  auto j = nlohmann::json::parse(Slurp(dir_ / "t" / "report.json"));
+  j["interrupted"] = true;  // what Ctrl-C writes into <out>.interrupted/
+  std::ofstream(dir_ / "i.json") << j.dump(2);
+  const auto v = RunArmtune("verify i.json", dir_);
+  EXPECT_EQ(v.status, 0) << v.out;
+  EXPECT_NE(v.out.find("INTERRUPTED"), std::string::npos) << v.out;
+  const auto c = RunArmtune("compare --set 2 --tuned i.json --scenarios nominal --out c", dir_);
+  EXPECT_NE(c.out.find("interrupted: best so far"), std::string::npos) << c.out;
+}
+
+TEST_F(Reliability, AnExhaustedRhsBudgetIsNotCalledDivergence) {
+  std::string t = set2_;
+  t.replace(t.find("metric_step = 0.001"), 19, "metric_step = 0.001\nmax_rhs_evals = 100");
+  Write("b.toml", t);
+  const auto r = RunArmtune("simulate --problem b.toml --out o", dir_);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("stopped"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("diverged"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("RHS budget exhausted"), std::string::npos) << r.out;
+}
+
+TEST_F(Reliability, ParetoReportsTheEpsilonSweepAndItsReportIsReproducible) {
+  Write("p.toml", set2_ + "\n[pareto]\npop = 8\ngens = 2\neps_points = 2\neps_evals = 60\n");
+  const auto a = RunArmtune("pareto --problem p.toml --out a", dir_);
+  ASSERT_EQ(a.status, 0) << a.err;
+  EXPECT_NE(a.err.find("epsilon-constraint point 2/2"), std::string::npos) << a.err;
+  ASSERT_EQ(RunArmtune("pareto --problem p.toml --threads 1 --out b", dir_).status, 0);
+  // No wall time or other run-to-run noise in the committed files.
+  for (const char* f : {"pareto.md", "front.json", "front.csv", "eps.csv"})
+    EXPECT_EQ(Slurp(dir_ / "a" / f), Slurp(dir_ / "b" / f)) << f;
+}
+
 TEST_F(Reliability, ReportsAndTablesSayWhatTheyAre) {
   ASSERT_EQ(RunArmtune("tune --set 2 --max-evals 60 --out t1", dir_).status, 0);
   ASSERT_EQ(RunArmtune("tune --set 2 --max-evals 80 --out t2", dir_).status, 0);
