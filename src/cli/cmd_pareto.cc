@@ -21,6 +21,7 @@ struct ParetoCmdOptions {
   std::string controller = "pid-smc";
   std::string objectives, algorithm, out;
   int pop = 0, gens = 0, threads = 0;
+  double time_budget = 0;
   long long seed = -1;
   bool no_check = false;
 };
@@ -58,7 +59,30 @@ void Run(const ParetoCmdOptions& c) {
     else if (g == 1 || g % std::max(1, o.gens / 10) == 0 || g == o.gens)
       std::cerr << "armtune: " << line << "\n";
   };
-  o.stop = CatchInterrupt();
+  // Ctrl-C and the time budget both stop the search at the next generation
+  // or epsilon point; a watchdog turns either into one flag.
+  const std::atomic<bool>* sigint = CatchInterrupt();
+  std::atomic<bool> halt{false}, time_up{false}, done{false};
+  struct Watchdog {
+    std::thread t;
+    std::atomic<bool>* done;
+    ~Watchdog() {
+      done->store(true);
+      if (t.joinable()) t.join();
+    }
+  } watchdog{std::thread([&] {
+               while (!done.load()) {
+                 if (sigint->load()) halt.store(true);
+                 if (c.time_budget > 0 &&
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= c.time_budget) {
+                   time_up.store(true);
+                   halt.store(true);
+                 }
+                 std::this_thread::sleep_for(std::chrono::milliseconds(20));
+               }
+             }),
+             &done};
+  o.stop = &halt;
   o.on_eps_point = [&](int k, int n) {
     const std::string line = fmt::format("pareto epsilon-constraint point {}/{}, {:.1f} s", k, n,
                                          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
@@ -72,17 +96,20 @@ void Run(const ParetoCmdOptions& c) {
     for (MetricKey k : ps.objectives) suffix += "-" + std::string(ToString(k));
   const std::filesystem::path dir = c.out.empty() ? DefaultOutDir(spec, "pareto-" + suffix) : std::filesystem::path(c.out);
   auto out = std::make_unique<ReportFolder>(dir);  // a bad --out fails now, not after the search
-  const ParetoResult r = RunPareto(spec.Case(), spec.PaperGains(kind), spec.tuning, ps, o);
+  ParetoResult r = RunPareto(spec.Case(), spec.PaperGains(kind), spec.tuning, ps, o);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (r.interrupted) out = std::make_unique<ReportFolder>(dir.string() + ".interrupted");
+  const bool by_ctrl_c = r.interrupted && Interrupted();
+  if (r.interrupted) r.stopped_by = by_ctrl_c ? "Ctrl-C" : fmt::format("the time budget ({:g} s)", c.time_budget);
+  // A time budget is a chosen end: its front is the result. Ctrl-C's goes beside the complete one.
+  if (by_ctrl_c) out = std::make_unique<ReportFolder>(dir.string() + ".interrupted");
   const std::string md = WriteParetoReport(*out, spec, kind, r, o, LibraryVersions(),
                                            nlohmann::json{{"wall_seconds", secs}, {"threads", o.threads}});
   out->Commit();
   PrintWarnings(*out);
   std::cout << md;
   std::cerr << fmt::format("armtune: wrote {}/ in {:.1f} s{}\n", out->target().string(), secs,
-                           r.interrupted ? " (interrupted: the front found so far)" : "");
-  if (r.interrupted) throw ExitFailure();
+                           r.interrupted ? fmt::format(" (stopped by {}: the front found so far)", r.stopped_by) : "");
+  if (by_ctrl_c) throw ExitFailure();
 }
 
 }  // namespace
@@ -100,6 +127,8 @@ void SetupPareto(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "Seed (default 1)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--threads", o->threads, "Threads (default: all cores)")->check(CLI::PositiveNumber);
   cmd->add_flag("--no-check", o->no_check, "Skip the epsilon-constraint cross-check");
+  cmd->add_option("--time-budget", o->time_budget,
+                  "Stop after this many seconds and export the front found (exit 0)")->check(CLI::Range(0.001, 1e7));
   cmd->add_option("--out", o->out, "Output folder (default results/<problem>/pareto-<controller>[-objectives])");
   cmd->callback([o] { Run(*o); });
 }

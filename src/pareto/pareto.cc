@@ -243,13 +243,15 @@ void Evolve(Run& run) {
   std::stable_sort(res.population.begin(), res.population.end(), [](const FrontPoint& a, const FrontPoint& b) {
     return a.rank != b.rank ? a.rank < b.rank : a.f < b.f;
   });
-  // The front is the archive, re-evaluated for its full metrics.
-  res.front.resize(archive.size());
+  // The evolutionary front is the archive, re-evaluated for its full metrics.
+  res.evolution_front.resize(archive.size());
   ParallelFor(static_cast<long>(archive.size()), o.threads, [&](long i) {
-    res.front[static_cast<size_t>(i)] = MakePoint(obj, archive[static_cast<size_t>(i)].x, run.ps.objectives, res.paper);
+    res.evolution_front[static_cast<size_t>(i)] = MakePoint(obj, archive[static_cast<size_t>(i)].x, run.ps.objectives, res.paper);
   });
-  res.front = NonDominated(res.front);
-  res.hypervolume = Hypervolume(Objectives(res.front), res.ref_point);
+  res.evolution_front = NonDominated(res.evolution_front);
+  for (FrontPoint& p : res.evolution_front) p.method = o.algorithm;
+  for (FrontPoint& p : res.population) p.method = o.algorithm;
+  res.evolution_hypervolume = Hypervolume(Objectives(res.evolution_front), res.ref_point);
   res.settings = {{"algorithm", o.algorithm}, {"library", "pagmo " PAGMO_VERSION}, {"pop", o.pop}, {"gens", o.gens},
                   {"seed", o.seed}, {"initial_population", "seeded uniform in the bounds, plus the paper's gains"},
                   {"front", "external archive of every non-dominated point evaluated"}};
@@ -267,10 +269,10 @@ void EpsilonSweep(Run& run, const RunCase& rc, const ControllerGains& paper, con
   const ParetoOptions& o = run.o;
   ParetoResult& res = run.res;
   double lo, hi;
-  if (!res.front.empty()) {
-    lo = res.front.front().f[1];
-    hi = res.front.back().f[1];
-    for (const auto& p : res.front) lo = std::min(lo, p.f[1]), hi = std::max(hi, p.f[1]);
+  if (!res.evolution_front.empty()) {
+    lo = res.evolution_front.front().f[1];
+    hi = res.evolution_front.back().f[1];
+    for (const auto& p : res.evolution_front) lo = std::min(lo, p.f[1]), hi = std::max(hi, p.f[1]);
   } else {
     lo = 0.5 * res.paper[1];
     hi = 1.5 * res.paper[1];
@@ -297,6 +299,7 @@ void EpsilonSweep(Run& run, const RunCase& rc, const ControllerGains& paper, con
     const TuneResult tr = Tune(o2, to);
     FrontPoint p = MakePoint(*run.obj, tr.x, ps.objectives, res.paper);
     p.feasible = tr.found_feasible && p.feasible;
+    p.method = "eps-constraint";
     if (p.feasible) warm = tr.x;
     eps_pts.push_back(p);
     used += tr.evaluations;
@@ -306,15 +309,21 @@ void EpsilonSweep(Run& run, const RunCase& rc, const ControllerGains& paper, con
   res.eps_front = NonDominated(eps_pts);
   res.eps_hypervolume = Hypervolume(Objectives(res.eps_front), res.ref_point);
   if (o.algorithm == "eps-constraint") {
-    res.front = res.eps_front;
     res.population = eps_pts;
-    res.hypervolume = res.eps_hypervolume;
     res.settings = {{"algorithm", "eps-constraint"}, {"points", ps.eps_points}, {"evaluations_per_point", ps.eps_evals},
                     {"solver", "armtune default pipeline (COBYLA restarts + AUGLAG polish), continuation from the tightest bound"}};
   }
-  std::vector<FrontPoint> all = res.front;
+}
+
+// The front every method found, together: the non-dominated union. A point
+// both methods found (equal objectives) keeps the evolutionary one, which
+// comes first.
+void UniteFronts(Run& run) {
+  ParetoResult& res = run.res;
+  std::vector<FrontPoint> all = res.evolution_front;
   all.insert(all.end(), res.eps_front.begin(), res.eps_front.end());
-  res.union_hypervolume = Hypervolume(Objectives(NonDominated(all)), res.ref_point);
+  res.front = NonDominated(all);
+  res.hypervolume = Hypervolume(Objectives(res.front), res.ref_point);
 }
 
 // Phase 3: knee, lowest first objective under limits, dominance of the paper's gains.
@@ -358,6 +367,7 @@ ParetoResult RunPareto(const RunCase& rc, const ControllerGains& paper, const Tu
   if (o.algorithm != "eps-constraint") Evolve(run);
   if (ps.objectives.size() == 2 && (o.algorithm == "eps-constraint" || o.cross_check) && !run.Stopped())
     EpsilonSweep(run, rc, paper, tuning);
+  UniteFronts(run);
   DecisionSupport(run);
   res.interrupted = run.Stopped();
   return std::move(res);

@@ -36,6 +36,7 @@ struct FrontPoint {
   Metrics metrics;
   int rank = 0;              // non-domination rank in the final population (0 = front)
   bool feasible = false;
+  std::string method;        // what found it: the evolutionary algorithm's name or "eps-constraint"
 };
 
 struct ParetoOptions {
@@ -49,7 +50,8 @@ struct ParetoOptions {
   std::function<void(int, double, size_t)> on_generation;
   std::function<void(int, int)> on_eps_point;
   // When it becomes true, the run stops at the next generation or epsilon
-  // point and RunPareto returns what it has, marked interrupted.
+  // point and RunPareto returns what it has, marked interrupted (the caller
+  // decides whether that was Ctrl-C or a time budget).
   const std::atomic<bool>* stop = nullptr;
 };
 
@@ -58,17 +60,22 @@ struct ParetoResult {
   std::vector<double> paper;          // the paper gains' objectives
   std::vector<double> ref_point;
   std::vector<FrontPoint> population; // final population, sorted by rank then first objective
-  std::vector<FrontPoint> front;      // rank 0, feasible, sorted by first objective
-  double hypervolume = 0;
-  std::vector<double> hv_history;     // per generation
+  // THE front: the non-dominated union of every method's front, sorted by
+  // the first objective, each point marked with its method.
+  std::vector<FrontPoint> front;
+  double hypervolume = 0;             // of `front`
+  std::vector<FrontPoint> evolution_front;  // the evolutionary archive (NSGA-II, MOEA/D, NSPSO)
+  double evolution_hypervolume = 0;
+  std::vector<double> hv_history;     // of the archive, per generation
   std::vector<size_t> front_size_history;
-  std::vector<FrontPoint> eps_front;  // epsilon-constraint cross-check (2 objectives)
-  double eps_hypervolume = 0, union_hypervolume = 0;
+  std::vector<FrontPoint> eps_front;  // epsilon-constraint points (2 objectives)
+  double eps_hypervolume = 0;
   int knee = -1;                      // index into front
   int best_under = -1;                // index into front, -1 if none meets the limits
   int dominates_paper = -1;           // index into front of the most balanced dominating point
   long evaluations = 0;
   bool interrupted = false;
+  std::string stopped_by;             // set by the caller when interrupted: "Ctrl-C" or "the time budget"
   nlohmann::json settings;
 };
 

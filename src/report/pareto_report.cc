@@ -13,6 +13,11 @@
 namespace armtune {
 namespace {
 
+// The evolutionary front's file: front-<algorithm>.csv.
+std::string EvolutionCsv(const ParetoResult& r) {
+  return r.evolution_front.empty() ? std::string() : "front-" + r.evolution_front.front().method + ".csv";
+}
+
 std::string Row(const FrontPoint& p, const GainCodec& codec, bool on_front) {
   std::string s;
   for (double v : codec.GainValues(p.x.data())) s += fmt::format("{:.10g},", v);
@@ -21,7 +26,7 @@ std::string Row(const FrontPoint& p, const GainCodec& codec, bool on_front) {
     const double v = MetricValue(p.metrics, k);
     s += p.feasible && std::isfinite(v) ? fmt::format("{:.10g},", v) : std::string(",");
   }
-  return s + fmt::format("{},{},{}\n", p.rank, p.feasible ? 1 : 0, on_front ? 1 : 0);
+  return s + fmt::format("{},{},{},{}\n", p.rank, p.feasible ? 1 : 0, on_front ? 1 : 0, p.method);
 }
 
 GnuplotScript FrontFigure(const ParetoResult& r, const std::string& title, const std::vector<std::string>& names) {
@@ -36,15 +41,18 @@ GnuplotScript FrontFigure(const ParetoResult& r, const std::string& title, const
       const size_t ca = ng + 1 + a, cb = ng + 1 + b;  // columns of the objectives in front.csv
       const std::string xa(ToString(r.objectives[a])), yb(ToString(r.objectives[b]));
       // Zoomed to the hypervolume reference box (the region of interest);
-      // front.csv holds the points beyond it.
+      // the csv files hold the points beyond it.
       s << fmt::format("set xlabel '{}'\nset ylabel '{}'\nset xrange [0:{:.6g}]\nset yrange [0:{:.6g}]\n", xa, yb,
                        1.05 * r.ref_point[a], 1.05 * r.ref_point[b]);
-      s << fmt::format("plot 'front.csv' using (column({4})==1 ? ${0} : 1/0):{1} every ::1 with points pt 7 ps 0.5 lc rgb '#bbbbbb' title 'final population', \\\n"
-                       "     'front.csv' using (column({5})==1 ? ${0} : 1/0):{1} every ::1 with linespoints pt 7 ps 0.8 lc rgb '#1f5fbf' title 'Pareto front ({2})', \\\n",
-                       ca, cb, r.settings.value("algorithm", "?"), 0, ng + m + AllMetricKeys().size() + 2,
-                       ng + m + AllMetricKeys().size() + 3);
+      const size_t feasible = ng + m + AllMetricKeys().size() + 2;
+      s << "plot ";
+      if (!r.evolution_front.empty())
+        s << fmt::format("'population.csv' using (column({2})==1 ? ${0} : 1/0):{1} every ::1 with points pt 7 ps 0.5 lc rgb '#bbbbbb' title 'final population', \\\n"
+                         "     {3} using {0}:{1} every ::1 with points pt 7 ps 0.6 lc rgb '#7fa7df' title 'front of {4}', \\\n",
+                         ca, cb, feasible, GnuplotScript::Str(EvolutionCsv(r)), r.evolution_front.front().method);
       if (!r.eps_front.empty())
-        s << fmt::format("     'eps.csv' using {}:{} every ::1 with points pt 2 ps 1.5 lw 2 lc rgb '#cc3333' title 'epsilon-constraint', \\\n", ca, cb);
+        s << fmt::format("     'front-eps.csv' using {}:{} every ::1 with points pt 2 ps 1.5 lw 2 lc rgb '#cc3333' title 'epsilon-constraint points', \\\n", ca, cb);
+      s << fmt::format("     'front.csv' using {}:{} every ::1 with lines lw 2 lc rgb '#1f5fbf' title 'the front (union of both)', \\\n", ca, cb);
       s << fmt::format("     '-' using 1:2 with points pt 3 ps 3 lw 2 lc rgb 'black' title 'paper gains', \\\n"
                        "     '-' using 1:2 with points pt 6 ps 3 lw 2 lc rgb '#22aa22' title 'knee'\n"
                        "{:.10g},{:.10g}\ne\n", r.paper[a], r.paper[b]);
@@ -62,7 +70,7 @@ nlohmann::json ParetoJson(const ProblemSpec& spec, ControllerKind kind, const Pa
     nlohmann::json f;
     for (size_t i = 0; i < r.objectives.size(); ++i) f[std::string(ToString(r.objectives[i]))] = p.f[i];
     return nlohmann::json{{"gains", GainsToJson(p.gains)}, {"objectives", f}, {"metrics", MetricsToJson(p.metrics)},
-                          {"rank", p.rank}, {"feasible", p.feasible}};
+                          {"rank", p.rank}, {"feasible", p.feasible}, {"method", p.method}};
   };
   nlohmann::json j;
   j["command"] = "pareto";
@@ -80,13 +88,17 @@ nlohmann::json ParetoJson(const ProblemSpec& spec, ControllerKind kind, const Pa
   j["hypervolume_history"] = r.hv_history;
   j["front_size_history"] = r.front_size_history;
   j["evaluations"] = r.evaluations;
-  j["front"] = nlohmann::json::array();
+  j["front"] = nlohmann::json::array();  // the union; per-method fronts are in front-<method>.csv
   for (const auto& p : r.front) j["front"].push_back(point(p));
-  if (!r.eps_front.empty()) {
-    j["eps_constraint"] = {{"hypervolume", r.eps_hypervolume}, {"union_hypervolume", r.union_hypervolume},
-                           {"front", nlohmann::json::array()}};
-    for (const auto& p : r.eps_front) j["eps_constraint"]["front"].push_back(point(p));
-  }
+  j["front_rule"] = "the non-dominated union of every method's front; each point names the method that found it";
+  nlohmann::json by = nlohmann::json::object();
+  if (!r.evolution_front.empty())
+    by[r.evolution_front.front().method] = {{"hypervolume", r.evolution_hypervolume}, {"points", r.evolution_front.size()},
+                                            {"share_of_front", r.hypervolume > 0 ? r.evolution_hypervolume / r.hypervolume : 0.0}};
+  if (!r.eps_front.empty())
+    by["eps-constraint"] = {{"hypervolume", r.eps_hypervolume}, {"points", r.eps_front.size()},
+                            {"share_of_front", r.hypervolume > 0 ? r.eps_hypervolume / r.hypervolume : 0.0}};
+  j["by_method"] = by;
   j["knee"] = r.knee >= 0 ? nlohmann::json(r.knee) : nlohmann::json(nullptr);
   j["best_under"] = r.best_under >= 0 ? nlohmann::json(r.best_under) : nlohmann::json(nullptr);
   nlohmann::json dom{{"dominated", r.dominates_paper >= 0}};
@@ -111,18 +123,22 @@ std::string WriteParetoReport(ReportFolder& out, const ProblemSpec& spec, Contro
   std::vector<std::string> names;
   for (MetricKey k : ps.objectives) header += "objective_" + std::string(ToString(k)) + ",";
   for (MetricKey k : AllMetricKeys()) header += std::string(ToString(k)) + ",";
-  header += "rank,feasible,on_front\n";
-  std::string csv = header, eps = header;
-  for (const auto& p : r.population) {
-    const bool on = std::any_of(r.front.begin(), r.front.end(), [&](const FrontPoint& q) { return q.x == p.x; });
-    csv += Row(p, codec, on);
-  }
-  for (const auto& p : r.eps_front) eps += Row(p, codec, true);
+  header += "rank,feasible,on_front,method\n";
+  auto on_front = [&](const FrontPoint& p) {
+    return std::any_of(r.front.begin(), r.front.end(), [&](const FrontPoint& q) { return q.x == p.x; });
+  };
+  auto file = [&](const std::vector<FrontPoint>& pts) {
+    std::string csv = header;
+    for (const auto& p : pts) csv += Row(p, codec, on_front(p));
+    return csv;
+  };
   nlohmann::json j = ParetoJson(spec, kind, r);
   j["libraries"] = libraries;
   j["threads_do_not_change_results"] = true;
-  out.Write("front.csv", csv);
-  if (!r.eps_front.empty()) out.Write("eps.csv", eps);
+  out.Write("front.csv", file(r.front));
+  out.Write("population.csv", file(r.population));
+  if (!r.evolution_front.empty()) out.Write(EvolutionCsv(r), file(r.evolution_front));
+  if (!r.eps_front.empty()) out.Write("front-eps.csv", file(r.eps_front));
   std::string hv = "generation,hypervolume,front_size\n";
   for (size_t g = 0; g < r.hv_history.size(); ++g) hv += fmt::format("{},{:.10g},{}\n", g + 1, r.hv_history[g], r.front_size_history[g]);
   out.Write("hypervolume.csv", hv);
@@ -151,15 +167,19 @@ std::string WriteParetoReport(ReportFolder& out, const ProblemSpec& spec, Contro
   std::string md = fmt::format("# Pareto front: {} — {}\n\nObjectives {} (all minimized), algorithm `{}`, pop {}, gens {}, seed {}, "
                                "{} evaluations.{}\n\n",
                                spec.name, ToString(kind), fmt::join(on, " vs "), o.algorithm, o.pop, o.gens, o.seed, r.evaluations,
-                               r.interrupted ? " **Interrupted: the front found before Ctrl-C.**" : "");
-  md += fmt::format("Hypervolume {:.6g} against the reference point ({:.6g}) = {:g} x the paper gains' objectives.\n",
-                    r.hypervolume, fmt::join(r.ref_point, ", "), ps.ref_factor);
+                               r.interrupted ? fmt::format(" **Stopped by {}: the front found until then.**",
+                                                           r.stopped_by.empty() ? "Ctrl-C" : r.stopped_by)
+                                             : std::string());
+  md += fmt::format("The front ({} points, `front.csv`) is the non-dominated union of every method's front. Its hypervolume "
+                    "is {:.6g} against the reference point ({:.6g}) = {:g} x the paper gains' objectives.\n",
+                    r.front.size(), r.hypervolume, fmt::join(r.ref_point, ", "), ps.ref_factor);
+  if (!r.evolution_front.empty())
+    md += fmt::format("- {} (`{}`): {} points, hypervolume {:.6g} ({:.4f} of the front's).\n", r.evolution_front.front().method,
+                      EvolutionCsv(r), r.evolution_front.size(), r.evolution_hypervolume,
+                      r.hypervolume > 0 ? r.evolution_hypervolume / r.hypervolume : 0.0);
   if (!r.eps_front.empty())
-    md += fmt::format("Epsilon-constraint cross-check ({} points): hypervolume {:.6g}; union of both fronts {:.6g}; "
-                      "front/union = {:.4f}, epsilon/union = {:.4f}.\n",
-                      r.eps_front.size(), r.eps_hypervolume, r.union_hypervolume,
-                      r.union_hypervolume > 0 ? r.hypervolume / r.union_hypervolume : 0.0,
-                      r.union_hypervolume > 0 ? r.eps_hypervolume / r.union_hypervolume : 0.0);
+    md += fmt::format("- epsilon-constraint (`front-eps.csv`): {} points, hypervolume {:.6g} ({:.4f} of the front's).\n",
+                      r.eps_front.size(), r.eps_hypervolume, r.hypervolume > 0 ? r.eps_hypervolume / r.hypervolume : 0.0);
   auto desc = [&](const FrontPoint& p) {
     std::string s;
     for (size_t i = 0; i < on.size(); ++i) s += fmt::format("{}{} = {:.4f}", i ? ", " : "", on[i], p.f[i]);

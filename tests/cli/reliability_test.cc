@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -184,8 +185,19 @@ TEST_F(Reliability, ParetoReportsTheEpsilonSweepAndItsReportIsReproducible) {
   EXPECT_NE(a.err.find("epsilon-constraint point 2/2"), std::string::npos) << a.err;
   ASSERT_EQ(RunArmtune("pareto --problem p.toml --threads 1 --out b", dir_).status, 0);
   // No wall time or other run-to-run noise in the committed files.
-  for (const char* f : {"pareto.md", "front.json", "front.csv", "eps.csv"})
+  for (const char* f : {"pareto.md", "front.json", "front.csv", "front-eps.csv", "front-nsga2.csv", "population.csv"})
     EXPECT_EQ(Slurp(dir_ / "a" / f), Slurp(dir_ / "b" / f)) << f;
+}
+
+TEST_F(Reliability, ParetoStopsAtItsTimeBudgetAndExportsTheFront) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = RunArmtune("pareto --set 2 --time-budget 2 --out p", dir_);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_LT(secs, 15.0);  // a default run takes ~45 s here
+  EXPECT_NE(Slurp(dir_ / "p" / "pareto.md").find("Stopped by the time budget"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir_ / "p" / "front.csv"));
+  EXPECT_FALSE(fs::exists(dir_ / "p.interrupted"));
 }
 
 TEST_F(Reliability, ReportsAndTablesSayWhatTheyAre) {

@@ -72,9 +72,29 @@ TEST(Pareto, PaperGainsAreDominatedAndTheEpsilonCheckRuns) {
   EXPECT_LT(d.f[0], r.paper[0]);
   EXPECT_LT(d.f[1], r.paper[1]);
   EXPECT_FALSE(r.eps_front.empty());
-  EXPECT_GE(r.union_hypervolume, r.hypervolume);
-  EXPECT_GE(r.union_hypervolume, r.eps_hypervolume);
+  EXPECT_GE(r.hypervolume, r.evolution_hypervolume);
+  EXPECT_GE(r.hypervolume, r.eps_hypervolume);
   EXPECT_GE(r.knee, 0);
+  // The front is the non-dominated union: no point dominates another, every
+  // point comes from one of the method fronts and names it, and every point
+  // of those fronts is on it or dominated by (or equal to) one of its points.
+  for (const FrontPoint& p : r.front) {
+    EXPECT_TRUE(p.method == "nsga2" || p.method == "eps-constraint") << p.method;
+    for (const FrontPoint& q : r.front) {
+      if (&p == &q) continue;
+      const bool q_dominates = q.f[0] <= p.f[0] && q.f[1] <= p.f[1] && (q.f[0] < p.f[0] || q.f[1] < p.f[1]);
+      EXPECT_FALSE(q_dominates);
+    }
+  }
+  bool both = false;
+  for (const auto* method_front : {&r.evolution_front, &r.eps_front})
+    for (const FrontPoint& p : *method_front) {
+      bool covered = false;
+      for (const FrontPoint& q : r.front) covered = covered || (q.f[0] <= p.f[0] && q.f[1] <= p.f[1]);
+      EXPECT_TRUE(covered);
+    }
+  for (const FrontPoint& p : r.front) both = both || p.method == "eps-constraint";
+  EXPECT_TRUE(both) << "the epsilon points join the front where they are not dominated";
 }
 
 TEST(Pareto, BadSettingsAreInputErrors) {

@@ -9,13 +9,14 @@ set xlabel 'ise'
 set ylabel 'peak_torque'
 set xrange [0:4.03338]
 set yrange [0:148.766]
-plot 'front.csv' using (column(20)==1 ? $9 : 1/0):10 every ::1 with points pt 7 ps 0.5 lc rgb '#bbbbbb' title 'final population', \
-     'front.csv' using (column(21)==1 ? $9 : 1/0):10 every ::1 with linespoints pt 7 ps 0.8 lc rgb '#1f5fbf' title 'Pareto front (nsga2)', \
-     'eps.csv' using 9:10 every ::1 with points pt 2 ps 1.5 lw 2 lc rgb '#cc3333' title 'epsilon-constraint', \
+plot 'population.csv' using (column(20)==1 ? $9 : 1/0):10 every ::1 with points pt 7 ps 0.5 lc rgb '#bbbbbb' title 'final population', \
+     "front-nsga2.csv" using 9:10 every ::1 with points pt 7 ps 0.6 lc rgb '#7fa7df' title 'front of nsga2', \
+     'front-eps.csv' using 9:10 every ::1 with points pt 2 ps 1.5 lw 2 lc rgb '#cc3333' title 'epsilon-constraint points', \
+     'front.csv' using 9:10 every ::1 with lines lw 2 lc rgb '#1f5fbf' title 'the front (union of both)', \
      '-' using 1:2 with points pt 3 ps 3 lw 2 lc rgb 'black' title 'paper gains', \
      '-' using 1:2 with points pt 6 ps 3 lw 2 lc rgb '#22aa22' title 'knee'
 1.920656212,70.84105645
 e
-1.024602524,23.09776177
+0.8392257225,26.23563441
 e
 set output
