@@ -47,6 +47,10 @@ std::filesystem::path DefaultOutDir(const ProblemSpec& spec, std::string_view co
   return std::filesystem::path("results") / spec.stem / std::string(command);
 }
 
+std::string TuneFolder(ControllerKind kind, bool robust) {
+  return fmt::format("tune-{}{}", ToString(kind), robust ? "-robust" : "");
+}
+
 int ResolveThreads(int flag, int from_file) {
   if (flag > 0) return flag;
   if (from_file > 0) return from_file;

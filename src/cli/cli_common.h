@@ -30,6 +30,9 @@ ProblemSpec LoadProblem(const ProblemArgs& args);
 // results/<problem stem>/<command>, relative to the working directory.
 std::filesystem::path DefaultOutDir(const ProblemSpec& spec, std::string_view command);
 
+// The default folder name of `tune`: tune-<controller>[-robust].
+std::string TuneFolder(ControllerKind kind, bool robust);
+
 // The thread count: the flag if given (> 0), else the problem file's (> 0),
 // else every core.
 int ResolveThreads(int flag, int from_file);

@@ -49,10 +49,11 @@ void Run(const CompareOptions& o) {
   std::vector<GainSet> rows = PaperGainSets(spec);
   std::vector<std::string> reports = o.tuned;
   if (reports.empty()) {
-    for (const char* c : {"pid", "pid-smc", "pid-robust", "pid-smc-robust"}) {
-      const auto p = DefaultOutDir(spec, std::string("tune-") + c) / "report.json";
-      if (std::filesystem::exists(p)) reports.push_back(p.string());
-    }
+    for (const bool robust : {false, true})
+      for (const ControllerKind kind : {ControllerKind::kPid, ControllerKind::kPidSmc}) {
+        const auto p = DefaultOutDir(spec, TuneFolder(kind, robust)) / "report.json";
+        if (std::filesystem::exists(p)) reports.push_back(p.string());
+      }
   }
   for (const std::string& p : reports) {
     rows.push_back(FromReport(spec, p));

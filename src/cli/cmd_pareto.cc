@@ -1,5 +1,3 @@
-#include <unistd.h>
-
 #include <iostream>
 #include <sstream>
 #include <thread>
@@ -8,6 +6,7 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "cli/progress.h"
 #include "common/error.h"
 #include "pareto/pareto.h"
 #include "report/pareto_report.h"
@@ -49,15 +48,10 @@ void Run(const ParetoCmdOptions& c) {
   o.threads = ResolveThreads(c.threads, ps.threads);
   o.cross_check = ps.cross_check && !c.no_check;
   const auto t0 = std::chrono::steady_clock::now();
-  // Every generation on a terminal (one live line), every 10% otherwise.
-  const bool tty = isatty(STDERR_FILENO) == 1;
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   o.on_generation = [&](int g, double hv, size_t n) {
-    const std::string line = fmt::format("pareto gen {}/{}: hypervolume {:.6g}, front {} points, {:.1f} s", g, o.gens, hv, n,
-                                         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    if (tty)
-      std::cerr << "\r" << line << "\033[K" << (g == o.gens ? "\n" : "") << std::flush;
-    else if (g == 1 || g % std::max(1, o.gens / 10) == 0 || g == o.gens)
-      std::cerr << "armtune: " << line << "\n";
+    PrintStepProgress(g, o.gens,
+                      fmt::format("pareto gen {}/{}: hypervolume {:.6g}, front {} points, {:.1f} s", g, o.gens, hv, n, elapsed()));
   };
   // Ctrl-C and the time budget both stop the search at the next generation
   // or epsilon point; a watchdog turns either into one flag.
@@ -84,12 +78,7 @@ void Run(const ParetoCmdOptions& c) {
              &done};
   o.stop = &halt;
   o.on_eps_point = [&](int k, int n) {
-    const std::string line = fmt::format("pareto epsilon-constraint point {}/{}, {:.1f} s", k, n,
-                                         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    if (tty)
-      std::cerr << "\r" << line << "\033[K" << (k == n ? "\n" : "") << std::flush;
-    else if (k == 1 || k % std::max(1, n / 10) == 0 || k == n)
-      std::cerr << "armtune: " << line << "\n";
+    PrintStepProgress(k, n, fmt::format("pareto epsilon-constraint point {}/{}, {:.1f} s", k, n, elapsed()));
   };
   std::string suffix = std::string(ToString(kind));
   if (ps.objectives != std::vector<MetricKey>{MetricKey::kIse, MetricKey::kPeakTorque})

@@ -70,8 +70,8 @@ void Run(const TuneCmdOptions& c) {
     std::cerr << fmt::format("armtune: robust tuning on {} training runs ({} aggregate)\n", plants.cases.size(),
                              ToString(plants.aggregate));
   const Objective obj(plants, spec.PaperGains(kind), spec.tuning);
-  const std::string folder = "tune-" + std::string(ToString(kind)) + (c.robust ? "-robust" : "");
-  const std::filesystem::path dir = c.out.empty() ? DefaultOutDir(spec, folder) : std::filesystem::path(c.out);
+  const std::filesystem::path dir =
+      c.out.empty() ? DefaultOutDir(spec, TuneFolder(kind, c.robust)) : std::filesystem::path(c.out);
   auto out = std::make_unique<ReportFolder>(dir);  // a bad --out fails now, not after the search
 
   TuneOptions o;

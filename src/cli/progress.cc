@@ -2,12 +2,22 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include <fmt/format.h>
 
 namespace armtune::cli {
+
+void PrintStepProgress(int k, int n, const std::string& line) {
+  static const bool tty = isatty(STDERR_FILENO) == 1;
+  if (tty)
+    std::fprintf(stderr, "\r%s\033[K%s", line.c_str(), k == n ? "\n" : "");
+  else if (k == 1 || k % std::max(1, n / 10) == 0 || k == n)
+    std::fprintf(stderr, "armtune: %s\n", line.c_str());
+  std::fflush(stderr);
+}
 
 TuneProgressPrinter::TuneProgressPrinter(long budget, std::string what)
     : budget_(std::max(1L, budget)), what_(std::move(what)), tty_(isatty(STDERR_FILENO) == 1),

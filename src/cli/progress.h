@@ -12,6 +12,10 @@
 
 namespace armtune::cli {
 
+// Step k of n of a long phase: on a terminal one live line (ended at the
+// last step), otherwise a line at the first step, every 10% and the last.
+void PrintStepProgress(int k, int n, const std::string& line);
+
 class TuneProgressPrinter final : public TuneProgress {
  public:
   TuneProgressPrinter(long budget, std::string what);

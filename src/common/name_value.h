@@ -50,6 +50,24 @@ struct EnumName {
   std::string_view name;
 };
 
+// The file name of an enum value, and the value of a file name: the one
+// place that reads the EnumNames tables (ToString/Parse of each enum call these).
+template <class E>
+std::string_view EnumToString(E value) {
+  for (const EnumName<E>& e : EnumNames(E{}))
+    if (e.value == value) return e.name;
+  return "?";
+}
+template <class E>
+bool EnumFromString(std::string_view text, E* out) {
+  for (const EnumName<E>& e : EnumNames(E{}))
+    if (e.name == text) {
+      *out = e.value;
+      return true;
+    }
+  return false;
+}
+
 // An upper limit given as an absolute value or as a ratio to a reference
 // value; in files a number, or a string "<ratio>x" such as "1.0x".
 struct Limit {

@@ -10,15 +10,8 @@
 
 namespace armtune {
 
-std::string_view ToString(ControllerKind kind) {
-  return kind == ControllerKind::kPid ? "pid" : "pid-smc";
-}
-
-bool ParseControllerKind(std::string_view text, ControllerKind* out) {
-  if (text == "pid") { *out = ControllerKind::kPid; return true; }
-  if (text == "pid-smc") { *out = ControllerKind::kPidSmc; return true; }
-  return false;
-}
+std::string_view ToString(ControllerKind kind) { return EnumToString(kind); }
+bool ParseControllerKind(std::string_view text, ControllerKind* out) { return EnumFromString(text, out); }
 
 std::span<const EnumName<ControllerKind>> EnumNames(ControllerKind) {
   static constexpr EnumName<ControllerKind> kNames[] = {{ControllerKind::kPid, "pid"}, {ControllerKind::kPidSmc, "pid-smc"}};

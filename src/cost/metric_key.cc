@@ -18,20 +18,8 @@ std::span<const EnumName<MetricKey>> EnumNames(MetricKey) {
   return kNames;
 }
 
-std::string_view ToString(MetricKey key) {
-  for (const auto& e : EnumNames(key))
-    if (e.value == key) return e.name;
-  return "?";
-}
-
-bool ParseMetricKey(std::string_view text, MetricKey* out) {
-  for (const auto& e : EnumNames(MetricKey{}))
-    if (e.name == text) {
-      *out = e.value;
-      return true;
-    }
-  return false;
-}
+std::string_view ToString(MetricKey key) { return EnumToString(key); }
+bool ParseMetricKey(std::string_view text, MetricKey* out) { return EnumFromString(text, out); }
 
 std::vector<MetricKey> AllMetricKeys() {
   std::vector<MetricKey> v;

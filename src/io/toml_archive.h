@@ -115,14 +115,9 @@ std::string ReadScalar(const toml::node& n, I* out, bool) {
 template <class E>
   requires std::is_enum_v<E>
 std::string ReadScalar(const toml::node& n, E* out, bool) {
+  if (n.is_string() && EnumFromString(n.as_string()->get(), out)) return {};
   std::string all;
-  for (const EnumName<E>& e : EnumNames(E{})) {
-    if (n.is_string() && n.as_string()->get() == e.name) {
-      *out = e.value;
-      return {};
-    }
-    all += (all.empty() ? "" : ", ") + std::string(e.name);
-  }
+  for (const EnumName<E>& e : EnumNames(E{})) all += (all.empty() ? "" : ", ") + std::string(e.name);
   return fmt::format("expected one of {}", all);
 }
 
@@ -141,14 +136,7 @@ template <std::integral I>
 std::string WriteScalar(I v) { return std::to_string(v); }
 template <class E>
   requires std::is_enum_v<E>
-std::string_view EnumText(E v) {
-  for (const EnumName<E>& e : EnumNames(E{}))
-    if (e.value == v) return e.name;
-  return "?";
-}
-template <class E>
-  requires std::is_enum_v<E>
-std::string WriteScalar(E v) { return Quote(EnumText(v)); }
+std::string WriteScalar(E v) { return Quote(EnumToString(v)); }
 
 }  // namespace toml_archive
 
@@ -323,7 +311,7 @@ class TomlWriter {
         if constexpr (std::is_same_v<typename U::key_type, std::string>)
           ks = Key(k);
         else
-          ks = Key(EnumText(k));
+          ks = Key(EnumToString(k));
         s += fmt::format("{}{} = {}", s.empty() ? " " : ", ", ks, WriteScalar(e));
       }
       lines_ += fmt::format("{} = {{{}{}\n", key, s, s.empty() ? "}" : " }");

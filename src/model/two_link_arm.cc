@@ -9,15 +9,8 @@
 
 namespace armtune {
 
-std::string_view ToString(DynamicsModel model) {
-  return model == DynamicsModel::kLagrange ? "lagrange" : "paper-printed";
-}
-
-bool ParseDynamicsModel(std::string_view text, DynamicsModel* out) {
-  if (text == "lagrange") { *out = DynamicsModel::kLagrange; return true; }
-  if (text == "paper-printed") { *out = DynamicsModel::kPaperPrinted; return true; }
-  return false;
-}
+std::string_view ToString(DynamicsModel model) { return EnumToString(model); }
+bool ParseDynamicsModel(std::string_view text, DynamicsModel* out) { return EnumFromString(text, out); }
 
 std::span<const EnumName<DynamicsModel>> EnumNames(DynamicsModel) {
   static constexpr EnumName<DynamicsModel> kNames[] = {{DynamicsModel::kLagrange, "lagrange"},

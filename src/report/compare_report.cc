@@ -35,6 +35,18 @@ nlohmann::json Change(double v, double ref) {
 
 }  // namespace
 
+nlohmann::json SummaryStatsJson(const McSummary& m) {
+  nlohmann::json med, p95, worst;
+  const std::vector<MetricKey> keys = AllMetricKeys();
+  for (size_t k = 0; k < keys.size(); ++k) {
+    const std::string key(ToString(keys[k]));
+    med[key] = FiniteOrNull(m.metric[k].median);
+    p95[key] = FiniteOrNull(m.metric[k].p95);
+    worst[key] = FiniteOrNull(m.metric[k].worst);
+  }
+  return {{"median", med}, {"p95", p95}, {"worst", worst}};
+}
+
 std::vector<GainSet> PaperGainSets(const ProblemSpec& spec) {
   std::vector<GainSet> rows;
   if (spec.gains.pid) rows.push_back({"pid (paper)", "paper", ControllerKind::kPid, *spec.gains.pid});
@@ -73,18 +85,11 @@ nlohmann::json CompareJson(const ProblemSpec& spec, const CompareResult& r) {
         e["draws"] = m.draws;
         e["completed"] = m.completed;
         e["settled_share"] = static_cast<double>(m.settled) / std::max(1, m.draws);
-        nlohmann::json med, p95, worst, ch;
+        e.update(SummaryStatsJson(m));
+        nlohmann::json ch;
         const McSummary* p = PaperSummary(r, s, row);
-        for (size_t k = 0; k < keys.size(); ++k) {
-          const std::string key(ToString(keys[k]));
-          med[key] = FiniteOrNull(m.metric[k].median);
-          p95[key] = FiniteOrNull(m.metric[k].p95);
-          worst[key] = FiniteOrNull(m.metric[k].worst);
-          ch[key] = p ? Change(m.metric[k].median, p->metric[k].median) : nlohmann::json(nullptr);
-        }
-        e["median"] = med;
-        e["p95"] = p95;
-        e["worst"] = worst;
+        for (size_t k = 0; k < keys.size(); ++k)
+          ch[std::string(ToString(keys[k]))] = p ? Change(m.metric[k].median, p->metric[k].median) : nlohmann::json(nullptr);
         e["median_change_vs_paper"] = ch;
       }
       sj["results"].push_back(e);
@@ -195,11 +200,8 @@ void WriteCompareReport(ReportFolder& out, const ProblemSpec& spec, const Compar
     if (!s.monte_carlo) continue;
     std::string mc = BoxPlotHeader();
     for (size_t k = 0; k < s.samples.size(); ++k)
-      for (const RunOutcome& x : s.samples[k]) {
-        if (!x.ok) continue;
-        const auto& st = x.metrics.settling_time;
-        mc += BoxPlotRow(k, x.metrics.ise, st ? &*st : nullptr, x.metrics.peak_torque, x.metrics.chattering_tv);
-      }
+      for (const RunOutcome& x : s.samples[k])
+        if (x.ok) mc += BoxPlotRow(k, x.metrics);
     out.Write("montecarlo.csv", mc);
     std::vector<std::string> labels;
     for (const GainSet& g : res.rows) labels.push_back(g.label);

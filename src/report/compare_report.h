@@ -21,6 +21,10 @@ namespace armtune {
 // The paper's gains of every controller the problem defines, as rows.
 std::vector<GainSet> PaperGainSets(const ProblemSpec& spec);
 
+// {"median": {metric: v}, "p95": {...}, "worst": {...}} of a Monte Carlo
+// summary (null where a value is not finite, e.g. an unsettled settling time).
+nlohmann::json SummaryStatsJson(const McSummary& m);
+
 nlohmann::json CompareJson(const ProblemSpec& spec, const CompareResult& r);
 std::string CompareMarkdown(const ProblemSpec& spec, const CompareResult& r);
 std::string CompareCsv(const CompareResult& r);

@@ -79,9 +79,9 @@ GnuplotScript BoxPlotFigure(const std::string& png, const std::string& csv, cons
 
 std::string BoxPlotHeader() { return "gain_set,ise,settling_time,peak_torque,chattering_tv\n"; }
 
-std::string BoxPlotRow(size_t group, double ise, const double* settling_time, double peak_torque, double chattering_tv) {
-  return fmt::format("{},{:.10g},{},{:.10g},{:.10g}\n", group, ise,
-                     settling_time ? fmt::format("{:.10g}", *settling_time) : "NaN", peak_torque, chattering_tv);
+std::string BoxPlotRow(size_t group, const Metrics& m) {
+  return fmt::format("{},{:.10g},{},{:.10g},{:.10g}\n", group, m.ise,
+                     m.settling_time ? fmt::format("{:.10g}", *m.settling_time) : "NaN", m.peak_torque, m.chattering_tv);
 }
 
 bool RunGnuplot(const std::filesystem::path& dir, const std::string& script, const std::string& png,

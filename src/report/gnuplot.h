@@ -14,6 +14,8 @@
 #include <string_view>
 #include <vector>
 
+#include "cost/metrics.h"
+
 namespace armtune {
 
 class GnuplotScript {
@@ -56,7 +58,7 @@ GnuplotScript BoxPlotFigure(const std::string& png, const std::string& csv, cons
                             const std::string& title);
 // The header and rows of such a csv.
 std::string BoxPlotHeader();
-std::string BoxPlotRow(size_t group, double ise, const double* settling_time, double peak_torque, double chattering_tv);
+std::string BoxPlotRow(size_t group, const Metrics& m);
 
 // Runs `gnuplot <script>` inside dir; the script must write "<png>.tmp",
 // which is renamed to <png> on success. Returns false (and sets *warning)

@@ -7,6 +7,7 @@
 
 #include "common/error.h"
 #include "cost/metric_key.h"
+#include "report/compare_report.h"
 #include "report/gains_json.h"
 #include "io/json_file.h"
 #include "report/gnuplot.h"
@@ -21,17 +22,11 @@ std::string Fixed(const nlohmann::json& v, int prec = 6) {
   return fmt::format("{:.{}f}", v.get<double>(), prec);
 }
 nlohmann::json SummaryJson(const McSummary& m) {
-  nlohmann::json med, p95, worst;
-  const std::vector<MetricKey> keys = AllMetricKeys();
-  for (size_t k = 0; k < keys.size(); ++k) {
-    const std::string key(ToString(keys[k]));
-    med[key] = FiniteOrNull(m.metric[k].median);
-    p95[key] = FiniteOrNull(m.metric[k].p95);
-    worst[key] = FiniteOrNull(m.metric[k].worst);
-  }
-  return {{"runs", m.draws}, {"completed", m.completed},
-          {"settled_share", static_cast<double>(m.settled) / std::max(1, m.draws)},
-          {"median", med}, {"p95", p95}, {"worst", worst}};
+  nlohmann::json j = SummaryStatsJson(m);
+  j["runs"] = m.draws;
+  j["completed"] = m.completed;
+  j["settled_share"] = static_cast<double>(m.settled) / std::max(1, m.draws);
+  return j;
 }
 
 // The nominal plant's metrics of `gains` (a robust report's metrics.* stay nominal).
@@ -40,18 +35,20 @@ nlohmann::json NominalMetrics(const ProblemSpec& spec, const ControllerGains& ga
   return r.status.ok() ? MetricsToJson(r.metrics) : nlohmann::json(nullptr);
 }
 
-McSummary TrainingSummary(const Objective& obj, const ControllerGains& gains) {
+std::vector<RunOutcome> TrainingRuns(const Objective& obj, const ControllerGains& gains) {
   std::vector<RunOutcome> runs;
   for (const auto& m : obj.PerPlant(gains)) runs.push_back({m.has_value(), m ? "" : "did not complete", m ? *m : Metrics{}});
-  return SummarizeDraws(runs);
+  return runs;
 }
 
 }  // namespace
 
 RobustCheck CheckRobust(const ProblemSpec& spec, const Objective& obj, const ControllerGains& tuned, int threads) {
   RobustCheck c;
-  c.train_paper = TrainingSummary(obj, obj.paper_gains());
-  c.train_tuned = TrainingSummary(obj, tuned);
+  c.train_paper_runs = TrainingRuns(obj, obj.paper_gains());
+  c.train_tuned_runs = TrainingRuns(obj, tuned);
+  c.train_paper = SummarizeDraws(c.train_paper_runs);
+  c.train_tuned = SummarizeDraws(c.train_tuned_runs);
   c.tuned_aggregate = obj.EvaluateGains(tuned);
   CompareSpec cs;
   cs.draws = spec.tuning.robust.validate_draws;
@@ -255,18 +252,12 @@ void WriteTuneReport(ReportFolder& out, const TuneReportInput& in, const nlohman
   out.Figure(conv);
   if (in.robust) {
     std::string csv = BoxPlotHeader();
-    auto add = [&](size_t group, const ControllerGains& gains) {
-      for (const auto& m : obj.PerPlant(gains))
-        if (m) csv += BoxPlotRow(group, m->ise, m->settling_time ? &*m->settling_time : nullptr, m->peak_torque, m->chattering_tv);
-    };
-    add(0, obj.paper_gains());
-    add(1, in.result->gains);
     const ScenarioResult& v = in.robust->validation.scenarios.at(0);
-    for (size_t row = 0; row < 2; ++row)
-      for (const RunOutcome& x : v.samples[row])
-        if (x.ok)
-          csv += BoxPlotRow(2 + row, x.metrics.ise, x.metrics.settling_time ? &*x.metrics.settling_time : nullptr,
-                            x.metrics.peak_torque, x.metrics.chattering_tv);
+    const std::vector<RunOutcome>* groups[] = {&in.robust->train_paper_runs, &in.robust->train_tuned_runs, &v.samples[0],
+                                               &v.samples[1]};
+    for (size_t g = 0; g < 4; ++g)
+      for (const RunOutcome& x : *groups[g])
+        if (x.ok) csv += BoxPlotRow(g, x.metrics);
     out.Write("robust.csv", csv);
     out.Figure(BoxPlotFigure("robust.png", "robust.csv",
                              {"paper, training", "tuned, training", "paper, validation", "tuned, validation"},

@@ -45,7 +45,8 @@ struct Sensitivity {
 // validation stream that the optimizer never saw (compare's mismatch
 // scenario with seed = [tuning.robust] seed, so the two agree exactly).
 struct RobustCheck {
-  McSummary train_paper, train_tuned;  // over the training set's runs
+  std::vector<RunOutcome> train_paper_runs, train_tuned_runs;  // every training run, in plant-set order
+  McSummary train_paper, train_tuned;                          // their summaries
   Evaluation tuned_aggregate;          // the objective's view of the tuned gains
   CompareResult validation;            // rows: paper, tuned; one "mismatch" scenario
 };

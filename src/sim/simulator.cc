@@ -11,15 +11,8 @@
 
 namespace armtune {
 
-std::string_view ToString(SimMode mode) {
-  return mode == SimMode::kContinuous ? "continuous" : "sampled";
-}
-
-bool ParseSimMode(std::string_view text, SimMode* out) {
-  if (text == "continuous") { *out = SimMode::kContinuous; return true; }
-  if (text == "sampled") { *out = SimMode::kSampled; return true; }
-  return false;
-}
+std::string_view ToString(SimMode mode) { return EnumToString(mode); }
+bool ParseSimMode(std::string_view text, SimMode* out) { return EnumFromString(text, out); }
 
 std::span<const EnumName<SimMode>> EnumNames(SimMode) {
   static constexpr EnumName<SimMode> kNames[] = {{SimMode::kContinuous, "continuous"}, {SimMode::kSampled, "sampled"}};

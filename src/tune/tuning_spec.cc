@@ -18,11 +18,7 @@ std::span<const EnumName<Aggregate>> EnumNames(Aggregate) {
   return kNames;
 }
 
-std::string_view ToString(Aggregate a) {
-  for (const auto& e : EnumNames(a))
-    if (e.value == a) return e.name;
-  return "?";
-}
+std::string_view ToString(Aggregate a) { return EnumToString(a); }
 
 double AggregateOf(std::vector<double>& v, Aggregate a, double alpha) {
   if (v.size() == 1) return v[0];
