@@ -44,18 +44,14 @@ std::string ProblemConfig::Validate() const {
   return {};
 }
 
-ArmParams ProblemSpec::NominalOrRobot() const {
-  if (!nominal) return robot;
-  ArmParams p = robot;
-  p.m = nominal->m;
-  p.l = nominal->l;
-  return p;
-}
-
 RunCase ProblemSpec::Case() const {
   RunCase c;
   c.plant = robot;
-  c.nominal = NominalOrRobot();
+  c.nominal = robot;  // [nominal] changes the masses and lengths; g and the model stay the plant's
+  if (nominal) {
+    c.nominal.m = nominal->m;
+    c.nominal.l = nominal->l;
+  }
   if (actuators.torque_limit_Nm) c.limits.max_abs = *actuators.torque_limit_Nm;
   c.q0 = task.q0;
   c.qf = task.qf;

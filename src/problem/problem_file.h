@@ -134,7 +134,6 @@ struct ProblemSpec : ProblemConfig {
   std::string stem;    // file name without .toml: names the results folder
   std::string text;    // the file's exact bytes (hashed and embedded in reports)
 
-  ArmParams NominalOrRobot() const;
   // The run the problem describes: [robot], [nominal], [actuators], [task], [simulation].
   RunCase Case() const;
   // The paper's gains of `kind`; throws InputError naming the missing table.
