@@ -43,6 +43,7 @@ add_library(armtune_core STATIC
   src/io/sha256.cc
   src/io/json_file.cc
   src/model/two_link_arm.cc
+  src/control/reference.cc
   src/control/controller.cc
   src/control/pid_controller.cc
   src/control/pid_smc_controller.cc

@@ -45,8 +45,8 @@ ARMTUNE_CLONES void ComputedTorque(const double* __restrict q2, const double* __
 }
 
 ARMTUNE_CLONES void JointBlockSums(const double* __restrict e, const double* __restrict q,
-                                   const double* __restrict tau, int n, double t0, double h,
-                                   double band, double dir, double qf, JointBlock* out) {
+                                   const double* __restrict tau, const double* __restrict d, int n,
+                                   double t0, double h, double band, double dir, double qf, JointBlock* out) {
   // Per-point terms first (vectorized), then sums in four interleaved partial
   // accumulators: a fixed summation order, the same on every ISA clone.
   constexpr int kMax = 64;  // callers pass PointBatch blocks (kBatch = 64)
@@ -61,6 +61,7 @@ ARMTUNE_CLONES void JointBlockSums(const double* __restrict e, const double* __r
   double s2[4] = {0, 0, 0, 0}, sa[4] = {0, 0, 0, 0}, st[4] = {0, 0, 0, 0};
   double mo[4] = {out->max_over, out->max_over, out->max_over, out->max_over};
   double mp[4] = {out->peak, out->peak, out->peak, out->peak};
+  double me[4] = {out->max_ae, out->max_ae, out->max_ae, out->max_ae};
   int k = 0;
   for (; k + 4 <= n; k += 4)
     for (int j = 0; j < 4; ++j) {
@@ -69,6 +70,7 @@ ARMTUNE_CLONES void JointBlockSums(const double* __restrict e, const double* __r
       st[j] += tae[k + j];
       mo[j] = ov[k + j] > mo[j] ? ov[k + j] : mo[j];
       mp[j] = at[k + j] > mp[j] ? at[k + j] : mp[j];
+      me[j] = ae[k + j] > me[j] ? ae[k + j] : me[j];
     }
   for (int j = 0; k < n; ++k, ++j) {
     s2[j] += e2[k];
@@ -76,10 +78,11 @@ ARMTUNE_CLONES void JointBlockSums(const double* __restrict e, const double* __r
     st[j] += tae[k];
     mo[j] = ov[k] > mo[j] ? ov[k] : mo[j];
     mp[j] = at[k] > mp[j] ? at[k] : mp[j];
+    me[j] = ae[k] > me[j] ? ae[k] : me[j];
   }
   long outside = -1;
   for (int i = n - 1; i >= 0; --i)
-    if (ae[i] > band) {
+    if ((d ? std::abs(d[i]) : ae[i]) > band) {
       outside = i;
       break;
     }
@@ -90,6 +93,7 @@ ARMTUNE_CLONES void JointBlockSums(const double* __restrict e, const double* __r
   out->sum_tae = (st[0] + st[1]) + (st[2] + st[3]);
   out->max_over = std::max(std::max(mo[0], mo[1]), std::max(mo[2], mo[3]));
   out->peak = std::max(std::max(mp[0], mp[1]), std::max(mp[2], mp[3]));
+  out->max_ae = std::max(std::max(me[0], me[1]), std::max(me[2], me[3]));
   out->tv = tv;
   out->last_outside = outside;
 }

@@ -34,10 +34,13 @@ struct JointBlock {
   double max_over = 0;                         // max (q - qf) dir, seeded by the caller
   double peak = 0;                             // max |tau|, seeded by the caller
   double tv = 0;                               // sum |tau[k] - tau[k-1]|, k >= 1
-  long last_outside = -1;                      // last k with |e| > band, or -1
+  double max_ae = 0;                           // max |e|, seeded by the caller
+  long last_outside = -1;                      // last k with |d| > band, or -1
 };
-void JointBlockSums(const double* e, const double* q, const double* tau, int n, double t0, double h,
-                    double band, double dir, double qf, JointBlock* out);
+// d: the distance qf - q the settling band applies to; nullptr when it is e
+// itself (a step reference).
+void JointBlockSums(const double* e, const double* q, const double* tau, const double* d, int n, double t0,
+                    double h, double band, double dir, double qf, JointBlock* out);
 
 // sum tau0^2 + tau1^2
 double SumSquares2(const double* a, const double* b, int n);

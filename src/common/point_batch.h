@@ -16,7 +16,11 @@ struct PointBatch {
   alignas(64) double x[2][kBatch];   // integral of the error [rad s]
   alignas(64) double q[2][kBatch];   // joint angle [rad]
   alignas(64) double dq[2][kBatch];  // joint rate [rad/s]
-  alignas(64) double e[2][kBatch];   // error qf - q [rad]
+  alignas(64) double qd[2][kBatch];  // reference q_d [rad]
+  alignas(64) double dqd[2][kBatch]; // reference rate dq_d [rad/s]
+  alignas(64) double ddqd[2][kBatch];// reference acceleration ddq_d [rad/s^2]
+  alignas(64) double e[2][kBatch];   // error q_d - q [rad]
+  alignas(64) double v[2][kBatch];   // rate dq - dq_d the law sees (tracking only) [rad/s]
   alignas(64) double f[2][kBatch];   // acceleration-level command [rad/s^2]
   alignas(64) double tau[2][kBatch]; // joint torque [N m]
 };

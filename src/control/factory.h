@@ -12,6 +12,10 @@ namespace armtune {
 std::unique_ptr<Controller> MakeController(const TwoLinkArm& nominal, const Vec2& target,
                                            const TorqueLimits& limits,
                                            const ControllerGains& gains);
+// The same for any reference and options.
+std::unique_ptr<Controller> MakeController(const TwoLinkArm& nominal, const Reference& reference,
+                                           const ControlOptions& options, const TorqueLimits& limits,
+                                           const ControllerGains& gains);
 
 // Every controller kind, for contract tests run over all of them.
 std::vector<ControllerKind> AllControllerKinds();

@@ -1,5 +1,5 @@
 // PID law of the paper (eqs. 29-30), derivative on the measurement:
-//   f_i = kp_i e_i - kd_i dq_i + ki_i x_i
+//   f_i = kp_i e_i - kd_i v_i + ki_i x_i,  v = dq - dq_d (dq for a step)
 #pragma once
 
 #include "control/controller.h"
@@ -9,13 +9,13 @@ namespace armtune {
 class PidController final : public Controller {
  public:
   // Throws InputError if gains.Validate() reports a problem.
-  PidController(const TwoLinkArm& nominal, const Vec2& target, const TorqueLimits& limits,
-                const PidGains& gains);
+  PidController(const TwoLinkArm& nominal, const Reference& reference, const ControlOptions& options,
+                const TorqueLimits& limits, const PidGains& gains);
 
   ControllerKind kind() const override { return ControllerKind::kPid; }
   ControllerGains gains() const override { return g_; }
-  Vec2 Command(const Vec2& e, const Vec2& dq, const Vec2& x) const override;
-  void CommandBatch(PointBatch& b) const override;
+  Vec2 Command(const Vec2& e, const Vec2& v, const Vec2& x) const override;
+  void CommandBatch(PointBatch& b, const double* const v[2]) const override;
 
  private:
   PidGains g_;

@@ -1,5 +1,5 @@
 // Hybrid PID + sliding-mode law of the paper (eqs. 33-35):
-//   s_i = kp_i e_i - kd_i dq_i + ki_i x_i            (the PID surface)
+//   s_i = kp_i e_i - kd_i v_i + ki_i x_i             (the PID surface; v = dq - dq_d)
 //   f_i = s_i + k_sal_i |s_i|^sigma_i sign(s_i)
 // |s|^sigma is continuous but not Lipschitz at s = 0 for sigma < 1, which is
 // what makes the closed loop stiff near the surface.
@@ -12,13 +12,13 @@ namespace armtune {
 class PidSmcController final : public Controller {
  public:
   // Throws InputError if gains.Validate() reports a problem.
-  PidSmcController(const TwoLinkArm& nominal, const Vec2& target, const TorqueLimits& limits,
-                   const PidSmcGains& gains);
+  PidSmcController(const TwoLinkArm& nominal, const Reference& reference, const ControlOptions& options,
+                   const TorqueLimits& limits, const PidSmcGains& gains);
 
   ControllerKind kind() const override { return ControllerKind::kPidSmc; }
   ControllerGains gains() const override { return g_; }
-  Vec2 Command(const Vec2& e, const Vec2& dq, const Vec2& x) const override;
-  void CommandBatch(PointBatch& b) const override;
+  Vec2 Command(const Vec2& e, const Vec2& v, const Vec2& x) const override;
+  void CommandBatch(PointBatch& b, const double* const v[2]) const override;
 
  private:
   PidSmcGains g_;

@@ -14,6 +14,8 @@ std::span<const EnumName<MetricKey>> EnumNames(MetricKey) {
       {MetricKey::kPeakTorque, "peak_torque"},
       {MetricKey::kChatteringTv, "chattering_tv"},
       {MetricKey::kControlEnergy, "control_energy"},
+      {MetricKey::kMaxError, "max_error"},
+      {MetricKey::kRmsError, "rms_error"},
   };
   return kNames;
 }
@@ -37,11 +39,16 @@ std::string_view UnitOf(MetricKey key) {
     case MetricKey::kPeakTorque: return "N m";
     case MetricKey::kChatteringTv: return "N m";
     case MetricKey::kControlEnergy: return "N^2 m^2 s";
+    case MetricKey::kMaxError: return "rad";
+    case MetricKey::kRmsError: return "rad";
   }
   return "";
 }
 
+bool NeedsFinalValue(MetricKey key) { return key == MetricKey::kSettlingTime || key == MetricKey::kOvershoot; }
+
 double MetricValue(const Metrics& m, MetricKey key) {
+  if (!m.has_final_value && NeedsFinalValue(key)) return std::numeric_limits<double>::infinity();
   switch (key) {
     case MetricKey::kIse: return m.ise;
     case MetricKey::kIae: return m.iae;
@@ -52,6 +59,8 @@ double MetricValue(const Metrics& m, MetricKey key) {
     case MetricKey::kPeakTorque: return m.peak_torque;
     case MetricKey::kChatteringTv: return m.chattering_tv;
     case MetricKey::kControlEnergy: return m.control_energy;
+    case MetricKey::kMaxError: return m.max_error;
+    case MetricKey::kRmsError: return m.rms_error;
   }
   return 0;
 }

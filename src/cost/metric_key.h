@@ -11,7 +11,10 @@
 
 namespace armtune {
 
-enum class MetricKey { kIse, kIae, kItae, kSettlingTime, kOvershoot, kPeakTorque, kChatteringTv, kControlEnergy };
+enum class MetricKey {
+  kIse, kIae, kItae, kSettlingTime, kOvershoot, kPeakTorque, kChatteringTv, kControlEnergy,
+  kMaxError, kRmsError  // SPEC section 9
+};
 
 // The SPEC section 4 key ("ise", "settling_time", "overshoot_pct", ...).
 std::string_view ToString(MetricKey key);
@@ -20,7 +23,11 @@ std::span<const EnumName<MetricKey>> EnumNames(MetricKey);
 std::vector<MetricKey> AllMetricKeys();
 // The SI unit of a metric's value, for table headers ("rad^2 s", "N m", "%").
 std::string_view UnitOf(MetricKey key);
-// The scalar value of a metric (settling time: +inf when not settled).
+// Whether a metric means something for a reference without a final value
+// (sine): settling time and overshoot do not.
+bool NeedsFinalValue(MetricKey key);
+// The scalar value of a metric (settling time: +inf when not settled;
+// settling time and overshoot: +inf when the reference has no final value).
 double MetricValue(const Metrics& m, MetricKey key);
 
 }  // namespace armtune

@@ -13,6 +13,14 @@ MetricGrid MetricGrid::For(const Vec2& q0, const Vec2& qf, double duration, doub
   g.qf = qf;
   g.h = h;
   g.n_points = static_cast<long>(std::floor(duration / h + 1e-9)) + 1;
+  g.duration = duration;
+  return g;
+}
+
+MetricGrid MetricGrid::For(const Vec2& q0, const Reference& reference, double duration, double h) {
+  MetricGrid g = For(q0, reference.final_value(), duration, h);
+  g.tracking = !reference.is_step();
+  g.has_final = reference.has_final_value();
   return g;
 }
 
@@ -35,8 +43,14 @@ void MetricAccumulator::Add(const PointBatch& b) {
     kernels::JointBlock blk;
     blk.max_over = max_over_[i];
     blk.peak = peak_[i];
-    kernels::JointBlockSums(e, b.q[i], tau, n, static_cast<double>(count_) * h, h, band_[i], dir_[i],
-                            grid_.qf[i], &blk);
+    blk.max_ae = max_ae_[i];
+    // Tracking: the settling band applies to qf - q, not to e = q_d - q.
+    alignas(64) double d[kBatch];
+    if (grid_.tracking)
+      for (int k = 0; k < n; ++k) d[k] = grid_.qf[i] - b.q[i][k];
+    kernels::JointBlockSums(e, b.q[i], tau, grid_.tracking ? d : nullptr, n, static_cast<double>(count_) * h, h,
+                            band_[i], dir_[i], grid_.qf[i], &blk);
+    max_ae_[i] = blk.max_ae;
     const double se2 = blk.sum_e2, sae = blk.sum_ae, stae = blk.sum_tae, over = blk.max_over,
                  peak = blk.peak;
     const long outside = blk.last_outside;
@@ -91,8 +105,17 @@ Metrics MetricAccumulator::Finish() const {
     m.chattering_tv += tv_[i];
   }
   m.ise = m.ise_per_joint.sum();
-  if (all_settled) m.settling_time = settle_max;
+  if (all_settled && grid_.has_final) m.settling_time = settle_max;
   m.overshoot_pct = m.overshoot_pct_per_joint.maxCoeff();
+  m.max_error = std::max(max_ae_[0], max_ae_[1]);
+  const double horizon = grid_.duration > 0 ? grid_.duration : static_cast<double>(count_ - 1) * h;
+  m.rms_error = horizon > 0 ? std::sqrt(m.ise / horizon) : 0.0;
+  m.has_final_value = grid_.has_final;
+  if (!grid_.has_final) {
+    m.settling_time_per_joint = {std::nullopt, std::nullopt};
+    m.overshoot_pct = 0;
+    m.overshoot_pct_per_joint = {0, 0};
+  }
   m.peak_torque = m.peak_torque_per_joint.maxCoeff();
   m.control_energy = trap(s_tau2_, first_tau2_, last_tau2_);
   return m;

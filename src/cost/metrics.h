@@ -18,6 +18,13 @@
 //   peak_torque     max over grid and joints of |tau_i|      [N m]  (+ per joint)
 //   chattering_tv   sum_i sum_k |tau_i(t_{k+1}) - tau_i(t_k)|, total variation [N m]
 //   control_energy  int tau^T tau dt                          [N^2 m^2 s]
+//   max_error       max over grid and joints of |e_i|         [rad]
+//   rms_error       sqrt(ise / T), T the horizon               [rad]
+//
+// With a reference trajectory (SPEC section 9) e_i = q_d,i(t) - q_i(t), and
+// settling time and overshoot still measure the joint against its final
+// value (|qf_i - q_i(t)| within the band); a reference without one (sine)
+// leaves both unset (null in JSON).
 #pragma once
 
 #include <array>
@@ -26,6 +33,7 @@
 
 #include "common/vec.h"
 #include "common/point_batch.h"
+#include "control/reference.h"
 
 namespace armtune {
 
@@ -42,6 +50,9 @@ struct Metrics {
   Vec2 peak_torque_per_joint{0, 0};
   double chattering_tv = 0;
   double control_energy = 0;
+  double max_error = 0;
+  double rms_error = 0;
+  bool has_final_value = true;  // false: settling time and overshoot are undefined (sine reference)
 };
 
 // The fixed facts a metric pass needs: the move and the grid.
@@ -51,9 +62,14 @@ struct MetricGrid {
   double h = 1e-3;          // grid step [s], > 0
   long n_points = 0;        // grid points k = 0..n_points-1
   double settle_fraction = 0.02;  // settling band as a fraction of |qf - q0|
+  double duration = 0;      // horizon T for rms_error [s]; 0 = (n_points - 1) h
+  bool tracking = false;    // e is q_d - q, not qf - q: settle on qf - q
+  bool has_final = true;    // the reference has a final value qf
 
   // The grid for a horizon T: n = floor(T/h + 1e-9) + 1 points.
   static MetricGrid For(const Vec2& q0, const Vec2& qf, double duration, double h);
+  // The same for a reference: its final value, and whether it is a step.
+  static MetricGrid For(const Vec2& q0, const Reference& reference, double duration, double h);
 };
 
 // Streams grid points in order (index 0 first) and folds them into Metrics,
@@ -81,6 +97,7 @@ class MetricAccumulator {
   std::array<long, 2> last_outside_{-1, -1};  // last grid index outside the settling band
   std::array<double, 2> max_over_{0, 0};      // max of (q - qf) sign(qf - q0)
   std::array<double, 2> peak_{0, 0};
+  std::array<double, 2> max_ae_{0, 0};
   std::array<double, 2> tv_{0, 0};
   std::array<double, 2> prev_tau_{0, 0};
 };

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <fstream>
+#include <memory>
+#include <vector>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -25,6 +27,33 @@ std::string CheckPositive(const char* key, const Vec2& v, const char* unit) {
 std::string TaskSpec::Validate() const {
   if (!std::isfinite(duration_s) || duration_s <= 0 || duration_s > 1e5)
     return fmt::format("duration = {} must lie in (0, 1e5] s", duration_s);
+  const std::string_view ref = ToString(reference);
+  // Each reference's own keys, and no other reference's.
+  auto only_with = [&](const char* key, bool given, ReferenceKind owner) -> std::string {
+    if (given && reference != owner)
+      return fmt::format("{} is read only with reference = \"{}\" (this task's reference is \"{}\")", key,
+                         ToString(owner), ref);
+    if (!given && reference == owner)
+      return fmt::format("{} is required with reference = \"{}\"", key, ref);
+    return {};
+  };
+  if (std::string e = only_with("move_time", move_time_s.has_value(), ReferenceKind::kQuintic); !e.empty())
+    return e + (reference == ReferenceKind::kQuintic ? " (the time of the move from q0 to qf, s)" : "");
+  if (std::string e = only_with("amplitude", amplitude.has_value(), ReferenceKind::kSine); !e.empty())
+    return e + (reference == ReferenceKind::kSine ? " (rad per joint, e.g. [0.2, 0.1])" : "");
+  if (std::string e = only_with("frequency", frequency_hz.has_value(), ReferenceKind::kSine); !e.empty())
+    return e + (reference == ReferenceKind::kSine ? " (Hz per joint, e.g. [0.5, 0.5])" : "");
+  if (std::string e = only_with("file", file.has_value(), ReferenceKind::kCsv); !e.empty())
+    return e + (reference == ReferenceKind::kCsv ? " (a CSV of rows t, q1, q2, relative to the problem file)" : "");
+  if (move_time_s && (!std::isfinite(*move_time_s) || *move_time_s <= 0 || *move_time_s > 1e5))
+    return fmt::format("move_time = {} must lie in (0, 1e5] s", *move_time_s);
+  for (int i = 0; i < 2; ++i) {
+    if (amplitude && !(std::isfinite((*amplitude)[i]) && std::abs((*amplitude)[i]) <= 1e3))
+      return fmt::format("amplitude[{}] = {} must be finite, |a| <= 1e3 rad", i + 1, (*amplitude)[i]);
+    if (frequency_hz && !(std::isfinite((*frequency_hz)[i]) && (*frequency_hz)[i] > 0 && (*frequency_hz)[i] <= 1e4))
+      return fmt::format("frequency[{}] = {} must lie in (0, 1e4] Hz", i + 1, (*frequency_hz)[i]);
+  }
+  if (file && file->empty()) return "file = \"\" must name a CSV file";
   return {};
 }
 
@@ -41,6 +70,14 @@ std::string ProblemConfig::Validate() const {
   // [simulation]'s rules involve the horizon of [task]; they were checked with
   // the section if the file has one, and are checked here for the defaults.
   if (std::string e = sim.Validate(); !e.empty()) return "simulation." + e;
+  if (task.reference == ReferenceKind::kSine) {
+    // SPEC section 9: a sine has no final value, so these metrics are null.
+    const char* why = "has no meaning with reference = \"sine\" (no final value to settle to or overshoot)";
+    for (const MetricLimit& l : tuning.constraints)
+      if (NeedsFinalValue(l.metric)) return fmt::format("tuning.constraints.{}: a limit on {} {}", ToString(l.metric), ToString(l.metric), why);
+    for (const CostTerm& t : tuning.cost)
+      if (NeedsFinalValue(t.metric)) return fmt::format("tuning.cost.{}: a cost on {} {}", ToString(t.metric), ToString(t.metric), why);
+  }
   return {};
 }
 
@@ -56,6 +93,16 @@ RunCase ProblemSpec::Case() const {
   c.q0 = task.q0;
   c.qf = task.qf;
   c.sim = sim;
+  c.control = controller;
+  switch (task.reference) {
+    case ReferenceKind::kStep: c.reference = Reference::Step(task.qf); break;
+    case ReferenceKind::kQuintic: c.reference = Reference::Quintic(task.q0, task.qf, *task.move_time_s); break;
+    case ReferenceKind::kSine: c.reference = Reference::Sine(task.qf, *task.amplitude, *task.frequency_hz); break;
+    case ReferenceKind::kCsv:
+      if (!csv_path) throw InputError(fmt::format("{}: [task] file: the csv reference was not loaded", source));
+      c.reference = Reference::Csv(csv_path);
+      break;
+  }
   return c;
 }
 
@@ -84,8 +131,88 @@ std::string ProblemSpec::IdentityHash() const {
   }
   std::ostringstream os;
   os << t;  // toml++'s canonical form: keys sorted, one layout
+  if (!csv_sha256.empty()) os << "\n# reference csv sha256 " << csv_sha256;  // the path itself counts too
   return Sha256Hex(os.str());
 }
+
+namespace {
+constexpr std::uintmax_t kMaxCsvBytes = 64u << 20;
+
+// Reads the reference CSV of [task] file: rows "t, q1, q2" (commas and/or
+// blanks), '#' comments and blank lines skipped, one optional header line
+// of names first. Every error names the file and, where there is one, the line.
+void LoadCsvReference(ProblemSpec* spec, bool qf_given) {
+  const std::filesystem::path rel(*spec->task.file);
+  const std::filesystem::path path = rel.is_absolute() ? rel : std::filesystem::path(spec->source).parent_path() / rel;
+  const std::string where = fmt::format("{}: [task] file = \"{}\"", spec->source, rel.string().substr(0, 200));
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw InputError(fmt::format("{}: no such file ({})", where, path.string()));
+  if (!std::filesystem::is_regular_file(status)) throw InputError(fmt::format("{}: not a regular file", where));
+  if (std::filesystem::file_size(path, ec) > kMaxCsvBytes)
+    throw InputError(fmt::format("{}: larger than {} bytes", where, kMaxCsvBytes));
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: cannot read {}", where, path.string()));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw InputError(fmt::format("{}: cannot read {}", where, path.string()));
+  const std::string bytes = ss.str();
+  std::vector<double> t;
+  std::vector<Vec2> q;
+  std::istringstream lines(bytes);
+  std::string line;
+  long line_no = 0;
+  bool seen_row = false;
+  while (std::getline(lines, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const size_t first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::vector<std::string> fields;
+    {
+      std::string flat = line.substr(first);
+      for (char& ch : flat)
+        if (ch == ',' || ch == ';' || ch == '\t') ch = ' ';
+      std::istringstream fs(flat);
+      for (std::string f; fs >> f;) fields.push_back(f);
+    }
+    std::vector<double> v;
+    bool numeric = true, any_numeric = false;
+    for (const std::string& f : fields) {
+      char* end = nullptr;
+      const double x = std::strtod(f.c_str(), &end);
+      const bool ok = end && *end == '\0' && end != f.c_str();
+      numeric = numeric && ok && std::isfinite(x);
+      any_numeric = any_numeric || ok;
+      v.push_back(x);
+    }
+    if (!seen_row && !any_numeric) {  // a header of column names
+      seen_row = true;
+      if (fields.size() != 3)
+        throw InputError(fmt::format("{}: line {}: the header has {} columns; expected 3 (t, q1, q2)", where, line_no, fields.size()));
+      continue;
+    }
+    seen_row = true;
+    if (fields.size() != 3)
+      throw InputError(fmt::format("{}: line {}: {} columns; expected 3 (t [s], q1 [rad], q2 [rad])", where, line_no, fields.size()));
+    if (!numeric) throw InputError(fmt::format("{}: line {}: not a row of 3 finite numbers: \"{}\"", where, line_no, line.substr(0, 80)));
+    if (t.empty() && v[0] != 0.0) throw InputError(fmt::format("{}: line {}: the first row has t = {}; it must start at t = 0", where, line_no, v[0]));
+    if (!t.empty() && !(v[0] > t.back()))
+      throw InputError(fmt::format("{}: line {}: t = {} is not greater than the previous row's t = {}; t must increase strictly", where, line_no, v[0], t.back()));
+    if (t.size() >= 1'000'000) throw InputError(fmt::format("{}: line {}: more than 1e6 rows", where, line_no));
+    t.push_back(v[0]);
+    q.emplace_back(v[1], v[2]);
+  }
+  if (t.size() < 2) throw InputError(fmt::format("{}: {} data rows; a path needs at least 2 (t = 0 and a later time)", where, t.size()));
+  const Vec2 last = q.back();
+  if (!qf_given) spec->task.qf = last;
+  if ((spec->task.qf - last).cwiseAbs().maxCoeff() > 1e-9)
+    throw InputError(fmt::format("{}: the last row holds q = [{}, {}] but [task] qf = [{}, {}]; qf of a csv reference is its last row "
+                                 "(omit qf or make them equal)", where, last[0], last[1], spec->task.qf[0], spec->task.qf[1]));
+  spec->csv_path = std::make_shared<const CubicSplinePath>(std::move(t), std::move(q));
+  spec->csv_sha256 = Sha256Hex(bytes);
+}
+}  // namespace
 
 ProblemSpec ParseProblem(std::string_view text, std::string_view source) {
   ProblemSpec spec;
@@ -93,6 +220,8 @@ ProblemSpec ParseProblem(std::string_view text, std::string_view source) {
   spec.stem = std::filesystem::path(spec.source).stem().string();
   spec.text = std::string(text);
   ReadToml(text, source, static_cast<ProblemConfig*>(&spec));
+  if (spec.task.reference == ReferenceKind::kCsv)
+    LoadCsvReference(&spec, ParseTomlText(text, source).at_path("task.qf").node() != nullptr);
   return spec;
 }
 

@@ -8,7 +8,9 @@
 // Sections (units SI, angles rad; README.md "Problem files" has the table):
 //   name                          string, required
 //   [robot]        ArmParams      m, l (required), g, model
-//   [task]         TaskSpec       q0, qf (angles), duration, all required
+//   [task]         TaskSpec       q0, qf (angles), duration, all required; reference,
+//                                 move_time, amplitude, frequency, file (SPEC section 9)
+//   [controller]   ControlOptions feedforward, compensation
 //   [gains.pid]    PidGains       the paper's gains of each controller; required
 //   [gains.pid-smc] PidSmcGains   only when that controller is used (PaperGains)
 //   [simulation]   SimConfig      mode, rtol, atol, sample_time, metric_step,
@@ -22,6 +24,7 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -30,6 +33,7 @@
 #include "common/vec.h"
 #include "compare/compare_spec.h"
 #include "control/gains.h"
+#include "control/reference.h"
 #include "model/arm_params.h"
 #include "pareto/pareto_spec.h"
 #include "sim/run_case.h"
@@ -39,17 +43,31 @@
 
 namespace armtune {
 
-// [task]: the move the arm makes, from rest.
+// [task]: the move the arm makes, from rest, and the reference it tracks
+// (SPEC section 9).
 struct TaskSpec {
   Vec2 q0{0, 0};          // start angles [rad]
-  Vec2 qf{0, 0};          // target angles [rad]
+  Vec2 qf{0, 0};          // target angles [rad]; csv: may be omitted (the last row)
   double duration_s = 0;  // horizon T [s], in (0, 1e5]
+  ReferenceKind reference = ReferenceKind::kStep;
+  std::optional<double> move_time_s;    // quintic: duration of the move [s], > 0
+  std::optional<Vec2> amplitude;        // sine: [rad] per joint
+  std::optional<Vec2> frequency_hz;     // sine: [Hz] per joint, > 0
+  std::optional<std::string> file;      // csv: t, q1, q2 rows, relative to the problem file
 
   template <class Archive>
   void Serialize(Archive* a) {
+    a->Visit(Field("reference", &reference));
     a->Visit(Field("q0", &q0).Required().Angle());
-    a->Visit(Field("qf", &qf).Required().Angle());
+    if (reference == ReferenceKind::kCsv)
+      a->Visit(Field("qf", &qf).Angle());
+    else
+      a->Visit(Field("qf", &qf).Required().Angle());
     a->Visit(Field("duration", &duration_s).Required());
+    a->Visit(Field("move_time", &move_time_s));
+    a->Visit(Field("amplitude", &amplitude).Angle());
+    a->Visit(Field("frequency", &frequency_hz));
+    a->Visit(Field("file", &file));
   }
   bool operator==(const TaskSpec&) const = default;
   std::string Validate() const;
@@ -101,6 +119,7 @@ struct ProblemConfig {
   TaskSpec task;
   GainsSpec gains;   // the paper's gains
   SimConfig sim;     // sim.duration_s mirrors task.duration_s
+  ControlOptions controller;  // [controller] feedforward, compensation
   std::optional<NominalArm> nominal;
   ActuatorSpec actuators;
   UncertaintySpec uncertainty;  // how the real arm may differ from [robot]
@@ -116,9 +135,13 @@ struct ProblemConfig {
     if constexpr (Archive::kReading) sim.duration_s = task.duration_s;  // before [simulation] is validated
     a->Visit(Field("gains", &gains));
     a->Visit(Field("simulation", &sim));
+    a->Visit(Field("controller", &controller));
     a->Visit(Field("nominal", &nominal));
     a->Visit(Field("actuators", &actuators));
     a->Visit(Field("uncertainty", &uncertainty));
+    // A reference without a final value has no overshoot: the default limits drop it.
+    if constexpr (Archive::kReading)
+      if (task.reference == ReferenceKind::kSine) std::erase_if(tuning.constraints, [](const MetricLimit& l) { return NeedsFinalValue(l.metric); });
     a->Visit(Field("tuning", &tuning));
     a->Visit(Field("compare", &compare));
     a->Visit(Field("pareto", &pareto));
@@ -133,6 +156,9 @@ struct ProblemSpec : ProblemConfig {
   std::string source;  // the file it came from, as given (messages, reports)
   std::string stem;    // file name without .toml: names the results folder
   std::string text;    // the file's exact bytes (hashed and embedded in reports)
+  // reference = "csv": the spline through the file's rows, and the file's sha256.
+  std::shared_ptr<const CubicSplinePath> csv_path;
+  std::string csv_sha256;
 
   // The run the problem describes: [robot], [nominal], [actuators], [task], [simulation].
   RunCase Case() const;
@@ -142,8 +168,9 @@ struct ProblemSpec : ProblemConfig {
   // The problem's identity, which reports carry and `compare` and `verify`
   // check: the sha256 of what the file says (parsed, so comments and layout
   // do not count) without what cannot change a tuned result: name,
-  // [compare], [pareto] and [tuning] threads. Adding a key to armtune does
-  // not change the identity of an existing file.
+  // [compare], [pareto] and [tuning] threads, plus the bytes of a csv
+  // reference's file. Adding a key to armtune does not change the identity
+  // of an existing file.
   std::string IdentityHash() const;
 };
 

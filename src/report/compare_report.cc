@@ -100,9 +100,19 @@ nlohmann::json CompareJson(const ProblemSpec& spec, const CompareResult& r) {
 }
 
 namespace {
-const MetricKey kShown[] = {MetricKey::kIse,        MetricKey::kIae,          MetricKey::kItae,
-                            MetricKey::kSettlingTime, MetricKey::kOvershoot,  MetricKey::kPeakTorque,
-                            MetricKey::kChatteringTv, MetricKey::kControlEnergy};
+// The table's metrics; a tracking reference adds its error measures, and a
+// sine drops settling time and overshoot (no final value).
+std::vector<MetricKey> Shown(const ProblemSpec& spec) {
+  std::vector<MetricKey> keys = {MetricKey::kIse,          MetricKey::kIae,        MetricKey::kItae,
+                                 MetricKey::kSettlingTime, MetricKey::kOvershoot,  MetricKey::kPeakTorque,
+                                 MetricKey::kChatteringTv, MetricKey::kControlEnergy};
+  if (spec.task.reference != ReferenceKind::kStep) {
+    keys.push_back(MetricKey::kMaxError);
+    keys.push_back(MetricKey::kRmsError);
+  }
+  if (spec.task.reference == ReferenceKind::kSine) std::erase_if(keys, NeedsFinalValue);
+  return keys;
+}
 std::string Cell(double v, double ref, bool show_change) {
   if (!std::isfinite(v)) return "not settled";
   std::string c = fmt::format("{:.4g}", v);
@@ -115,6 +125,7 @@ std::string CompareMarkdown(const ProblemSpec& spec, const CompareResult& r) {
   std::string md = fmt::format("# Comparison: {}\n\nProblem `{}`. Every metric is lower-is-better; "
                                "(±%) is the change against the paper's gains of the same controller in the same scenario.\n",
                                spec.name, spec.source);
+  const std::vector<MetricKey> kShown = Shown(spec);
   std::string head = "| gain set |";
   std::string rule = "|---|";
   for (MetricKey k : kShown) {
@@ -141,7 +152,7 @@ std::string CompareMarkdown(const ProblemSpec& spec, const CompareResult& r) {
       md += "| gain set | settled |";
       for (MetricKey k : kShown) md += fmt::format(" {} [{}] |", ToString(k), UnitOf(k));
       md += "\n|---|---|";
-      for (size_t i = 0; i < std::size(kShown); ++i) md += "---|";
+      for (size_t i = 0; i < kShown.size(); ++i) md += "---|";
       md += "\n";
       const std::vector<MetricKey> keys = AllMetricKeys();
       for (size_t row = 0; row < r.rows.size(); ++row) {
@@ -195,7 +206,8 @@ void WriteCompareReport(ReportFolder& out, const ProblemSpec& spec, const Compar
     out.Write(csv, res.nominal_trajectories[k].ToCsv());
     series.push_back({csv, res.rows[k].label});
   }
-  if (!series.empty()) out.Figure(ResponseFigure(series, "response.png", spec.name + ": nominal responses"));
+  if (!series.empty()) out.Figure(ResponseFigure(series, "response.png", spec.name + ": nominal responses",
+                                                  spec.task.reference != ReferenceKind::kStep));
   for (const ScenarioResult& s : res.scenarios) {
     if (!s.monte_carlo) continue;
     std::string mc = BoxPlotHeader();

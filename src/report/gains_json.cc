@@ -91,12 +91,19 @@ nlohmann::json MetricsToJson(const Metrics& m) {
   j["itae"] = m.itae;
   j["settling_time"] = Opt(m.settling_time);
   j["settling_time_per_joint"] = {Opt(m.settling_time_per_joint[0]), Opt(m.settling_time_per_joint[1])};
-  j["overshoot_pct"] = m.overshoot_pct;
-  j["overshoot_pct_per_joint"] = V(m.overshoot_pct_per_joint);
+  if (m.has_final_value) {
+    j["overshoot_pct"] = m.overshoot_pct;
+    j["overshoot_pct_per_joint"] = V(m.overshoot_pct_per_joint);
+  } else {  // sine reference: no final value to overshoot
+    j["overshoot_pct"] = nullptr;
+    j["overshoot_pct_per_joint"] = {nullptr, nullptr};
+  }
   j["peak_torque"] = m.peak_torque;
   j["peak_torque_per_joint"] = V(m.peak_torque_per_joint);
   j["chattering_tv"] = m.chattering_tv;
   j["control_energy"] = m.control_energy;
+  j["max_error"] = m.max_error;
+  j["rms_error"] = m.rms_error;
   return j;
 }
 

@@ -34,19 +34,39 @@ std::string GnuplotScript::Str(std::string_view s) {
   return out + "\"";
 }
 
-GnuplotScript ResponseFigure(const std::vector<PlotSeries>& series, const std::string& png, const std::string& title) {
-  GnuplotScript s(png, 1400, 900);
-  s << "set key top right\nset grid\n";
-  s << "set multiplot layout 2,2 title " + GnuplotScript::Str(title) + "\n";
-  const struct { int col; const char* name; const char* ylabel; } panels[] = {
-      {10, "(a) error of theta1", "e1 [rad]"},
-      {11, "(b) error of theta2", "e2 [rad]"},
-      {8, "(c) torque of joint 1", "tau1 [N m]"},
-      {9, "(d) torque of joint 2", "tau2 [N m]"},
+GnuplotScript ResponseFigure(const std::vector<PlotSeries>& series, const std::string& png, const std::string& title,
+                             bool tracking) {
+  // Columns of TrajectoryRecorder::kHeader.
+  struct Panel {
+    const char* name;
+    const char* ylabel;
+    int col;
+    int ref_col;  // > 0: also draw the reference from this column of the first series
   };
-  for (const auto& p : panels) {
+  const std::vector<Panel> step_panels = {
+      {"(a) error of theta1", "e1 [rad]", 10, 0},
+      {"(b) error of theta2", "e2 [rad]", 11, 0},
+      {"(c) torque of joint 1", "tau1 [N m]", 8, 0},
+      {"(d) torque of joint 2", "tau2 [N m]", 9, 0},
+  };
+  const std::vector<Panel> tracking_panels = {
+      {"(a) theta1 and its reference", "q1 [rad]", 4, 12},
+      {"(b) theta2 and its reference", "q2 [rad]", 5, 13},
+      {"(c) tracking error e1 = qd1 - q1", "e1 [rad]", 10, 0},
+      {"(d) tracking error e2 = qd2 - q2", "e2 [rad]", 11, 0},
+      {"(e) torque of joint 1", "tau1 [N m]", 8, 0},
+      {"(f) torque of joint 2", "tau2 [N m]", 9, 0},
+  };
+  const std::vector<Panel>& panels = tracking ? tracking_panels : step_panels;
+  GnuplotScript s(png, 1400, tracking ? 1250 : 900);
+  s << "set key top right\nset grid\n";
+  s << fmt::format("set multiplot layout {},2 title {}\n", panels.size() / 2, GnuplotScript::Str(title));
+  for (const Panel& p : panels) {
     s << fmt::format("set title {}\nset xlabel 't [s]'\nset ylabel {}\nplot ", GnuplotScript::Str(p.name),
                      GnuplotScript::Str(p.ylabel));
+    if (p.ref_col > 0 && !series.empty())
+      s << fmt::format("{} using 1:{} every ::1 with lines lw 2 dt 2 lc rgb 'black' title 'reference q_d', ",
+                       GnuplotScript::Str(series[0].csv), p.ref_col);
     for (size_t i = 0; i < series.size(); ++i)
       s << fmt::format("{}{} using 1:{} every ::1 with lines lw 1.5 title {}", i ? ", " : "",
                        GnuplotScript::Str(series[i].csv), p.col, GnuplotScript::Str(series[i].title));

@@ -42,14 +42,18 @@ std::string MetricsTable(const std::vector<const SimulateRun*>& runs) {
   add("  joint 1 / joint 2", [](const Metrics& m) { return Num(m.ise_per_joint[0]) + " / " + Num(m.ise_per_joint[1]); });
   add("iae [rad s]", [](const Metrics& m) { return Num(m.iae); });
   add("itae [rad s^2]", [](const Metrics& m) { return Num(m.itae); });
-  add("settling_time [s]", [](const Metrics& m) { return Opt(m.settling_time); });
-  add("  joint 1 / joint 2", [](const Metrics& m) { return Opt(m.settling_time_per_joint[0]) + " / " + Opt(m.settling_time_per_joint[1]); });
-  add("overshoot [%]", [](const Metrics& m) { return Num(m.overshoot_pct, 4); });
-  add("  joint 1 / joint 2", [](const Metrics& m) { return Num(m.overshoot_pct_per_joint[0], 4) + " / " + Num(m.overshoot_pct_per_joint[1], 4); });
+  // A reference without a final value (sine) has no settling time or overshoot.
+  const std::string na = "n/a (no final value)";
+  add("settling_time [s]", [&](const Metrics& m) { return m.has_final_value ? Opt(m.settling_time) : na; });
+  add("  joint 1 / joint 2", [&](const Metrics& m) { return m.has_final_value ? Opt(m.settling_time_per_joint[0]) + " / " + Opt(m.settling_time_per_joint[1]) : na; });
+  add("overshoot [%]", [&](const Metrics& m) { return m.has_final_value ? Num(m.overshoot_pct, 4) : na; });
+  add("  joint 1 / joint 2", [&](const Metrics& m) { return m.has_final_value ? Num(m.overshoot_pct_per_joint[0], 4) + " / " + Num(m.overshoot_pct_per_joint[1], 4) : na; });
   add("peak_torque [N m]", [](const Metrics& m) { return Num(m.peak_torque); });
   add("  joint 1 / joint 2", [](const Metrics& m) { return Num(m.peak_torque_per_joint[0]) + " / " + Num(m.peak_torque_per_joint[1]); });
   add("chattering_tv [N m]", [](const Metrics& m) { return Num(m.chattering_tv); });
   add("control_energy [N^2 m^2 s]", [](const Metrics& m) { return Num(m.control_energy, 4); });
+  add("max_error [rad]", [](const Metrics& m) { return Num(m.max_error); });
+  add("rms_error [rad]", [](const Metrics& m) { return Num(m.rms_error); });
   std::vector<std::string> evals;
   for (const SimulateRun* r : runs) evals.push_back(fmt::format("{}", r->result.rhs_evals));
   rows.emplace_back("rhs_evals", evals);
@@ -93,7 +97,7 @@ void WriteSimulateReport(ReportFolder& out, const ProblemSpec& spec, const std::
   const std::string title =
       fmt::format("{}: model {}, mode {}, rtol {:g}, atol {:g}", spec.name, ToString(runs.front()->model),
                   ToString(runs.front()->config.mode), runs.front()->config.rtol, runs.front()->config.atol);
-  out.Figure(ResponseFigure(series, "response.png", title));
+  out.Figure(ResponseFigure(series, "response.png", title, spec.task.reference != ReferenceKind::kStep));
 }
 
 }  // namespace armtune

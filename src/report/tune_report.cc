@@ -239,7 +239,7 @@ void WriteTuneReport(ReportFolder& out, const TuneReportInput& in, const nlohman
   out.Write("trajectory-tuned.csv", tuned.ToCsv());
   const std::string ctrl(ToString(obj.kind()));
   out.Figure(ResponseFigure({{"trajectory-paper.csv", ctrl + " (paper gains)"}, {"trajectory-tuned.csv", ctrl + " (tuned)"}},
-                            "response.png", in.problem->name + ": paper vs tuned " + ctrl));
+                            "response.png", in.problem->name + ": paper vs tuned " + ctrl, !run.reference.is_step()));
   GnuplotScript conv("convergence.png", 1000, 600);
   conv << "set grid\nset logscale y\nset key top right\n"
        << "set title " +

@@ -7,7 +7,8 @@ namespace armtune {
 SimResult SimulateCase(const RunCase& c, const ControllerGains& gains, GridObserver* observer) {
   const TwoLinkArm plant(c.plant);
   const TwoLinkArm nominal(c.nominal);
-  const auto ctrl = MakeController(nominal, c.qf, c.limits, gains);
+  const Reference ref = c.reference.is_step() ? Reference::Step(c.qf) : c.reference;
+  const auto ctrl = MakeController(nominal, ref, c.control, c.limits, gains);
   return Simulate(plant, *ctrl, c.q0, c.sim, observer);
 }
 

@@ -19,6 +19,8 @@ struct RunCase {
   Vec2 q0{0, 0};        // start angles [rad]; the arm starts at rest
   Vec2 qf{0, 0};        // target angles [rad]
   SimConfig sim;        // mode, horizon, tolerances, metric grid, RHS budget
+  Reference reference;  // q_d(t) (SPEC section 9); a step goes to qf whatever its own target
+  ControlOptions control;  // feedforward, model compensation
 };
 
 // One run of `gains` on `c`. Throws InputError for invalid gains or settings;

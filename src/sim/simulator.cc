@@ -93,11 +93,16 @@ class GridFeeder {
       const int j = b_.n;
       const double th = (time(next_) - s.t0) / s.h;
       b_.t[j] = time(next_);
+      Vec2 qd = ctrl_.target(), dqd(0, 0), ddqd(0, 0);
+      if (!ctrl_.reference().is_step()) ctrl_.reference().Eval(b_.t[j], &qd, &dqd, &ddqd);
       for (int i = 0; i < 2; ++i) {
         b_.q[i][j] = s.Eval(i, th);
         b_.dq[i][j] = s.Eval(2 + i, th);
         b_.x[i][j] = x[i];
-        b_.e[i][j] = ctrl_.target()[i] - b_.q[i][j];
+        b_.qd[i][j] = qd[i];
+        b_.dqd[i][j] = dqd[i];
+        b_.ddqd[i][j] = ddqd[i];
+        b_.e[i][j] = qd[i] - b_.q[i][j];
         b_.f[i][j] = 0.0;
         b_.tau[i][j] = tau[i];
       }
@@ -177,11 +182,11 @@ SimResult SimulateContinuous(const TwoLinkArm& plant, const Controller& ctrl, co
                              const SimConfig& cfg, const MetricGrid& grid, GridObserver* obs) {
   MetricAccumulator acc(grid);
   GridFeeder feeder(grid, ctrl, acc, obs);
-  auto rhs = [&](double, const double* y, double* dy) {
+  auto rhs = [&](double t, const double* y, double* dy) {
     const Vec2 q(y[2], y[3]), dq(y[4], y[5]), z(y[0], y[1]);
     const ArmTrig trig = ArmTrig::Of(q);
     Vec2 e;
-    const Vec2 tau = ctrl.Torque(q, trig.c2, dq, z, &e);
+    const Vec2 tau = ctrl.Torque(t, q, trig, dq, z, &e);
     const Vec2 ddq = plant.ForwardDynamics(trig, dq, tau);
     dy[0] = e[0];
     dy[1] = e[1];
@@ -246,7 +251,7 @@ SimResult SimulateSampled(const TwoLinkArm& plant, const Controller& ctrl, const
         dqm[i] += cfg.noise_dq_std * Gaussian(cfg.noise_seed, k, 2 + i);
       }
     }
-    tau = ctrl.Torque(qm, dqm, x, &e);
+    tau = ctrl.Torque(tk, qm, dqm, x, &e);  // q_d, dq_d, ddq_d read at t_k, held with tau
     if (te - tk <= 1e-12 * tf) {
       // The horizon ends on this sample instant: its grid points are at y.
       DenseStep<4> here;
@@ -289,8 +294,7 @@ SimResult SimulateSampled(const TwoLinkArm& plant, const Controller& ctrl, const
 SimResult Simulate(const TwoLinkArm& plant, const Controller& controller, const Vec2& q0,
                    const SimConfig& config, GridObserver* observer) {
   if (std::string err = config.Validate(); !err.empty()) throw InputError("[simulation] " + err);
-  const MetricGrid grid =
-      MetricGrid::For(q0, controller.target(), config.duration_s, config.metric_step_s);
+  const MetricGrid grid = MetricGrid::For(q0, controller.reference(), config.duration_s, config.metric_step_s);
   return config.mode == SimMode::kContinuous
              ? SimulateContinuous(plant, controller, q0, config, grid, observer)
              : SimulateSampled(plant, controller, q0, config, grid, observer);

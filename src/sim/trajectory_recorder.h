@@ -12,9 +12,10 @@ namespace armtune {
 
 class TrajectoryRecorder final : public GridObserver {
  public:
-  // One row: t, x1, x2, q1, q2, dq1, dq2, tau1, tau2, e1, e2 (SI units).
-  using Row = std::array<double, 11>;
-  static constexpr const char* kHeader = "t,x1,x2,q1,q2,dq1,dq2,tau1,tau2,e1,e2";
+  // One row: t, x1, x2, q1, q2, dq1, dq2, tau1, tau2, e1, e2, qd1, qd2 (SI
+  // units; qd = the reference q_d, e = q_d - q).
+  using Row = std::array<double, 13>;
+  static constexpr const char* kHeader = "t,x1,x2,q1,q2,dq1,dq2,tau1,tau2,e1,e2,qd1,qd2";
 
   void OnBatch(const PointBatch& b) override;
   const std::vector<Row>& rows() const { return rows_; }

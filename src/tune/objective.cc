@@ -79,6 +79,9 @@ Metrics AggregateMetrics(const std::vector<SimResult>& runs, Aggregate a, double
   out.peak_torque = agg([](const Metrics& m) { return m.peak_torque; });
   out.chattering_tv = agg([](const Metrics& m) { return m.chattering_tv; });
   out.control_energy = agg([](const Metrics& m) { return m.control_energy; });
+  out.max_error = agg([](const Metrics& m) { return m.max_error; });
+  out.rms_error = agg([](const Metrics& m) { return m.rms_error; });
+  out.has_final_value = runs[0].metrics.has_final_value;  // one reference for the whole set
   for (int i = 0; i < 2; ++i) {
     out.ise_per_joint[i] = agg([i](const Metrics& m) { return m.ise_per_joint[i]; });
     out.overshoot_pct_per_joint[i] = agg([i](const Metrics& m) { return m.overshoot_pct_per_joint[i]; });
@@ -173,8 +176,10 @@ Evaluation Objective::Finish(std::vector<SimResult>&& runs) const {
     if (ev.g[j] > kFeasibilityTolerance && why.empty())
       why = fmt::format("{} above its limit", ToString(tuning_.constraints[j].metric));
   }
-  ev.g[nc - 1] = ev.metrics.settling_time ? 0.0 : 1.0;
-  if (!ev.metrics.settling_time) {
+  // A reference without a final value (sine) has nothing to settle to.
+  const bool settled = ev.metrics.settling_time || !ev.metrics.has_final_value;
+  ev.g[nc - 1] = settled ? 0.0 : 1.0;
+  if (!settled) {
     why = runs.size() > 1 ? "not settled on every training plant" : "not settled";
     ev.cost = std::isfinite(ev.cost) ? ev.cost : 1e3;  // settling time in the cost: keep it finite
   }

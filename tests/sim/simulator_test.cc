@@ -132,7 +132,7 @@ TEST(ControllerContract, EveryKindGivesZeroCommandAtRestOnTargetAndFiniteTorque)
     EXPECT_EQ(ctrl->kind(), kind);
     EXPECT_EQ(ctrl->Command(Vec2::Zero(), Vec2::Zero(), Vec2::Zero()), Vec2::Zero());
     Vec2 e;
-    const Vec2 tau = ctrl->Torque(Vec2(0.3, -2.0), Vec2(4.0, -1.0), Vec2(0.1, 0.2), &e);
+    const Vec2 tau = ctrl->Torque(0.0, Vec2(0.3, -2.0), Vec2(4.0, -1.0), Vec2(0.1, 0.2), &e);
     EXPECT_TRUE(tau.allFinite());
     EXPECT_EQ(e, spec.task.qf - Vec2(0.3, -2.0));
     // Batch and scalar paths agree.
@@ -148,7 +148,7 @@ TEST(ControllerContract, EveryKindGivesZeroCommandAtRestOnTargetAndFiniteTorque)
     }
     ctrl->TorqueBatch(b);
     for (int k = 0; k < 3; ++k) {
-      const Vec2 t = ctrl->Torque(Vec2(b.q[0][k], b.q[1][k]), Vec2(4.0, -1.0), Vec2(0.1, 0.2 * k), &e);
+      const Vec2 t = ctrl->Torque(0.0, Vec2(b.q[0][k], b.q[1][k]), Vec2(4.0, -1.0), Vec2(0.1, 0.2 * k), &e);
       EXPECT_NEAR(b.tau[0][k], t[0], 1e-12 * (1 + std::abs(t[0])));
       EXPECT_NEAR(b.tau[1][k], t[1], 1e-12 * (1 + std::abs(t[1])));
     }
@@ -163,7 +163,7 @@ TEST(ControllerContract, TorqueLimitsSaturate) {
   for (ControllerKind kind : AllControllerKinds()) {
     const auto ctrl = MakeController(arm, spec.task.qf, lim, spec.PaperGains(kind));
     Vec2 e;
-    const Vec2 tau = ctrl->Torque(spec.task.q0, Vec2::Zero(), Vec2::Zero(), &e);
+    const Vec2 tau = ctrl->Torque(0.0, spec.task.q0, Vec2::Zero(), Vec2::Zero(), &e);
     EXPECT_DOUBLE_EQ(std::abs(tau[0]), 20.0);
     EXPECT_LE(std::abs(tau[1]), 5.0);
     SimConfig cfg = spec.sim;

@@ -13,11 +13,11 @@ struct System {
   const TwoLinkArm& plant;
   const Controller& ctrl;
   long* evals;
-  void operator()(const State& y, State& dy, double) const {
+  void operator()(const State& y, State& dy, double t) const {
     ++*evals;
     const Vec2 q(y[2], y[3]), dq(y[4], y[5]), z(y[0], y[1]);
     Vec2 e;
-    const Vec2 tau = ctrl.Torque(q, dq, z, &e);
+    const Vec2 tau = ctrl.Torque(t, q, dq, z, &e);
     const Vec2 ddq = plant.ForwardDynamics(q, dq, tau);
     dy = {e[0], e[1], y[4], y[5], ddq[0], ddq[1]};
   }
@@ -26,9 +26,10 @@ struct System {
 BoostRun Finish(std::vector<State>& states, const Controller& ctrl, const Vec2& q0, double h, long evals) {
   BoostRun run;
   run.rhs_evals = evals;
-  for (const State& y : states) {
+  for (size_t k = 0; k < states.size(); ++k) {
+    const State& y = states[k];
     Vec2 e;
-    const Vec2 tau = ctrl.Torque(Vec2(y[2], y[3]), Vec2(y[4], y[5]), Vec2(y[0], y[1]), &e);
+    const Vec2 tau = ctrl.Torque(static_cast<double>(k) * h, Vec2(y[2], y[3]), Vec2(y[4], y[5]), Vec2(y[0], y[1]), &e);
     run.samples.push_back({Vec2(y[2], y[3]), tau});
   }
   MetricGrid grid;
