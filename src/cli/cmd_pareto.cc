@@ -36,6 +36,8 @@ void Run(const ParetoCmdOptions& c) {
     for (std::string item; std::getline(ss, item, ',');) {
       MetricKey k;
       if (!ParseMetricKey(item, &k)) throw InputError(fmt::format("--objectives: unknown metric '{}'", item));
+      if (NeedsFinalValue(k) && spec.task.reference == ReferenceKind::kSine)
+        throw InputError(fmt::format("--objectives: {} has no meaning with reference = \"sine\" in {} (no final value)", item, spec.source));
       ps.objectives.push_back(k);
     }
     if (ps.objectives.size() < 2 || ps.objectives.size() > 4) throw InputError("--objectives: give 2 to 4 metrics");

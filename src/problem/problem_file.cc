@@ -74,9 +74,16 @@ std::string ProblemConfig::Validate() const {
     // SPEC section 9: a sine has no final value, so these metrics are null.
     const char* why = "has no meaning with reference = \"sine\" (no final value to settle to or overshoot)";
     for (const MetricLimit& l : tuning.constraints)
-      if (NeedsFinalValue(l.metric)) return fmt::format("tuning.constraints.{}: a limit on {} {}", ToString(l.metric), ToString(l.metric), why);
+      if (NeedsFinalValue(l.metric)) return fmt::format("tuning.constraints.{} is a limit that {}", ToString(l.metric), why);
     for (const CostTerm& t : tuning.cost)
-      if (NeedsFinalValue(t.metric)) return fmt::format("tuning.cost.{}: a cost on {} {}", ToString(t.metric), ToString(t.metric), why);
+      if (NeedsFinalValue(t.metric)) return fmt::format("tuning.cost.{} is a cost term that {}", ToString(t.metric), why);
+    for (MetricKey k : pareto.objectives)
+      if (NeedsFinalValue(k)) return fmt::format("pareto.objectives lists {}, which {}", ToString(k), why);
+    for (const auto* list : {&pareto.constraints, &pareto.best_under})
+      for (const MetricLimit& l : *list)
+        if (NeedsFinalValue(l.metric))
+          return fmt::format("pareto.{}.{} is a limit that {}", list == &pareto.constraints ? "constraints" : "best_under",
+                             ToString(l.metric), why);
   }
   return {};
 }

@@ -269,6 +269,9 @@ void WriteTuneReport(ReportFolder& out, const TuneReportInput& in, const nlohman
 }
 
 namespace {
+// The tracking metrics came later (SPEC section 9): older reports verify without them.
+bool AddedLater(const std::string& key) { return key == "max_error" || key == "rms_error"; }
+
 void Compare(const nlohmann::json& want, const nlohmann::json& got, const std::string& path,
              std::vector<std::string>* fails) {
   if (want.is_array() && got.is_array() && want.size() == got.size()) {
@@ -277,8 +280,9 @@ void Compare(const nlohmann::json& want, const nlohmann::json& got, const std::s
   }
   if (want.is_object() && got.is_object()) {
     for (auto it = got.begin(); it != got.end(); ++it) {
-      if (!want.contains(it.key())) fails->push_back(fmt::format("{}.{}: missing in the report", path, it.key()));
-      else Compare(want[it.key()], *it, fmt::format("{}.{}", path, it.key()), fails);
+      if (!want.contains(it.key())) {
+        if (!AddedLater(it.key())) fails->push_back(fmt::format("{}.{}: missing in the report", path, it.key()));
+      } else Compare(want[it.key()], *it, fmt::format("{}.{}", path, it.key()), fails);
     }
     return;
   }
@@ -359,6 +363,7 @@ std::vector<std::string> VerifyTuneReport(const nlohmann::json& r, const std::st
     }
     for (auto it = got.begin(); it != got.end(); ++it) {
       if (!want.contains(it.key())) {
+        if (AddedLater(it.key())) continue;
         fails.push_back(fmt::format("metrics.{}.{}: missing in the report", name, it.key()));
         continue;
       }

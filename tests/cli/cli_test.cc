@@ -151,8 +151,9 @@ TEST_F(Cli, SimulateJsonIsExactlyTheSpecObject) {
   EXPECT_EQ(j["diverged"], false);
   for (const char* m : {"ise", "ise_per_joint", "iae", "itae", "settling_time", "settling_time_per_joint",
                         "overshoot_pct", "overshoot_pct_per_joint", "peak_torque", "peak_torque_per_joint",
-                        "chattering_tv", "control_energy"})
+                        "chattering_tv", "control_energy", "max_error", "rms_error"})
     EXPECT_TRUE(j["metrics"].contains(m)) << m;
+  EXPECT_EQ(j["metrics"].size(), 14u);
   EXPECT_TRUE(j["metrics"]["settling_time"].is_null());  // 2 s is too short to settle: null
   for (const char* f : {"trajectory-pid.csv", "trajectory-pid-smc.csv", "metrics.json", "response.gp",
                         "problem.resolved.toml"})
@@ -160,7 +161,7 @@ TEST_F(Cli, SimulateJsonIsExactlyTheSpecObject) {
   std::ifstream csv(dir_ / "out" / "trajectory-pid-smc.csv");
   std::string header;
   std::getline(csv, header);
-  EXPECT_EQ(header, "t,x1,x2,q1,q2,dq1,dq2,tau1,tau2,e1,e2");
+  EXPECT_EQ(header, "t,x1,x2,q1,q2,dq1,dq2,tau1,tau2,e1,e2,qd1,qd2");
 }
 
 TEST_F(Cli, GainsFileOverridesTheReferenceGains) {

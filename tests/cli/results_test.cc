@@ -45,7 +45,10 @@ void ExpectSame(const json& want, const json& got, const std::string& path, int*
   }
   ASSERT_EQ(want.type(), got.type()) << path << ": " << want.dump() << " vs " << got.dump();
   if (want.is_object()) {
-    ASSERT_EQ(want.size(), got.size()) << path;
+    // Reports written before the tracking metrics (SPEC section 9) lack them.
+    for (auto it = got.begin(); it != got.end(); ++it)
+      if (!want.contains(it.key()))
+        EXPECT_TRUE(it.key() == "max_error" || it.key() == "rms_error") << path << "." << it.key() << " is not in the committed file";
     for (auto it = want.begin(); it != want.end(); ++it) {
       if (it.key() == "source" && path == "problem") continue;  // the path as the command was given it
       ASSERT_TRUE(got.contains(it.key())) << path << "." << it.key();

@@ -79,6 +79,11 @@ model = "paper-printed"
 q0 = ["pi/3", "-pi/4"]
 qf = [0.25, "3*pi/4"]
 duration = 4.5
+reference = "quintic"
+move_time = 1.5
+[controller]
+feedforward = false
+compensation = "full"
 [gains.pid]
 kp = [11, 12]
 kd = [3, 4]
@@ -199,7 +204,7 @@ TEST(ProblemFile, TheAllKeysFileSetsEveryKeyToANonDefaultValue) {
     EXPECT_NE(a[key], value) << key << " keeps its default value";
   }
   // The keys that are unset (absent) by default are set too.
-  for (const char* key : {"actuators.torque_limit", "compare.torque_limit", "uncertainty.payload_max", "tuning.bounds.Kp1",
+  for (const char* key : {"task.move_time", "actuators.torque_limit", "compare.torque_limit", "uncertainty.payload_max", "tuning.bounds.Kp1",
                           "pareto.best_under.peak_torque", "pareto.constraints.overshoot_pct"})
     EXPECT_TRUE(a.count(key)) << key;
 }
@@ -216,7 +221,8 @@ TEST(ProblemFile, ParseDumpParseGivesAnEqualTypedProblem) {
   ASSERT_GE(files.size(), 4u);
   for (const auto& [name, text] : files) {
     const ProblemSpec a = ParseProblem(text, name);
-    const ProblemSpec b = ParseProblem(DumpResolvedProblem(a), "resolved.toml");
+    // Beside the original, so that a csv reference's file resolves the same way.
+    const ProblemSpec b = ParseProblem(DumpResolvedProblem(a), name + ".resolved.toml");
     EXPECT_TRUE(static_cast<const ProblemConfig&>(a) == static_cast<const ProblemConfig&>(b)) << name;
     // The comparison sees a difference in any one section.
     ProblemSpec c = b;
