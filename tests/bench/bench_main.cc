@@ -18,11 +18,13 @@
 
 #include "control/factory.h"
 #include "problem/problem_file.h"
+#include "sim/run_case.h"
 #include "sim/simulator.h"
 #include "support/boost_reference.h"
 #include "tune/objective.h"
 
 #include <atomic>
+#include <optional>
 #include <random>
 #include <thread>
 
@@ -80,6 +82,36 @@ void BM_EvaluateSet2PidSmcSampled(benchmark::State& state) {
   state.counters["rhs_evals"] = static_cast<double>(evals);
 }
 BENCHMARK(BM_EvaluateSet2PidSmcSampled)->Unit(benchmark::kMillisecond);
+
+// Tracking (SPEC section 9): the set-2 arm on its 2 s quintic move, PID-SMC
+// with feedforward, as problems/set2-quintic.toml ships it (sampled at 1 kHz),
+// and continuous PID on the same move (the reference evaluated inside the RHS).
+void EvaluateProblem(benchmark::State& state, const char* file, ControllerKind kind, std::optional<SimMode> mode) {
+  const ProblemSpec spec = LoadProblemFile(std::string(ARMTUNE_SOURCE_DIR "/problems/") + file);
+  RunCase c = spec.Case();
+  if (mode) c.sim.mode = *mode;
+  const ControllerGains gains = spec.PaperGains(kind);
+  long evals = 0;
+  for (auto _ : state) {
+    const SimResult r = SimulateCase(c, gains);
+    benchmark::DoNotOptimize(r.metrics.ise);
+    evals = r.rhs_evals;
+  }
+  state.counters["rhs_evals"] = static_cast<double>(evals);
+}
+void BM_EvaluateSet2QuinticPidSmc(benchmark::State& state) {
+  EvaluateProblem(state, "set2-quintic.toml", ControllerKind::kPidSmc, std::nullopt);
+}
+BENCHMARK(BM_EvaluateSet2QuinticPidSmc)->Unit(benchmark::kMillisecond);
+void BM_EvaluateSet2QuinticPidContinuous(benchmark::State& state) {
+  EvaluateProblem(state, "set2-quintic.toml", ControllerKind::kPid, SimMode::kContinuous);
+}
+BENCHMARK(BM_EvaluateSet2QuinticPidContinuous)->Unit(benchmark::kMillisecond);
+// The same PID on the paper's step, for the ratio.
+void BM_EvaluateSet2PidContinuous(benchmark::State& state) {
+  EvaluateProblem(state, "set2.toml", ControllerKind::kPid, SimMode::kContinuous);
+}
+BENCHMARK(BM_EvaluateSet2PidContinuous)->Unit(benchmark::kMillisecond);
 
 void BM_TuneObjectiveThroughput(benchmark::State& state) {
   const Objective obj = ObjectiveOf(Set2(), ControllerKind::kPidSmc);

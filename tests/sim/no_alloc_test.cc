@@ -9,6 +9,7 @@
 
 #include "control/factory.h"
 #include "problem/problem_file.h"
+#include "sim/run_case.h"
 #include "sim/simulator.h"
 
 namespace {
@@ -40,6 +41,28 @@ TEST(NoAllocation, SimulateAllocatesNothingInBothModes) {
       ASSERT_TRUE(r.status.ok());
       EXPECT_EQ(after - before, 0) << ToString(kind) << " " << ToString(mode);
       EXPECT_GT(r.rhs_evals, 1000);  // and it did real work
+    }
+  }
+}
+
+TEST(NoAllocation, TrackingEveryReferenceAllocatesNothing) {
+  // Quintic, sine and the csv spline (its coefficients are built at load
+  // time), with feedforward and full model compensation, in both modes.
+  for (const char* name : {"set2-quintic", "set2-sine", "set2-waypoints"}) {
+    const ProblemSpec spec = LoadProblemFile(std::string(ARMTUNE_SOURCE_DIR) + "/problems/" + name + ".toml");
+    RunCase c = spec.Case();
+    c.control.compensation = Compensation::kFull;
+    const TwoLinkArm plant(c.plant), nominal(c.nominal);
+    const auto ctrl = MakeController(nominal, c.reference, c.control, c.limits, spec.PaperGains(ControllerKind::kPid));
+    for (SimMode mode : {SimMode::kContinuous, SimMode::kSampled}) {
+      SimConfig cfg = c.sim;
+      cfg.mode = mode;
+      const long before = g_allocations.load();
+      const SimResult r = Simulate(plant, *ctrl, c.q0, cfg);
+      const long after = g_allocations.load();
+      ASSERT_TRUE(r.status.ok()) << name;
+      EXPECT_EQ(after - before, 0) << name << " " << ToString(mode);
+      EXPECT_GT(r.rhs_evals, 1000);
     }
   }
 }
