@@ -80,9 +80,16 @@ ARMTUNE_CLONES void JointBlockSums(const double* __restrict e, const double* __r
     mp[j] = at[k] > mp[j] ? at[k] : mp[j];
     me[j] = ae[k] > me[j] ? ae[k] : me[j];
   }
+  // The settling band applies to |d| when given, else to |e|.
+  alignas(64) double ad[kMax];
+  const double* dist = ae;
+  if (d) {
+    for (int i = 0; i < n; ++i) ad[i] = std::abs(d[i]);
+    dist = ad;
+  }
   long outside = -1;
   for (int i = n - 1; i >= 0; --i)
-    if ((d ? std::abs(d[i]) : ae[i]) > band) {
+    if (dist[i] > band) {
       outside = i;
       break;
     }

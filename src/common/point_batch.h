@@ -17,6 +17,8 @@ struct PointBatch {
   alignas(64) double q[2][kBatch];   // joint angle [rad]
   alignas(64) double dq[2][kBatch];  // joint rate [rad/s]
   alignas(64) double qd[2][kBatch];  // reference q_d [rad]
+  // For a step reference q_d, dq_d, ddq_d are constant (qf, 0, 0) and are
+  // written once by the batch's owner, not per point on the paper's hot path.
   alignas(64) double dqd[2][kBatch]; // reference rate dq_d [rad/s]
   alignas(64) double ddqd[2][kBatch];// reference acceleration ddq_d [rad/s^2]
   alignas(64) double e[2][kBatch];   // error q_d - q [rad]

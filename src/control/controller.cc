@@ -66,42 +66,34 @@ Vec2 Controller::Finish(Vec2 f, const Vec2& ddqd, const ArmTrig& trig, const Vec
 }
 
 Vec2 Controller::Torque(double t, const Vec2& q, const Vec2& dq, const Vec2& x, Vec2* e) const {
-  if (plain_step_) {
-    // The paper's law needs cos q2 only.
-    *e = ref_.final_value() - q;
-    Vec2 tau = nominal_.MassMatrixFromCos(FastCos(q[1])) * Command(*e, dq, x);
-    if (limits_.active()) tau = tau.cwiseMax(-limits_.max_abs).cwiseMin(limits_.max_abs);
-    return tau;
-  }
+  if (plain_step_) return PaperTorque(q, FastCos(q[1]), dq, x, e);  // the paper's law needs cos q2 only
   return Torque(t, q, ArmTrig::Of(q), dq, x, e);
 }
 
 Vec2 Controller::Torque(double t, const Vec2& q, const ArmTrig& trig, const Vec2& dq, const Vec2& x,
                         Vec2* e) const {
-  Vec2 tau;
-  if (plain_step_) {
-    *e = ref_.final_value() - q;
-    tau = nominal_.MassMatrixFromCos(trig.c2) * Command(*e, dq, x);
-  } else {
-    Vec2 qd, dqd, ddqd;
-    ref_.Eval(t, &qd, &dqd, &ddqd);
-    *e = qd - q;
-    tau = Finish(Command(*e, dq - dqd, x), ddqd, trig, dq);
-  }
+  if (!plain_step_) return TrackingTorque(t, q, trig, dq, x, e);
+  return PaperTorque(q, trig.c2, dq, x, e);
+}
+
+Vec2 Controller::TrackingTorque(double t, const Vec2& q, const ArmTrig& trig, const Vec2& dq, const Vec2& x,
+                                Vec2* e) const {
+  Vec2 qd, dqd, ddqd;
+  ref_.Eval(t, &qd, &dqd, &ddqd);
+  *e = qd - q;
+  Vec2 tau = Finish(Command(*e, dq - dqd, x), ddqd, trig, dq);
   if (limits_.active()) tau = tau.cwiseMax(-limits_.max_abs).cwiseMin(limits_.max_abs);
   return tau;
 }
 
 void Controller::TorqueBatch(PointBatch& b) const {
   const int n = b.n;
-  double* const qd[2] = {b.qd[0], b.qd[1]};
-  double* const dqd[2] = {b.dqd[0], b.dqd[1]};
-  double* const ddqd[2] = {b.ddqd[0], b.ddqd[1]};
-  ref_.EvalBatch(b.t, n, qd, dqd, ddqd);
   if (plain_step_) {
+    // q_d = qf, constant: the batch's owner filled b.qd once.
+    const Vec2& qf = ref_.final_value();
     for (int k = 0; k < n; ++k) {
-      b.e[0][k] = b.qd[0][k] - b.q[0][k];
-      b.e[1][k] = b.qd[1][k] - b.q[1][k];
+      b.e[0][k] = qf[0] - b.q[0][k];
+      b.e[1][k] = qf[1] - b.q[1][k];
     }
     const double* const v[2] = {b.dq[0], b.dq[1]};
     CommandBatch(b, v);
@@ -111,6 +103,10 @@ void Controller::TorqueBatch(PointBatch& b) const {
     const double coef[5] = {b0(0, 0), b0(0, 1), b0(1, 1), b1(0, 0), b1(0, 1)};
     kernels::ComputedTorque(b.q[1], b.f[0], b.f[1], n, coef, b.tau[0], b.tau[1]);
   } else {
+    double* const qd[2] = {b.qd[0], b.qd[1]};
+    double* const dqd[2] = {b.dqd[0], b.dqd[1]};
+    double* const ddqd[2] = {b.ddqd[0], b.ddqd[1]};
+    ref_.EvalBatch(b.t, n, qd, dqd, ddqd);
     for (int j = 0; j < 2; ++j)
       for (int k = 0; k < n; ++k) {
         b.e[j][k] = b.qd[j][k] - b.q[j][k];

@@ -50,12 +50,24 @@ class Controller {
   // The same for b.n points: reads b.e, v[j] (b.dq or b.v) and b.x; writes b.f.
   virtual void CommandBatch(PointBatch& b, const double* const v[2]) const = 0;
 
+  // Step reference and no model compensation: the paper's law, for which
+  // PaperTorque may stand in for Torque.
+  bool paper_step() const { return plain_step_; }
+  // The paper's law tau = sat(B^(cos q2) f(qf - q, dq, x)) (valid when paper_step()).
+  Vec2 PaperTorque(const Vec2& q, double cos_q2, const Vec2& dq, const Vec2& x, Vec2* e) const {
+    *e = ref_.final_value() - q;
+    const Vec2 f = Command(*e, dq, x);
+    Vec2 tau = nominal_.MassMatrixFromCos(cos_q2) * f;
+    if (limits_.active()) tau = tau.cwiseMax(-limits_.max_abs).cwiseMin(limits_.max_abs);
+    return tau;
+  }
   // Joint torque [N m] at time t for the state (q, dq, x); also returns e in *e.
   Vec2 Torque(double t, const Vec2& q, const Vec2& dq, const Vec2& x, Vec2* e) const;
   // The same with the trigonometry of q at hand (the simulator's hot path).
   Vec2 Torque(double t, const Vec2& q, const ArmTrig& trig, const Vec2& dq, const Vec2& x, Vec2* e) const;
-  // The same for b.n points at times b.t: reads b.q, b.dq, b.x; writes b.qd,
-  // b.dqd, b.ddqd, b.e, b.v, b.f, b.tau.
+  // The same for b.n points at times b.t: reads b.q, b.dq, b.x; writes b.e,
+  // b.f, b.tau, and for a tracking reference b.qd, b.dqd, b.ddqd and b.v too
+  // (a step's constant q_d is the batch owner's to fill, once).
   void TorqueBatch(PointBatch& b) const;
 
   // The final value of the reference (qf for a step).
@@ -66,6 +78,9 @@ class Controller {
 
  private:
   Vec2 Finish(Vec2 f, const Vec2& ddqd, const ArmTrig& trig, const Vec2& dq) const;
+  // Torque off the paper's path (a reference other than a step, or model compensation).
+  [[gnu::noinline]] Vec2 TrackingTorque(double t, const Vec2& q, const ArmTrig& trig, const Vec2& dq, const Vec2& x,
+                                        Vec2* e) const;
 
   TwoLinkArm nominal_;
   Reference ref_;

@@ -145,13 +145,7 @@ std::string ProblemSpec::IdentityHash() const {
 namespace {
 constexpr std::uintmax_t kMaxCsvBytes = 64u << 20;
 
-// Reads the reference CSV of [task] file: rows "t, q1, q2" (commas and/or
-// blanks), '#' comments and blank lines skipped, one optional header line
-// of names first. Every error names the file and, where there is one, the line.
-void LoadCsvReference(ProblemSpec* spec, bool qf_given) {
-  const std::filesystem::path rel(*spec->task.file);
-  const std::filesystem::path path = rel.is_absolute() ? rel : std::filesystem::path(spec->source).parent_path() / rel;
-  const std::string where = fmt::format("{}: [task] file = \"{}\"", spec->source, rel.string().substr(0, 200));
+std::string ReadCsvFile(const std::filesystem::path& path, const std::string& where) {
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(status)) throw InputError(fmt::format("{}: no such file ({})", where, path.string()));
@@ -163,7 +157,18 @@ void LoadCsvReference(ProblemSpec* spec, bool qf_given) {
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) throw InputError(fmt::format("{}: cannot read {}", where, path.string()));
-  const std::string bytes = ss.str();
+  return ss.str();
+}
+
+// Reads the reference CSV of [task] file (or its bytes embedded in a report):
+// rows "t, q1, q2" (commas and/or blanks), '#' comments and blank lines
+// skipped, one optional header line of names first. Every error names the
+// file and, where there is one, the line.
+void LoadCsvReference(ProblemSpec* spec, bool qf_given, const std::optional<std::string>& embedded) {
+  const std::filesystem::path rel(*spec->task.file);
+  const std::filesystem::path path = rel.is_absolute() ? rel : std::filesystem::path(spec->source).parent_path() / rel;
+  const std::string where = fmt::format("{}: [task] file = \"{}\"", spec->source, rel.string().substr(0, 200));
+  const std::string bytes = embedded ? *embedded : ReadCsvFile(path, where);
   std::vector<double> t;
   std::vector<Vec2> q;
   std::istringstream lines(bytes);
@@ -218,17 +223,18 @@ void LoadCsvReference(ProblemSpec* spec, bool qf_given) {
                                  "(omit qf or make them equal)", where, last[0], last[1], spec->task.qf[0], spec->task.qf[1]));
   spec->csv_path = std::make_shared<const CubicSplinePath>(std::move(t), std::move(q));
   spec->csv_sha256 = Sha256Hex(bytes);
+  spec->csv_text = bytes;
 }
 }  // namespace
 
-ProblemSpec ParseProblem(std::string_view text, std::string_view source) {
+ProblemSpec ParseProblem(std::string_view text, std::string_view source, const std::optional<std::string>& reference_csv) {
   ProblemSpec spec;
   spec.source = std::string(source);
   spec.stem = std::filesystem::path(spec.source).stem().string();
   spec.text = std::string(text);
   ReadToml(text, source, static_cast<ProblemConfig*>(&spec));
   if (spec.task.reference == ReferenceKind::kCsv)
-    LoadCsvReference(&spec, ParseTomlText(text, source).at_path("task.qf").node() != nullptr);
+    LoadCsvReference(&spec, ParseTomlText(text, source).at_path("task.qf").node() != nullptr, reference_csv);
   return spec;
 }
 

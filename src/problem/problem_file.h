@@ -159,6 +159,7 @@ struct ProblemSpec : ProblemConfig {
   // reference = "csv": the spline through the file's rows, and the file's sha256.
   std::shared_ptr<const CubicSplinePath> csv_path;
   std::string csv_sha256;
+  std::string csv_text;  // the file's bytes (embedded in tune reports, so that verify needs no file)
 
   // The run the problem describes: [robot], [nominal], [actuators], [task], [simulation].
   RunCase Case() const;
@@ -176,8 +177,10 @@ struct ProblemSpec : ProblemConfig {
 
 // Reads and parses a file. Throws InputError (unreadable file, syntax, keys).
 ProblemSpec LoadProblemFile(const std::filesystem::path& path);
-// Parses TOML text; `source` names it in messages.
-ProblemSpec ParseProblem(std::string_view text, std::string_view source);
+// Parses TOML text; `source` names it in messages. A csv reference reads its
+// file relative to `source`, or uses `reference_csv` (a report's embedded copy).
+ProblemSpec ParseProblem(std::string_view text, std::string_view source,
+                         const std::optional<std::string>& reference_csv = std::nullopt);
 
 // The problem with every key written out (defaults filled in), as TOML that
 // ParseProblem reads back to an equal ProblemConfig.

@@ -92,6 +92,7 @@ nlohmann::json TuneReportJson(const TuneReportInput& in) {
   j["command"] = "tune";
   j["problem"] = {{"source", s.source}, {"name", s.name}, {"sha256", s.IdentityHash()},
                   {"text", s.text}, {"resolved", DumpResolvedProblem(s)}};
+  if (!s.csv_text.empty()) j["problem"]["reference_csv"] = s.csv_text;
   j["controller"] = std::string(ToString(obj.kind()));
   j["model"] = std::string(ToString(s.robot.model));
   j["mode"] = std::string(ToString(s.sim.mode));
@@ -322,7 +323,12 @@ ParsedTuneReport ParseTuneReport(const nlohmann::json& r, const std::string& whe
   need(r.contains("controller") && r["controller"].is_string() && ParseControllerKind(r["controller"].get<std::string>(), &kind),
        "no controller");
   const std::string text = r["problem"]["text"].get<std::string>();
-  ProblemSpec spec = ParseProblem(text, r["problem"]["source"].get<std::string>());
+  std::optional<std::string> csv;
+  if (r["problem"].contains("reference_csv")) {
+    need(r["problem"]["reference_csv"].is_string(), "problem.reference_csv: expected the reference CSV's text");
+    csv = r["problem"]["reference_csv"].get<std::string>();
+  }
+  ProblemSpec spec = ParseProblem(text, r["problem"]["source"].get<std::string>(), csv);
   const ControllerGains paper = GainsFromJson(r["gains"]["paper"], kind, where + " gains.paper");
   const ControllerGains tuned = GainsFromJson(r["gains"]["tuned"], kind, where + " gains.tuned");
   return {std::move(spec), kind, paper, tuned};

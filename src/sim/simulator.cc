@@ -58,7 +58,16 @@ class GridFeeder {
  public:
   GridFeeder(const MetricGrid& grid, const Controller& ctrl, MetricAccumulator& acc,
              GridObserver* obs)
-      : grid_(grid), ctrl_(ctrl), acc_(acc), obs_(obs) {}
+      : grid_(grid), ctrl_(ctrl), acc_(acc), obs_(obs) {
+    // A step's reference is constant: written into the batch once, here.
+    if (ctrl.reference().is_step())
+      for (int i = 0; i < 2; ++i)
+        for (int k = 0; k < kBatch; ++k) {
+          b_.qd[i][k] = ctrl.target()[i];
+          b_.dqd[i][k] = 0.0;
+          b_.ddqd[i][k] = 0.0;
+        }
+  }
 
   bool done() const { return next_ >= grid_.n_points; }
   long next() const { return next_; }
@@ -178,6 +187,9 @@ SimStatus StatusFrom(const Dopri5Result& r, const std::string& sink_reason) {
   return st;
 }
 
+// kPaperStep: the right-hand side calls the paper's law directly (step
+// reference, no compensation), so the hot path carries nothing of tracking.
+template <bool kPaperStep>
 SimResult SimulateContinuous(const TwoLinkArm& plant, const Controller& ctrl, const Vec2& q0,
                              const SimConfig& cfg, const MetricGrid& grid, GridObserver* obs) {
   MetricAccumulator acc(grid);
@@ -186,7 +198,7 @@ SimResult SimulateContinuous(const TwoLinkArm& plant, const Controller& ctrl, co
     const Vec2 q(y[2], y[3]), dq(y[4], y[5]), z(y[0], y[1]);
     const ArmTrig trig = ArmTrig::Of(q);
     Vec2 e;
-    const Vec2 tau = ctrl.Torque(t, q, trig, dq, z, &e);
+    const Vec2 tau = kPaperStep ? ctrl.PaperTorque(q, trig.c2, dq, z, &e) : ctrl.Torque(t, q, trig, dq, z, &e);
     const Vec2 ddq = plant.ForwardDynamics(trig, dq, tau);
     dy[0] = e[0];
     dy[1] = e[1];
@@ -296,7 +308,8 @@ SimResult Simulate(const TwoLinkArm& plant, const Controller& controller, const 
   if (std::string err = config.Validate(); !err.empty()) throw InputError("[simulation] " + err);
   const MetricGrid grid = MetricGrid::For(q0, controller.reference(), config.duration_s, config.metric_step_s);
   return config.mode == SimMode::kContinuous
-             ? SimulateContinuous(plant, controller, q0, config, grid, observer)
+             ? (controller.paper_step() ? SimulateContinuous<true>(plant, controller, q0, config, grid, observer)
+                                        : SimulateContinuous<false>(plant, controller, q0, config, grid, observer))
              : SimulateSampled(plant, controller, q0, config, grid, observer);
 }
 

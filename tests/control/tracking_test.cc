@@ -188,6 +188,7 @@ TEST(Tracking, FullCompensationPidErrorMatchesTheLinearClosedForm) {
     c.control.feedforward = true;
     c.control.compensation = Compensation::kFull;
     c.q0 = q0 + Vec2(0.05, -0.03);  // start off the path, so that the error is not zero
+    c.sim.mode = SimMode::kContinuous;  // the closed form is continuous-time (the shipped file is sampled)
     c.sim.rtol = 1e-12;
     c.sim.atol = 1e-12;
     c.sim.duration_s = 6.0;
@@ -263,6 +264,7 @@ TEST(Tracking, APerfectlyTrackedQuinticSettlesWhenItsProfileEntersTheBand) {
   const ProblemSpec spec = Load("set2-quintic");
   RunCase c = spec.Case();
   c.control.compensation = Compensation::kFull;
+  c.sim.mode = SimMode::kContinuous;
   c.sim.rtol = 1e-12;
   c.sim.atol = 1e-12;
   const SimResult r = SimulateCase(c, spec.PaperGains(ControllerKind::kPid));
