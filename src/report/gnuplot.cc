@@ -68,8 +68,11 @@ GnuplotScript ResponseFigure(const std::vector<PlotSeries>& series, const std::s
       s << fmt::format("{} using 1:{} every ::1 with lines lw 2 dt 2 lc rgb 'black' title 'reference q_d', ",
                        GnuplotScript::Str(series[0].csv), p.ref_col);
     for (size_t i = 0; i < series.size(); ++i)
-      s << fmt::format("{}{} using 1:{} every ::1 with lines lw 1.5 title {}", i ? ", " : "",
-                       GnuplotScript::Str(series[i].csv), p.col, GnuplotScript::Str(series[i].title));
+      // Tracking: explicit line types, so that a series keeps its colour in the
+      // panels that also draw the reference.
+      s << fmt::format("{}{} using 1:{} every ::1 with lines {}lw 1.5 title {}", i ? ", " : "",
+                       GnuplotScript::Str(series[i].csv), p.col, tracking ? fmt::format("lt {} ", i + 1) : "",
+                       GnuplotScript::Str(series[i].title));
     s << "\n";
   }
   s << "unset multiplot\n";

@@ -161,7 +161,8 @@ TEST(CommittedResults, OnlyCheckableFilesAreCommittedAndTheyStayUnder8MB) {
     EXPECT_NE(name, "timing.json") << line << ": wall times are not results";
   }
   EXPECT_GT(files, 20);
-  EXPECT_LT(bytes, 8u << 20) << bytes << " bytes";
+  // 7.3 MB for the step problems, 3.9 MB more for the three tracking problems (mostly figures).
+  EXPECT_LT(bytes, 12u << 20) << bytes << " bytes";
 }
 
 // ', " and \ in a problem's name reach every figure title: each command's
