@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <mutex>
 
 #include <fmt/format.h>
 #include <pagmo/algorithm.hpp>
@@ -260,16 +261,22 @@ void Evolve(Run& run) {
 
 // Phase 2: minimize objective 1 subject to objective 2 <= eps (and the
 // [pareto] constraints), eps spaced evenly over the front's range of
-// objective 2, solved by continuation from the tightest bound up: each point
-// starts from the previous point's solution (restart 0) and from seeded
-// random points (restarts 1..2, on threads). Independent of the evolutionary
-// front except for the range of bounds it sweeps.
+// objective 2.
+//   After an evolutionary front: each point is a short local solve (one
+//   restart of eps_evals evaluations) from the evolutionary point with the
+//   lowest objective 1 among those within the bound, so the sweep polishes
+//   the front where the evolution left it; the points are independent, so
+//   they run in parallel, and each result depends only on its index.
+//   Alone (--algorithm eps-constraint): continuation from the tightest
+//   bound up, each point starting from the previous solution (restart 0)
+//   and from seeded random points (restarts 1..2, on threads).
 void EpsilonSweep(Run& run, const RunCase& rc, const ControllerGains& paper, const TuningSpec& tuning) {
   const ParetoSpec& ps = run.ps;
   const ParetoOptions& o = run.o;
   ParetoResult& res = run.res;
+  const bool polish = !res.evolution_front.empty();
   double lo, hi;
-  if (!res.evolution_front.empty()) {
+  if (polish) {
     lo = res.evolution_front.front().f[1];
     hi = res.evolution_front.back().f[1];
     for (const auto& p : res.evolution_front) lo = std::min(lo, p.f[1]), hi = std::max(hi, p.f[1]);
@@ -278,39 +285,72 @@ void EpsilonSweep(Run& run, const RunCase& rc, const ControllerGains& paper, con
     hi = 1.5 * res.paper[1];
   }
   hi = std::min(hi, res.ref_point[1]);
-  std::vector<FrontPoint> eps_pts;
-  long used = 0;
-  std::vector<double> warm = run.obj->start();
-  for (int k = 0; k < ps.eps_points && !run.Stopped(); ++k) {
-    const double eps = lo + (hi - lo) * static_cast<double>(k) / static_cast<double>(ps.eps_points - 1);
+  const int n = ps.eps_points;
+  auto bound = [&](int k) { return lo + (hi - lo) * static_cast<double>(k) / static_cast<double>(n - 1); };
+  auto solve = [&](int k, const std::vector<double>& start, int restarts, int threads) {
     TuningSpec t2 = tuning;
     t2.cost = {{ps.objectives[0], 1.0}};
     t2.constraints = ps.constraints;
-    t2.constraints.push_back({ps.objectives[1], eps, false});
+    t2.constraints.push_back({ps.objectives[1], bound(k), false});
     const Objective o2(rc, paper, t2);
     TuneOptions to;
     to.optimizer = "default";
-    to.max_evals = ps.eps_evals;
-    to.restarts = 3;
-    to.threads = o.threads;
+    to.max_evals = polish ? ps.eps_evals : std::max(ps.eps_evals, 1000L);  // alone, a sweep needs a real search
+    to.restarts = restarts;
+    to.threads = threads;
     to.seed = o.seed + static_cast<std::uint64_t>(k);
-    to.start = warm;
+    to.start = start;
     to.stop = o.stop;
     const TuneResult tr = Tune(o2, to);
     FrontPoint p = MakePoint(*run.obj, tr.x, ps.objectives, res.paper);
     p.feasible = tr.found_feasible && p.feasible;
     p.method = "eps-constraint";
-    if (p.feasible) warm = tr.x;
-    eps_pts.push_back(p);
-    used += tr.evaluations;
-    if (o.on_eps_point) o.on_eps_point(k + 1, ps.eps_points);
+    return std::pair{p, tr.evaluations};
+  };
+  std::vector<FrontPoint> eps_pts;
+  long used = 0;
+  if (polish) {
+    std::vector<FrontPoint> pts(static_cast<size_t>(n));
+    std::vector<long> evals(static_cast<size_t>(n), 0);
+    std::vector<char> done(static_cast<size_t>(n), 0);
+    int finished = 0;
+    std::mutex progress;  // the callback prints; one thread at a time
+    ParallelFor(n, o.threads, [&](long k) {
+      if (run.Stopped()) return;
+      // The evolutionary point that is best in objective 1 within this bound (feasible from the start).
+      const FrontPoint* from = nullptr;
+      for (const FrontPoint& p : res.evolution_front)
+        if (p.f[1] <= bound(static_cast<int>(k)) && (!from || p.f[0] < from->f[0])) from = &p;
+      auto [p, e] = solve(static_cast<int>(k), from ? from->x : run.obj->start(), 1, 1);
+      pts[static_cast<size_t>(k)] = p;
+      evals[static_cast<size_t>(k)] = e;
+      done[static_cast<size_t>(k)] = 1;
+      if (o.on_eps_point) {
+        const std::lock_guard<std::mutex> lock(progress);
+        o.on_eps_point(++finished, n);
+      }
+    });
+    for (int k = 0; k < n; ++k)
+      if (done[static_cast<size_t>(k)]) {
+        eps_pts.push_back(pts[static_cast<size_t>(k)]);
+        used += evals[static_cast<size_t>(k)];
+      }
+  } else {
+    std::vector<double> warm = run.obj->start();
+    for (int k = 0; k < n && !run.Stopped(); ++k) {
+      auto [p, e] = solve(k, warm, 3, o.threads);
+      if (p.feasible) warm = p.x;
+      eps_pts.push_back(p);
+      used += e;
+      if (o.on_eps_point) o.on_eps_point(k + 1, n);
+    }
   }
   res.evaluations += used;
   res.eps_front = NonDominated(eps_pts);
   res.eps_hypervolume = Hypervolume(Objectives(res.eps_front), res.ref_point);
   if (o.algorithm == "eps-constraint") {
     res.population = eps_pts;
-    res.settings = {{"algorithm", "eps-constraint"}, {"points", ps.eps_points}, {"evaluations_per_point", ps.eps_evals},
+    res.settings = {{"algorithm", "eps-constraint"}, {"points", ps.eps_points}, {"evaluations_per_point", std::max(ps.eps_evals, 1000L)},
                     {"solver", "armtune default pipeline (COBYLA restarts + AUGLAG polish), continuation from the tightest bound"}};
   }
 }

@@ -15,13 +15,17 @@ struct ParetoSpec {
   std::vector<MetricKey> objectives{MetricKey::kIse, MetricKey::kPeakTorque};  // 2 to 4, distinct
   std::string algorithm = "nsga2";       // nsga2 | moead | nspso | eps-constraint
   int pop = 64;                          // population (nsga2: a multiple of 4, >= 8)
-  int gens = 100;                        // generations
+  int gens = 250;                        // generations
   std::uint64_t seed = 1;
   int threads = 0;                       // 0 = all cores
-  std::vector<MetricLimit> constraints;  // upper limits folded into a penalty (default: none)
+  // Upper limits folded into a penalty. Default: chattering TV no more than 3x
+  // the paper's (issue 12's measure: a front of gains that chatter more is of
+  // no use); {} = none.
+  std::vector<MetricLimit> constraints{{MetricKey::kChatteringTv, 3.0, true}};
   double ref_factor = 2.0;               // hypervolume reference point = ref_factor x the paper's objectives
   int eps_points = 40;                   // points of the epsilon-constraint cross-check (2 objectives)
-  long eps_evals = 1000;                 // evaluations per epsilon-constraint point
+  long eps_evals = 150;                  // evaluations per epsilon-constraint point (a local polish
+                                         // from the evolutionary front; 1000 suits --algorithm eps-constraint)
   bool cross_check = true;               // run the epsilon-constraint check after an evolutionary front
   std::vector<MetricLimit> best_under;   // decision support: "lowest first objective with these limits"
 

@@ -97,6 +97,29 @@ TEST(Pareto, PaperGainsAreDominatedAndTheEpsilonCheckRuns) {
   EXPECT_TRUE(both) << "the epsilon points join the front where they are not dominated";
 }
 
+TEST(Pareto, TheEpsilonPolishIsThreadIndependentAndNeverWorseThanItsStart) {
+  // The epsilon points run in parallel, each a local solve from the best
+  // evolutionary point within its bound: 1 and 2 threads give the same
+  // points, and no evolutionary point is both within an epsilon point's
+  // objective 2 and better in objective 1 (the polish starts feasible, from
+  // the best such point, and keeps the best it finds).
+  ProblemSpec spec = Set2();
+  spec.pareto.eps_points = 6;
+  spec.pareto.eps_evals = 60;
+  const ParetoResult a = Small(spec, 1, 5, true), b = Small(spec, 2, 5, true);
+  ASSERT_FALSE(a.eps_front.empty());
+  ASSERT_EQ(a.eps_front.size(), b.eps_front.size());
+  for (size_t k = 0; k < a.eps_front.size(); ++k) EXPECT_EQ(a.eps_front[k].x, b.eps_front[k].x);
+  ASSERT_EQ(a.front.size(), b.front.size());
+  for (size_t k = 0; k < a.front.size(); ++k) EXPECT_EQ(a.front[k].f, b.front[k].f);
+  for (const FrontPoint& p : a.eps_front) {
+    if (!p.feasible) continue;
+    for (const FrontPoint& e : a.evolution_front)
+      EXPECT_FALSE(e.f[1] <= p.f[1] && e.f[0] < p.f[0]) << "epsilon point (" << p.f[0] << ", " << p.f[1]
+                                                        << ") is worse than evolutionary (" << e.f[0] << ", " << e.f[1] << ")";
+  }
+}
+
 TEST(Pareto, BadSettingsAreInputErrors) {
   const ProblemSpec spec = Set2();
   ParetoOptions o;
