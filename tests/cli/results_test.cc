@@ -5,11 +5,14 @@
 //   pareto*/front.json      every front and epsilon-front point re-simulated
 // Numbers must agree to 1e-9 relative (they are deterministic on one build;
 // the tolerance only absorbs FMA differences between CPUs).
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -118,6 +121,47 @@ TEST(CommittedResults, CompareTablesRecompute) {
   }
 }
 
+// Issue 12's measure of the committed set-2 front (ISE vs peak torque): the
+// points with chattering TV <= 3 x the paper's, hypervolume against (ISE 5,
+// peak torque 200 N m) as a staircase sum written here (not pagmo's), at
+// least 99.5% of the best front known (830.7).
+TEST(CommittedResults, TheSet2FrontReachesTheBestKnownHypervolume) {
+  const fs::path front = kSrc / "results/set2/pareto-pid-smc/front.csv";
+  std::ifstream in(front);
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line)) << front;
+  std::vector<std::string> head;
+  {
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) head.push_back(c);
+  }
+  auto col = [&](const std::string& name) {
+    const auto it = std::find(head.begin(), head.end(), name);
+    EXPECT_NE(it, head.end()) << name;
+    return static_cast<size_t>(it - head.begin());
+  };
+  const size_t ise = col("ise"), peak = col("peak_torque"), tv = col("chattering_tv"), feas = col("feasible");
+  const double tv_max = 3 * 152.93869;  // SPEC section 5: the paper's set-2 PID-SMC chattering TV
+  std::vector<std::pair<double, double>> pts;
+  while (std::getline(in, line)) {
+    std::vector<std::string> c;
+    std::stringstream ss(line);
+    for (std::string v; std::getline(ss, v, ',');) c.push_back(v);
+    if (c[feas] != "1" || std::stod(c[tv]) > tv_max) continue;
+    const double a = std::stod(c[ise]), b = std::stod(c[peak]);
+    if (a < 5.0 && b < 200.0) pts.emplace_back(a, b);
+  }
+  std::sort(pts.begin(), pts.end());
+  double hv = 0, prev = 200.0;
+  for (const auto& [a, b] : pts)
+    if (b < prev) {
+      hv += (5.0 - a) * (prev - b);
+      prev = b;
+    }
+  RecordProperty("hypervolume", std::to_string(hv));
+  EXPECT_GE(hv, 0.995 * 830.7) << "hypervolume " << hv;
+}
+
 TEST(CommittedResults, ParetoFrontPointsResimulateToTheirObjectives) {
   const auto files = Committed("front.json");
   ASSERT_GE(files.size(), 4u);
@@ -143,7 +187,7 @@ TEST(CommittedResults, ParetoFrontPointsResimulateToTheirObjectives) {
   }
 }
 
-TEST(CommittedResults, OnlyCheckableFilesAreCommittedAndTheyStayUnder8MB) {
+TEST(CommittedResults, OnlyCheckableFilesAreCommittedAndTheyStayUnder12MB) {
   const std::string cmd = "git -C '" + kSrc.string() + "' ls-files results > /dev/null 2>&1";
   if (std::system(cmd.c_str()) != 0) GTEST_SKIP() << "not a git checkout";
   const fs::path list = fs::temp_directory_path() / "armtune_results_files.txt";

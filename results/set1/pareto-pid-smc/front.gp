@@ -9,7 +9,7 @@ set xlabel 'ise'
 set ylabel 'peak_torque'
 set xrange [0:14.7989]
 set yrange [0:264.63]
-plot 'population.csv' using (column(20)==1 ? $9 : 1/0):10 every ::1 with points pt 7 ps 0.5 lc rgb '#bbbbbb' title 'final population', \
+plot 'population.csv' using (column(22)==1 ? $9 : 1/0):10 every ::1 with points pt 7 ps 0.5 lc rgb '#bbbbbb' title 'final population', \
      "front-nsga2.csv" using 9:10 every ::1 with points pt 7 ps 0.6 lc rgb '#7fa7df' title 'front of nsga2', \
      'front-eps.csv' using 9:10 every ::1 with points pt 2 ps 1.5 lw 2 lc rgb '#cc3333' title 'epsilon-constraint points', \
      'front.csv' using 9:10 every ::1 with lines lw 2 lc rgb '#1f5fbf' title 'the front (union of both)', \
@@ -17,6 +17,6 @@ plot 'population.csv' using (column(20)==1 ? $9 : 1/0):10 every ::1 with points 
      '-' using 1:2 with points pt 6 ps 3 lw 2 lc rgb '#22aa22' title 'knee'
 7.047079703,126.014497
 e
-2.894490243,117.1250847
+2.775393373,119.6632299
 e
 set output
