@@ -156,7 +156,7 @@ void Reference::EvalBatch(const double* t, int n, double* const qd[2], double* c
     return;
   }
   for (int k = 0; k < n; ++k) {
-    Vec2 a, b, c;
+    Vec2 a = Vec2::Zero(), b = Vec2::Zero(), c = Vec2::Zero();
     Eval(t[k], &a, &b, &c);
     for (int i = 0; i < 2; ++i) {
       qd[i][k] = a[i];
