@@ -78,7 +78,7 @@ Vec2 Controller::Torque(double t, const Vec2& q, const ArmTrig& trig, const Vec2
 
 Vec2 Controller::TrackingTorque(double t, const Vec2& q, const ArmTrig& trig, const Vec2& dq, const Vec2& x,
                                 Vec2* e) const {
-  Vec2 qd, dqd, ddqd;
+  Vec2 qd = Vec2::Zero(), dqd = Vec2::Zero(), ddqd = Vec2::Zero();
   ref_.Eval(t, &qd, &dqd, &ddqd);
   *e = qd - q;
   Vec2 tau = Finish(Command(*e, dq - dqd, x), ddqd, trig, dq);
