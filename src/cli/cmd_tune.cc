@@ -8,6 +8,7 @@
 #include "cli/commands.h"
 #include "cli/progress.h"
 #include "common/error.h"
+#include "report/compare_report.h"
 #include "report/gains_json.h"
 #include "report/tune_report.h"
 #include "tune/versions.h"
@@ -135,8 +136,7 @@ void Run(const TuneCmdOptions& c) {
     if (robust) {
       const ScenarioResult& v = robust->validation.scenarios.at(0);
       std::cout << fmt::format("  validation on {} unseen plants (paper -> tuned):\n", v.summary[0].draws);
-      std::cout << fmt::format("    settled share     {:>10.1f}% -> {:.1f}%\n", 100.0 * v.summary[0].settled / v.summary[0].draws,
-                               100.0 * v.summary[1].settled / v.summary[1].draws);
+      std::cout << fmt::format("    settled share     {:>11} -> {}\n", SettledShareText(v.summary[0]), SettledShareText(v.summary[1]));
       const std::vector<MetricKey> keys = AllMetricKeys();
       for (size_t k = 0; k < keys.size(); ++k)
         if (keys[k] == MetricKey::kIse || keys[k] == MetricKey::kPeakTorque || keys[k] == MetricKey::kChatteringTv)

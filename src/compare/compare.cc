@@ -174,6 +174,7 @@ McSummary SummarizeDraws(const std::vector<RunOutcome>& draws) {
   for (const RunOutcome& o : draws) {
     m.completed += o.ok;
     m.settled += o.ok && o.metrics.settling_time.has_value();
+    if (o.ok) m.has_final = o.metrics.has_final_value;
   }
   for (MetricKey k : AllMetricKeys()) {
     std::vector<double> v;

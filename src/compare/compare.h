@@ -58,6 +58,7 @@ struct MetricSummary {
 
 struct McSummary {
   int draws = 0, completed = 0, settled = 0;
+  bool has_final = true;  // false: a sine reference, nothing to settle to (settled share n/a)
   std::vector<MetricSummary> metric;  // in AllMetricKeys() order
 };
 

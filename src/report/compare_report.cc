@@ -35,6 +35,14 @@ nlohmann::json Change(double v, double ref) {
 
 }  // namespace
 
+nlohmann::json SettledShareJson(const McSummary& m) {
+  return m.has_final ? nlohmann::json(static_cast<double>(m.settled) / std::max(1, m.draws)) : nlohmann::json(nullptr);
+}
+
+std::string SettledShareText(const McSummary& m) {
+  return m.has_final ? fmt::format("{:.1f}%", 100.0 * m.settled / std::max(1, m.draws)) : std::string("n/a");
+}
+
 nlohmann::json SummaryStatsJson(const McSummary& m) {
   nlohmann::json med, p95, worst;
   const std::vector<MetricKey> keys = AllMetricKeys();
@@ -84,7 +92,7 @@ nlohmann::json CompareJson(const ProblemSpec& spec, const CompareResult& r) {
         const McSummary& m = s.summary[row];
         e["draws"] = m.draws;
         e["completed"] = m.completed;
-        e["settled_share"] = static_cast<double>(m.settled) / std::max(1, m.draws);
+        e["settled_share"] = SettledShareJson(m);
         e.update(SummaryStatsJson(m));
         nlohmann::json ch;
         const McSummary* p = PaperSummary(r, s, row);
@@ -157,7 +165,7 @@ std::string CompareMarkdown(const ProblemSpec& spec, const CompareResult& r) {
       const std::vector<MetricKey> keys = AllMetricKeys();
       for (size_t row = 0; row < r.rows.size(); ++row) {
         const McSummary& m = s.summary[row];
-        md += fmt::format("| {} | {:.1f}% |", r.rows[row].label, 100.0 * m.settled / std::max(1, m.draws));
+        md += fmt::format("| {} | {} |", r.rows[row].label, SettledShareText(m));
         for (MetricKey k : kShown) {
           const size_t idx = static_cast<size_t>(std::find(keys.begin(), keys.end(), k) - keys.begin());
           const MetricSummary& x = m.metric[idx];
@@ -186,7 +194,7 @@ std::string CompareCsv(const CompareResult& r) {
                  (s.runs[row].ok ? v(MetricValue(s.runs[row].metrics, k)) : std::string("")) + "\n";
       } else {
         const McSummary& m = s.summary[row];
-        csv += lead + "settled_share,," + v(static_cast<double>(m.settled) / std::max(1, m.draws)) + "\n";
+        csv += lead + "settled_share,," + (m.has_final ? v(static_cast<double>(m.settled) / std::max(1, m.draws)) : std::string("")) + "\n";
         for (size_t k = 0; k < keys.size(); ++k)
           for (const auto& [stat, x] : {std::pair{"median", m.metric[k].median}, std::pair{"p95", m.metric[k].p95},
                                         std::pair{"worst", m.metric[k].worst}})
@@ -210,14 +218,15 @@ void WriteCompareReport(ReportFolder& out, const ProblemSpec& spec, const Compar
                                                   spec.task.reference != ReferenceKind::kStep));
   for (const ScenarioResult& s : res.scenarios) {
     if (!s.monte_carlo) continue;
-    std::string mc = BoxPlotHeader();
+    const bool has_final = spec.task.reference != ReferenceKind::kSine;
+    std::string mc = BoxPlotHeader(has_final);
     for (size_t k = 0; k < s.samples.size(); ++k)
       for (const RunOutcome& x : s.samples[k])
         if (x.ok) mc += BoxPlotRow(k, x.metrics);
     out.Write("montecarlo.csv", mc);
     std::vector<std::string> labels;
     for (const GainSet& g : res.rows) labels.push_back(g.label);
-    out.Figure(BoxPlotFigure("montecarlo.png", "montecarlo.csv", labels, spec.name + ": " + s.description));
+    out.Figure(BoxPlotFigure("montecarlo.png", "montecarlo.csv", labels, spec.name + ": " + s.description, has_final));
   }
   out.Write("compare.csv", CompareCsv(res));
   out.Write("compare.md", CompareMarkdown(spec, res));

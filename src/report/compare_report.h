@@ -24,6 +24,10 @@ std::vector<GainSet> PaperGainSets(const ProblemSpec& spec);
 // {"median": {metric: v}, "p95": {...}, "worst": {...}} of a Monte Carlo
 // summary (null where a value is not finite, e.g. an unsettled settling time).
 nlohmann::json SummaryStatsJson(const McSummary& m);
+// The share of draws that settle; null for a reference without a final value.
+nlohmann::json SettledShareJson(const McSummary& m);
+// The same as table text: "97.5%", or "n/a".
+std::string SettledShareText(const McSummary& m);
 
 nlohmann::json CompareJson(const ProblemSpec& spec, const CompareResult& r);
 std::string CompareMarkdown(const ProblemSpec& spec, const CompareResult& r);

@@ -80,7 +80,7 @@ GnuplotScript ResponseFigure(const std::vector<PlotSeries>& series, const std::s
 }
 
 GnuplotScript BoxPlotFigure(const std::string& png, const std::string& csv, const std::vector<std::string>& groups,
-                            const std::string& title) {
+                            const std::string& title, bool has_final) {
   GnuplotScript s(png, 1400, 900);
   s << "set style fill solid 0.35 border -1\nset style boxplot outliers pointtype 7\n"
        "set style data boxplot\nset boxwidth 0.5\nset grid ytics\nunset key\nset xtics rotate by -20\n";
@@ -88,7 +88,8 @@ GnuplotScript BoxPlotFigure(const std::string& png, const std::string& csv, cons
   for (size_t k = 0; k < groups.size(); ++k) s << fmt::format("{}{} {}", k ? ", " : "", GnuplotScript::Str(groups[k]), k + 1);
   s << fmt::format(")\nset xrange [0.3:{}.7]\n", groups.size());
   s << "set multiplot layout 2,2 title " + GnuplotScript::Str(title) + "\n";
-  const char* names[] = {"ise [rad^2 s]", "settling_time [s]", "peak_torque [N m]", "chattering_tv [N m]"};
+  const char* names[] = {"ise [rad^2 s]", has_final ? "settling_time [s]" : "rms_error [rad]", "peak_torque [N m]",
+                         "chattering_tv [N m]"};
   for (int c = 0; c < 4; ++c) {
     s << fmt::format("set title {}\nplot ", GnuplotScript::Str(names[c]));
     for (size_t k = 0; k < groups.size(); ++k)
@@ -100,11 +101,15 @@ GnuplotScript BoxPlotFigure(const std::string& png, const std::string& csv, cons
   return s;
 }
 
-std::string BoxPlotHeader() { return "gain_set,ise,settling_time,peak_torque,chattering_tv\n"; }
+std::string BoxPlotHeader(bool has_final) {
+  return has_final ? "gain_set,ise,settling_time,peak_torque,chattering_tv\n" : "gain_set,ise,rms_error,peak_torque,chattering_tv\n";
+}
 
 std::string BoxPlotRow(size_t group, const Metrics& m) {
-  return fmt::format("{},{:.10g},{},{:.10g},{:.10g}\n", group, m.ise,
-                     m.settling_time ? fmt::format("{:.10g}", *m.settling_time) : "NaN", m.peak_torque, m.chattering_tv);
+  const std::string second = !m.has_final_value ? fmt::format("{:.10g}", m.rms_error)
+                             : m.settling_time  ? fmt::format("{:.10g}", *m.settling_time)
+                                                : std::string("NaN");
+  return fmt::format("{},{:.10g},{},{:.10g},{:.10g}\n", group, m.ise, second, m.peak_torque, m.chattering_tv);
 }
 
 bool RunGnuplot(const std::filesystem::path& dir, const std::string& script, const std::string& png,

@@ -56,11 +56,12 @@ GnuplotScript ResponseFigure(const std::vector<PlotSeries>& series, const std::s
 
 // Box plots of ISE, settling time, peak torque and chattering TV, one box per
 // group: `csv` has the columns group (0-based), ise, settling_time,
-// peak_torque, chattering_tv (see BoxPlotRows).
+// peak_torque, chattering_tv (see BoxPlotRows). has_final = false (a sine
+// reference, nothing to settle to): rms_error in place of settling time.
 GnuplotScript BoxPlotFigure(const std::string& png, const std::string& csv, const std::vector<std::string>& groups,
-                            const std::string& title);
+                            const std::string& title, bool has_final = true);
 // The header and rows of such a csv.
-std::string BoxPlotHeader();
+std::string BoxPlotHeader(bool has_final = true);
 std::string BoxPlotRow(size_t group, const Metrics& m);
 
 // Runs `gnuplot <script>` inside dir; the script must write "<png>.tmp",

@@ -25,7 +25,7 @@ nlohmann::json SummaryJson(const McSummary& m) {
   nlohmann::json j = SummaryStatsJson(m);
   j["runs"] = m.draws;
   j["completed"] = m.completed;
-  j["settled_share"] = static_cast<double>(m.settled) / std::max(1, m.draws);
+  j["settled_share"] = SettledShareJson(m);
   return j;
 }
 
@@ -206,7 +206,9 @@ std::string TuneReportMarkdown(const TuneReportInput& in, const nlohmann::json& 
                       st["seed"].get<std::uint64_t>(), st["uncertainty"]["mass_tolerance"].get<double>(),
                       st["uncertainty"]["length_tolerance"].get<double>(), st["uncertainty"]["payload_max"].get<double>());
     md += "| | training: paper | training: tuned | validation: paper | validation: tuned |\n|---|---|---|---|---|\n";
-    auto share = [&](const nlohmann::json& x) { return fmt::format("{:.1f}%", 100.0 * x["settled_share"].get<double>()); };
+    auto share = [&](const nlohmann::json& x) {
+      return x["settled_share"].is_null() ? std::string("n/a") : fmt::format("{:.1f}%", 100.0 * x["settled_share"].get<double>());
+    };
     md += fmt::format("| settled | {} | {} | {} | {} |\n", share(rb["training"]["paper"]), share(rb["training"]["tuned"]),
                       share(rb["validation"]["paper"]), share(rb["validation"]["tuned"]));
     for (const char* stat : {"median", "p95", "worst"})
@@ -252,7 +254,8 @@ void WriteTuneReport(ReportFolder& out, const TuneReportInput& in, const nlohman
           "     'history.csv' using 1:6 every ::1 with lines lw 2 lc rgb '#cc3333' title 'best feasible so far'\n";
   out.Figure(conv);
   if (in.robust) {
-    std::string csv = BoxPlotHeader();
+    const bool has_final = in.problem->task.reference != ReferenceKind::kSine;
+    std::string csv = BoxPlotHeader(has_final);
     const ScenarioResult& v = in.robust->validation.scenarios.at(0);
     const std::vector<RunOutcome>* groups[] = {&in.robust->train_paper_runs, &in.robust->train_tuned_runs, &v.samples[0],
                                                &v.samples[1]};
@@ -262,7 +265,7 @@ void WriteTuneReport(ReportFolder& out, const TuneReportInput& in, const nlohman
     out.Write("robust.csv", csv);
     out.Figure(BoxPlotFigure("robust.png", "robust.csv",
                              {"paper, training", "tuned, training", "paper, validation", "tuned, validation"},
-                             in.problem->name + ": " + ctrl + ", training plants and unseen validation plants"));
+                             in.problem->name + ": " + ctrl + ", training plants and unseen validation plants", has_final));
   }
   out.Write("timing.json", timing.dump(2) + "\n");
   out.Write("report.md", TuneReportMarkdown(in, j));

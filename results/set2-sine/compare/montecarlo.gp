@@ -14,7 +14,7 @@ set xrange [0.3:4.7]
 set multiplot layout 2,2 title "Parameter set 2, sine tracking about the target (tracking): plant masses and lengths x U(1-0.2, 1+0.2) / U(1-0.2, 1+0.2), payload U(0, 1) kg on link 2; the controller keeps the nominal model (200 draws)"
 set title "ise [rad^2 s]"
 plot "montecarlo.csv" using (1):(column(1)==0 ? column(2) : 1/0) every ::1, "montecarlo.csv" using (2):(column(1)==1 ? column(2) : 1/0) every ::1, "montecarlo.csv" using (3):(column(1)==2 ? column(2) : 1/0) every ::1, "montecarlo.csv" using (4):(column(1)==3 ? column(2) : 1/0) every ::1
-set title "settling_time [s]"
+set title "rms_error [rad]"
 plot "montecarlo.csv" using (1):(column(1)==0 ? column(3) : 1/0) every ::1, "montecarlo.csv" using (2):(column(1)==1 ? column(3) : 1/0) every ::1, "montecarlo.csv" using (3):(column(1)==2 ? column(3) : 1/0) every ::1, "montecarlo.csv" using (4):(column(1)==3 ? column(3) : 1/0) every ::1
 set title "peak_torque [N m]"
 plot "montecarlo.csv" using (1):(column(1)==0 ? column(4) : 1/0) every ::1, "montecarlo.csv" using (2):(column(1)==1 ? column(4) : 1/0) every ::1, "montecarlo.csv" using (3):(column(1)==2 ? column(4) : 1/0) every ::1, "montecarlo.csv" using (4):(column(1)==3 ? column(4) : 1/0) every ::1
