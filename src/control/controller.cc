@@ -81,9 +81,7 @@ Vec2 Controller::TrackingTorque(double t, const Vec2& q, const ArmTrig& trig, co
   Vec2 qd = Vec2::Zero(), dqd = Vec2::Zero(), ddqd = Vec2::Zero();
   ref_.Eval(t, &qd, &dqd, &ddqd);
   *e = qd - q;
-  Vec2 tau = Finish(Command(*e, dq - dqd, x), ddqd, trig, dq);
-  if (limits_.active()) tau = tau.cwiseMax(-limits_.max_abs).cwiseMin(limits_.max_abs);
-  return tau;
+  return Saturate(Finish(Command(*e, dq - dqd, x), ddqd, trig, dq));
 }
 
 void Controller::TorqueBatch(PointBatch& b) const {

@@ -57,9 +57,7 @@ class Controller {
   Vec2 PaperTorque(const Vec2& q, double cos_q2, const Vec2& dq, const Vec2& x, Vec2* e) const {
     *e = ref_.final_value() - q;
     const Vec2 f = Command(*e, dq, x);
-    Vec2 tau = nominal_.MassMatrixFromCos(cos_q2) * f;
-    if (limits_.active()) tau = tau.cwiseMax(-limits_.max_abs).cwiseMin(limits_.max_abs);
-    return tau;
+    return Saturate(nominal_.MassMatrixFromCos(cos_q2) * f);
   }
   // Joint torque [N m] at time t for the state (q, dq, x); also returns e in *e.
   Vec2 Torque(double t, const Vec2& q, const Vec2& dq, const Vec2& x, Vec2* e) const;
@@ -78,6 +76,10 @@ class Controller {
 
  private:
   Vec2 Finish(Vec2 f, const Vec2& ddqd, const ArmTrig& trig, const Vec2& dq) const;
+  // sat(tau): each joint clipped to +-torque_limit (no-op without limits).
+  Vec2 Saturate(const Vec2& tau) const {
+    return limits_.active() ? Vec2(tau.cwiseMax(-limits_.max_abs).cwiseMin(limits_.max_abs)) : tau;
+  }
   // Torque off the paper's path (a reference other than a step, or model compensation).
   [[gnu::noinline]] Vec2 TrackingTorque(double t, const Vec2& q, const ArmTrig& trig, const Vec2& dq, const Vec2& x,
                                         Vec2* e) const;
