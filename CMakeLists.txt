@@ -22,6 +22,9 @@ find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(OpenSSL REQUIRED)
+# URDF arms (SPEC section 10): urdfdom reads the file, Orocos KDL evaluates the dynamics.
+find_package(orocos_kdl REQUIRED)
+find_package(urdfdom REQUIRED)
 
 option(ARMTUNE_WITH_NLOPT "Build the NLopt adapter (the default tuning pipeline and the epsilon-constraint sweep)" ON)
 option(ARMTUNE_WITH_CERES "Build the Ceres adapter (--optimizer ceres)" ON)
@@ -43,6 +46,7 @@ add_library(armtune_core STATIC
   src/io/sha256.cc
   src/io/json_file.cc
   src/model/two_link_arm.cc
+  src/model/chain_arm.cc
   src/control/reference.cc
   src/control/controller.cc
   src/control/pid_controller.cc
@@ -57,7 +61,8 @@ add_library(armtune_core STATIC
 )
 target_include_directories(armtune_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(armtune_core PUBLIC Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
-                                   PRIVATE OpenSSL::Crypto)
+                                          ${orocos_kdl_LIBRARIES}
+                                   PRIVATE OpenSSL::Crypto urdfdom::urdfdom_model)
 target_compile_definitions(armtune_core PUBLIC ARMTUNE_VERSION="${PROJECT_VERSION}")
 armtune_set_warnings(armtune_core)
 # -fno-trapping-math lets GCC if-convert the comparisons in common/fast_math.h

@@ -14,6 +14,7 @@ add_executable(armtune_core_tests
   layering_test.cc
   common/fast_math_test.cc
   model/two_link_arm_test.cc
+  model/chain_arm_test.cc
   cost/metrics_test.cc
   sim/dopri5_test.cc
   sim/simulator_test.cc
@@ -23,7 +24,8 @@ add_executable(armtune_core_tests
   report/report_test.cc
   cli/cli_test.cc
 )
-target_link_libraries(armtune_core_tests PRIVATE armtune_testsupport armtune_report GTest::gtest_main)
+target_link_libraries(armtune_core_tests PRIVATE armtune_testsupport armtune_report GTest::gtest_main
+                                                urdfdom::urdfdom_model)
 target_compile_definitions(armtune_core_tests PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                       ARMTUNE_BIN="$<TARGET_FILE:armtune>")
 add_dependencies(armtune_core_tests armtune)

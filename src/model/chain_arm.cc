@@ -1,0 +1,302 @@
+#include "model/chain_arm.h"
+
+#include <cmath>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+
+#include <console_bridge/console.h>
+#include <fmt/format.h>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <urdf_parser/urdf_parser.h>
+
+#include <Eigen/Cholesky>
+
+#include "common/error.h"
+
+namespace armtune {
+namespace {
+
+// urdfdom reports parse errors through console_bridge; collect them for the
+// InputError instead of letting them reach stderr.
+class CollectingHandler : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && text_.size() < 2000) text_ += (text_.empty() ? "" : "; ") + text;
+  }
+  std::string text_;
+};
+
+urdf::ModelInterfaceSharedPtr ParseCollecting(const std::string& xml, std::string* errors) {
+  static std::mutex mu;  // console_bridge's handler is process-wide
+  std::lock_guard lock(mu);
+  CollectingHandler handler;
+  console_bridge::useOutputHandler(&handler);
+  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
+  console_bridge::restorePreviousOutputHandler();
+  *errors = handler.text_;
+  return model;
+}
+
+KDL::Vector ToKdl(const urdf::Vector3& v) { return KDL::Vector(v.x, v.y, v.z); }
+KDL::Frame ToKdl(const urdf::Pose& p) {
+  return KDL::Frame(KDL::Rotation::Quaternion(p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w),
+                    ToKdl(p.position));
+}
+
+// A link's own inertia in its frame (zero without <inertial>).
+KDL::RigidBodyInertia InertiaOf(const urdf::Link& link) {
+  if (!link.inertial) return KDL::RigidBodyInertia::Zero();
+  const urdf::Inertial& in = *link.inertial;
+  const KDL::Frame origin = ToKdl(in.origin);
+  // URDF gives the inertia about the centre of mass in the <inertial>
+  // frame; KDL wants it about the centre of mass in the link frame.
+  const KDL::RotationalInertia ic(in.ixx, in.iyy, in.izz, in.ixy, in.ixz, in.iyz);
+  const KDL::RigidBodyInertia rotated = origin.M * KDL::RigidBodyInertia(0.0, KDL::Vector::Zero(), ic);
+  return KDL::RigidBodyInertia(in.mass, origin.p, rotated.getRotationalInertia());
+}
+
+// The link's inertia plus that of every link fixed to it off the path,
+// recursively, all in the link's frame; `has_inertial` is set if any of them
+// carries an <inertial> element.
+KDL::RigidBodyInertia FoldedInertia(const urdf::Link& link, const urdf::Link* on_path_child, bool* has_inertial) {
+  KDL::RigidBodyInertia total = InertiaOf(link);
+  if (link.inertial) *has_inertial = true;
+  for (const auto& child : link.child_links) {
+    if (child.get() == on_path_child || !child->parent_joint || child->parent_joint->type != urdf::Joint::FIXED) continue;
+    const KDL::Frame to_child = ToKdl(child->parent_joint->parent_to_joint_origin_transform);
+    total = total + to_child * FoldedInertia(*child, nullptr, has_inertial);
+  }
+  return total;
+}
+
+std::string LinkNames(const urdf::ModelInterface& model) {
+  std::string out;
+  int shown = 0;
+  for (const auto& [name, link] : model.links_) {
+    if (shown++ == 12) return out + ", ...";
+    out += (out.empty() ? "" : ", ") + ("'" + name + "'");
+  }
+  return out;
+}
+
+std::string_view JointTypeName(int type) {
+  switch (type) {
+    case urdf::Joint::PRISMATIC: return "prismatic";
+    case urdf::Joint::FLOATING: return "floating";
+    case urdf::Joint::PLANAR: return "planar";
+    default: return "of unknown type";
+  }
+}
+
+}  // namespace
+
+ChainArm ChainArm::FromFile(const std::string& path, const std::string& base, const std::string& tip, double g) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: cannot read the URDF file", path));
+  std::ostringstream text;
+  text << in.rdbuf();
+  return FromText(text.str(), path, base, tip, g);
+}
+
+ChainArm ChainArm::FromText(std::string_view xml, const std::string& source, const std::string& base,
+                            const std::string& tip, double g) {
+  if (!std::isfinite(g) || g < 0) throw InputError(fmt::format("[robot] g = {} must be finite and >= 0", g));
+  std::string errors;
+  const urdf::ModelInterfaceSharedPtr model = ParseCollecting(std::string(xml), &errors);
+  if (!model)
+    throw InputError(fmt::format("{}: not a valid URDF robot{}", source, errors.empty() ? "" : ": " + errors));
+  if (base.empty()) throw InputError(fmt::format("{}: [robot] base is required with urdf: the link the arm is mounted on", source));
+  if (tip.empty()) throw InputError(fmt::format("{}: [robot] tip is required with urdf: the arm's last link", source));
+  const urdf::LinkConstSharedPtr base_link = model->getLink(base);
+  if (!base_link)
+    throw InputError(fmt::format("{}: [robot] base = '{}': no link of that name (links: {})", source, base, LinkNames(*model)));
+  const urdf::LinkConstSharedPtr tip_link = model->getLink(tip);
+  if (!tip_link)
+    throw InputError(fmt::format("{}: [robot] tip = '{}': no link of that name (links: {})", source, tip, LinkNames(*model)));
+
+  // The path tip -> base through parents, then reversed.
+  std::vector<urdf::LinkConstSharedPtr> path;
+  for (urdf::LinkConstSharedPtr l = tip_link; l; l = l->getParent()) {
+    path.push_back(l);
+    if (l == base_link) break;
+  }
+  if (path.back() != base_link)
+    throw InputError(fmt::format("{}: no chain from base '{}' to tip '{}': '{}' is not a descendant of '{}'", source,
+                                 base, tip, tip, base));
+  std::reverse(path.begin(), path.end());
+  if (path.size() < 2) throw InputError(fmt::format("{}: base and tip are the same link '{}'; the chain has no joint", source, base));
+
+  ChainArm arm;
+  arm.g_ = g;
+  // The base link's own inertia never moves; links after it become segments.
+  std::vector<bool> body_has_inertial;
+  std::vector<std::string> body_first_link;
+  int body = -1;
+  for (size_t i = 1; i < path.size(); ++i) {
+    const urdf::Link& link = *path[i];
+    const urdf::Joint& joint = *link.parent_joint;
+    const KDL::Frame origin = ToKdl(joint.parent_to_joint_origin_transform);
+    KDL::Joint kj(joint.name, KDL::Joint::Fixed);
+    switch (joint.type) {
+      case urdf::Joint::FIXED: break;
+      case urdf::Joint::REVOLUTE:
+      case urdf::Joint::CONTINUOUS: {
+        const KDL::Vector axis = ToKdl(joint.axis);
+        if (!(axis.Norm() > 0)) throw InputError(fmt::format("{}: joint '{}': its <axis> is zero", source, joint.name));
+        kj = KDL::Joint(joint.name, origin.p, origin.M * (axis / axis.Norm()), KDL::Joint::RotAxis);
+        ++body;
+        arm.joint_names_.push_back(joint.name);
+        body_has_inertial.push_back(false);
+        body_first_link.push_back(link.name);
+        break;
+      }
+      default:
+        throw InputError(fmt::format("{}: joint '{}' is {}; armtune's arms have revolute, continuous and fixed joints only",
+                                     source, joint.name, JointTypeName(joint.type)));
+    }
+    bool has_inertial = false;
+    const urdf::Link* next = i + 1 < path.size() ? path[i + 1].get() : nullptr;
+    const KDL::RigidBodyInertia inertia = FoldedInertia(link, next, &has_inertial);
+    if (body >= 0 && has_inertial) body_has_inertial[static_cast<size_t>(body)] = true;
+    arm.chain_.addSegment(KDL::Segment(link.name, kj, origin, inertia));
+    arm.body_of_segment_.push_back(body);
+  }
+  if (arm.joints() == 0)
+    throw InputError(fmt::format("{}: the chain from '{}' to '{}' has no revolute or continuous joint", source, base, tip));
+  if (arm.joints() > kMaxJoints)
+    throw InputError(fmt::format("{}: the chain from '{}' to '{}' has {} joints; armtune handles at most {}", source, base,
+                                 tip, arm.joints(), kMaxJoints));
+  for (size_t k = 0; k < body_has_inertial.size(); ++k)
+    if (!body_has_inertial[k])
+      throw InputError(fmt::format("{}: link '{}' (moved by joint '{}') has no <inertial> element, nor does anything fixed "
+                                   "to it before the next joint: the joint would move no mass",
+                                   source, body_first_link[k], arm.joint_names_[k]));
+  // A joint can still move mass that has no inertia about its axis.
+  ChainDynamics dyn(arm);
+  JMat b;
+  dyn.MassMatrix(JVec::Zero(arm.joints()), &b);
+  Eigen::LLT<JMat> llt(b);
+  if (llt.info() != Eigen::Success || !(llt.matrixL().toDenseMatrix().diagonal().minCoeff() > 1e-12 * b.diagonal().maxCoeff()))
+    throw InputError(fmt::format("{}: the mass matrix at q = 0 is singular: some joint moves no inertia about its axis "
+                                 "(a point mass on the axis?)", source));
+  return arm;
+}
+
+double ChainArm::body_mass(int k) const {
+  double m = 0;
+  for (unsigned s = 0; s < chain_.getNrOfSegments(); ++s)
+    if (body_of_segment_[s] == k) m += chain_.getSegment(s).getInertia().getMass();
+  return m;
+}
+
+double ChainArm::total_mass() const {
+  double m = 0;
+  for (int k = 0; k < joints(); ++k) m += body_mass(k);
+  return m;
+}
+
+ChainArm ChainArm::Perturbed(std::span<const double> scale, double payload_kg) const {
+  if (static_cast<int>(scale.size()) != joints()) throw std::logic_error("ChainArm::Perturbed: one scale per joint");
+  ChainArm out;
+  out.g_ = g_;
+  out.joint_names_ = joint_names_;
+  out.body_of_segment_ = body_of_segment_;
+  const unsigned n = chain_.getNrOfSegments();
+  for (unsigned s = 0; s < n; ++s) {
+    const KDL::Segment& seg = chain_.getSegment(s);
+    const int b = body_of_segment_[s];
+    KDL::RigidBodyInertia inertia = seg.getInertia();
+    if (b >= 0) inertia = scale[static_cast<size_t>(b)] * inertia;
+    if (s + 1 == n && payload_kg > 0) inertia = inertia + KDL::RigidBodyInertia(payload_kg, KDL::Vector::Zero());
+    out.chain_.addSegment(KDL::Segment(seg.getName(), seg.getJoint(), seg.getFrameToTip(), inertia));
+  }
+  return out;
+}
+
+ChainDynamics::ChainDynamics(const ChainArm& arm)
+    : arm_(arm),
+      n_(arm.joints()),
+      dyn_(arm.chain(), KDL::Vector(0, 0, -arm.g())),
+      rne_(arm.chain(), KDL::Vector(0, 0, -arm.g())),
+      rne_free_(arm.chain(), KDL::Vector::Zero()),
+      q_(arm.chain().getNrOfJoints()),
+      dq_(arm.chain().getNrOfJoints()),
+      ddq_(arm.chain().getNrOfJoints()),
+      out_(arm.chain().getNrOfJoints()),
+      zero_(arm.chain().getNrOfJoints()),
+      h_(arm.chain().getNrOfJoints()),
+      f_ext_(arm.chain().getNrOfSegments(), KDL::Wrench::Zero()),
+      b_(n_, n_) {}
+
+void ChainDynamics::Load(const JVec& v, KDL::JntArray* a) const {
+  for (int i = 0; i < n_; ++i) (*a)(static_cast<unsigned>(i)) = v[i];
+}
+void ChainDynamics::Store(const KDL::JntArray& a, JVec* v) const {
+  v->resize(n_);
+  for (int i = 0; i < n_; ++i) (*v)[i] = a(static_cast<unsigned>(i));
+}
+
+void ChainDynamics::MassMatrix(const JVec& q, JMat* b) {
+  Load(q, &q_);
+  dyn_.JntToMass(q_, h_);
+  b->resize(n_, n_);
+  for (int i = 0; i < n_; ++i)
+    for (int j = 0; j < n_; ++j) (*b)(i, j) = h_(static_cast<unsigned>(i), static_cast<unsigned>(j));
+}
+
+void ChainDynamics::Bias(const JVec& q, const JVec& dq, JVec* c_plus_g) {
+  Load(q, &q_);
+  Load(dq, &dq_);
+  rne_.CartToJnt(q_, dq_, zero_, f_ext_, out_);
+  Store(out_, c_plus_g);
+}
+
+void ChainDynamics::Coriolis(const JVec& q, const JVec& dq, JVec* c) {
+  Load(q, &q_);
+  Load(dq, &dq_);
+  rne_free_.CartToJnt(q_, dq_, zero_, f_ext_, out_);
+  Store(out_, c);
+}
+
+void ChainDynamics::Gravity(const JVec& q, JVec* g) {
+  Load(q, &q_);
+  rne_.CartToJnt(q_, zero_, zero_, f_ext_, out_);
+  Store(out_, g);
+}
+
+void ChainDynamics::MassTimes(const JVec& q, const JVec& v, JVec* out) {
+  Load(q, &q_);
+  Load(v, &ddq_);
+  rne_free_.CartToJnt(q_, zero_, ddq_, f_ext_, out_);
+  Store(out_, out);
+}
+
+void ChainDynamics::ForwardDynamics(const JVec& q, const JVec& dq, const JVec& tau, JVec* ddq) {
+  JVec bias;
+  Bias(q, dq, &bias);
+  MassMatrix(q, &b_);
+  Eigen::LLT<JMat> llt(b_);
+  *ddq = llt.solve(tau - bias);
+}
+
+double ChainDynamics::KineticEnergy(const JVec& q, const JVec& dq) {
+  MassMatrix(q, &b_);
+  return 0.5 * dq.dot(b_ * dq);
+}
+
+double ChainDynamics::PotentialEnergy(const JVec& q) {
+  // Forward kinematics of every segment; this is not on a hot path.
+  KDL::ChainFkSolverPos_recursive fk(arm_.chain());
+  Load(q, &q_);
+  double pe = 0;
+  for (unsigned s = 0; s < arm_.chain().getNrOfSegments(); ++s) {
+    KDL::Frame f;
+    fk.JntToCart(q_, f, static_cast<int>(s) + 1);
+    const KDL::RigidBodyInertia& in = arm_.chain().getSegment(s).getInertia();
+    pe += in.getMass() * arm_.g() * (f * in.getCOG()).z();
+  }
+  return pe;
+}
+
+}  // namespace armtune

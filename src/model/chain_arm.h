@@ -1,0 +1,115 @@
+// ChainArm: a serial arm read from URDF (SPEC section 10), and ChainDynamics,
+// the workspace that evaluates its equations of motion
+//
+//   B(q) ddq + C(q, dq) + G(q) = tau
+//
+// with Orocos KDL: B by the composite-rigid-body algorithm (ChainDynParam),
+// C + G by one recursive Newton-Euler pass (ChainIdSolver_RNE).
+//
+// The URDF is read by urdfdom; the KDL chain is built here from its model
+// (the ROS kdl_parser package would drag ROS in). The chain runs from the
+// `base` link to the `tip` link. Its joints are the revolute and continuous
+// joints on that path, in order; fixed joints fold into their links, and
+// links hanging off the path by fixed joints (a flange, a tool) fold their
+// inertia into the path link they hang from. Links hanging off the path by a
+// moving joint (a gripper finger) are not part of the chain and are ignored.
+// Gravity acts along -z of the base link.
+//
+// ChainArm is immutable and shared between threads; KDL's solvers keep
+// scratch state, so each thread that evaluates the dynamics owns a
+// ChainDynamics (allocated once; its calls allocate nothing).
+#pragma once
+
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <kdl/chain.hpp>
+#include <kdl/chaindynparam.hpp>
+#include <kdl/chainidsolver_recursive_newton_euler.hpp>
+#include <kdl/jntarray.hpp>
+#include <kdl/jntspaceinertiamatrix.hpp>
+
+#include "common/vec.h"
+
+namespace armtune {
+
+class ChainArm {
+ public:
+  // Reads `path` (a URDF file). Throws InputError naming the file and the
+  // element at fault: an unreadable or malformed file, an unknown base or
+  // tip link, no chain between them, a prismatic, floating or planar joint
+  // on it, a joint that moves no link with inertial data, more than
+  // kMaxJoints joints, or a mass matrix that is singular at q = 0.
+  static ChainArm FromFile(const std::string& path, const std::string& base, const std::string& tip, double g);
+  // The same from the file's text; `source` names it in messages.
+  static ChainArm FromText(std::string_view xml, const std::string& source, const std::string& base,
+                           const std::string& tip, double g);
+
+  int joints() const { return static_cast<int>(joint_names_.size()); }
+  const std::vector<std::string>& joint_names() const { return joint_names_; }
+  double g() const { return g_; }
+  const KDL::Chain& chain() const { return chain_; }
+  // The mass [kg] moved by joint k alone: the links between joint k and the
+  // next joint (k = 0..N-1).
+  double body_mass(int k) const;
+  // Total mass of the moving links [kg].
+  double total_mass() const;
+
+  // A copy whose body k has its mass and rotational inertia scaled by
+  // scale[k] (centres of mass unchanged), with a point mass `payload_kg` at
+  // the tip link's origin (SPEC section 8 for a URDF arm).
+  ChainArm Perturbed(std::span<const double> scale, double payload_kg) const;
+
+ private:
+  ChainArm() = default;
+  KDL::Chain chain_;
+  std::vector<std::string> joint_names_;
+  std::vector<int> body_of_segment_;  // moving body index of each segment (-1 before the first joint)
+  double g_ = 9.81;
+};
+
+// Evaluates one ChainArm's dynamics. Not thread-safe: one per thread.
+class ChainDynamics {
+ public:
+  explicit ChainDynamics(const ChainArm& arm);
+  ChainDynamics(const ChainDynamics&) = delete;
+  ChainDynamics& operator=(const ChainDynamics&) = delete;
+
+  int joints() const { return n_; }
+  const ChainArm& arm() const { return arm_; }
+
+  // Mass matrix B(q) [kg m^2].
+  void MassMatrix(const JVec& q, JMat* b);
+  // C(q, dq) + G(q) [N m], one Newton-Euler pass.
+  void Bias(const JVec& q, const JVec& dq, JVec* c_plus_g);
+  void Coriolis(const JVec& q, const JVec& dq, JVec* c);
+  void Gravity(const JVec& q, JVec* g);
+  // ddq solving B ddq = tau - C - G (Cholesky of B).
+  void ForwardDynamics(const JVec& q, const JVec& dq, const JVec& tau, JVec* ddq);
+  // B(q) v, without forming B (Newton-Euler with zero rate and gravity).
+  void MassTimes(const JVec& q, const JVec& v, JVec* out);
+
+  // 0.5 dq^T B dq [J] and the potential energy sum_i m_i g z_i of the
+  // centres of mass [J] (z along the base's +z).
+  double KineticEnergy(const JVec& q, const JVec& dq);
+  double PotentialEnergy(const JVec& q);
+
+ private:
+  void Load(const JVec& v, KDL::JntArray* a) const;
+  void Store(const KDL::JntArray& a, JVec* v) const;
+
+  const ChainArm& arm_;
+  int n_;
+  KDL::ChainDynParam dyn_;
+  KDL::ChainIdSolver_RNE rne_;       // with gravity: C + G
+  KDL::ChainIdSolver_RNE rne_free_;  // without gravity: B v and C
+  KDL::JntArray q_, dq_, ddq_, out_, zero_;
+  KDL::JntSpaceInertiaMatrix h_;
+  KDL::Wrenches f_ext_;
+  JMat b_;
+};
+
+}  // namespace armtune

@@ -1,0 +1,293 @@
+// The URDF chain (model/chain_arm.h) against three independent checks:
+//   - the paper's set-2 arm as URDF against the closed-form TwoLinkArm;
+//   - the PUMA 560 against an Euler-Lagrange model built here from the
+//     URDF's kinematics alone (urdfdom's parse, our own forward kinematics
+//     and Jacobians; no KDL): B and G exact from the Jacobians, C from the
+//     Lagrangian by Richardson-extrapolated central differences;
+//   - energy conservation of the unforced PUMA 560 over 10 s.
+#include <cmath>
+#include <random>
+#include <string>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <Eigen/Geometry>
+#include <urdf_parser/urdf_parser.h>
+
+#include "common/error.h"
+#include "model/chain_arm.h"
+#include "model/two_link_arm.h"
+#include "sim/dopri5.h"
+
+namespace armtune {
+namespace {
+
+std::string Arm(const std::string& name) { return std::string(ARMTUNE_SOURCE_DIR) + "/problems/arms/" + name; }
+
+double RelErr(const JVec& a, const JVec& b) { return (a - b).lpNorm<Eigen::Infinity>() / b.lpNorm<Eigen::Infinity>(); }
+double RelErr(const JMat& a, const JMat& b) { return (a - b).lpNorm<Eigen::Infinity>() / b.lpNorm<Eigen::Infinity>(); }
+
+TEST(ChainArm, TheSet2UrdfIsTheBuiltInArm) {
+  const ChainArm chain = ChainArm::FromFile(Arm("paper-set2.urdf"), "base", "tool", 9.81);
+  ASSERT_EQ(chain.joints(), 2);
+  ArmParams p;
+  p.m = {5.0, 5.0};
+  p.l = {0.34, 0.34};
+  const TwoLinkArm arm(p);
+  ChainDynamics dyn(chain);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-4.0, 4.0);
+  for (int k = 0; k < 100; ++k) {
+    const Vec2 q(u(rng), u(rng)), dq(u(rng), u(rng)), tau(10 * u(rng), 10 * u(rng));
+    JMat b;
+    JVec c, g, ddq;
+    dyn.MassMatrix(q, &b);
+    dyn.Coriolis(q, dq, &c);
+    dyn.Gravity(q, &g);
+    dyn.ForwardDynamics(q, dq, tau, &ddq);
+    EXPECT_LT(RelErr(b, JMat(arm.MassMatrix(q))), 1e-13);
+    EXPECT_LT((c - JVec(arm.CoriolisTerm(q, dq))).lpNorm<Eigen::Infinity>(), 1e-12 * (1 + dq.squaredNorm()));
+    EXPECT_LT(RelErr(g, JVec(arm.GravityTerm(q))), 1e-13);
+    EXPECT_LT(RelErr(ddq, JVec(arm.ForwardDynamics(q, dq, tau))), 1e-11);
+    EXPECT_NEAR(dyn.PotentialEnergy(q), arm.PotentialEnergy(q), 1e-12 * 100);
+  }
+}
+
+// --- an independent Euler-Lagrange model of a URDF chain -------------------
+
+struct ElLink {
+  Eigen::Isometry3d origin;  // joint frame in the parent link's frame
+  Eigen::Vector3d axis;      // in the joint frame; zero for a fixed joint
+  double mass = 0;
+  Eigen::Vector3d com;       // in the link frame
+  Eigen::Matrix3d inertia;   // about the com, in the link frame
+};
+
+Eigen::Isometry3d ToEigen(const urdf::Pose& p) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).toRotationMatrix();
+  t.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+  return t;
+}
+
+class LagrangeModel {
+ public:
+  LagrangeModel(const std::string& path, const std::string& base, const std::string& tip, double g) : g_(g) {
+    const auto model = urdf::parseURDFFile(path);
+    std::vector<urdf::LinkConstSharedPtr> chain;
+    for (auto l = model->getLink(tip); l && l->name != base; l = l->getParent()) chain.insert(chain.begin(), l);
+    for (const auto& l : chain) {
+      ElLink e;
+      e.origin = ToEigen(l->parent_joint->parent_to_joint_origin_transform);
+      e.axis = l->parent_joint->type == urdf::Joint::FIXED
+                   ? Eigen::Vector3d::Zero()
+                   : Eigen::Vector3d(l->parent_joint->axis.x, l->parent_joint->axis.y, l->parent_joint->axis.z).normalized();
+      e.com.setZero();
+      e.inertia.setZero();
+      if (l->inertial) {
+        const Eigen::Isometry3d io = ToEigen(l->inertial->origin);
+        const auto& in = *l->inertial;
+        Eigen::Matrix3d ic;
+        ic << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+        e.mass = in.mass;
+        e.com = io.translation();
+        e.inertia = io.linear() * ic * io.linear().transpose();
+      }
+      links_.push_back(e);
+      if (!e.axis.isZero()) ++n_;
+    }
+  }
+  int n() const { return n_; }
+
+  // B(q) and G(q) from the geometric Jacobians of every centre of mass.
+  void MassAndGravity(const Eigen::VectorXd& q, Eigen::MatrixXd* b, Eigen::VectorXd* grav) const {
+    b->setZero(n_, n_);
+    grav->setZero(n_);
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    std::vector<Eigen::Vector3d> axes, points;
+    int j = 0;
+    for (const ElLink& l : links_) {
+      t = t * l.origin;
+      if (!l.axis.isZero()) {
+        axes.push_back(t.linear() * l.axis);
+        points.push_back(t.translation());
+        t.linear() = t.linear() * Eigen::AngleAxisd(q[j++], l.axis).toRotationMatrix();
+      }
+      const Eigen::Vector3d pc = t * l.com;
+      const Eigen::Matrix3d iw = t.linear() * l.inertia * t.linear().transpose();
+      Eigen::MatrixXd jv = Eigen::MatrixXd::Zero(3, n_), jw = Eigen::MatrixXd::Zero(3, n_);
+      for (size_t k = 0; k < axes.size(); ++k) {
+        jv.col(static_cast<Eigen::Index>(k)) = axes[k].cross(pc - points[k]);
+        jw.col(static_cast<Eigen::Index>(k)) = axes[k];
+      }
+      *b += l.mass * jv.transpose() * jv + jw.transpose() * iw * jw;
+      *grav += l.mass * g_ * jv.row(2).transpose();  // dV/dq, V = m g z
+    }
+  }
+  Eigen::MatrixXd Mass(const Eigen::VectorXd& q) const {
+    Eigen::MatrixXd b;
+    Eigen::VectorXd g;
+    MassAndGravity(q, &b, &g);
+    return b;
+  }
+  // C = (dB/dt) dq - d/dq (dq^T B dq / 2): derivatives of B by central
+  // differences, Richardson-extrapolated to fourth order.
+  Eigen::VectorXd Coriolis(const Eigen::VectorXd& q, const Eigen::VectorXd& dq) const {
+    auto d = [&](const Eigen::VectorXd& dir, double h) {
+      return Eigen::MatrixXd((Mass(q + h * dir) - Mass(q - h * dir)) / (2 * h));
+    };
+    auto rich = [&](const Eigen::VectorXd& dir) {
+      const double h = 1e-3;
+      return Eigen::MatrixXd((4 * d(dir, h / 2) - d(dir, h)) / 3);
+    };
+    Eigen::VectorXd c = rich(dq) * dq;
+    for (int k = 0; k < n_; ++k) c[k] -= 0.5 * dq.dot(rich(Eigen::VectorXd::Unit(n_, k)) * dq);
+    return c;
+  }
+
+ private:
+  std::vector<ElLink> links_;
+  int n_ = 0;
+  double g_;
+};
+
+TEST(ChainArm, ThePuma560MatchesAnIndependentEulerLagrangeModel) {
+  const std::string path = Arm("puma560.urdf");
+  const ChainArm chain = ChainArm::FromFile(path, "base", "tool", 9.81);
+  ASSERT_EQ(chain.joints(), 6);
+  const LagrangeModel el(path, "base", "tool", 9.81);
+  ASSERT_EQ(el.n(), 6);
+  ChainDynamics dyn(chain);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  double worst_b = 0, worst_g = 0, worst_c = 0;
+  for (int k = 0; k < 100; ++k) {
+    Eigen::VectorXd q(6), dq(6);
+    for (int i = 0; i < 6; ++i) q[i] = u(rng), dq[i] = u(rng);
+    Eigen::MatrixXd b_ref;
+    Eigen::VectorXd g_ref;
+    el.MassAndGravity(q, &b_ref, &g_ref);
+    const Eigen::VectorXd c_ref = el.Coriolis(q, dq);
+    JMat b;
+    JVec g, c;
+    dyn.MassMatrix(JVec(q), &b);
+    dyn.Gravity(JVec(q), &g);
+    dyn.Coriolis(JVec(q), JVec(dq), &c);
+    worst_b = std::max(worst_b, RelErr(b, JMat(b_ref)));
+    worst_g = std::max(worst_g, RelErr(g, JVec(g_ref)));
+    worst_c = std::max(worst_c, RelErr(c, JVec(c_ref)));
+  }
+  EXPECT_LT(worst_b, 1e-9);
+  EXPECT_LT(worst_g, 1e-9);
+  EXPECT_LT(worst_c, 1e-9);
+  RecordProperty("worst_relative_error_B_G_C", fmt::format("{:.2e} {:.2e} {:.2e}", worst_b, worst_g, worst_c));
+}
+
+TEST(ChainArm, TheUnforcedPuma560ConservesEnergy) {
+  const ChainArm chain = ChainArm::FromFile(Arm("puma560.urdf"), "base", "tool", 9.81);
+  ChainDynamics dyn(chain);
+  const int n = 6;
+  std::array<double, 12> y{0.3, -0.5, 0.8, 0.2, -0.4, 0.1, 0.6, -0.9, 1.2, 2.0, -1.5, 3.0};
+  auto energy = [&](const double* s) {
+    JVec q = Eigen::Map<const Eigen::VectorXd>(s, n), dq = Eigen::Map<const Eigen::VectorXd>(s + n, n);
+    return std::pair{dyn.KineticEnergy(q, dq), dyn.PotentialEnergy(q)};
+  };
+  const auto [ke0, pe0] = energy(y.data());
+  const double e0 = ke0 + pe0;
+  const JVec zero = JVec::Zero(n);
+  auto rhs = [&](double, const double* s, double* ds) {
+    JVec q = Eigen::Map<const Eigen::VectorXd>(s, n), dq = Eigen::Map<const Eigen::VectorXd>(s + n, n), ddq;
+    dyn.ForwardDynamics(q, dq, zero, &ddq);
+    for (int i = 0; i < n; ++i) ds[i] = s[n + i], ds[n + i] = ddq[i];
+  };
+  double worst = 0, ke_max = ke0;
+  auto sink = [&](const DenseStep<12>&) {
+    const auto [ke, pe] = energy(y.data());
+    ke_max = std::max(ke_max, ke);
+    worst = std::max(worst, std::abs(ke + pe - e0));
+    return true;
+  };
+  Dopri5Options opt;
+  opt.rtol = 1e-13;
+  opt.atol = 1e-13;
+  opt.max_rhs_evals = 50'000'000;
+  const Dopri5Result r = IntegrateDopri5<12>(rhs, y, 0.0, 10.0, opt, sink);
+  ASSERT_EQ(r.outcome, Dopri5Outcome::kCompleted);
+  // Relative to the energy that moves: the largest kinetic energy of the run
+  // (the potential energy's zero is arbitrary).
+  EXPECT_LT(worst / ke_max, 1e-8) << "energy drift " << worst << " J of " << ke_max << " J";
+}
+
+// --- bad input ---------------------------------------------------------------
+
+std::string LoadError(const std::string& xml, const std::string& base = "base", const std::string& tip = "tool") {
+  try {
+    ChainArm::FromText(xml, "arm.urdf", base, tip, 9.81);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+std::string TwoLinks(const std::string& joint2_type, const std::string& link2_inertial) {
+  return R"(<robot name="r"><link name="base"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 1 0"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <link name="l1"><inertial><origin xyz="0 0 0.5"/><mass value="1"/>
+    <inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+  <joint name="j2" type=")" + joint2_type + R"("><parent link="l1"/><child link="l2"/><origin xyz="0 0 1"/><axis xyz="0 1 0"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <link name="l2">)" + link2_inertial + R"(</link>
+  <joint name="jt" type="fixed"><parent link="l2"/><child link="tool"/><origin xyz="0 0 1"/></joint>
+  <link name="tool"/>
+  <link name="other"/><joint name="jo" type="fixed"><parent link="base"/><child link="other"/></joint>
+</robot>)";
+}
+const std::string kInertial = R"(<inertial><origin xyz="0 0 0.5"/><mass value="1"/>
+    <inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)";
+
+TEST(ChainArm, BadInputNamesTheFileAndTheElement) {
+  EXPECT_EQ(LoadError(TwoLinks("revolute", kInertial)), "(no error)");
+  EXPECT_NE(LoadError("<robot name='r'><link name='a'>").find("arm.urdf: not a valid URDF"), std::string::npos);
+  EXPECT_NE(LoadError(TwoLinks("revolute", kInertial), "nope").find("arm.urdf: [robot] base = 'nope': no link"),
+            std::string::npos);
+  EXPECT_NE(LoadError(TwoLinks("revolute", kInertial), "base", "nope").find("[robot] tip = 'nope'"), std::string::npos);
+  EXPECT_NE(LoadError(TwoLinks("revolute", kInertial), "other", "l1").find("no chain from base 'other' to tip 'l1'"),
+            std::string::npos);
+  EXPECT_NE(LoadError(TwoLinks("revolute", kInertial), "base", "other").find("has no revolute or continuous joint"),
+            std::string::npos);
+  EXPECT_NE(LoadError(TwoLinks("revolute", kInertial), "tool", "base").find("'base' is not a descendant of 'tool'"),
+            std::string::npos);
+  EXPECT_NE(LoadError(TwoLinks("prismatic", kInertial)).find("joint 'j2' is prismatic"), std::string::npos);
+  EXPECT_NE(LoadError(TwoLinks("floating", kInertial)).find("joint 'j2' is floating"), std::string::npos);
+  EXPECT_NE(LoadError(TwoLinks("revolute", "")).find("link 'l2' (moved by joint 'j2') has no <inertial>"),
+            std::string::npos);
+  EXPECT_NE(LoadError(TwoLinks("revolute", kInertial), "base", "base").find("same link"), std::string::npos);
+  try {
+    ChainArm::FromFile("/nonexistent/arm.urdf", "base", "tool", 9.81);
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/arm.urdf: cannot read"), std::string::npos);
+  }
+}
+
+TEST(ChainArm, PerturbedScalesEachBodyAndAddsThePayloadAtTheTip) {
+  const ChainArm chain = ChainArm::FromFile(Arm("paper-set2.urdf"), "base", "tool", 9.81);
+  const double scale[] = {1.1, 0.9};
+  const ChainArm p = chain.Perturbed(scale, 0.5);
+  // The built-in arm's payload: a point mass at the end of link 2.
+  ArmParams ap;
+  ap.m = {5.5, 4.5 + 0.5};
+  ap.l = {0.34, 0.34};
+  const TwoLinkArm arm(ap);
+  ChainDynamics dyn(p);
+  const Vec2 q(0.3, -1.1);
+  JMat b;
+  dyn.MassMatrix(q, &b);
+  EXPECT_LT(RelErr(b, JMat(arm.MassMatrix(q))), 1e-13);
+  EXPECT_DOUBLE_EQ(p.body_mass(0), 5.5);
+  EXPECT_DOUBLE_EQ(p.body_mass(1), 5.0);
+}
+
+}  // namespace
+}  // namespace armtune
