@@ -17,6 +17,11 @@ std::unique_ptr<Controller> MakeController(const TwoLinkArm& nominal, const Refe
                                            const ControlOptions& options, const TorqueLimits& limits,
                                            const ControllerGains& gains);
 
+// The same with a URDF chain as the nominal model.
+std::unique_ptr<Controller> MakeController(std::shared_ptr<const ChainArm> nominal, const Reference& reference,
+                                           const ControlOptions& options, const TorqueLimits& limits,
+                                           const ControllerGains& gains);
+
 // Every controller kind, for contract tests run over all of them.
 std::vector<ControllerKind> AllControllerKinds();
 

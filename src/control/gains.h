@@ -21,9 +21,9 @@ std::span<const EnumName<ControllerKind>> EnumNames(ControllerKind);
 
 // f_i = kp_i e_i - kd_i dq_i + ki_i x_i   (derivative acts on the measurement)
 struct PidGains {
-  Vec2 kp{0, 0};  // [1/s^2]   proportional, >= 0
-  Vec2 kd{0, 0};  // [1/s]     derivative (on -dq), >= 0
-  Vec2 ki{0, 0};  // [1/s^3]   integral, >= 0
+  JVec kp = JVec::Zero(2);  // [1/s^2]   proportional, >= 0
+  JVec kd = JVec::Zero(2);  // [1/s]     derivative (on -dq), >= 0
+  JVec ki = JVec::Zero(2);  // [1/s^3]   integral, >= 0
 
   // [gains.pid] keys, all required.
   template <class Archive>
@@ -35,17 +35,21 @@ struct PidGains {
   bool operator==(const PidGains&) const = default;
   // Empty if valid, else a sentence that begins with the gain's key.
   std::string Validate() const;
+  int joints() const { return static_cast<int>(kp.size()); }
+  // Empty if every array has n entries, else a sentence naming the key and n.
+  std::string CheckJoints(int n) const;
 };
 
 // s_i = PID surface above;  f_i = s_i + k_sal_i |s_i|^sigma_i sign(s_i)
 struct PidSmcGains {
   PidGains pid;
-  Vec2 k_sal{0, 0};        // switching gain [(rad/s^2)^(1-sigma)], >= 0
-  Vec2 sigma{1, 1};        // switching exponent, in (0, 1]
-  bool per_joint = false;  // false: k_sal and sigma were given as scalars (both joints equal)
+  JVec k_sal = JVec::Zero(2);    // switching gain [(rad/s^2)^(1-sigma)], >= 0
+  JVec sigma = JVec::Ones(2);    // switching exponent, in (0, 1]
+  bool per_joint = false;  // false: k_sal and sigma were given as scalars (every joint equal)
 
   // [gains.pid-smc] keys, all required: kp, kd, ki, then k_sal and sigma
-  // (each a number for both joints, or a per-joint pair).
+  // (each a number for every joint, or one per joint). A number reads as
+  // one entry; Broadcast(N) repeats it once the arm's N is known.
   template <class Archive>
   void Serialize(Archive* a) {
     pid.Serialize(a);
@@ -56,9 +60,18 @@ struct PidSmcGains {
   }
   bool operator==(const PidSmcGains&) const = default;
   std::string Validate() const;
+  int joints() const { return pid.joints(); }
+  std::string CheckJoints(int n) const;
+  // Scalars (per_joint = false) repeated to n joints.
+  void Broadcast(int n);
 };
 
 using ControllerGains = std::variant<PidGains, PidSmcGains>;
+
+// Repeats scalar k_sal and sigma to n joints, then checks every array has n
+// entries: empty, or a sentence naming the key and n.
+std::string FitJoints(ControllerGains* g, int n);
+int JointsOf(const ControllerGains& g);
 
 inline ControllerKind KindOf(const ControllerGains& g) {
   return std::holds_alternative<PidGains>(g) ? ControllerKind::kPid : ControllerKind::kPidSmc;

@@ -8,25 +8,42 @@
 
 namespace armtune {
 
+namespace {
+void CheckSmc(const PidSmcGains& g, int n) {
+  if (std::string err = g.Validate(); !err.empty()) throw InputError("pid-smc gains: " + err);
+  if (std::string err = g.CheckJoints(n); !err.empty()) throw InputError("pid-smc gains: " + err);
+}
+}  // namespace
+
 PidSmcController::PidSmcController(const TwoLinkArm& nominal, const Reference& reference,
                                    const ControlOptions& options, const TorqueLimits& limits,
                                    const PidSmcGains& gains)
     : Controller(nominal, reference, options, limits), g_(gains) {
-  if (std::string err = g_.Validate(); !err.empty()) throw InputError("pid-smc gains: " + err);
+  CheckSmc(g_, joints());
 }
 
-Vec2 PidSmcController::Command(const Vec2& e, const Vec2& v, const Vec2& x) const {
-  Vec2 f;
-  for (int i = 0; i < 2; ++i) {
+PidSmcController::PidSmcController(std::shared_ptr<const ChainArm> nominal, const Reference& reference,
+                                   const ControlOptions& options, const TorqueLimits& limits,
+                                   const PidSmcGains& gains)
+    : Controller(std::move(nominal), reference, options, limits), g_(gains) {
+  CheckSmc(g_, joints());
+}
+
+template <class V>
+V PidSmcController::CommandT(const V& e, const V& v, const V& x) const {
+  V f(e.size());
+  for (int i = 0; i < static_cast<int>(e.size()); ++i) {
     const double s = g_.pid.kp[i] * e[i] - g_.pid.kd[i] * v[i] + g_.pid.ki[i] * x[i];
     f[i] = s + g_.k_sal[i] * std::copysign(FastPowNonNeg(std::abs(s), g_.sigma[i]), s);
   }
   return f;
 }
+template Vec2 PidSmcController::CommandT(const Vec2&, const Vec2&, const Vec2&) const;
+template JVec PidSmcController::CommandT(const JVec&, const JVec&, const JVec&) const;
 
-void PidSmcController::CommandBatch(PointBatch& b, const double* const v[2]) const {
+void PidSmcController::CommandBatch(PointBatch& b, const double* const v[]) const {
   // The same arithmetic as Command, in a vectorized kernel.
-  for (int j = 0; j < 2; ++j)
+  for (int j = 0; j < b.nj; ++j)
     kernels::PidSmcCommand(b.e[j], v[j], b.x[j], b.n, g_.pid.kp[j], g_.pid.kd[j], g_.pid.ki[j],
                            g_.k_sal[j], g_.sigma[j], b.f[j]);
 }

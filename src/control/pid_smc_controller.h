@@ -14,13 +14,18 @@ class PidSmcController final : public Controller {
   // Throws InputError if gains.Validate() reports a problem.
   PidSmcController(const TwoLinkArm& nominal, const Reference& reference, const ControlOptions& options,
                    const TorqueLimits& limits, const PidSmcGains& gains);
+  PidSmcController(std::shared_ptr<const ChainArm> nominal, const Reference& reference, const ControlOptions& options,
+                   const TorqueLimits& limits, const PidSmcGains& gains);
 
   ControllerKind kind() const override { return ControllerKind::kPidSmc; }
   ControllerGains gains() const override { return g_; }
-  Vec2 Command(const Vec2& e, const Vec2& v, const Vec2& x) const override;
-  void CommandBatch(PointBatch& b, const double* const v[2]) const override;
+  Vec2 Command(const Vec2& e, const Vec2& v, const Vec2& x) const override { return CommandT(e, v, x); }
+  JVec Command(const JVec& e, const JVec& v, const JVec& x) const override { return CommandT(e, v, x); }
+  void CommandBatch(PointBatch& b, const double* const v[]) const override;
 
  private:
+  template <class V>
+  V CommandT(const V& e, const V& v, const V& x) const;
   PidSmcGains g_;
 };
 

@@ -23,7 +23,7 @@ std::span<const EnumName<Compensation>> EnumNames(Compensation) {
 }
 std::string_view ToString(Compensation c) { return EnumToString(c); }
 
-CubicSplinePath::CubicSplinePath(std::vector<double> t, std::vector<Vec2> y) : t_(std::move(t)), y_(std::move(y)) {
+CubicSplinePath::CubicSplinePath(std::vector<double> t, std::vector<JVec> y) : t_(std::move(t)), y_(std::move(y)) {
   const size_t n = t_.size();
   if (n < 2 || y_.size() != n) throw std::invalid_argument("a spline needs at least 2 rows of t and q");
   for (size_t k = 1; k < n; ++k)
@@ -32,15 +32,15 @@ CubicSplinePath::CubicSplinePath(std::vector<double> t, std::vector<Vec2> y) : t
   //   h_{k-1} m_{k-1} + 2 (h_{k-1} + h_k) m_k + h_k m_{k+1} = 6 (d_k - d_{k-1}),
   // d_k = (y_{k+1} - y_k) / h_k. Diagonally dominant, so the Thomas algorithm
   // needs no pivoting.
-  m_.assign(n, Vec2(0, 0));
+  m_.assign(n, JVec::Zero(y_.front().size()));
   if (n == 2) return;
   const size_t inner = n - 2;
   std::vector<double> c(inner);
-  std::vector<Vec2> r(inner);
+  std::vector<JVec> r(inner);
   for (size_t i = 0; i < inner; ++i) {
     const size_t k = i + 1;
     const double h0 = t_[k] - t_[k - 1], h1 = t_[k + 1] - t_[k];
-    const Vec2 rhs = 6.0 * ((y_[k + 1] - y_[k]) / h1 - (y_[k] - y_[k - 1]) / h0);
+    const JVec rhs = 6.0 * ((y_[k + 1] - y_[k]) / h1 - (y_[k] - y_[k - 1]) / h0);
     const double diag = 2.0 * (h0 + h1);
     if (i == 0) {
       c[i] = h1 / diag;
@@ -55,9 +55,10 @@ CubicSplinePath::CubicSplinePath(std::vector<double> t, std::vector<Vec2> y) : t
   for (size_t i = inner - 1; i-- > 0;) m_[i + 1] = r[i] - c[i] * m_[i + 2];
 }
 
-void CubicSplinePath::Eval(double t, Vec2* y, Vec2* dy, Vec2* ddy) const {
+template <class V>
+void CubicSplinePath::Eval(double t, V* y, V* dy, V* ddy) const {
   if (t >= t_.back()) {
-    *y = y_.back();
+    *y = V(y_.back());
     dy->setZero();
     ddy->setZero();
     return;
@@ -66,20 +67,22 @@ void CubicSplinePath::Eval(double t, Vec2* y, Vec2* dy, Vec2* ddy) const {
   const auto it = std::upper_bound(t_.begin(), t_.end(), t);
   const size_t k = it == t_.begin() ? 0 : static_cast<size_t>(it - t_.begin()) - 1;
   const double h = t_[k + 1] - t_[k], a = (t_[k + 1] - t) / h, b = (t - t_[k]) / h;
-  const Vec2 &m0 = m_[k], &m1 = m_[k + 1], &y0 = y_[k], &y1 = y_[k + 1];
+  const JVec &m0 = m_[k], &m1 = m_[k + 1], &y0 = y_[k], &y1 = y_[k + 1];
   *y = a * y0 + b * y1 + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * (h * h / 6.0);
   *dy = (y1 - y0) / h + ((1.0 - 3.0 * a * a) * m0 + (3.0 * b * b - 1.0) * m1) * (h / 6.0);
   *ddy = a * m0 + b * m1;
 }
+template void CubicSplinePath::Eval(double, Vec2*, Vec2*, Vec2*) const;
+template void CubicSplinePath::Eval(double, JVec*, JVec*, JVec*) const;
 
-Reference Reference::Step(const Vec2& qf) {
+Reference Reference::Step(const JVec& qf) {
   Reference r;
   r.kind_ = ReferenceKind::kStep;
   r.final_ = qf;
   return r;
 }
 
-Reference Reference::Quintic(const Vec2& q0, const Vec2& qf, double move_time) {
+Reference Reference::Quintic(const JVec& q0, const JVec& qf, double move_time) {
   Reference r;
   r.kind_ = ReferenceKind::kQuintic;
   r.start_ = q0;
@@ -88,7 +91,7 @@ Reference Reference::Quintic(const Vec2& q0, const Vec2& qf, double move_time) {
   return r;
 }
 
-Reference Reference::Sine(const Vec2& center, const Vec2& amplitude, const Vec2& frequency_hz) {
+Reference Reference::Sine(const JVec& center, const JVec& amplitude, const JVec& frequency_hz) {
   Reference r;
   r.kind_ = ReferenceKind::kSine;
   r.final_ = center;
@@ -105,17 +108,18 @@ Reference Reference::Csv(std::shared_ptr<const CubicSplinePath> path) {
   return r;
 }
 
-void Reference::Eval(double t, Vec2* qd, Vec2* dqd, Vec2* ddqd) const {
+template <class V>
+void Reference::Eval(double t, V* qd, V* dqd, V* ddqd) const {
   switch (kind_) {
     case ReferenceKind::kStep:
-      *qd = final_;
+      *qd = V(final_);
       dqd->setZero();
       ddqd->setZero();
       return;
     case ReferenceKind::kQuintic: {
       const double T = move_time_;
       if (t >= T) {
-        *qd = final_;
+        *qd = V(final_);
         dqd->setZero();
         ddqd->setZero();
         return;
@@ -124,14 +128,15 @@ void Reference::Eval(double t, Vec2* qd, Vec2* dqd, Vec2* ddqd) const {
       const double p = u3 * (10.0 - 15.0 * u + 6.0 * u2);           // 10u^3 - 15u^4 + 6u^5
       const double dp = 30.0 * u2 * (1.0 - 2.0 * u + u2) / T;        // 30u^2 (1-u)^2 / T
       const double ddp = 60.0 * u * (1.0 - 3.0 * u + 2.0 * u2) / (T * T);  // 60u(1-u)(1-2u) / T^2
-      const Vec2 d = final_ - start_;
-      *qd = start_ + p * d;
+      const V d = V(final_) - V(start_);
+      *qd = V(start_) + p * d;
       *dqd = dp * d;
       *ddqd = ddp * d;
       return;
     }
     case ReferenceKind::kSine:
-      for (int i = 0; i < 2; ++i) {
+      if constexpr (V::SizeAtCompileTime == Eigen::Dynamic) qd->resize(final_.size()), dqd->resize(final_.size()), ddqd->resize(final_.size());
+      for (int i = 0; i < static_cast<int>(qd->size()); ++i) {
         const double w = omega_[i], s = std::sin(w * t), c = std::cos(w * t);
         (*qd)[i] = final_[i] + amp_[i] * s;
         (*dqd)[i] = amp_[i] * w * c;
@@ -143,11 +148,14 @@ void Reference::Eval(double t, Vec2* qd, Vec2* dqd, Vec2* ddqd) const {
       return;
   }
 }
+template void Reference::Eval(double, Vec2*, Vec2*, Vec2*) const;
+template void Reference::Eval(double, JVec*, JVec*, JVec*) const;
 
-void Reference::EvalBatch(const double* t, int n, double* const qd[2], double* const dqd[2],
-                          double* const ddqd[2]) const {
+void Reference::EvalBatch(const double* t, int n, double* const qd[], double* const dqd[],
+                          double* const ddqd[]) const {
+  const int nj = joints();
   if (kind_ == ReferenceKind::kStep) {
-    for (int i = 0; i < 2; ++i)
+    for (int i = 0; i < nj; ++i)
       for (int k = 0; k < n; ++k) {
         qd[i][k] = final_[i];
         dqd[i][k] = 0.0;
@@ -156,9 +164,9 @@ void Reference::EvalBatch(const double* t, int n, double* const qd[2], double* c
     return;
   }
   for (int k = 0; k < n; ++k) {
-    Vec2 a = Vec2::Zero(), b = Vec2::Zero(), c = Vec2::Zero();
+    JVec a = JVec::Zero(nj), b = JVec::Zero(nj), c = JVec::Zero(nj);
     Eval(t[k], &a, &b, &c);
-    for (int i = 0; i < 2; ++i) {
+    for (int i = 0; i < nj; ++i) {
       qd[i][k] = a[i];
       dqd[i][k] = b[i];
       ddqd[i][k] = c[i];

@@ -28,32 +28,35 @@ enum class ReferenceKind { kStep, kQuintic, kSine, kCsv };
 std::span<const EnumName<ReferenceKind>> EnumNames(ReferenceKind);
 std::string_view ToString(ReferenceKind kind);
 
-// Natural cubic spline through (t_k, y_k) for each of two joints: C^2, with
+// Natural cubic spline through (t_k, y_k) for each joint: C^2, with
 // zero second derivative at both ends. Built once by solving the tridiagonal
 // system for the knot second derivatives (Thomas algorithm, O(n)).
 class CubicSplinePath {
  public:
   // t strictly increasing, t[0] = 0, at least 2 rows (checked by the caller,
   // which can name the file line; throws std::invalid_argument otherwise).
-  CubicSplinePath(std::vector<double> t, std::vector<Vec2> y);
+  CubicSplinePath(std::vector<double> t, std::vector<JVec> y);
   // Value, first and second derivative at t (t >= t_last: the last row, 0, 0).
-  void Eval(double t, Vec2* y, Vec2* dy, Vec2* ddy) const;
+  // V is Vec2 (the built-in arm's fast path) or JVec.
+  template <class V>
+  void Eval(double t, V* y, V* dy, V* ddy) const;
   const std::vector<double>& knots() const { return t_; }
-  const std::vector<Vec2>& values() const { return y_; }
-  const Vec2& last() const { return y_.back(); }
+  const std::vector<JVec>& values() const { return y_; }
+  const JVec& last() const { return y_.back(); }
+  int joints() const { return static_cast<int>(y_.front().size()); }
 
  private:
   std::vector<double> t_;
-  std::vector<Vec2> y_;
-  std::vector<Vec2> m_;  // second derivatives at the knots
+  std::vector<JVec> y_;
+  std::vector<JVec> m_;  // second derivatives at the knots
 };
 
 class Reference {
  public:
   Reference() = default;  // a step to (0, 0)
-  static Reference Step(const Vec2& qf);
-  static Reference Quintic(const Vec2& q0, const Vec2& qf, double move_time);
-  static Reference Sine(const Vec2& center, const Vec2& amplitude, const Vec2& frequency_hz);
+  static Reference Step(const JVec& qf);
+  static Reference Quintic(const JVec& q0, const JVec& qf, double move_time);
+  static Reference Sine(const JVec& center, const JVec& amplitude, const JVec& frequency_hz);
   static Reference Csv(std::shared_ptr<const CubicSplinePath> path);
 
   ReferenceKind kind() const { return kind_; }
@@ -61,20 +64,21 @@ class Reference {
   // Whether q_d has a final value the joints settle to (all but sine).
   bool has_final_value() const { return kind_ != ReferenceKind::kSine; }
   // The final value: qf (step, quintic), the last row (csv); sine: the centre.
-  const Vec2& final_value() const { return final_; }
+  const JVec& final_value() const { return final_; }
+  int joints() const { return static_cast<int>(final_.size()); }
 
-  // q_d, dq_d, ddq_d at time t >= 0.
-  void Eval(double t, Vec2* qd, Vec2* dqd, Vec2* ddqd) const;
-  // The same for n times t[0..n) into per-joint arrays.
-  void EvalBatch(const double* t, int n, double* const qd[2], double* const dqd[2],
-                 double* const ddqd[2]) const;
+  // q_d, dq_d, ddq_d at time t >= 0; V is Vec2 (the built-in arm) or JVec.
+  template <class V>
+  void Eval(double t, V* qd, V* dqd, V* ddqd) const;
+  // The same for n times t[0..n) into per-joint arrays (joints() of them).
+  void EvalBatch(const double* t, int n, double* const qd[], double* const dqd[], double* const ddqd[]) const;
 
  private:
   ReferenceKind kind_ = ReferenceKind::kStep;
-  Vec2 final_{0, 0};
-  Vec2 start_{0, 0};      // quintic: q0
+  JVec final_ = JVec::Zero(2);
+  JVec start_ = JVec::Zero(2);      // quintic: q0
   double move_time_ = 1;  // quintic
-  Vec2 amp_{0, 0}, omega_{0, 0};  // sine: amplitude, 2 pi frequency
+  JVec amp_ = JVec::Zero(2), omega_ = JVec::Zero(2);  // sine: amplitude, 2 pi frequency
   std::shared_ptr<const CubicSplinePath> path_;
 };
 

@@ -7,7 +7,7 @@
 
 namespace armtune {
 
-MetricGrid MetricGrid::For(const Vec2& q0, const Vec2& qf, double duration, double h) {
+MetricGrid MetricGrid::For(const JVec& q0, const JVec& qf, double duration, double h) {
   MetricGrid g;
   g.q0 = q0;
   g.qf = qf;
@@ -17,15 +17,16 @@ MetricGrid MetricGrid::For(const Vec2& q0, const Vec2& qf, double duration, doub
   return g;
 }
 
-MetricGrid MetricGrid::For(const Vec2& q0, const Reference& reference, double duration, double h) {
+MetricGrid MetricGrid::For(const JVec& q0, const Reference& reference, double duration, double h) {
   MetricGrid g = For(q0, reference.final_value(), duration, h);
   g.tracking = !reference.is_step();
   g.has_final = reference.has_final_value();
   return g;
 }
 
-MetricAccumulator::MetricAccumulator(const MetricGrid& grid) : grid_(grid) {
-  for (int i = 0; i < 2; ++i) {
+MetricAccumulator::MetricAccumulator(const MetricGrid& grid) : grid_(grid), nj_(grid.joints()) {
+  last_outside_.fill(-1);
+  for (int i = 0; i < nj_; ++i) {
     const double d = grid.qf[i] - grid.q0[i];
     span_[i] = std::abs(d);
     band_[i] = grid.settle_fraction * span_[i];
@@ -37,7 +38,7 @@ void MetricAccumulator::Add(const PointBatch& b) {
   const int n = b.n;
   if (n == 0) return;
   const double h = grid_.h;
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < nj_; ++i) {
     const double* e = b.e[i];
     const double* tau = b.tau[i];
     kernels::JointBlock blk;
@@ -72,21 +73,36 @@ void MetricAccumulator::Add(const PointBatch& b) {
     last_tae_[i] = static_cast<double>(count_ + n - 1) * h * last_ae_[i];
     prev_tau_[i] = tau[n - 1];
   }
-  s_tau2_ += kernels::SumSquares2(b.tau[0], b.tau[1], n);
-  if (count_ == 0) first_tau2_ = b.tau[0][0] * b.tau[0][0] + b.tau[1][0] * b.tau[1][0];
-  last_tau2_ = b.tau[0][n - 1] * b.tau[0][n - 1] + b.tau[1][n - 1] * b.tau[1][n - 1];
+  // Joints in pairs through the two-joint kernel; an odd last joint with a zero partner.
+  alignas(64) static constexpr double kZeros[kBatch] = {};
+  double first2 = 0, last2 = 0;
+  for (int i = 0; i < nj_; i += 2) {
+    const double* a = b.tau[i];
+    const double* c = i + 1 < nj_ ? b.tau[i + 1] : kZeros;
+    s_tau2_ += kernels::SumSquares2(a, c, n);
+    first2 += a[0] * a[0] + c[0] * c[0];
+    last2 += a[n - 1] * a[n - 1] + c[n - 1] * c[n - 1];
+  }
+  if (count_ == 0) first_tau2_ = first2;
+  last_tau2_ = last2;
   count_ += n;
 }
 
 Metrics MetricAccumulator::Finish() const {
   Metrics m;
+  m.joints = nj_;
+  m.ise_per_joint.setZero(nj_);
+  m.overshoot_pct_per_joint.setZero(nj_);
+  m.peak_torque_per_joint.setZero(nj_);
   const double h = grid_.h;
   auto trap = [&](double sum, double first, double last) {
     return count_ < 2 ? 0.0 : h * (sum - 0.5 * (first + last));
   };
   bool all_settled = true;
   double settle_max = 0;
-  for (int i = 0; i < 2; ++i) {
+  double max_ae = 0;
+  for (int i = 0; i < nj_; ++i) {
+    max_ae = std::max(max_ae, max_ae_[i]);
     m.ise_per_joint[i] = trap(s_e2_[i], first_e2_[i], last_e2_[i]);
     m.iae += trap(s_ae_[i], first_ae_[i], last_ae_[i]);
     m.itae += trap(s_tae_[i], first_tae_[i], last_tae_[i]);
@@ -107,14 +123,14 @@ Metrics MetricAccumulator::Finish() const {
   m.ise = m.ise_per_joint.sum();
   if (all_settled && grid_.has_final) m.settling_time = settle_max;
   m.overshoot_pct = m.overshoot_pct_per_joint.maxCoeff();
-  m.max_error = std::max(max_ae_[0], max_ae_[1]);
+  m.max_error = max_ae;
   const double horizon = grid_.duration > 0 ? grid_.duration : static_cast<double>(count_ - 1) * h;
   m.rms_error = horizon > 0 ? std::sqrt(m.ise / horizon) : 0.0;
   m.has_final_value = grid_.has_final;
   if (!grid_.has_final) {
-    m.settling_time_per_joint = {std::nullopt, std::nullopt};
+    m.settling_time_per_joint = {};
     m.overshoot_pct = 0;
-    m.overshoot_pct_per_joint = {0, 0};
+    m.overshoot_pct_per_joint.setZero(nj_);
   }
   m.peak_torque = m.peak_torque_per_joint.maxCoeff();
   m.control_energy = trap(s_tau2_, first_tau2_, last_tau2_);
@@ -125,10 +141,11 @@ Metrics ComputeMetrics(const std::vector<GridSample>& samples, MetricGrid grid) 
   grid.n_points = static_cast<long>(samples.size());
   MetricAccumulator acc(grid);
   PointBatch b;
+  b.nj = grid.joints();
   for (size_t k = 0; k < samples.size(); ++k) {
     const int j = b.n++;
     b.t[j] = static_cast<double>(k) * grid.h;
-    for (int i = 0; i < 2; ++i) {
+    for (int i = 0; i < b.nj; ++i) {
       b.q[i][j] = samples[k].q[i];
       b.e[i][j] = grid.qf[i] - samples[k].q[i];
       b.tau[i][j] = samples[k].tau[i];

@@ -38,16 +38,17 @@
 namespace armtune {
 
 struct Metrics {
+  int joints = 2;  // N: the per-joint entries in use
   double ise = 0;
-  Vec2 ise_per_joint{0, 0};
+  JVec ise_per_joint = JVec::Zero(2);
   double iae = 0;
   double itae = 0;
   std::optional<double> settling_time;
-  std::array<std::optional<double>, 2> settling_time_per_joint;
+  std::array<std::optional<double>, kMaxJoints> settling_time_per_joint;  // the first `joints`
   double overshoot_pct = 0;
-  Vec2 overshoot_pct_per_joint{0, 0};
+  JVec overshoot_pct_per_joint = JVec::Zero(2);
   double peak_torque = 0;
-  Vec2 peak_torque_per_joint{0, 0};
+  JVec peak_torque_per_joint = JVec::Zero(2);
   double chattering_tv = 0;
   double control_energy = 0;
   double max_error = 0;
@@ -57,8 +58,8 @@ struct Metrics {
 
 // The fixed facts a metric pass needs: the move and the grid.
 struct MetricGrid {
-  Vec2 q0{0, 0};            // initial joint angles [rad]
-  Vec2 qf{0, 0};            // target joint angles [rad]
+  JVec q0 = JVec::Zero(2);  // initial joint angles [rad]
+  JVec qf = JVec::Zero(2);  // target joint angles [rad]
   double h = 1e-3;          // grid step [s], > 0
   long n_points = 0;        // grid points k = 0..n_points-1
   double settle_fraction = 0.02;  // settling band as a fraction of |qf - q0|
@@ -67,9 +68,10 @@ struct MetricGrid {
   bool has_final = true;    // the reference has a final value qf
 
   // The grid for a horizon T: n = floor(T/h + 1e-9) + 1 points.
-  static MetricGrid For(const Vec2& q0, const Vec2& qf, double duration, double h);
+  static MetricGrid For(const JVec& q0, const JVec& qf, double duration, double h);
   // The same for a reference: its final value, and whether it is a step.
-  static MetricGrid For(const Vec2& q0, const Reference& reference, double duration, double h);
+  static MetricGrid For(const JVec& q0, const Reference& reference, double duration, double h);
+  int joints() const { return static_cast<int>(q0.size()); }
 };
 
 // Streams grid points in order (index 0 first) and folds them into Metrics,
@@ -85,28 +87,30 @@ class MetricAccumulator {
   Metrics Finish() const;
 
  private:
+  using PerJoint = std::array<double, kMaxJoints>;
   MetricGrid grid_;
-  Vec2 band_, dir_, span_;
+  int nj_;
+  PerJoint band_{}, dir_{}, span_{};
   long count_ = 0;
   // Plain sums over all points of e^2, |e|, t|e| per joint and tau^T tau;
   // the first and last terms are kept for the trapezoid end correction.
-  std::array<double, 2> s_e2_{}, s_ae_{}, s_tae_{};
+  PerJoint s_e2_{}, s_ae_{}, s_tae_{};
   double s_tau2_ = 0;
-  std::array<double, 2> first_e2_{}, first_ae_{}, first_tae_{}, last_e2_{}, last_ae_{}, last_tae_{};
+  PerJoint first_e2_{}, first_ae_{}, first_tae_{}, last_e2_{}, last_ae_{}, last_tae_{};
   double first_tau2_ = 0, last_tau2_ = 0;
-  std::array<long, 2> last_outside_{-1, -1};  // last grid index outside the settling band
-  std::array<double, 2> max_over_{0, 0};      // max of (q - qf) sign(qf - q0)
-  std::array<double, 2> peak_{0, 0};
-  std::array<double, 2> max_ae_{0, 0};
-  std::array<double, 2> tv_{0, 0};
-  std::array<double, 2> prev_tau_{0, 0};
+  std::array<long, kMaxJoints> last_outside_;  // last grid index outside the settling band (-1: none)
+  PerJoint max_over_{};      // max of (q - qf) sign(qf - q0)
+  PerJoint peak_{};
+  PerJoint max_ae_{};
+  PerJoint tv_{};
+  PerJoint prev_tau_{};
 };
 
 // One grid sample, for computing metrics of a signal that did not come from
 // a simulation (tests, imported data).
 struct GridSample {
-  Vec2 q{0, 0};
-  Vec2 tau{0, 0};
+  JVec q = JVec::Zero(2);
+  JVec tau = JVec::Zero(2);
 };
 
 // Metrics of samples[k] at t = k grid.h (grid.n_points is taken from samples).

@@ -8,7 +8,8 @@
 //      required key is not reported as missing);
 //   2. each listed key is read by its C++ type: double (finite), integers
 //      (whole, within the type's range), bool, string, enums (EnumNames),
-//      Vec2 (2 numbers; angle strings and scalar-for-both on request),
+//      Vec2 (2 numbers), JVec (1..kMaxJoints numbers, one per joint); angle
+//      strings and a scalar for every joint on request,
 //      std::vector, std::map (a TOML table), Limit (number or "<r>x"),
 //      std::pair<double, double> ([lo, hi]), std::optional (absent = unset),
 //      and nested structs (sub-tables, read recursively by these rules);
@@ -177,20 +178,30 @@ class TomlReader {
       const std::string sub = w_.section.empty() ? std::string(nv.name)
                                                  : fmt::format("{}.{}", w_.section.substr(1, w_.section.size() - 3), nv.name);
       ReadTomlTable(*n.as_table(), toml_archive::Where{w_.file, fmt::format("[{}] ", sub)}, out);
-    } else if constexpr (std::is_same_v<U, Vec2>) {
-      const std::string expect = fmt::format("expected {}an array of 2 finite numbers{}", nv.scalar ? "a number or " : "",
+    } else if constexpr (std::is_same_v<U, Vec2> || std::is_same_v<U, JVec>) {
+      // Vec2: exactly 2 numbers; JVec: one per joint, 1..kMaxJoints (the
+      // problem checks the count against the arm's N once it knows N).
+      constexpr bool kFixed = std::is_same_v<U, Vec2>;
+      const std::string count = kFixed ? std::string("2") : fmt::format("1 to {}", kMaxJoints);
+      const std::string expect = fmt::format("expected {}an array of {} finite numbers{}", nv.scalar ? "a number or " : "",
+                                             kFixed ? "2" : count + " (one per joint)",
                                              nv.angle ? " (a number or an angle string such as \"pi/2\")" : "");
       std::string why;
       if (nv.scalar && !n.is_array()) {
         const auto v = toml_archive::NumberOrAngle(n, nv.angle, &why);
         if (!v || !std::isfinite(*v)) Fail(w_, &n, t_, nv.name, fmt::format("{}, got {}", expect, toml_archive::Show(n)));
-        *out = Vec2(*v, *v);
+        if constexpr (kFixed)
+          *out = Vec2(*v, *v);
+        else
+          *out = JVec::Constant(1, *v);
         *nv.scalar = true;
         return;
       }
       const toml::array* a = n.as_array();
-      if (!a || a->size() != 2) Fail(w_, &n, t_, nv.name, fmt::format("{}, got {}", expect, toml_archive::Show(n)));
-      for (size_t i = 0; i < 2; ++i) {
+      const bool size_ok = a && (kFixed ? a->size() == 2 : a->size() >= 1 && a->size() <= static_cast<size_t>(kMaxJoints));
+      if (!size_ok) Fail(w_, &n, t_, nv.name, fmt::format("{}, got {}", expect, toml_archive::Show(n)));
+      if constexpr (!kFixed) out->resize(static_cast<Eigen::Index>(a->size()));
+      for (size_t i = 0; i < a->size(); ++i) {
         const auto v = toml_archive::NumberOrAngle(*a->get(i), nv.angle, &why);
         if (!v || !std::isfinite(*v))
           Fail(w_, &n, t_, nv.name,
@@ -292,11 +303,14 @@ class TomlWriter {
       TomlWriter sub(path_.empty() ? key : fmt::format("{}.{}", path_, key));
       const_cast<U&>(v).Serialize(&sub);  // Serialize is shared with reading; writing does not modify
       children_.push_back(sub.Text(optional_set));
-    } else if constexpr (std::is_same_v<U, Vec2>) {
-      if (nv.scalar && *nv.scalar)
+    } else if constexpr (std::is_same_v<U, Vec2> || std::is_same_v<U, JVec>) {
+      if (nv.scalar && *nv.scalar) {
         lines_ += fmt::format("{} = {}\n", key, FormatDouble(v[0]));
-      else
-        lines_ += fmt::format("{} = [{}, {}]\n", key, FormatDouble(v[0]), FormatDouble(v[1]));
+      } else {
+        std::string s;
+        for (int i = 0; i < static_cast<int>(v.size()); ++i) s += (i ? ", " : "") + FormatDouble(v[i]);
+        lines_ += fmt::format("{} = [{}]\n", key, s);
+      }
     } else if constexpr (IsVector<U>::value) {
       std::string s;
       for (const auto& e : v) {

@@ -5,6 +5,7 @@
 // straight up and gravity pulls it away from there.
 #pragma once
 
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -31,14 +32,23 @@ struct ArmParams {
   Vec2 l{1.0, 1.0};   // link lengths [m], > 0
   double g = 9.81;    // gravitational acceleration [m/s^2], >= 0
   DynamicsModel model = DynamicsModel::kLagrange;
+  // A URDF arm (SPEC section 10) in place of m, l and model: the file
+  // (relative to the problem file) and the chain's first and last links.
+  std::optional<std::string> urdf, base, tip;
 
-  // [robot] keys: m, l (required), g, model.
+  // [robot] keys: m, l (required), g, model; or urdf, base, tip (required), g.
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(Field("m", &m).Required());
-    a->Visit(Field("l", &l).Required());
+    a->Visit(Field("urdf", &urdf));
+    if (urdf) {
+      a->Visit(Field("base", &base).Required());
+      a->Visit(Field("tip", &tip).Required());
+    } else {
+      a->Visit(Field("m", &m).Required());
+      a->Visit(Field("l", &l).Required());
+      a->Visit(Field("model", &model));
+    }
     a->Visit(Field("g", &g));
-    a->Visit(Field("model", &model));
   }
   bool operator==(const ArmParams&) const = default;
 

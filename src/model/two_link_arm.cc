@@ -19,6 +19,11 @@ std::span<const EnumName<DynamicsModel>> EnumNames(DynamicsModel) {
 }
 
 std::string ArmParams::Validate() const {
+  if (urdf) {
+    if (urdf->empty()) return "urdf = \"\" must name a URDF file";
+    if (!std::isfinite(g) || g < 0) return fmt::format("g = {} must be finite and >= 0", g);
+    return {};
+  }
   for (int i = 0; i < 2; ++i) {
     if (!std::isfinite(m[i]) || m[i] <= 0)
       return fmt::format("m[{}] = {} must be a finite mass > 0 kg", i + 1, m[i]);

@@ -17,8 +17,9 @@ namespace armtune {
 namespace {
 constexpr std::uintmax_t kMaxProblemBytes = 1 << 20;  // a problem file is a page of text
 
-std::string CheckPositive(const char* key, const Vec2& v, const char* unit) {
-  for (int i = 0; i < 2; ++i)
+template <class V>
+std::string CheckPositive(const char* key, const V& v, const char* unit) {
+  for (int i = 0; i < static_cast<int>(v.size()); ++i)
     if (!std::isfinite(v[i]) || v[i] <= 0) return fmt::format("{}[{}] = {} must be finite and > 0 {}", key, i + 1, v[i], unit);
   return {};
 }
@@ -44,20 +45,21 @@ std::string TaskSpec::Validate() const {
   if (std::string e = only_with("frequency", frequency_hz.has_value(), ReferenceKind::kSine); !e.empty())
     return e + (reference == ReferenceKind::kSine ? " (Hz per joint, e.g. [0.5, 0.5])" : "");
   if (std::string e = only_with("file", file.has_value(), ReferenceKind::kCsv); !e.empty())
-    return e + (reference == ReferenceKind::kCsv ? " (a CSV of rows t, q1, q2, relative to the problem file)" : "");
+    return e + (reference == ReferenceKind::kCsv ? " (a CSV of rows t, q1, ..., qN, relative to the problem file)" : "");
   if (move_time_s && (!std::isfinite(*move_time_s) || *move_time_s <= 0 || *move_time_s > 1e5))
     return fmt::format("move_time = {} must lie in (0, 1e5] s", *move_time_s);
-  for (int i = 0; i < 2; ++i) {
-    if (amplitude && !(std::isfinite((*amplitude)[i]) && std::abs((*amplitude)[i]) <= 1e3))
+  for (int i = 0; amplitude && i < amplitude->size(); ++i)
+    if (!(std::isfinite((*amplitude)[i]) && std::abs((*amplitude)[i]) <= 1e3))
       return fmt::format("amplitude[{}] = {} must be finite, |a| <= 1e3 rad", i + 1, (*amplitude)[i]);
-    if (frequency_hz && !(std::isfinite((*frequency_hz)[i]) && (*frequency_hz)[i] > 0 && (*frequency_hz)[i] <= 1e4))
+  for (int i = 0; frequency_hz && i < frequency_hz->size(); ++i)
+    if (!(std::isfinite((*frequency_hz)[i]) && (*frequency_hz)[i] > 0 && (*frequency_hz)[i] <= 1e4))
       return fmt::format("frequency[{}] = {} must lie in (0, 1e4] Hz", i + 1, (*frequency_hz)[i]);
-  }
   if (file && file->empty()) return "file = \"\" must name a CSV file";
   return {};
 }
 
 std::string NominalArm::Validate() const {
+  if (urdf) return urdf->empty() ? "urdf = \"\" must name a URDF file" : std::string();
   if (std::string e = CheckPositive("m", m, "kg"); !e.empty()) return e;
   return CheckPositive("l", l, "m");
 }
@@ -67,6 +69,9 @@ std::string ActuatorSpec::Validate() const {
 }
 
 std::string ProblemConfig::Validate() const {
+  if (nominal && robot.urdf.has_value() != nominal->urdf.has_value())
+    return robot.urdf ? "nominal.m: the robot is a URDF arm, so its nominal model is one too: [nominal] urdf = \"FILE\""
+                      : "nominal.urdf: the robot is the built-in two-link arm; its nominal model takes m and l";
   // [simulation]'s rules involve the horizon of [task]; they were checked with
   // the section if the file has one, and are checked here for the defaults.
   if (std::string e = sim.Validate(); !e.empty()) return "simulation." + e;
@@ -90,9 +95,11 @@ std::string ProblemConfig::Validate() const {
 
 RunCase ProblemSpec::Case() const {
   RunCase c;
+  c.plant_chain = arm;
+  c.nominal_chain = nominal_arm ? nominal_arm : arm;
   c.plant = robot;
   c.nominal = robot;  // [nominal] changes the masses and lengths; g and the model stay the plant's
-  if (nominal) {
+  if (nominal && !arm) {
     c.nominal.m = nominal->m;
     c.nominal.l = nominal->l;
   }
@@ -139,7 +146,14 @@ std::string ProblemSpec::IdentityHash() const {
   std::ostringstream os;
   os << t;  // toml++'s canonical form: keys sorted, one layout
   if (!csv_sha256.empty()) os << "\n# reference csv sha256 " << csv_sha256;  // the path itself counts too
+  if (!urdf_text.empty()) os << "\n# robot urdf sha256 " << Sha256Hex(urdf_text);
+  if (!nominal_urdf_text.empty()) os << "\n# nominal urdf sha256 " << Sha256Hex(nominal_urdf_text);
   return Sha256Hex(os.str());
+}
+
+std::vector<std::string> ProblemSpec::joint_names() const {
+  if (arm) return arm->joint_names();
+  return {"joint1", "joint2"};
 }
 
 namespace {
@@ -165,12 +179,15 @@ std::string ReadCsvFile(const std::filesystem::path& path, const std::string& wh
 // skipped, one optional header line of names first. Every error names the
 // file and, where there is one, the line.
 void LoadCsvReference(ProblemSpec* spec, bool qf_given, const std::optional<std::string>& embedded) {
+  const int nj = spec->joints();
+  const size_t cols = static_cast<size_t>(nj) + 1;
+  const std::string names = nj == 2 ? "t, q1, q2" : fmt::format("t, q1, ..., q{}", nj);
   const std::filesystem::path rel(*spec->task.file);
   const std::filesystem::path path = rel.is_absolute() ? rel : std::filesystem::path(spec->source).parent_path() / rel;
   const std::string where = fmt::format("{}: [task] file = \"{}\"", spec->source, rel.string().substr(0, 200));
   const std::string bytes = embedded ? *embedded : ReadCsvFile(path, where);
   std::vector<double> t;
-  std::vector<Vec2> q;
+  std::vector<JVec> q;
   std::istringstream lines(bytes);
   std::string line;
   long line_no = 0;
@@ -200,41 +217,122 @@ void LoadCsvReference(ProblemSpec* spec, bool qf_given, const std::optional<std:
     }
     if (!seen_row && !any_numeric) {  // a header of column names
       seen_row = true;
-      if (fields.size() != 3)
-        throw InputError(fmt::format("{}: line {}: the header has {} columns; expected 3 (t, q1, q2)", where, line_no, fields.size()));
+      if (fields.size() != cols)
+        throw InputError(fmt::format("{}: line {}: the header has {} columns; expected {} ({})", where, line_no, fields.size(), cols, names));
       continue;
     }
     seen_row = true;
-    if (fields.size() != 3)
-      throw InputError(fmt::format("{}: line {}: {} columns; expected 3 (t [s], q1 [rad], q2 [rad])", where, line_no, fields.size()));
-    if (!numeric) throw InputError(fmt::format("{}: line {}: not a row of 3 finite numbers: \"{}\"", where, line_no, line.substr(0, 80)));
+    if (fields.size() != cols)
+      throw InputError(fmt::format("{}: line {}: {} columns; expected {} (t [s], then q [rad] of each of the N = {} joints: {})", where, line_no,
+                                   fields.size(), cols, nj, names));
+    if (!numeric) throw InputError(fmt::format("{}: line {}: not a row of {} finite numbers: \"{}\"", where, line_no, cols, line.substr(0, 80)));
     if (t.empty() && v[0] != 0.0) throw InputError(fmt::format("{}: line {}: the first row has t = {}; it must start at t = 0", where, line_no, v[0]));
     if (!t.empty() && !(v[0] > t.back()))
       throw InputError(fmt::format("{}: line {}: t = {} is not greater than the previous row's t = {}; t must increase strictly", where, line_no, v[0], t.back()));
     if (t.size() >= 1'000'000) throw InputError(fmt::format("{}: line {}: more than 1e6 rows", where, line_no));
     t.push_back(v[0]);
-    q.emplace_back(v[1], v[2]);
+    q.push_back(Eigen::Map<const Eigen::VectorXd>(v.data() + 1, nj));
   }
   if (t.size() < 2) throw InputError(fmt::format("{}: {} data rows; a path needs at least 2 (t = 0 and a later time)", where, t.size()));
-  const Vec2 last = q.back();
+  const JVec last = q.back();
   if (!qf_given) spec->task.qf = last;
-  if ((spec->task.qf - last).cwiseAbs().maxCoeff() > 1e-9)
-    throw InputError(fmt::format("{}: the last row holds q = [{}, {}] but [task] qf = [{}, {}]; qf of a csv reference is its last row "
-                                 "(omit qf or make them equal)", where, last[0], last[1], spec->task.qf[0], spec->task.qf[1]));
+  if (spec->task.qf.size() != last.size() || (spec->task.qf - last).cwiseAbs().maxCoeff() > 1e-9)
+    throw InputError(fmt::format("{}: the last row holds q = [{}] but [task] qf = [{}]; qf of a csv reference is its last row "
+                                 "(omit qf or make them equal)", where, fmt::join(last, ", "), fmt::join(spec->task.qf, ", ")));
   spec->csv_path = std::make_shared<const CubicSplinePath>(std::move(t), std::move(q));
   spec->csv_sha256 = Sha256Hex(bytes);
   spec->csv_text = bytes;
 }
+
+std::string ReadUrdf(const std::filesystem::path& path, const std::string& where) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw InputError(fmt::format("{}: no such file ({})", where, path.string()));
+  if (!std::filesystem::is_regular_file(status)) throw InputError(fmt::format("{}: not a regular file", where));
+  if (std::filesystem::file_size(path, ec) > kMaxCsvBytes)
+    throw InputError(fmt::format("{}: larger than {} bytes", where, kMaxCsvBytes));
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (!in && !in.eof()) throw InputError(fmt::format("{}: cannot read {}", where, path.string()));
+  return ss.str();
+}
+
+// [robot] urdf (and [nominal] urdf): reads and builds the chains.
+void LoadUrdfArms(ProblemSpec* spec, const toml::table& table, const ProblemAttachments& files) {
+  const std::filesystem::path dir = std::filesystem::path(spec->source).parent_path();
+  auto load = [&](const std::string& file, const char* section, const std::optional<std::string>& embedded,
+                  std::string* text) {
+    const std::filesystem::path rel(file);
+    const std::filesystem::path path = rel.is_absolute() ? rel : dir / rel;
+    const std::string where = fmt::format("{}: [{}] urdf = \"{}\"", spec->source, section, file.substr(0, 200));
+    *text = embedded ? *embedded : ReadUrdf(path, where);
+    try {
+      return std::make_shared<const ChainArm>(
+          ChainArm::FromText(*text, path.lexically_normal().string(), *spec->robot.base, *spec->robot.tip, spec->robot.g));
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("{} (from {})", e.what(), where));
+    }
+  };
+  spec->arm = load(*spec->robot.urdf, "robot", files.robot_urdf, &spec->urdf_text);
+  if (spec->nominal && spec->nominal->urdf)
+    spec->nominal_arm = load(*spec->nominal->urdf, "nominal", files.nominal_urdf, &spec->nominal_urdf_text);
+  if (spec->nominal_arm && spec->nominal_arm->joints() != spec->arm->joints())
+    throw InputError(fmt::format("{}: [nominal] urdf: its chain has {} joints, the robot's has N = {}", spec->source,
+                                 spec->nominal_arm->joints(), spec->arm->joints()));
+}
+
+// Every per-joint array of the problem has N entries (a scalar k_sal or
+// sigma is repeated to N first). Errors point at the key's line.
+void FitJointCounts(ProblemSpec* spec, const toml::table& table) {
+  const int n = spec->joints();
+  auto fail = [&](const char* section, const std::string& sentence) {
+    const toml::table* sub = table.at_path(section).as_table();
+    toml_archive::FailValidation(toml_archive::Where{spec->source, fmt::format("[{}] ", section)}, sub ? *sub : table,
+                                 sentence);
+  };
+  auto check = [&](const char* section, const char* key, const JVec& v) {
+    if (v.size() != n)
+      fail(section, fmt::format("{} has {} entr{}; the arm has N = {} joint{}, so it needs {}", key, v.size(),
+                                v.size() == 1 ? "y" : "ies", n, n == 1 ? "" : "s", n));
+  };
+  check("task", "q0", spec->task.q0);
+  if (table.at_path("task.qf").node() || spec->task.reference != ReferenceKind::kCsv) check("task", "qf", spec->task.qf);
+  if (spec->task.amplitude) check("task", "amplitude", *spec->task.amplitude);
+  if (spec->task.frequency_hz) check("task", "frequency", *spec->task.frequency_hz);
+  if (spec->actuators.torque_limit_Nm) check("actuators", "torque_limit", *spec->actuators.torque_limit_Nm);
+  if (spec->gains.pid)
+    if (std::string e = spec->gains.pid->CheckJoints(n); !e.empty()) fail("gains.pid", e);
+  if (spec->gains.pid_smc) {
+    spec->gains.pid_smc->Broadcast(n);
+    if (std::string e = spec->gains.pid_smc->CheckJoints(n); !e.empty()) fail("gains.pid-smc", e);
+  }
+}
 }  // namespace
 
 ProblemSpec ParseProblem(std::string_view text, std::string_view source, const std::optional<std::string>& reference_csv) {
+  ProblemAttachments files;
+  files.reference_csv = reference_csv;
+  return ParseProblem(text, source, files);
+}
+
+ProblemSpec ParseProblem(std::string_view text, std::string_view source, const ProblemAttachments& files) {
   ProblemSpec spec;
   spec.source = std::string(source);
   spec.stem = std::filesystem::path(spec.source).stem().string();
   spec.text = std::string(text);
+  const toml::table table = ParseTomlText(text, source);
+  if (const toml::table* robot = table["robot"].as_table(); robot && robot->get("urdf")) {
+    for (const char* key : {"m", "l", "model"})
+      if (const toml::node* n = robot->get(key))
+        toml_archive::Fail(toml_archive::Where{spec.source, "[robot] "}, n, *robot, key,
+                           "is not read with urdf (the URDF file gives the arm's masses, geometry and dynamics)");
+  }
   ReadToml(text, source, static_cast<ProblemConfig*>(&spec));
+  if (spec.robot.urdf) LoadUrdfArms(&spec, table, files);
+  FitJointCounts(&spec, table);
   if (spec.task.reference == ReferenceKind::kCsv)
-    LoadCsvReference(&spec, ParseTomlText(text, source).at_path("task.qf").node() != nullptr, reference_csv);
+    LoadCsvReference(&spec, table.at_path("task.qf").node() != nullptr, files.reference_csv);
   return spec;
 }
 

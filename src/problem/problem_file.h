@@ -7,7 +7,7 @@
 //
 // Sections (units SI, angles rad; README.md "Problem files" has the table):
 //   name                          string, required
-//   [robot]        ArmParams      m, l (required), g, model
+//   [robot]        ArmParams      m, l (required), g, model; or urdf, base, tip (SPEC section 10)
 //   [task]         TaskSpec       q0, qf (angles), duration, all required; reference,
 //                                 move_time, amplitude, frequency, file (SPEC section 9)
 //   [controller]   ControlOptions feedforward, compensation
@@ -15,7 +15,7 @@
 //   [gains.pid-smc] PidSmcGains   only when that controller is used (PaperGains)
 //   [simulation]   SimConfig      mode, rtol, atol, sample_time, metric_step,
 //                                 max_step, max_rhs_evals
-//   [nominal]      NominalArm     m, l: the controller's model (default: [robot])
+//   [nominal]      NominalArm     m, l, or urdf: the controller's model (default: [robot])
 //   [actuators]    ActuatorSpec   torque_limit (default: none)
 //   [uncertainty]  UncertaintySpec how the real arm may differ (compare's mismatch, robust tuning)
 //   [tuning]       TuningSpec     tune/tuning_spec.h
@@ -28,6 +28,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "common/name_value.h"
 #include "common/vec.h"
@@ -46,14 +47,14 @@ namespace armtune {
 // [task]: the move the arm makes, from rest, and the reference it tracks
 // (SPEC section 9).
 struct TaskSpec {
-  Vec2 q0{0, 0};          // start angles [rad]
-  Vec2 qf{0, 0};          // target angles [rad]; csv: may be omitted (the last row)
+  JVec q0 = JVec::Zero(2);  // start angles [rad], one per joint
+  JVec qf = JVec::Zero(2);  // target angles [rad]; csv: may be omitted (the last row)
   double duration_s = 0;  // horizon T [s], in (0, 1e5]
   ReferenceKind reference = ReferenceKind::kStep;
   std::optional<double> move_time_s;    // quintic: duration of the move [s], > 0
-  std::optional<Vec2> amplitude;        // sine: [rad] per joint
-  std::optional<Vec2> frequency_hz;     // sine: [Hz] per joint, > 0
-  std::optional<std::string> file;      // csv: t, q1, q2 rows, relative to the problem file
+  std::optional<JVec> amplitude;        // sine: [rad] per joint
+  std::optional<JVec> frequency_hz;     // sine: [Hz] per joint, > 0
+  std::optional<std::string> file;      // csv: t, q1 .. qN rows, relative to the problem file
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -87,14 +88,19 @@ struct GainsSpec {
 };
 
 // [nominal]: the controller's model of the arm; g and model are the plant's.
+// A URDF arm's nominal model is another URDF file (same base and tip).
 struct NominalArm {
   Vec2 m{1, 1};  // [kg], > 0
   Vec2 l{1, 1};  // [m], > 0
+  std::optional<std::string> urdf;
 
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(Field("m", &m).Required());
-    a->Visit(Field("l", &l).Required());
+    a->Visit(Field("urdf", &urdf));
+    if (!urdf) {
+      a->Visit(Field("m", &m).Required());
+      a->Visit(Field("l", &l).Required());
+    }
   }
   bool operator==(const NominalArm&) const = default;
   std::string Validate() const;
@@ -102,7 +108,7 @@ struct NominalArm {
 
 // [actuators]
 struct ActuatorSpec {
-  std::optional<Vec2> torque_limit_Nm;  // symmetric saturation per joint, > 0
+  std::optional<JVec> torque_limit_Nm;  // symmetric saturation per joint, > 0
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -160,6 +166,15 @@ struct ProblemSpec : ProblemConfig {
   std::shared_ptr<const CubicSplinePath> csv_path;
   std::string csv_sha256;
   std::string csv_text;  // the file's bytes (embedded in tune reports, so that verify needs no file)
+  // [robot] urdf (and [nominal] urdf): the chain, and the file's bytes
+  // (hashed into the identity and embedded in tune reports).
+  std::shared_ptr<const ChainArm> arm, nominal_arm;
+  std::string urdf_text, nominal_urdf_text;
+
+  // N: 2 for the built-in arm, the chain's joints for a URDF arm.
+  int joints() const { return arm ? arm->joints() : 2; }
+  // Joint names for reports: the URDF's, or "joint1", "joint2".
+  std::vector<std::string> joint_names() const;
 
   // The run the problem describes: [robot], [nominal], [actuators], [task], [simulation].
   RunCase Case() const;
@@ -181,6 +196,12 @@ ProblemSpec LoadProblemFile(const std::filesystem::path& path);
 // file relative to `source`, or uses `reference_csv` (a report's embedded copy).
 ProblemSpec ParseProblem(std::string_view text, std::string_view source,
                          const std::optional<std::string>& reference_csv = std::nullopt);
+// Files a problem refers to, as embedded in a report (so that verify reads
+// no file): unset ones are read from disk relative to `source`.
+struct ProblemAttachments {
+  std::optional<std::string> reference_csv, robot_urdf, nominal_urdf;
+};
+ProblemSpec ParseProblem(std::string_view text, std::string_view source, const ProblemAttachments& files);
 
 // The problem with every key written out (defaults filled in), as TOML that
 // ParseProblem reads back to an equal ProblemConfig.

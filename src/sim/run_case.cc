@@ -5,6 +5,11 @@
 namespace armtune {
 
 SimResult SimulateCase(const RunCase& c, const ControllerGains& gains, GridObserver* observer) {
+  if (c.plant_chain) {
+    const Reference ref = c.reference.is_step() ? Reference::Step(c.qf) : c.reference;
+    const auto ctrl = MakeController(c.nominal_chain ? c.nominal_chain : c.plant_chain, ref, c.control, c.limits, gains);
+    return Simulate(*c.plant_chain, *ctrl, c.q0, c.sim, observer);
+  }
   const TwoLinkArm plant(c.plant);
   const TwoLinkArm nominal(c.nominal);
   const Reference ref = c.reference.is_step() ? Reference::Step(c.qf) : c.reference;

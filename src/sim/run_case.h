@@ -8,19 +8,24 @@
 #include "control/controller.h"
 #include "control/gains.h"
 #include "model/arm_params.h"
+#include "model/chain_arm.h"
 #include "sim/simulator.h"
 
 namespace armtune {
 
 struct RunCase {
-  ArmParams plant;      // the arm that is simulated
+  ArmParams plant;      // the arm that is simulated (the built-in model)
   ArmParams nominal;    // the controller's model B^ of it (tau = B^(q) f)
+  // A URDF arm (SPEC section 10): when set, these replace plant and nominal.
+  std::shared_ptr<const ChainArm> plant_chain, nominal_chain;
   TorqueLimits limits;  // actuator saturation (none by default)
-  Vec2 q0{0, 0};        // start angles [rad]; the arm starts at rest
-  Vec2 qf{0, 0};        // target angles [rad]
+  JVec q0 = JVec::Zero(2);  // start angles [rad]; the arm starts at rest
+  JVec qf = JVec::Zero(2);  // target angles [rad]
   SimConfig sim;        // mode, horizon, tolerances, metric grid, RHS budget
   Reference reference;  // q_d(t) (SPEC section 9); a step goes to qf whatever its own target
   ControlOptions control;  // feedforward, model compensation
+
+  int joints() const { return plant_chain ? plant_chain->joints() : 2; }
 };
 
 // One run of `gains` on `c`. Throws InputError for invalid gains or settings;

@@ -53,15 +53,18 @@ constexpr double kMaxRate = 1e5;   // rad/s
 
 // Turns integrator steps into grid points: collects them in a PointBatch,
 // interpolates, and hands full batches to the controller (continuous mode),
-// the metric accumulator and the observer.
+// the metric accumulator and the observer. NJ joints; P is the plant policy
+// below (it computes the batch's torques).
+template <int NJ, class P>
 class GridFeeder {
  public:
-  GridFeeder(const MetricGrid& grid, const Controller& ctrl, MetricAccumulator& acc,
-             GridObserver* obs)
-      : grid_(grid), ctrl_(ctrl), acc_(acc), obs_(obs) {
+  using V = typename P::V;
+  GridFeeder(const MetricGrid& grid, const Controller& ctrl, P& plant, MetricAccumulator& acc, GridObserver* obs)
+      : grid_(grid), ctrl_(ctrl), plant_(plant), acc_(acc), obs_(obs) {
+    b_.nj = NJ;
     // A step's reference is constant: written into the batch once, here.
     if (ctrl.reference().is_step())
-      for (int i = 0; i < 2; ++i)
+      for (int i = 0; i < NJ; ++i)
         for (int k = 0; k < kBatch; ++k) {
           b_.qd[i][k] = ctrl.target()[i];
           b_.dqd[i][k] = 0.0;
@@ -74,8 +77,8 @@ class GridFeeder {
   double time(long j) const { return static_cast<double>(j) * grid_.h; }
 
   // Continuous mode: grid points up to t1 (all remaining if final) from the
-  // 6-state interpolant; torque computed from the interpolated state.
-  void FromContinuousStep(const DenseStep<6>& s, bool final) {
+  // 3 NJ-state interpolant; torque computed from the interpolated state.
+  void FromContinuousStep(const DenseStep<3 * NJ>& s, bool final) {
     const double t1 = s.t0 + s.h, tol = 1e-9 * grid_.h;
     int start = b_.n;
     while (!done() && (final || time(next_) <= t1 + tol)) {
@@ -84,29 +87,28 @@ class GridFeeder {
       ++b_.n;
       ++next_;
       if (b_.n == kBatch) {
-        Interpolate6(s, start);
+        Interpolate(s, start);
         Flush(true);
         start = 0;
       }
     }
-    Interpolate6(s, start);
+    Interpolate(s, start);
   }
 
   // Sampled mode: grid points of sample k up to t1 (all of sample k's if
-  // final) from the 4-state plant interpolant, with the held torque.
+  // final) from the 2 NJ-state plant interpolant, with the held torque.
   template <class SampleOf>
-  void FromSampledStep(const DenseStep<4>& s, bool final, long k, SampleOf sample_of,
-                       const Vec2& x, const Vec2& tau) {
+  void FromSampledStep(const DenseStep<2 * NJ>& s, bool final, long k, SampleOf sample_of, const V& x, const V& tau) {
     const double t1 = s.t0 + s.h, tol = 1e-9 * grid_.h;
     while (!done() && sample_of(next_) == k && (final || time(next_) <= t1 + tol)) {
       const int j = b_.n;
       const double th = (time(next_) - s.t0) / s.h;
       b_.t[j] = time(next_);
-      Vec2 qd = ctrl_.target(), dqd(0, 0), ddqd(0, 0);
+      V qd = ctrl_.target(), dqd = V::Zero(NJ), ddqd = V::Zero(NJ);
       if (!ctrl_.reference().is_step()) ctrl_.reference().Eval(b_.t[j], &qd, &dqd, &ddqd);
-      for (int i = 0; i < 2; ++i) {
+      for (int i = 0; i < NJ; ++i) {
         b_.q[i][j] = s.Eval(i, th);
-        b_.dq[i][j] = s.Eval(2 + i, th);
+        b_.dq[i][j] = s.Eval(NJ + i, th);
         b_.x[i][j] = x[i];
         b_.qd[i][j] = qd[i];
         b_.dqd[i][j] = dqd[i];
@@ -123,7 +125,7 @@ class GridFeeder {
 
   void Flush(bool compute_torque) {
     if (b_.n == 0) return;
-    if (compute_torque) ctrl_.TorqueBatch(b_);
+    if (compute_torque) plant_.TorqueBatch(b_);
     acc_.Add(b_);
     if (obs_) obs_->OnBatch(b_);
     b_.n = 0;
@@ -131,15 +133,16 @@ class GridFeeder {
 
  private:
   // Horner evaluation of the interpolant for batch slots [start, b_.n).
-  void Interpolate6(const DenseStep<6>& s, int start) {
-    double* dst[6] = {b_.x[0], b_.x[1], b_.q[0], b_.q[1], b_.dq[0], b_.dq[1]};
-    for (int i = 0; i < 6; ++i)
-      kernels::Quartic(theta_ + start, b_.n - start, s.y0[i], s.p[0][i], s.p[1][i], s.p[2][i],
-                       s.p[3][i], dst[i] + start);
+  void Interpolate(const DenseStep<3 * NJ>& s, int start) {
+    for (int i = 0; i < 3 * NJ; ++i) {
+      double* dst = (i < NJ ? b_.x[i] : i < 2 * NJ ? b_.q[i - NJ] : b_.dq[i - 2 * NJ]) + start;
+      kernels::Quartic(theta_ + start, b_.n - start, s.y0[i], s.p[0][i], s.p[1][i], s.p[2][i], s.p[3][i], dst);
+    }
   }
 
   const MetricGrid& grid_;
   const Controller& ctrl_;
+  P& plant_;
   MetricAccumulator& acc_;
   GridObserver* obs_;
   long next_ = 0;
@@ -147,8 +150,71 @@ class GridFeeder {
   alignas(64) double theta_[kBatch];
 };
 
-bool StateSane(const double* q, const double* dq, std::string* why) {
-  for (int i = 0; i < 2; ++i) {
+// The plant policies: the built-in two-link arm (Vec2 arithmetic, closed-form
+// dynamics; kPaperStep: the right-hand side calls the paper's law directly,
+// so the hot path carries nothing of tracking) and a URDF chain (JVec, KDL
+// through preallocated workspaces for the plant and the controller's model).
+template <bool kPaperStep>
+struct BuiltinPlant {
+  using V = Vec2;
+  static constexpr int kJoints = 2;
+  const TwoLinkArm& plant;
+  const Controller& ctrl;
+
+  // Continuous right-hand side, y = [x q dq].
+  void Rhs(double t, const double* y, double* dy) {
+    const Vec2 q(y[2], y[3]), dq(y[4], y[5]), z(y[0], y[1]);
+    const ArmTrig trig = ArmTrig::Of(q);
+    Vec2 e;
+    const Vec2 tau = kPaperStep ? ctrl.PaperTorque(q, trig.c2, dq, z, &e) : ctrl.Torque(t, q, trig, dq, z, &e);
+    const Vec2 ddq = plant.ForwardDynamics(trig, dq, tau);
+    dy[0] = e[0];
+    dy[1] = e[1];
+    dy[2] = y[4];
+    dy[3] = y[5];
+    dy[4] = ddq[0];
+    dy[5] = ddq[1];
+  }
+  // Sampled: the plant under a held torque, s = [q dq].
+  void Accel(const double* s, const Vec2& tau, double* ds) {
+    const Vec2 ddq = plant.ForwardDynamics(Vec2(s[0], s[1]), Vec2(s[2], s[3]), tau);
+    ds[0] = s[2];
+    ds[1] = s[3];
+    ds[2] = ddq[0];
+    ds[3] = ddq[1];
+  }
+  Vec2 Torque(double t, const Vec2& q, const Vec2& dq, const Vec2& x, Vec2* e) { return ctrl.Torque(t, q, dq, x, e); }
+  void TorqueBatch(PointBatch& b) { ctrl.TorqueBatch(b); }
+};
+
+template <int NJ>
+struct ChainPlant {
+  using V = JVec;
+  static constexpr int kJoints = NJ;
+  ChainPlant(const ChainArm& plant, const Controller& c) : dyn(plant), nominal(*c.nominal_chain()), ctrl(c) {}
+  ChainDynamics dyn, nominal;
+  const Controller& ctrl;
+  JVec q = JVec::Zero(NJ), dq = JVec::Zero(NJ), z = JVec::Zero(NJ), e = JVec::Zero(NJ), ddq = JVec::Zero(NJ);
+
+  void Rhs(double t, const double* y, double* dy) {
+    for (int i = 0; i < NJ; ++i) z[i] = y[i], q[i] = y[NJ + i], dq[i] = y[2 * NJ + i];
+    const JVec tau = ctrl.TorqueN(nominal, t, q, dq, z, &e);
+    dyn.ForwardDynamics(q, dq, tau, &ddq);
+    for (int i = 0; i < NJ; ++i) dy[i] = e[i], dy[NJ + i] = dq[i], dy[2 * NJ + i] = ddq[i];
+  }
+  void Accel(const double* s, const JVec& tau, double* ds) {
+    for (int i = 0; i < NJ; ++i) q[i] = s[i], dq[i] = s[NJ + i];
+    dyn.ForwardDynamics(q, dq, tau, &ddq);
+    for (int i = 0; i < NJ; ++i) ds[i] = s[NJ + i], ds[NJ + i] = ddq[i];
+  }
+  JVec Torque(double t, const JVec& qm, const JVec& dqm, const JVec& x, JVec* err) {
+    return ctrl.TorqueN(nominal, t, qm, dqm, x, err);
+  }
+  void TorqueBatch(PointBatch& b) { ctrl.TorqueBatchN(b, nominal); }
+};
+
+bool StateSane(const double* q, const double* dq, int n, std::string* why) {
+  for (int i = 0; i < n; ++i) {
     if (!std::isfinite(q[i]) || !std::isfinite(dq[i])) {
       *why = "non-finite state";
       return false;
@@ -187,31 +253,19 @@ SimStatus StatusFrom(const Dopri5Result& r, const std::string& sink_reason) {
   return st;
 }
 
-// kPaperStep: the right-hand side calls the paper's law directly (step
-// reference, no compensation), so the hot path carries nothing of tracking.
-template <bool kPaperStep>
-SimResult SimulateContinuous(const TwoLinkArm& plant, const Controller& ctrl, const Vec2& q0,
-                             const SimConfig& cfg, const MetricGrid& grid, GridObserver* obs) {
+template <class P>
+SimResult SimulateContinuous(P& plant, const Controller& ctrl, const typename P::V& q0, const SimConfig& cfg,
+                             const MetricGrid& grid, GridObserver* obs) {
+  constexpr int NJ = P::kJoints;
   MetricAccumulator acc(grid);
-  GridFeeder feeder(grid, ctrl, acc, obs);
-  auto rhs = [&](double t, const double* y, double* dy) {
-    const Vec2 q(y[2], y[3]), dq(y[4], y[5]), z(y[0], y[1]);
-    const ArmTrig trig = ArmTrig::Of(q);
-    Vec2 e;
-    const Vec2 tau = kPaperStep ? ctrl.PaperTorque(q, trig.c2, dq, z, &e) : ctrl.Torque(t, q, trig, dq, z, &e);
-    const Vec2 ddq = plant.ForwardDynamics(trig, dq, tau);
-    dy[0] = e[0];
-    dy[1] = e[1];
-    dy[2] = y[4];
-    dy[3] = y[5];
-    dy[4] = ddq[0];
-    dy[5] = ddq[1];
-  };
-  std::array<double, 6> y{0.0, 0.0, q0[0], q0[1], 0.0, 0.0};
+  GridFeeder<NJ, P> feeder(grid, ctrl, plant, acc, obs);
+  auto rhs = [&](double t, const double* y, double* dy) { plant.Rhs(t, y, dy); };
+  std::array<double, 3 * NJ> y{};
+  for (int i = 0; i < NJ; ++i) y[NJ + i] = q0[i];
   std::string why;
   const double tf = cfg.duration_s;
-  auto sink = [&](const DenseStep<6>& s) {
-    if (!StateSane(&y[2], &y[4], &why)) return false;
+  auto sink = [&](const DenseStep<3 * NJ>& s) {
+    if (!StateSane(&y[NJ], &y[2 * NJ], NJ, &why)) return false;
     feeder.FromContinuousStep(s, s.t0 + s.h >= tf);
     return true;
   };
@@ -220,7 +274,7 @@ SimResult SimulateContinuous(const TwoLinkArm& plant, const Controller& ctrl, co
   opt.atol = cfg.atol;
   opt.h_max = cfg.max_step_s;
   opt.max_rhs_evals = cfg.max_rhs_evals;
-  const Dopri5Result r = IntegrateDopri5<6>(rhs, y, 0.0, tf, opt, sink);
+  const Dopri5Result r = IntegrateDopri5<3 * NJ>(rhs, y, 0.0, tf, opt, sink);
   feeder.Flush(true);
   SimResult out;
   out.status = StatusFrom(r, why);
@@ -231,42 +285,40 @@ SimResult SimulateContinuous(const TwoLinkArm& plant, const Controller& ctrl, co
   return out;
 }
 
-SimResult SimulateSampled(const TwoLinkArm& plant, const Controller& ctrl, const Vec2& q0,
-                          const SimConfig& cfg, const MetricGrid& grid, GridObserver* obs) {
+template <class P>
+SimResult SimulateSampled(P& plant, const typename P::V& q0, const SimConfig& cfg, const MetricGrid& grid,
+                          const Controller& ctrl, GridObserver* obs) {
+  using V = typename P::V;
+  constexpr int NJ = P::kJoints;
   MetricAccumulator acc(grid);
-  GridFeeder feeder(grid, ctrl, acc, obs);
+  GridFeeder<NJ, P> feeder(grid, ctrl, plant, acc, obs);
   const double ts = cfg.sample_time_s, tf = cfg.duration_s;
   const long last_sample = static_cast<long>(std::floor(tf / ts + 1e-9));
   // The latest sample instant at or before grid point j.
   auto sample_of = [&](long j) {
     return static_cast<long>(std::floor(static_cast<double>(j) * grid.h / ts + 1e-9));
   };
-  std::array<double, 4> y{q0[0], q0[1], 0.0, 0.0};
-  Vec2 x(0.0, 0.0), tau(0.0, 0.0), e(0.0, 0.0);
-  auto rhs = [&](double, const double* s, double* ds) {
-    const Vec2 ddq = plant.ForwardDynamics(Vec2(s[0], s[1]), Vec2(s[2], s[3]), tau);
-    ds[0] = s[2];
-    ds[1] = s[3];
-    ds[2] = ddq[0];
-    ds[3] = ddq[1];
-  };
+  std::array<double, 2 * NJ> y{};
+  for (int i = 0; i < NJ; ++i) y[i] = q0[i];
+  V x = V::Zero(NJ), tau = V::Zero(NJ), e = V::Zero(NJ), qm = V::Zero(NJ), dqm = V::Zero(NJ);
+  auto rhs = [&](double, const double* s, double* ds) { plant.Accel(s, tau, ds); };
   SimResult out;
   std::string why;
   double next_h = 0.0;
   for (long k = 0; k <= last_sample && !feeder.done(); ++k) {
     const double tk = static_cast<double>(k) * ts;
     const double te = std::min(static_cast<double>(k + 1) * ts, tf);
-    Vec2 qm(y[0], y[1]), dqm(y[2], y[3]);
+    for (int i = 0; i < NJ; ++i) qm[i] = y[i], dqm[i] = y[NJ + i];
     if (cfg.noise_q_std > 0 || cfg.noise_dq_std > 0) {
-      for (int i = 0; i < 2; ++i) {
+      for (int i = 0; i < NJ; ++i) {
         qm[i] += cfg.noise_q_std * Gaussian(cfg.noise_seed, k, i);
-        dqm[i] += cfg.noise_dq_std * Gaussian(cfg.noise_seed, k, 2 + i);
+        dqm[i] += cfg.noise_dq_std * Gaussian(cfg.noise_seed, k, NJ + i);
       }
     }
-    tau = ctrl.Torque(tk, qm, dqm, x, &e);  // q_d, dq_d, ddq_d read at t_k, held with tau
+    tau = plant.Torque(tk, qm, dqm, x, &e);  // q_d, dq_d, ddq_d read at t_k, held with tau
     if (te - tk <= 1e-12 * tf) {
       // The horizon ends on this sample instant: its grid points are at y.
-      DenseStep<4> here;
+      DenseStep<2 * NJ> here;
       here.t0 = tk;
       here.h = 1.0;
       here.y0 = y;
@@ -279,12 +331,12 @@ SimResult SimulateSampled(const TwoLinkArm& plant, const Controller& ctrl, const
     opt.h_max = cfg.max_step_s > 0 ? std::min(cfg.max_step_s, te - tk) : te - tk;
     opt.h_initial = next_h;
     opt.max_rhs_evals = cfg.max_rhs_evals - out.rhs_evals;
-    auto sink = [&](const DenseStep<4>& s) {
-      if (!StateSane(&y[0], &y[2], &why)) return false;
+    auto sink = [&](const DenseStep<2 * NJ>& s) {
+      if (!StateSane(&y[0], &y[NJ], NJ, &why)) return false;
       feeder.FromSampledStep(s, s.t0 + s.h >= te, k, sample_of, x, tau);
       return true;
     };
-    const Dopri5Result r = IntegrateDopri5<4>(rhs, y, tk, te, opt, sink);
+    const Dopri5Result r = IntegrateDopri5<2 * NJ>(rhs, y, tk, te, opt, sink);
     out.rhs_evals += r.rhs_evals;
     out.steps += r.steps;
     out.rejected += r.rejected;
@@ -301,16 +353,50 @@ SimResult SimulateSampled(const TwoLinkArm& plant, const Controller& ctrl, const
   return out;
 }
 
+template <class P>
+SimResult Run(P& plant, const Controller& controller, const typename P::V& q0, const SimConfig& config,
+              GridObserver* observer) {
+  const MetricGrid grid = MetricGrid::For(q0, controller.reference(), config.duration_s, config.metric_step_s);
+  return config.mode == SimMode::kContinuous ? SimulateContinuous(plant, controller, q0, config, grid, observer)
+                                             : SimulateSampled(plant, q0, config, grid, controller, observer);
+}
+
+template <int NJ>
+SimResult RunChain(const ChainArm& plant, const Controller& controller, const JVec& q0, const SimConfig& config,
+                   GridObserver* observer) {
+  ChainPlant<NJ> p(plant, controller);
+  return Run(p, controller, q0, config, observer);
+}
+
 }  // namespace
 
 SimResult Simulate(const TwoLinkArm& plant, const Controller& controller, const Vec2& q0,
                    const SimConfig& config, GridObserver* observer) {
   if (std::string err = config.Validate(); !err.empty()) throw InputError("[simulation] " + err);
-  const MetricGrid grid = MetricGrid::For(q0, controller.reference(), config.duration_s, config.metric_step_s);
-  return config.mode == SimMode::kContinuous
-             ? (controller.paper_step() ? SimulateContinuous<true>(plant, controller, q0, config, grid, observer)
-                                        : SimulateContinuous<false>(plant, controller, q0, config, grid, observer))
-             : SimulateSampled(plant, controller, q0, config, grid, observer);
+  if (controller.chain()) throw std::logic_error("Simulate: the built-in arm needs a controller with the built-in model");
+  if (controller.paper_step()) {
+    BuiltinPlant<true> p{plant, controller};
+    return Run(p, controller, q0, config, observer);
+  }
+  BuiltinPlant<false> p{plant, controller};
+  return Run(p, controller, q0, config, observer);
+}
+
+SimResult Simulate(const ChainArm& plant, const Controller& controller, const JVec& q0, const SimConfig& config,
+                   GridObserver* observer) {
+  if (std::string err = config.Validate(); !err.empty()) throw InputError("[simulation] " + err);
+  if (!controller.chain() || controller.joints() != plant.joints() || q0.size() != plant.joints())
+    throw std::logic_error("Simulate: the chain, its controller and q0 disagree on N");
+  switch (plant.joints()) {
+    case 1: return RunChain<1>(plant, controller, q0, config, observer);
+    case 2: return RunChain<2>(plant, controller, q0, config, observer);
+    case 3: return RunChain<3>(plant, controller, q0, config, observer);
+    case 4: return RunChain<4>(plant, controller, q0, config, observer);
+    case 5: return RunChain<5>(plant, controller, q0, config, observer);
+    case 6: return RunChain<6>(plant, controller, q0, config, observer);
+    case 7: return RunChain<7>(plant, controller, q0, config, observer);
+  }
+  throw std::logic_error("Simulate: unsupported joint count");
 }
 
 }  // namespace armtune

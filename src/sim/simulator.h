@@ -3,7 +3,7 @@
 //
 // Modes (SPEC section 3):
 //   kContinuous  the control law is evaluated inside the ODE right-hand side;
-//                state y = [x1 x2 q1 q2 dq1 dq2] (x = error integrals);
+//                state y = [x q dq] (x = error integrals; 3N states);
 //                adaptive Dormand-Prince 5(4) as in ode45 (sim/dopri5.h);
 //                grid values come from the integrator's dense output.
 //   kSampled     the controller runs at t_k = k Ts with zero-order hold:
@@ -97,5 +97,9 @@ class GridObserver {
 // No heap allocation happens after setup unless the run fails.
 SimResult Simulate(const TwoLinkArm& plant, const Controller& controller, const Vec2& q0,
                    const SimConfig& config, GridObserver* observer = nullptr);
+// The same for a URDF chain (any N up to kMaxJoints); the controller's
+// nominal model must be a chain of the same N.
+SimResult Simulate(const ChainArm& plant, const Controller& controller, const JVec& q0, const SimConfig& config,
+                   GridObserver* observer = nullptr);
 
 }  // namespace armtune

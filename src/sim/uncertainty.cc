@@ -28,4 +28,14 @@ ArmParams DrawPlant(const ArmParams& nominal, const UncertaintySpec& u, std::uin
   return p;
 }
 
+std::shared_ptr<const ChainArm> DrawPlant(const ChainArm& nominal, const UncertaintySpec& u, std::uint64_t seed,
+                                          long k, PlantStream stream) {
+  const auto salt = static_cast<std::uint64_t>(stream);
+  const int n = nominal.joints();
+  std::vector<double> scale(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) scale[static_cast<size_t>(i)] = 1.0 + u.mass_tolerance * (2.0 * Uniform01(seed, k, i, salt) - 1.0);
+  const double payload = u.PayloadMax(nominal) * Uniform01(seed, k, 2 * kMaxJoints, salt);
+  return std::make_shared<const ChainArm>(nominal.Perturbed(scale, payload));
+}
+
 }  // namespace armtune

@@ -4,18 +4,24 @@
 //
 // Plant k of a stream: each mass and length of the nominal plant scaled by
 // U(1 - t, 1 + t) (t = mass_tolerance, length_tolerance), plus a payload
-// U(0, payload_max) kg at the end of the last link. The controller keeps the
+// U(0, payload_max) kg at the end of the last link. A URDF arm: the mass and
+// rotational inertia of each moving body (the links between one joint and
+// the next) scaled together by U(1 - mass_tolerance, 1 + mass_tolerance),
+// centres of mass kept, the payload a point mass at the tip link's origin;
+// its geometry is taken as exact (length_tolerance does not apply). The controller keeps the
 // nominal model B^. Draws come from the counter-based generator of
 // common/random.h, so plant k is a pure function of (seed, stream, k):
 // identical for whoever asks, in any order, on any thread.
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 
 #include "common/name_value.h"
 #include "model/arm_params.h"
+#include "model/chain_arm.h"
 
 namespace armtune {
 
@@ -34,6 +40,10 @@ struct UncertaintySpec {
   std::string Validate() const;
 
   double PayloadMax(const ArmParams& nominal) const { return payload_max_kg ? *payload_max_kg : 0.2 * nominal.m[1]; }
+  // A URDF arm: unset = 0.2 x the mass the last joint moves.
+  double PayloadMax(const ChainArm& nominal) const {
+    return payload_max_kg ? *payload_max_kg : 0.2 * nominal.body_mass(nominal.joints() - 1);
+  }
 };
 
 // Streams of plants. Validation and `compare`'s mismatch scenario draw from

@@ -13,10 +13,12 @@ namespace {
 
 std::vector<double> Flatten(const ControllerGains& g, bool per_joint) {
   const PidGains& p = std::holds_alternative<PidGains>(g) ? std::get<PidGains>(g) : std::get<PidSmcGains>(g).pid;
-  std::vector<double> v{p.kp[0], p.kd[0], p.ki[0], p.kp[1], p.kd[1], p.ki[1]};
+  std::vector<double> v;
+  for (int i = 0; i < p.joints(); ++i) v.insert(v.end(), {p.kp[i], p.kd[i], p.ki[i]});
   if (const auto* s = std::get_if<PidSmcGains>(&g)) {
     if (per_joint) {
-      v.insert(v.end(), {s->k_sal[0], s->k_sal[1], s->sigma[0], s->sigma[1]});
+      for (int i = 0; i < p.joints(); ++i) v.push_back(s->k_sal[i]);
+      for (int i = 0; i < p.joints(); ++i) v.push_back(s->sigma[i]);
     } else {
       v.insert(v.end(), {s->k_sal[0], s->sigma[0]});
     }
@@ -27,11 +29,13 @@ std::vector<double> Flatten(const ControllerGains& g, bool per_joint) {
 }  // namespace
 
 GainCodec::GainCodec(const ControllerGains& reference, const TuningSpec& spec)
-    : kind_(KindOf(reference)), per_joint_(spec.per_joint_smc) {
-  names_ = {"Kp1", "Kd1", "Ki1", "Kp2", "Kd2", "Ki2"};
+    : kind_(KindOf(reference)), per_joint_(spec.per_joint_smc), n_(JointsOf(reference)) {
+  for (int i = 1; i <= n_; ++i)
+    names_.insert(names_.end(), {fmt::format("Kp{}", i), fmt::format("Kd{}", i), fmt::format("Ki{}", i)});
   if (kind_ == ControllerKind::kPidSmc) {
     if (per_joint_) {
-      names_.insert(names_.end(), {"Ksal1", "Ksal2", "sigma1", "sigma2"});
+      for (int i = 1; i <= n_; ++i) names_.push_back(fmt::format("Ksal{}", i));
+      for (int i = 1; i <= n_; ++i) names_.push_back(fmt::format("sigma{}", i));
     } else {
       names_.insert(names_.end(), {"Ksal", "sigma"});
     }
@@ -68,20 +72,31 @@ GainCodec::GainCodec(const ControllerGains& reference, const TuningSpec& spec)
 
 ControllerGains GainCodec::Decode(const double* x) const {
   const std::vector<double> v = GainValues(x);
+  const int n = n_;
   PidGains p;
-  p.kp = {v[0], v[3]};
-  p.kd = {v[1], v[4]};
-  p.ki = {v[2], v[5]};
+  p.kp.resize(n);
+  p.kd.resize(n);
+  p.ki.resize(n);
+  for (int i = 0; i < n; ++i) {
+    p.kp[i] = v[static_cast<size_t>(3 * i)];
+    p.kd[i] = v[static_cast<size_t>(3 * i + 1)];
+    p.ki[i] = v[static_cast<size_t>(3 * i + 2)];
+  }
   if (kind_ == ControllerKind::kPid) return p;
   PidSmcGains s;
   s.pid = p;
   s.per_joint = per_joint_;
+  const size_t o = static_cast<size_t>(3 * n);
   if (per_joint_) {
-    s.k_sal = {v[6], v[7]};
-    s.sigma = {v[8], v[9]};
+    s.k_sal.resize(n);
+    s.sigma.resize(n);
+    for (int i = 0; i < n; ++i) {
+      s.k_sal[i] = v[o + static_cast<size_t>(i)];
+      s.sigma[i] = v[o + static_cast<size_t>(n + i)];
+    }
   } else {
-    s.k_sal = {v[6], v[6]};
-    s.sigma = {v[7], v[7]};
+    s.k_sal = JVec::Constant(n, v[o]);
+    s.sigma = JVec::Constant(n, v[o + 1]);
   }
   return s;
 }

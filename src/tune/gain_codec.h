@@ -1,9 +1,9 @@
 // GainCodec: the decision vector of a tuning problem <-> typed gains.
 //
 // Order and names (what history.csv, bounds and reports use):
-//   PID:      Kp1 Kd1 Ki1 Kp2 Kd2 Ki2
-//   PID-SMC:  Kp1 Kd1 Ki1 Kp2 Kd2 Ki2 Ksal sigma
-//             (per_joint: ... Ksal1 Ksal2 sigma1 sigma2)
+//   PID:      Kp1 Kd1 Ki1 Kp2 Kd2 Ki2 ... KpN KdN KiN            (3N)
+//   PID-SMC:  the same, then Ksal sigma                         (3N + 2)
+//             (per_joint: ... Ksal1..KsalN sigma1..sigmaN)      (5N)
 // With log scaling, the decision variable of every gain is log10(gain), so a
 // search moves in factors (gains span decades); sigma is always linear.
 // Default bounds are [ref/f, ref*f] for gains (f = bound_factor) and
@@ -27,6 +27,7 @@ class GainCodec {
   int size() const { return static_cast<int>(names_.size()); }
   const std::vector<std::string>& names() const { return names_; }
   ControllerKind kind() const { return kind_; }
+  int joints() const { return n_; }
   bool log_scaled(int i) const { return log_[i]; }
 
   // Bounds in decision space.
@@ -43,6 +44,7 @@ class GainCodec {
  private:
   ControllerKind kind_;
   bool per_joint_;
+  int n_;  // joints
   std::vector<std::string> names_;
   std::vector<bool> log_;
   std::vector<double> lo_, hi_;

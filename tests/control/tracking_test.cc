@@ -89,10 +89,10 @@ std::shared_ptr<const CubicSplinePath> RandomSpline(int rows, std::uint64_t seed
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> dt(0.05, 1.5), y(-2, 2);
   std::vector<double> t{0.0};
-  std::vector<Vec2> v{Vec2(y(rng), y(rng))};
+  std::vector<JVec> v{JVec(Vec2(y(rng), y(rng)))};
   for (int k = 1; k < rows; ++k) {
     t.push_back(t.back() + dt(rng));
-    v.emplace_back(y(rng), y(rng));
+    v.emplace_back(Vec2(y(rng), y(rng)));
   }
   return std::make_shared<const CubicSplinePath>(t, v);
 }
@@ -141,8 +141,8 @@ TEST(Reference, SplinePassesThroughEveryRowAndIsC2AtEveryKnot) {
 TEST(Reference, SplineReproducesAStraightLineExactly) {
   // A natural spline through collinear points is that line (zero curvature everywhere).
   std::vector<double> t{0.0, 0.3, 1.1, 1.2, 2.5};
-  std::vector<Vec2> v;
-  for (double x : t) v.emplace_back(0.5 - 2.0 * x, 1.0 + 0.25 * x);
+  std::vector<JVec> v;
+  for (double x : t) v.emplace_back(Vec2(0.5 - 2.0 * x, 1.0 + 0.25 * x));
   const CubicSplinePath path(t, v);
   for (double x : {0.1, 0.7, 1.15, 2.0, 2.49}) {
     Vec2 y, dy, ddy;

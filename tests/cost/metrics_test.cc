@@ -70,12 +70,12 @@ TEST(Metrics, SettlingTimeOfExponentialDecayIsTheFirstGridPointInTheBand) {
 TEST(Metrics, SettlingTimeCountsTheLastExitFromTheBand) {
   // Joint 1 moves 0 -> 1; inside the band from k = 10 except a blip at k = 50.
   MetricGrid g;
-  g.q0 = {0, 0};
-  g.qf = {1, 2};
+  g.q0 = Vec2(0, 0);
+  g.qf = Vec2(1, 2);
   g.h = 0.01;
   std::vector<GridSample> s(200);
   for (int k = 0; k < 200; ++k) {
-    s[k].q = {k < 10 ? 0.5 : 1.0, 2.0};
+    s[k].q = Vec2(k < 10 ? 0.5 : 1.0, 2.0);
     if (k == 50) s[k].q[0] = 1.021;  // 2.1% off: outside the 2% band
   }
   const Metrics m = ComputeMetrics(s, g);
@@ -89,11 +89,11 @@ TEST(Metrics, SettlingTimeCountsTheLastExitFromTheBand) {
 
 TEST(Metrics, NotSettledWhenTheLastSampleIsOutsideTheBand) {
   MetricGrid g;
-  g.q0 = {0, 0};
-  g.qf = {1, 1};
+  g.q0 = Vec2(0, 0);
+  g.qf = Vec2(1, 1);
   g.h = 0.1;
   std::vector<GridSample> s(30);
-  for (int k = 0; k < 30; ++k) s[k].q = {1.0, k == 29 ? 0.9 : 1.0};
+  for (int k = 0; k < 30; ++k) s[k].q = Vec2(1.0, k == 29 ? 0.9 : 1.0);
   const Metrics m = ComputeMetrics(s, g);
   EXPECT_TRUE(m.settling_time_per_joint[0].has_value());
   EXPECT_FALSE(m.settling_time_per_joint[1].has_value());
@@ -102,13 +102,13 @@ TEST(Metrics, NotSettledWhenTheLastSampleIsOutsideTheBand) {
 
 TEST(Metrics, OvershootIsMeasuredAlongTheDirectionOfTheMove) {
   MetricGrid g;
-  g.q0 = {0, 2};   // joint 1 moves up by 2, joint 2 moves down by 2
-  g.qf = {2, 0};
+  g.q0 = Vec2(0, 2);   // joint 1 moves up by 2, joint 2 moves down by 2
+  g.qf = Vec2(2, 0);
   g.h = 0.1;
   std::vector<GridSample> s(5);
   const double q1[5] = {0, 1.5, 2.5, 2.1, 2.0};     // peak 0.5 past the target: 25%
   const double q2[5] = {2, 0.5, -0.3, 0.1, 0.0};    // dips 0.3 below: 15%
-  for (int k = 0; k < 5; ++k) s[k].q = {q1[k], q2[k]};
+  for (int k = 0; k < 5; ++k) s[k].q = Vec2(q1[k], q2[k]);
   const Metrics m = ComputeMetrics(s, g);
   EXPECT_NEAR(m.overshoot_pct_per_joint[0], 25.0, 1e-9);
   EXPECT_NEAR(m.overshoot_pct_per_joint[1], 15.0, 1e-9);
@@ -123,7 +123,7 @@ TEST(Metrics, TotalVariationAndPeakOfAStaircase) {
   std::vector<GridSample> s(600);
   double tv = 0;
   for (int k = 0; k < 600; ++k) {
-    s[k].tau = {steps[k % 6], -7.5};
+    s[k].tau = Vec2(steps[k % 6], -7.5);
     if (k > 0) tv += std::abs(s[k].tau[0] - s[k - 1].tau[0]);
   }
   const Metrics m = ComputeMetrics(s, g);

@@ -104,9 +104,9 @@ TEST(Simulator, DivergenceIsAStatusNotACrash) {
   const ProblemSpec spec = Load(1);
   const TwoLinkArm plant(spec.robot);
   PidGains g;
-  g.kp = {0, 0};
-  g.kd = {0, 0};
-  g.ki = {1e6, 1e6};  // an integrator-only loop with huge gain: unstable
+  g.kp = Vec2(0, 0);
+  g.kd = Vec2(0, 0);
+  g.ki = Vec2(1e6, 1e6);  // an integrator-only loop with huge gain: unstable
   const auto ctrl = MakeController(plant, spec.task.qf, spec.Case().limits, g);
   SimConfig cfg = spec.sim;
   const SimResult r = Simulate(plant, *ctrl, spec.task.q0, cfg);
@@ -130,7 +130,7 @@ TEST(ControllerContract, EveryKindGivesZeroCommandAtRestOnTargetAndFiniteTorque)
   for (ControllerKind kind : AllControllerKinds()) {
     const auto ctrl = MakeController(arm, spec.task.qf, spec.Case().limits, spec.PaperGains(kind));
     EXPECT_EQ(ctrl->kind(), kind);
-    EXPECT_EQ(ctrl->Command(Vec2::Zero(), Vec2::Zero(), Vec2::Zero()), Vec2::Zero());
+    EXPECT_EQ(ctrl->Command(Vec2(Vec2::Zero()), Vec2(Vec2::Zero()), Vec2(Vec2::Zero())), Vec2::Zero());
     Vec2 e;
     const Vec2 tau = ctrl->Torque(0.0, Vec2(0.3, -2.0), Vec2(4.0, -1.0), Vec2(0.1, 0.2), &e);
     EXPECT_TRUE(tau.allFinite());
@@ -159,7 +159,7 @@ TEST(ControllerContract, TorqueLimitsSaturate) {
   const ProblemSpec spec = Load(1);
   const TwoLinkArm arm(spec.robot);
   TorqueLimits lim;
-  lim.max_abs = {20, 5};
+  lim.max_abs = Vec2(20, 5);
   for (ControllerKind kind : AllControllerKinds()) {
     const auto ctrl = MakeController(arm, spec.task.qf, lim, spec.PaperGains(kind));
     Vec2 e;

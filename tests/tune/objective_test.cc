@@ -56,9 +56,9 @@ TEST(Objective, ReferenceGainsAreFeasibleWithUnitCost) {
 TEST(Objective, DivergingAndUnsettledGainsAreInfeasibleNeverNaN) {
   const Objective obj = ObjectiveOf(Load(1), ControllerKind::kPid);
   PidGains wild;
-  wild.kp = {0, 0};
-  wild.kd = {0, 0};
-  wild.ki = {1e6, 1e6};
+  wild.kp = Vec2(0, 0);
+  wild.kd = Vec2(0, 0);
+  wild.ki = Vec2(1e6, 1e6);
   const Evaluation d = obj.EvaluateGains(wild);
   EXPECT_FALSE(d.ok);
   EXPECT_FALSE(d.feasible);
@@ -67,9 +67,9 @@ TEST(Objective, DivergingAndUnsettledGainsAreInfeasibleNeverNaN) {
   EXPECT_FALSE(std::isnan(d.cost));
 
   PidGains weak;
-  weak.kp = {0.5, 0.5};
-  weak.kd = {1, 1};
-  weak.ki = {0, 0};  // no integral action: gravity leaves a steady error on set 1
+  weak.kp = Vec2(0.5, 0.5);
+  weak.kd = Vec2(1, 1);
+  weak.ki = Vec2(0, 0);  // no integral action: gravity leaves a steady error on set 1
   const Evaluation w = obj.EvaluateGains(weak);
   EXPECT_TRUE(w.ok);
   EXPECT_FALSE(w.feasible);
