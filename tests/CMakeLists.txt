@@ -18,6 +18,7 @@ add_executable(armtune_core_tests
   cost/metrics_test.cc
   sim/dopri5_test.cc
   sim/simulator_test.cc
+  sim/urdf_equivalence_test.cc
   sim/reference_test.cc
   control/tracking_test.cc
   io/problem_file_test.cc

@@ -32,7 +32,7 @@ struct NameValue {
   bool* scalar = nullptr;  // a per-joint pair that may be one number for both
                            // joints: set when reading, honoured when writing
 
-  NameValue Required() const { NameValue c = *this; c.required = true; return c; }
+  NameValue Required(bool yes = true) const { NameValue c = *this; c.required = yes; return c; }
   NameValue Angle() const { NameValue c = *this; c.angle = true; return c; }
   NameValue ScalarOr(bool* was_scalar) const { NameValue c = *this; c.scalar = was_scalar; return c; }
 };
@@ -44,6 +44,11 @@ NameValue<T> Field(std::string_view name, T* value) {
 
 // The names of an enum's values, as files spell them. Each config enum
 // provides `std::span<const EnumName<E>> EnumNames(E)` (found by ADL).
+// Whether an archive only lists key names (the first pass of a strict
+// reader, which must see every key a struct can have, whatever its values).
+template <class Archive>
+constexpr bool kListsKeys = requires { Archive::kListsKeys; };
+
 template <class E>
 struct EnumName {
   E value;

@@ -59,8 +59,8 @@ template <class V>
 void CubicSplinePath::Eval(double t, V* y, V* dy, V* ddy) const {
   if (t >= t_.back()) {
     *y = V(y_.back());
-    dy->setZero();
-    ddy->setZero();
+    dy->setZero(y_.back().size());
+    ddy->setZero(y_.back().size());
     return;
   }
   // The interval [t_k, t_k+1) that holds t (t < t_0 uses the first one).
@@ -113,15 +113,15 @@ void Reference::Eval(double t, V* qd, V* dqd, V* ddqd) const {
   switch (kind_) {
     case ReferenceKind::kStep:
       *qd = V(final_);
-      dqd->setZero();
-      ddqd->setZero();
+      dqd->setZero(final_.size());
+      ddqd->setZero(final_.size());
       return;
     case ReferenceKind::kQuintic: {
       const double T = move_time_;
       if (t >= T) {
         *qd = V(final_);
-        dqd->setZero();
-        ddqd->setZero();
+        dqd->setZero(final_.size());
+        ddqd->setZero(final_.size());
         return;
       }
       const double u = t / T, u2 = u * u, u3 = u2 * u;

@@ -62,6 +62,7 @@ struct IsMap<std::map<K, V>> : std::true_type {};
 class KeyCollector {
  public:
   static constexpr bool kReading = false;
+  static constexpr bool kListsKeys = true;
   template <class T>
   void Visit(const NameValue<T>& nv) { names.insert(std::string(nv.name)); }
   std::set<std::string> names;

@@ -39,13 +39,16 @@ struct ArmParams {
   // [robot] keys: m, l (required), g, model; or urdf, base, tip (required), g.
   template <class Archive>
   void Serialize(Archive* a) {
+    // Reading and listing keys see both forms; writing writes the one in use.
+    constexpr bool kBoth = Archive::kReading || kListsKeys<Archive>;
     a->Visit(Field("urdf", &urdf));
-    if (urdf) {
-      a->Visit(Field("base", &base).Required());
-      a->Visit(Field("tip", &tip).Required());
-    } else {
-      a->Visit(Field("m", &m).Required());
-      a->Visit(Field("l", &l).Required());
+    if (kBoth || urdf) {
+      a->Visit(Field("base", &base).Required(urdf.has_value()));
+      a->Visit(Field("tip", &tip).Required(urdf.has_value()));
+    }
+    if (kBoth || !urdf) {
+      a->Visit(Field("m", &m).Required(!urdf));
+      a->Visit(Field("l", &l).Required(!urdf));
       a->Visit(Field("model", &model));
     }
     a->Visit(Field("g", &g));

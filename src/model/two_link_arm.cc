@@ -24,6 +24,8 @@ std::string ArmParams::Validate() const {
     if (!std::isfinite(g) || g < 0) return fmt::format("g = {} must be finite and >= 0", g);
     return {};
   }
+  if (base) return "base is read only with urdf (the built-in arm has no links to name)";
+  if (tip) return "tip is read only with urdf (the built-in arm has no links to name)";
   for (int i = 0; i < 2; ++i) {
     if (!std::isfinite(m[i]) || m[i] <= 0)
       return fmt::format("m[{}] = {} must be a finite mass > 0 kg", i + 1, m[i]);

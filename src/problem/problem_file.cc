@@ -322,12 +322,13 @@ ProblemSpec ParseProblem(std::string_view text, std::string_view source, const P
   spec.stem = std::filesystem::path(spec.source).stem().string();
   spec.text = std::string(text);
   const toml::table table = ParseTomlText(text, source);
-  if (const toml::table* robot = table["robot"].as_table(); robot && robot->get("urdf")) {
-    for (const char* key : {"m", "l", "model"})
-      if (const toml::node* n = robot->get(key))
-        toml_archive::Fail(toml_archive::Where{spec.source, "[robot] "}, n, *robot, key,
-                           "is not read with urdf (the URDF file gives the arm's masses, geometry and dynamics)");
-  }
+  // A URDF replaces m, l and model (SPEC section 10).
+  for (const char* section : {"robot", "nominal"})
+    if (const toml::table* sub = table[section].as_table(); sub && sub->get("urdf"))
+      for (const char* key : {"m", "l", "model"})
+        if (const toml::node* n = sub->get(key))
+          toml_archive::Fail(toml_archive::Where{spec.source, fmt::format("[{}] ", section)}, n, *sub, key,
+                             "is not read with urdf (the URDF file gives the arm's masses, geometry and dynamics)");
   ReadToml(text, source, static_cast<ProblemConfig*>(&spec));
   if (spec.robot.urdf) LoadUrdfArms(&spec, table, files);
   FitJointCounts(&spec, table);

@@ -97,9 +97,9 @@ struct NominalArm {
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit(Field("urdf", &urdf));
-    if (!urdf) {
-      a->Visit(Field("m", &m).Required());
-      a->Visit(Field("l", &l).Required());
+    if (Archive::kReading || kListsKeys<Archive> || !urdf) {
+      a->Visit(Field("m", &m).Required(!urdf));
+      a->Visit(Field("l", &l).Required(!urdf));
     }
   }
   bool operator==(const NominalArm&) const = default;
