@@ -41,7 +41,7 @@ GainSet FromReport(const ProblemSpec& spec, const std::string& path) {
   return {fmt::format("{} ({}{})", ToString(kind), r.contains("robust") ? "robust" : "tuned",
                       interrupted ? ", interrupted: best so far" : ""),
           path, kind,
-          GainsFromJson(r["gains"]["tuned"], kind, "--tuned " + path + " (gains.tuned)")};
+          GainsFromJson(r["gains"]["tuned"], kind, "--tuned " + path + " (gains.tuned)", spec.joints())};
 }
 
 void Run(const CompareOptions& o) {

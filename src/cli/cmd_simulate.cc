@@ -35,6 +35,9 @@ void Run(const SimulateOptions& o) {
   RunCase run_case = spec.Case();  // the flags override the problem's plant model and settings
   ArmParams& plant = run_case.plant;
   SimConfig& cfg = run_case.sim;
+  if (!o.model.empty() && spec.arm)
+    throw InputError(fmt::format("--model {}: the dynamics model is a choice of the built-in two-link arm; {} reads its arm "
+                                 "from URDF ({})", o.model, spec.source, *spec.robot.urdf));
   if (!o.model.empty()) ParseDynamicsModel(o.model, &plant.model);
   if (!o.mode.empty()) ParseSimMode(o.mode, &cfg.mode);
   if (o.rtol > 0) cfg.rtol = o.rtol;
@@ -47,9 +50,9 @@ void Run(const SimulateOptions& o) {
   if (!o.gains_file.empty()) {
     const nlohmann::json j = ReadJsonFile(o.gains_file, "--gains");
     if (j.is_object() && j.contains("gains") && j["gains"].is_object() && j["gains"].contains("tuned"))
-      gains = GainsFromJson(j["gains"]["tuned"], kind, "--gains " + o.gains_file + " (gains.tuned)");
+      gains = GainsFromJson(j["gains"]["tuned"], kind, "--gains " + o.gains_file + " (gains.tuned)", spec.joints());
     else
-      gains = GainsFromJson(j, kind, "--gains " + o.gains_file);
+      gains = GainsFromJson(j, kind, "--gains " + o.gains_file, spec.joints());
     label = fmt::format("{} ({})", ToString(kind), std::filesystem::path(o.gains_file).filename().string());
   } else {
     gains = spec.PaperGains(kind);
@@ -76,8 +79,10 @@ void Run(const SimulateOptions& o) {
   if (o.json) {
     std::cout << SimulateJson(spec, main_run).dump() << "\n";
   } else {
-    std::cout << fmt::format("{} ({}): model {}, mode {}, rtol {:g}, atol {:g}\n\n", spec.name, spec.source,
-                             ToString(plant.model), ToString(cfg.mode), cfg.rtol, cfg.atol)
+    const std::string arm = spec.arm ? fmt::format("URDF {} ({} joints)", *spec.robot.urdf, spec.joints())
+                                     : fmt::format("model {}", ToString(plant.model));
+    std::cout << fmt::format("{} ({}): {}, mode {}, rtol {:g}, atol {:g}\n\n", spec.name, spec.source, arm,
+                             ToString(cfg.mode), cfg.rtol, cfg.atol)
               << MetricsTable(ptrs);
   }
   for (const auto& r : runs)

@@ -32,7 +32,7 @@ RunOutcome RunOne(const GainSet& row, const RunCase& c, GridObserver* obs) {
 
 
 std::vector<Scenario> MakeScenarios(const RunCase& base, const CompareSpec& cs, const UncertaintySpec& uncertainty,
-                                    const std::vector<std::string>& names, const Vec2& paper_peak) {
+                                    const std::vector<std::string>& names, const JVec& paper_peak) {
   std::vector<Scenario> out;
   for (const std::string& name : names) {
     if (name == "nominal") {
@@ -47,30 +47,38 @@ std::vector<Scenario> MakeScenarios(const RunCase& base, const CompareSpec& cs, 
                        {{"sample_time", c.sim.sample_time_s}}, 0, [c](long) { return c; }});
       }
     } else if (name == "paper-printed") {
+      if (base.plant_chain) {
+        // Eq. 16's misprint belongs to the built-in arm's equations; a URDF arm has none.
+        if (names == CompareScenarioNames()) continue;  // dropped from the default list
+        throw InputError("--scenarios paper-printed: the misprinted eq. 16 belongs to the built-in two-link arm; a URDF arm "
+                         "has no printed variant (choose from nominal, sampled, torque-limit, mismatch, noise)");
+      }
       RunCase c = base;
       c.plant.model = DynamicsModel::kPaperPrinted;
       out.push_back({"paper-printed", "the plant follows eq. 16 as printed (misprinted C2)", {}, 0,
                      [c](long) { return c; }});
     } else if (name == "torque-limit") {
       RunCase c = base;
-      c.limits.max_abs = cs.torque_limit ? *cs.torque_limit : Vec2(cs.torque_limit_ratio * paper_peak);
-      out.push_back({"torque-limit",
-                     fmt::format("actuators saturate at +-{:.2f} / +-{:.2f} N m", c.limits.max_abs[0], c.limits.max_abs[1]),
-                     {{"torque_limit", {c.limits.max_abs[0], c.limits.max_abs[1]}}}, 0, [c](long) { return c; }});
+      c.limits.max_abs = cs.torque_limit ? *cs.torque_limit : JVec(cs.torque_limit_ratio * paper_peak);
+      std::vector<double> lim(c.limits.max_abs.begin(), c.limits.max_abs.end());
+      out.push_back({"torque-limit", fmt::format("actuators saturate at +-{:.2f} N m", fmt::join(lim, " / +-")),
+                     {{"torque_limit", lim}}, 0, [c](long) { return c; }});
     } else if (name == "mismatch") {
-      const double payload = uncertainty.PayloadMax(base.plant);
-      const double tm = uncertainty.mass_tolerance, tl = uncertainty.length_tolerance;
+      const double payload = base.plant_chain ? uncertainty.PayloadMax(*base.plant_chain) : uncertainty.PayloadMax(base.plant);
+      const double tm = uncertainty.mass_tolerance, tl = base.plant_chain ? 0.0 : uncertainty.length_tolerance;
       const std::uint64_t seed = cs.seed;
       out.push_back({"mismatch",
-                     fmt::format("plant masses and lengths x U(1-{0:g}, 1+{0:g}) / U(1-{1:g}, 1+{1:g}), payload U(0, {2:g}) kg "
-                                 "on link 2; the controller keeps the nominal model ({3} draws)",
-                                 tm, tl, payload, cs.draws),
+                     base.plant_chain
+                         ? fmt::format("each moving body's mass and inertia x U(1-{0:g}, 1+{0:g}), payload U(0, {1:g}) kg "
+                                       "at the tip; the controller keeps the nominal model ({2} draws)",
+                                       tm, payload, cs.draws)
+                         : fmt::format("plant masses and lengths x U(1-{0:g}, 1+{0:g}) / U(1-{1:g}, 1+{1:g}), payload U(0, {2:g}) kg "
+                                       "on link 2; the controller keeps the nominal model ({3} draws)",
+                                       tm, tl, payload, cs.draws),
                      {{"draws", cs.draws}, {"mass_tolerance", tm}, {"length_tolerance", tl}, {"payload_max", payload},
                       {"seed", seed}},
                      cs.draws, [base, uncertainty, seed](long d) {
-                       RunCase c = base;
-                       c.plant = DrawPlant(base.plant, uncertainty, seed, d, PlantStream::kValidation);
-                       return c;
+                       return DrawCase(base, uncertainty, seed, d, PlantStream::kValidation);
                      }});
     } else if (name == "noise") {
       RunCase c = base;
@@ -113,7 +121,7 @@ CompareResult RunCompare(const RunCase& base, const CompareSpec& spec, const Unc
   CompareResult res;
   res.rows = rows;
   // The paper gains' peak torque per joint (for the default torque limit).
-  Vec2 paper_peak(std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity());
+  JVec paper_peak = JVec::Constant(base.joints(), std::numeric_limits<double>::infinity());
   for (const GainSet& g : rows) {
     if (g.source != "paper") continue;
     const RunOutcome o = RunOne(g, base, nullptr);

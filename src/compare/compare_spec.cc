@@ -22,7 +22,7 @@ std::string CompareSpec::Validate() const {
   for (double hz : sample_rates_hz)
     if (!(hz > 0) || !std::isfinite(hz) || hz > 1e6) return fmt::format("sample_rates_hz: {} must lie in (0, 1e6] Hz", hz);
   if (torque_limit)
-    for (int i = 0; i < 2; ++i)
+    for (int i = 0; i < torque_limit->size(); ++i)
       if (!((*torque_limit)[i] > 0)) return fmt::format("torque_limit[{}] = {} must be > 0 N m", i + 1, (*torque_limit)[i]);
   if (!(torque_limit_ratio > 0)) return fmt::format("torque_limit_ratio = {} must be > 0", torque_limit_ratio);
   if (draws < 1 || draws > 1'000'000) return fmt::format("draws = {} must lie in [1, 1e6]", draws);

@@ -18,7 +18,7 @@ const std::vector<std::string>& CompareScenarioNames();
 struct CompareSpec {
   std::vector<std::string> scenarios = CompareScenarioNames();
   std::vector<double> sample_rates_hz{1000.0, 200.0};  // [Hz], > 0
-  std::optional<Vec2> torque_limit;  // [N m]; unset = torque_limit_ratio x the paper gains' smallest peak
+  std::optional<JVec> torque_limit;  // [N m] per joint; unset = torque_limit_ratio x the paper gains' smallest peak
   double torque_limit_ratio = 0.8;   // > 0
   int draws = 200;                   // mismatch Monte Carlo draws ([uncertainty] says how plants vary), >= 1
   std::uint64_t seed = 1;            // Monte Carlo and noise seed

@@ -129,39 +129,63 @@ ChainArm ChainArm::FromText(std::string_view xml, const std::string& source, con
 
   ChainArm arm;
   arm.g_ = g;
-  // The base link's own inertia never moves; links after it become segments.
-  std::vector<bool> body_has_inertial;
-  std::vector<std::string> body_first_link;
-  int body = -1;
+  // One KDL segment per moving joint (SPEC: fixed joints fold into their
+  // links). Segment k's frame is the frame of the link joint k moves; links
+  // fixed to it further along the path fold their inertia into it, and the
+  // fixed transforms up to the next joint go into that joint's origin. The
+  // base link, and anything fixed to it, never moves and is left out.
+  struct Body {
+    std::string name, joint, first_link;
+    KDL::Frame origin;  // joint frame in the previous body's frame (the base's for the first)
+    KDL::Vector axis;   // in the joint frame
+    KDL::RigidBodyInertia inertia = KDL::RigidBodyInertia::Zero();  // in the body's frame
+    bool has_inertial = false;
+  };
+  std::vector<Body> bodies;
+  KDL::Frame since = KDL::Frame::Identity();  // the current link's frame in the last body's (or base's) frame
   for (size_t i = 1; i < path.size(); ++i) {
     const urdf::Link& link = *path[i];
     const urdf::Joint& joint = *link.parent_joint;
     const KDL::Frame origin = ToKdl(joint.parent_to_joint_origin_transform);
-    KDL::Joint kj(joint.name, KDL::Joint::Fixed);
+    const urdf::Link* next = i + 1 < path.size() ? path[i + 1].get() : nullptr;
     switch (joint.type) {
-      case urdf::Joint::FIXED: break;
+      case urdf::Joint::FIXED:
+        since = since * origin;
+        break;
       case urdf::Joint::REVOLUTE:
       case urdf::Joint::CONTINUOUS: {
         const KDL::Vector axis = ToKdl(joint.axis);
         if (!(axis.Norm() > 0)) throw InputError(fmt::format("{}: joint '{}': its <axis> is zero", source, joint.name));
-        kj = KDL::Joint(joint.name, origin.p, origin.M * (axis / axis.Norm()), KDL::Joint::RotAxis);
-        ++body;
-        arm.joint_names_.push_back(joint.name);
-        body_has_inertial.push_back(false);
-        body_first_link.push_back(link.name);
+        Body b;
+        b.name = link.name;
+        b.joint = joint.name;
+        b.first_link = link.name;
+        b.origin = since * origin;
+        b.axis = axis / axis.Norm();
+        bodies.push_back(b);
+        since = KDL::Frame::Identity();
         break;
       }
       default:
         throw InputError(fmt::format("{}: joint '{}' is {}; armtune's arms have revolute, continuous and fixed joints only",
                                      source, joint.name, JointTypeName(joint.type)));
     }
-    bool has_inertial = false;
-    const urdf::Link* next = i + 1 < path.size() ? path[i + 1].get() : nullptr;
-    const KDL::RigidBodyInertia inertia = FoldedInertia(link, next, &has_inertial);
-    if (body >= 0 && has_inertial) body_has_inertial[static_cast<size_t>(body)] = true;
-    arm.chain_.addSegment(KDL::Segment(link.name, kj, origin, inertia));
-    arm.body_of_segment_.push_back(body);
+    if (!bodies.empty()) {  // this link rides on the last body, at `since` in its frame
+      bool has_inertial = false;
+      const KDL::RigidBodyInertia inertia = FoldedInertia(link, next, &has_inertial);
+      bodies.back().inertia = bodies.back().inertia + since * inertia;
+      bodies.back().has_inertial = bodies.back().has_inertial || has_inertial;
+    }
   }
+  arm.tip_in_last_ = since;
+  for (const Body& b : bodies) {
+    const KDL::Joint kj(b.joint, b.origin.p, b.origin.M * b.axis, KDL::Joint::RotAxis);
+    arm.chain_.addSegment(KDL::Segment(b.name, kj, b.origin, b.inertia));
+    arm.joint_names_.push_back(b.joint);
+  }
+  std::vector<bool> body_has_inertial;
+  std::vector<std::string> body_first_link;
+  for (const Body& b : bodies) body_has_inertial.push_back(b.has_inertial), body_first_link.push_back(b.first_link);
   if (arm.joints() == 0)
     throw InputError(fmt::format("{}: the chain from '{}' to '{}' has no revolute or continuous joint", source, base, tip));
   if (arm.joints() > kMaxJoints)
@@ -183,12 +207,7 @@ ChainArm ChainArm::FromText(std::string_view xml, const std::string& source, con
   return arm;
 }
 
-double ChainArm::body_mass(int k) const {
-  double m = 0;
-  for (unsigned s = 0; s < chain_.getNrOfSegments(); ++s)
-    if (body_of_segment_[s] == k) m += chain_.getSegment(s).getInertia().getMass();
-  return m;
-}
+double ChainArm::body_mass(int k) const { return chain_.getSegment(static_cast<unsigned>(k)).getInertia().getMass(); }
 
 double ChainArm::total_mass() const {
   double m = 0;
@@ -201,14 +220,12 @@ ChainArm ChainArm::Perturbed(std::span<const double> scale, double payload_kg) c
   ChainArm out;
   out.g_ = g_;
   out.joint_names_ = joint_names_;
-  out.body_of_segment_ = body_of_segment_;
+  out.tip_in_last_ = tip_in_last_;
   const unsigned n = chain_.getNrOfSegments();
   for (unsigned s = 0; s < n; ++s) {
     const KDL::Segment& seg = chain_.getSegment(s);
-    const int b = body_of_segment_[s];
-    KDL::RigidBodyInertia inertia = seg.getInertia();
-    if (b >= 0) inertia = scale[static_cast<size_t>(b)] * inertia;
-    if (s + 1 == n && payload_kg > 0) inertia = inertia + KDL::RigidBodyInertia(payload_kg, KDL::Vector::Zero());
+    KDL::RigidBodyInertia inertia = scale[s] * seg.getInertia();
+    if (s + 1 == n && payload_kg > 0) inertia = inertia + KDL::RigidBodyInertia(payload_kg, tip_in_last_.p);
     out.chain_.addSegment(KDL::Segment(seg.getName(), seg.getJoint(), seg.getFrameToTip(), inertia));
   }
   return out;
@@ -265,7 +282,19 @@ void ChainDynamics::Gravity(const JVec& q, JVec* g) {
   Store(out_, g);
 }
 
+void ChainDynamics::EnsureMass(const JVec& q) {
+  if (b_valid_ && b_at_ == q) return;
+  MassMatrix(q, &b_);
+  b_at_ = q;
+  b_valid_ = true;
+}
+
 void ChainDynamics::MassTimes(const JVec& q, const JVec& v, JVec* out) {
+  if (share_mass_) {
+    EnsureMass(q);
+    *out = b_ * v;
+    return;
+  }
   Load(q, &q_);
   Load(v, &ddq_);
   rne_free_.CartToJnt(q_, zero_, ddq_, f_ext_, out_);
@@ -275,13 +304,13 @@ void ChainDynamics::MassTimes(const JVec& q, const JVec& v, JVec* out) {
 void ChainDynamics::ForwardDynamics(const JVec& q, const JVec& dq, const JVec& tau, JVec* ddq) {
   JVec bias;
   Bias(q, dq, &bias);
-  MassMatrix(q, &b_);
+  EnsureMass(q);
   Eigen::LLT<JMat> llt(b_);
   *ddq = llt.solve(tau - bias);
 }
 
 double ChainDynamics::KineticEnergy(const JVec& q, const JVec& dq) {
-  MassMatrix(q, &b_);
+  EnsureMass(q);
   return 0.5 * dq.dot(b_ * dq);
 }
 

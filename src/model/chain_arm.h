@@ -9,9 +9,11 @@
 // The URDF is read by urdfdom; the KDL chain is built here from its model
 // (the ROS kdl_parser package would drag ROS in). The chain runs from the
 // `base` link to the `tip` link. Its joints are the revolute and continuous
-// joints on that path, in order; fixed joints fold into their links, and
-// links hanging off the path by fixed joints (a flange, a tool) fold their
-// inertia into the path link they hang from. Links hanging off the path by a
+// joints on that path, in order, one KDL segment each: fixed joints fold
+// into their links (a link fixed to the one before it adds its inertia to
+// that segment, and its transform to the next joint's origin; links hanging
+// off the path by fixed joints, a flange or a tool, fold in the same way),
+// so KDL's recursions run over N segments, not over every link. Links hanging off the path by a
 // moving joint (a gripper finger) are not part of the chain and are ignored.
 // Gravity acts along -z of the base link.
 //
@@ -67,7 +69,7 @@ class ChainArm {
   ChainArm() = default;
   KDL::Chain chain_;
   std::vector<std::string> joint_names_;
-  std::vector<int> body_of_segment_;  // moving body index of each segment (-1 before the first joint)
+  KDL::Frame tip_in_last_;  // the tip link's frame in the last segment's
   double g_ = 9.81;
 };
 
@@ -89,8 +91,13 @@ class ChainDynamics {
   void Gravity(const JVec& q, JVec* g);
   // ddq solving B ddq = tau - C - G (Cholesky of B).
   void ForwardDynamics(const JVec& q, const JVec& dq, const JVec& tau, JVec* ddq);
-  // B(q) v, without forming B (Newton-Euler with zero rate and gravity).
+  // B(q) v: without forming B (Newton-Euler with zero rate and gravity), or,
+  // with share_mass(true), from B, kept for ForwardDynamics at the same q.
   void MassTimes(const JVec& q, const JVec& v, JVec* out);
+  // For a workspace that serves both the plant and the controller's model
+  // (the same arm): the right-hand side then forms B(q) once, for B^ f and
+  // for the forward dynamics.
+  void share_mass(bool on) { share_mass_ = on; }
 
   // 0.5 dq^T B dq [J] and the potential energy sum_i m_i g z_i of the
   // centres of mass [J] (z along the base's +z).
@@ -99,6 +106,8 @@ class ChainDynamics {
 
  private:
   void Load(const JVec& v, KDL::JntArray* a) const;
+  // b_ = B(q), unless it already holds B at this q.
+  void EnsureMass(const JVec& q);
   void Store(const KDL::JntArray& a, JVec* v) const;
 
   const ChainArm& arm_;
@@ -110,6 +119,9 @@ class ChainDynamics {
   KDL::JntSpaceInertiaMatrix h_;
   KDL::Wrenches f_ext_;
   JMat b_;
+  JVec b_at_;              // the q that b_ belongs to
+  bool b_valid_ = false;
+  bool share_mass_ = false;
 };
 
 }  // namespace armtune

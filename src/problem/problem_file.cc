@@ -301,6 +301,7 @@ void FitJointCounts(ProblemSpec* spec, const toml::table& table) {
   if (spec->task.amplitude) check("task", "amplitude", *spec->task.amplitude);
   if (spec->task.frequency_hz) check("task", "frequency", *spec->task.frequency_hz);
   if (spec->actuators.torque_limit_Nm) check("actuators", "torque_limit", *spec->actuators.torque_limit_Nm);
+  if (spec->compare.torque_limit) check("compare", "torque_limit", *spec->compare.torque_limit);
   if (spec->gains.pid)
     if (std::string e = spec->gains.pid->CheckJoints(n); !e.empty()) fail("gains.pid", e);
   if (spec->gains.pid_smc) {

@@ -215,7 +215,7 @@ void WriteCompareReport(ReportFolder& out, const ProblemSpec& spec, const Compar
     series.push_back({csv, res.rows[k].label});
   }
   if (!series.empty()) out.Figure(ResponseFigure(series, "response.png", spec.name + ": nominal responses",
-                                                  spec.task.reference != ReferenceKind::kStep));
+                                                  spec.task.reference != ReferenceKind::kStep, spec.joints()));
   for (const ScenarioResult& s : res.scenarios) {
     if (!s.monte_carlo) continue;
     const bool has_final = spec.task.reference != ReferenceKind::kSine;

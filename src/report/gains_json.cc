@@ -11,27 +11,37 @@
 namespace armtune {
 namespace {
 
-nlohmann::json V(const Vec2& v) { return nlohmann::json::array({v[0], v[1]}); }
+nlohmann::json V(const JVec& v, int n = -1) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int i = 0; i < (n < 0 ? static_cast<int>(v.size()) : n); ++i) a.push_back(v[i]);
+  return a;
+}
 nlohmann::json Opt(const std::optional<double>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
 
-Vec2 ReadVec2(const nlohmann::json& j, const char* key, std::string_view where, bool scalar_ok,
-              bool* was_scalar) {
+// One entry per joint (1..kMaxJoints; the caller checks the count against
+// the arm's N), or a number (scalar_ok) that stands for every joint.
+JVec ReadJointArray(const nlohmann::json& j, const char* key, std::string_view where, bool scalar_ok,
+                    bool* was_scalar) {
   if (!j.contains(key)) throw InputError(fmt::format("{}: gains key \"{}\" is missing", where, key));
   const auto& v = j.at(key);
   auto bad = [&] {
-    return InputError(fmt::format("{}: gains key \"{}\": expected {}an array of 2 finite numbers, got {}",
-                                  where, key, scalar_ok ? "a number or " : "", ShowJson(v)));
+    return InputError(fmt::format("{}: gains key \"{}\": expected {}an array of 1 to {} finite numbers (one per joint), got {}",
+                                  where, key, scalar_ok ? "a number or " : "", kMaxJoints, ShowJson(v)));
   };
   if (scalar_ok && v.is_number()) {
     const double x = v.get<double>();
     if (!std::isfinite(x)) throw bad();
     *was_scalar = true;
-    return {x, x};
+    return JVec::Constant(1, x);
   }
-  if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number()) throw bad();
-  Vec2 out(v[0].get<double>(), v[1].get<double>());
+  if (!v.is_array() || v.empty() || v.size() > static_cast<size_t>(kMaxJoints)) throw bad();
+  JVec out(static_cast<Eigen::Index>(v.size()));
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (!v[i].is_number()) throw bad();
+    out[static_cast<Eigen::Index>(i)] = v[i].get<double>();
+  }
   if (!out.allFinite()) throw bad();
   if (was_scalar) *was_scalar = false;
   return out;
@@ -53,7 +63,7 @@ nlohmann::json GainsToJson(const ControllerGains& gains) {
   return j;
 }
 
-ControllerGains GainsFromJson(const nlohmann::json& j, ControllerKind kind, std::string_view where) {
+ControllerGains GainsFromJson(const nlohmann::json& j, ControllerKind kind, std::string_view where, int joints) {
   if (!j.is_object()) throw InputError(fmt::format("{}: gains must be a JSON object", where));
   std::set<std::string> allowed{"kp", "kd", "ki"};
   if (kind == ControllerKind::kPidSmc) allowed.insert({"k_sal", "sigma"});
@@ -62,22 +72,26 @@ ControllerGains GainsFromJson(const nlohmann::json& j, ControllerKind kind, std:
       throw InputError(fmt::format("{}: gains key \"{}\" is not a gain of controller {}", where, k,
                                    ToString(kind)));
   PidGains pid;
-  pid.kp = ReadVec2(j, "kp", where, false, nullptr);
-  pid.kd = ReadVec2(j, "kd", where, false, nullptr);
-  pid.ki = ReadVec2(j, "ki", where, false, nullptr);
+  pid.kp = ReadJointArray(j, "kp", where, false, nullptr);
+  pid.kd = ReadJointArray(j, "kd", where, false, nullptr);
+  pid.ki = ReadJointArray(j, "ki", where, false, nullptr);
   ControllerGains out = pid;
   if (kind == ControllerKind::kPidSmc) {
     PidSmcGains g;
     g.pid = pid;
     bool a = false, b = false;
-    g.k_sal = ReadVec2(j, "k_sal", where, true, &a);
-    g.sigma = ReadVec2(j, "sigma", where, true, &b);
+    g.k_sal = ReadJointArray(j, "k_sal", where, true, &a);
+    g.sigma = ReadJointArray(j, "sigma", where, true, &b);
     g.per_joint = !(a && b);
+    // A number and an array: the number stands for every joint.
+    g.Broadcast(g.pid.joints());
     out = g;
   }
   const std::string err = std::holds_alternative<PidGains>(out) ? std::get<PidGains>(out).Validate()
                                                                 : std::get<PidSmcGains>(out).Validate();
   if (!err.empty()) throw InputError(fmt::format("{}: {}", where, err));
+  const int n = joints >= 0 ? joints : JointsOf(out);
+  if (std::string e = FitJoints(&out, n); !e.empty()) throw InputError(fmt::format("{}: {}", where, e));
   return out;
 }
 
@@ -86,20 +100,23 @@ nlohmann::json FiniteOrNull(double v) { return std::isfinite(v) ? nlohmann::json
 nlohmann::json MetricsToJson(const Metrics& m) {
   nlohmann::json j;
   j["ise"] = m.ise;
-  j["ise_per_joint"] = V(m.ise_per_joint);
+  const int n = m.joints;
+  j["ise_per_joint"] = V(m.ise_per_joint, n);
   j["iae"] = m.iae;
   j["itae"] = m.itae;
   j["settling_time"] = Opt(m.settling_time);
-  j["settling_time_per_joint"] = {Opt(m.settling_time_per_joint[0]), Opt(m.settling_time_per_joint[1])};
+  j["settling_time_per_joint"] = nlohmann::json::array();
+  for (int i = 0; i < n; ++i) j["settling_time_per_joint"].push_back(Opt(m.settling_time_per_joint[static_cast<size_t>(i)]));
   if (m.has_final_value) {
     j["overshoot_pct"] = m.overshoot_pct;
-    j["overshoot_pct_per_joint"] = V(m.overshoot_pct_per_joint);
+    j["overshoot_pct_per_joint"] = V(m.overshoot_pct_per_joint, n);
   } else {  // sine reference: no final value to overshoot
     j["overshoot_pct"] = nullptr;
-    j["overshoot_pct_per_joint"] = {nullptr, nullptr};
+    j["overshoot_pct_per_joint"] = nlohmann::json::array();
+    for (int i = 0; i < n; ++i) j["overshoot_pct_per_joint"].push_back(nullptr);
   }
   j["peak_torque"] = m.peak_torque;
-  j["peak_torque_per_joint"] = V(m.peak_torque_per_joint);
+  j["peak_torque_per_joint"] = V(m.peak_torque_per_joint, n);
   j["chattering_tv"] = m.chattering_tv;
   j["control_energy"] = m.control_energy;
   j["max_error"] = m.max_error;

@@ -18,7 +18,8 @@ nlohmann::json GainsToJson(const ControllerGains& gains);
 // Reads gains of `kind` from an object with exactly the keys of that
 // controller's [gains.*] table. Throws InputError("<where>: ...") naming the
 // key and what was expected.
-ControllerGains GainsFromJson(const nlohmann::json& j, ControllerKind kind, std::string_view where);
+// joints >= 0: every per-joint array must have that many entries (the arm's N).
+ControllerGains GainsFromJson(const nlohmann::json& j, ControllerKind kind, std::string_view where, int joints = -1);
 
 nlohmann::json MetricsToJson(const Metrics& m);
 

@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include "sim/trajectory_recorder.h"
+
 namespace armtune {
 namespace {
 // A shell single-quoted word.
@@ -35,32 +37,49 @@ std::string GnuplotScript::Str(std::string_view s) {
 }
 
 GnuplotScript ResponseFigure(const std::vector<PlotSeries>& series, const std::string& png, const std::string& title,
-                             bool tracking) {
-  // Columns of TrajectoryRecorder::kHeader.
+                             bool tracking, int joints) {
+  // Columns of TrajectoryRecorder::Header(joints).
   struct Panel {
-    const char* name;
-    const char* ylabel;
+    std::string name;
+    std::string ylabel;
     int col;
     int ref_col;  // > 0: also draw the reference from this column of the first series
   };
-  const std::vector<Panel> step_panels = {
-      {"(a) error of theta1", "e1 [rad]", 10, 0},
-      {"(b) error of theta2", "e2 [rad]", 11, 0},
-      {"(c) torque of joint 1", "tau1 [N m]", 8, 0},
-      {"(d) torque of joint 2", "tau2 [N m]", 9, 0},
-  };
-  const std::vector<Panel> tracking_panels = {
-      {"(a) theta1 and its reference", "q1 [rad]", 4, 12},
-      {"(b) theta2 and its reference", "q2 [rad]", 5, 13},
-      {"(c) tracking error e1 = qd1 - q1", "e1 [rad]", 10, 0},
-      {"(d) tracking error e2 = qd2 - q2", "e2 [rad]", 11, 0},
-      {"(e) torque of joint 1", "tau1 [N m]", 8, 0},
-      {"(f) torque of joint 2", "tau2 [N m]", 9, 0},
-  };
+  const int n = joints;
+  auto col = [n](int group, int i) { return TrajectoryRecorder::Column(n, group, i); };
+  std::vector<Panel> step_panels, tracking_panels;
+  int per_row = 2;
+  if (n == 2) {  // the layout of the paper's Figs. 2-5
+    step_panels = {
+        {"(a) error of theta1", "e1 [rad]", col(4, 0), 0},
+        {"(b) error of theta2", "e2 [rad]", col(4, 1), 0},
+        {"(c) torque of joint 1", "tau1 [N m]", col(3, 0), 0},
+        {"(d) torque of joint 2", "tau2 [N m]", col(3, 1), 0},
+    };
+    tracking_panels = {
+        {"(a) theta1 and its reference", "q1 [rad]", col(1, 0), col(5, 0)},
+        {"(b) theta2 and its reference", "q2 [rad]", col(1, 1), col(5, 1)},
+        {"(c) tracking error e1 = qd1 - q1", "e1 [rad]", col(4, 0), 0},
+        {"(d) tracking error e2 = qd2 - q2", "e2 [rad]", col(4, 1), 0},
+        {"(e) torque of joint 1", "tau1 [N m]", col(3, 0), 0},
+        {"(f) torque of joint 2", "tau2 [N m]", col(3, 1), 0},
+    };
+  } else {  // one row per joint: (q and q_d,) error, torque
+    for (int i = 0; i < n; ++i) {
+      const int j = i + 1;
+      step_panels.push_back({fmt::format("error of joint {}", j), fmt::format("e{} [rad]", j), col(4, i), 0});
+      step_panels.push_back({fmt::format("torque of joint {}", j), fmt::format("tau{} [N m]", j), col(3, i), 0});
+      tracking_panels.push_back({fmt::format("joint {} and its reference", j), fmt::format("q{} [rad]", j), col(1, i), col(5, i)});
+      tracking_panels.push_back({fmt::format("tracking error of joint {}", j), fmt::format("e{} [rad]", j), col(4, i), 0});
+      tracking_panels.push_back({fmt::format("torque of joint {}", j), fmt::format("tau{} [N m]", j), col(3, i), 0});
+    }
+    per_row = tracking ? 3 : 2;
+  }
   const std::vector<Panel>& panels = tracking ? tracking_panels : step_panels;
-  GnuplotScript s(png, 1400, tracking ? 1250 : 900);
+  const int rows = static_cast<int>(panels.size()) / per_row;
+  GnuplotScript s(png, per_row == 3 ? 1800 : 1400, n == 2 ? (tracking ? 1250 : 900) : 120 + 300 * rows);
   s << "set key top right\nset grid\n";
-  s << fmt::format("set multiplot layout {},2 title {}\n", panels.size() / 2, GnuplotScript::Str(title));
+  s << fmt::format("set multiplot layout {},{} title {}\n", rows, per_row, GnuplotScript::Str(title));
   for (const Panel& p : panels) {
     s << fmt::format("set title {}\nset xlabel 't [s]'\nset ylabel {}\nplot ", GnuplotScript::Str(p.name),
                      GnuplotScript::Str(p.ylabel));

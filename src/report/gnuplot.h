@@ -50,9 +50,10 @@ struct PlotSeries {
 // A 2x2 figure in the layout of the paper's Figs. 2-5: error of q1 (a) and
 // q2 (b), torque of joint 1 (c) and joint 2 (d), all series overlaid.
 // tracking: a reference trajectory was followed; the figure then shows q next to
-// q_d (from the first series), the tracking errors and the torques.
+// q_d (from the first series), the tracking errors and the torques. For an
+// arm of N != 2 joints: one row of panels per joint.
 GnuplotScript ResponseFigure(const std::vector<PlotSeries>& series, const std::string& png, const std::string& title,
-                             bool tracking = false);
+                             bool tracking = false, int joints = 2);
 
 // Box plots of ISE, settling time, peak torque and chattering TV, one box per
 // group: `csv` has the columns group (0-based), ise, settling_time,

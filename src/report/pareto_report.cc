@@ -159,7 +159,8 @@ std::string WriteParetoReport(ReportFolder& out, const ProblemSpec& spec, Contro
     out.Write("trajectory-paper.csv", paper.ToCsv());
     out.Write("trajectory-knee.csv", knee.ToCsv());
     out.Figure(ResponseFigure({{"trajectory-paper.csv", "paper gains"}, {"trajectory-knee.csv", "knee point"}}, "response.png",
-                              title + ": response of the knee point", !run.reference.is_step()));
+                              title + ": response of the knee point", !run.reference.is_step(),
+                              run.joints()));
   }
   // pareto.md
   std::vector<std::string> on;

@@ -11,7 +11,11 @@ nlohmann::json SimulateJson(const ProblemSpec& spec, const SimulateRun& run) {
   nlohmann::json j;
   j["problem"] = spec.source;
   j["controller"] = std::string(ToString(run.kind));
-  j["model"] = std::string(ToString(run.model));
+  j["model"] = spec.arm ? std::string("urdf") : std::string(ToString(run.model));
+  if (spec.arm) {
+    j["urdf"] = *spec.robot.urdf;
+    j["joints"] = spec.joints();
+  }
   j["mode"] = std::string(ToString(run.config.mode));
   j["gains"] = GainsToJson(run.gains);
   j["metrics"] = run.result.status.ok() ? MetricsToJson(run.result.metrics) : nlohmann::json(nullptr);
@@ -27,6 +31,16 @@ std::string Opt(const std::optional<double>& v) { return v ? Num(*v, 3) : std::s
 
 std::string MetricsTable(const std::vector<const SimulateRun*>& runs) {
   std::vector<std::pair<std::string, std::vector<std::string>>> rows;
+  int nj = 2;
+  for (const SimulateRun* r : runs)
+    if (r->result.status.ok()) nj = r->result.metrics.joints;
+  // Per-joint values joined by " / ".
+  const std::string per_joint = nj == 2 ? "  joint 1 / joint 2" : fmt::format("  joint 1 / ... / joint {}", nj);
+  auto joined = [](int n, auto cell) {
+    std::string out;
+    for (int i = 0; i < n; ++i) out += (i ? " / " : "") + cell(i);
+    return out;
+  };
   auto add = [&](std::string name, auto fn) {
     std::vector<std::string> cells;
     for (const SimulateRun* r : runs)
@@ -39,17 +53,21 @@ std::string MetricsTable(const std::vector<const SimulateRun*>& runs) {
     rows.emplace_back(std::move(name), std::move(cells));
   };
   add("ise [rad^2 s]", [](const Metrics& m) { return Num(m.ise); });
-  add("  joint 1 / joint 2", [](const Metrics& m) { return Num(m.ise_per_joint[0]) + " / " + Num(m.ise_per_joint[1]); });
+  add(per_joint, [&](const Metrics& m) { return joined(m.joints, [&](int i) { return Num(m.ise_per_joint[i]); }); });
   add("iae [rad s]", [](const Metrics& m) { return Num(m.iae); });
   add("itae [rad s^2]", [](const Metrics& m) { return Num(m.itae); });
   // A reference without a final value (sine) has no settling time or overshoot.
   const std::string na = "n/a (no final value)";
   add("settling_time [s]", [&](const Metrics& m) { return m.has_final_value ? Opt(m.settling_time) : na; });
-  add("  joint 1 / joint 2", [&](const Metrics& m) { return m.has_final_value ? Opt(m.settling_time_per_joint[0]) + " / " + Opt(m.settling_time_per_joint[1]) : na; });
+  add(per_joint, [&](const Metrics& m) {
+    return m.has_final_value ? joined(m.joints, [&](int i) { return Opt(m.settling_time_per_joint[static_cast<size_t>(i)]); }) : na;
+  });
   add("overshoot [%]", [&](const Metrics& m) { return m.has_final_value ? Num(m.overshoot_pct, 4) : na; });
-  add("  joint 1 / joint 2", [&](const Metrics& m) { return m.has_final_value ? Num(m.overshoot_pct_per_joint[0], 4) + " / " + Num(m.overshoot_pct_per_joint[1], 4) : na; });
+  add(per_joint, [&](const Metrics& m) {
+    return m.has_final_value ? joined(m.joints, [&](int i) { return Num(m.overshoot_pct_per_joint[i], 4); }) : na;
+  });
   add("peak_torque [N m]", [](const Metrics& m) { return Num(m.peak_torque); });
-  add("  joint 1 / joint 2", [](const Metrics& m) { return Num(m.peak_torque_per_joint[0]) + " / " + Num(m.peak_torque_per_joint[1]); });
+  add(per_joint, [&](const Metrics& m) { return joined(m.joints, [&](int i) { return Num(m.peak_torque_per_joint[i]); }); });
   add("chattering_tv [N m]", [](const Metrics& m) { return Num(m.chattering_tv); });
   add("control_energy [N^2 m^2 s]", [](const Metrics& m) { return Num(m.control_energy, 4); });
   add("max_error [rad]", [](const Metrics& m) { return Num(m.max_error); });
@@ -94,10 +112,12 @@ void WriteSimulateReport(ReportFolder& out, const ProblemSpec& spec, const std::
   }
   out.Write("metrics.json", all.dump(2) + "\n");
   out.Write("problem.resolved.toml", DumpResolvedProblem(spec));
-  const std::string title =
-      fmt::format("{}: model {}, mode {}, rtol {:g}, atol {:g}", spec.name, ToString(runs.front()->model),
-                  ToString(runs.front()->config.mode), runs.front()->config.rtol, runs.front()->config.atol);
-  out.Figure(ResponseFigure(series, "response.png", title, spec.task.reference != ReferenceKind::kStep));
+  const std::string model = spec.arm ? fmt::format("URDF {}", *spec.robot.urdf)
+                                     : fmt::format("model {}", ToString(runs.front()->model));
+  const std::string title = fmt::format("{}: {}, mode {}, rtol {:g}, atol {:g}", spec.name, model,
+                                        ToString(runs.front()->config.mode), runs.front()->config.rtol,
+                                        runs.front()->config.atol);
+  out.Figure(ResponseFigure(series, "response.png", title, spec.task.reference != ReferenceKind::kStep, spec.joints()));
 }
 
 }  // namespace armtune

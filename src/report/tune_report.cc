@@ -3,6 +3,8 @@
 #include <cmath>
 #include <thread>
 
+#include <tuple>
+
 #include <fmt/format.h>
 
 #include "common/error.h"
@@ -18,7 +20,11 @@ namespace {
 
 std::string Fixed(const nlohmann::json& v, int prec = 6) {
   if (v.is_null()) return "—";
-  if (v.is_array()) return Fixed(v[0], prec) + ", " + Fixed(v[1], prec);
+  if (v.is_array()) {
+    std::string out;
+    for (size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + Fixed(v[i], prec);
+    return out;
+  }
   return fmt::format("{:.{}f}", v.get<double>(), prec);
 }
 nlohmann::json SummaryJson(const McSummary& m) {
@@ -93,6 +99,8 @@ nlohmann::json TuneReportJson(const TuneReportInput& in) {
   j["problem"] = {{"source", s.source}, {"name", s.name}, {"sha256", s.IdentityHash()},
                   {"text", s.text}, {"resolved", DumpResolvedProblem(s)}};
   if (!s.csv_text.empty()) j["problem"]["reference_csv"] = s.csv_text;
+  if (!s.urdf_text.empty()) j["problem"]["robot_urdf"] = s.urdf_text;
+  if (!s.nominal_urdf_text.empty()) j["problem"]["nominal_urdf"] = s.nominal_urdf_text;
   j["controller"] = std::string(ToString(obj.kind()));
   j["model"] = std::string(ToString(s.robot.model));
   j["mode"] = std::string(ToString(s.sim.mode));
@@ -242,7 +250,8 @@ void WriteTuneReport(ReportFolder& out, const TuneReportInput& in, const nlohman
   out.Write("trajectory-tuned.csv", tuned.ToCsv());
   const std::string ctrl(ToString(obj.kind()));
   out.Figure(ResponseFigure({{"trajectory-paper.csv", ctrl + " (paper gains)"}, {"trajectory-tuned.csv", ctrl + " (tuned)"}},
-                            "response.png", in.problem->name + ": paper vs tuned " + ctrl, !run.reference.is_step()));
+                            "response.png", in.problem->name + ": paper vs tuned " + ctrl, !run.reference.is_step(),
+                            run.joints()));
   GnuplotScript conv("convergence.png", 1000, 600);
   conv << "set grid\nset logscale y\nset key top right\n"
        << "set title " +
@@ -326,14 +335,18 @@ ParsedTuneReport ParseTuneReport(const nlohmann::json& r, const std::string& whe
   need(r.contains("controller") && r["controller"].is_string() && ParseControllerKind(r["controller"].get<std::string>(), &kind),
        "no controller");
   const std::string text = r["problem"]["text"].get<std::string>();
-  std::optional<std::string> csv;
-  if (r["problem"].contains("reference_csv")) {
-    need(r["problem"]["reference_csv"].is_string(), "problem.reference_csv: expected the reference CSV's text");
-    csv = r["problem"]["reference_csv"].get<std::string>();
+  // The files the problem refers to, embedded so that verify reads none.
+  ProblemAttachments files;
+  for (auto [key, slot, what] : {std::tuple{"reference_csv", &files.reference_csv, "the reference CSV's text"},
+                                 std::tuple{"robot_urdf", &files.robot_urdf, "the robot's URDF text"},
+                                 std::tuple{"nominal_urdf", &files.nominal_urdf, "the nominal model's URDF text"}}) {
+    if (!r["problem"].contains(key)) continue;
+    need(r["problem"][key].is_string(), fmt::format("problem.{}: expected {}", key, what).c_str());
+    *slot = r["problem"][key].get<std::string>();
   }
-  ProblemSpec spec = ParseProblem(text, r["problem"]["source"].get<std::string>(), csv);
-  const ControllerGains paper = GainsFromJson(r["gains"]["paper"], kind, where + " gains.paper");
-  const ControllerGains tuned = GainsFromJson(r["gains"]["tuned"], kind, where + " gains.tuned");
+  ProblemSpec spec = ParseProblem(text, r["problem"]["source"].get<std::string>(), files);
+  const ControllerGains paper = GainsFromJson(r["gains"]["paper"], kind, where + " gains.paper", spec.joints());
+  const ControllerGains tuned = GainsFromJson(r["gains"]["tuned"], kind, where + " gains.tuned", spec.joints());
   return {std::move(spec), kind, paper, tuned};
 } catch (const nlohmann::json::exception& e) {
   throw InputError(fmt::format("{}: not a tuning report ({})", where, e.what()));

@@ -4,6 +4,17 @@
 
 namespace armtune {
 
+RunCase DrawCase(const RunCase& base, const UncertaintySpec& u, std::uint64_t seed, long k, PlantStream stream) {
+  RunCase c = base;
+  if (base.plant_chain) {
+    c.nominal_chain = base.nominal_chain ? base.nominal_chain : base.plant_chain;
+    c.plant_chain = DrawPlant(*base.plant_chain, u, seed, k, stream);
+  } else {
+    c.plant = DrawPlant(base.plant, u, seed, k, stream);
+  }
+  return c;
+}
+
 SimResult SimulateCase(const RunCase& c, const ControllerGains& gains, GridObserver* observer) {
   if (c.plant_chain) {
     const Reference ref = c.reference.is_step() ? Reference::Step(c.qf) : c.reference;

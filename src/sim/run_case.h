@@ -10,6 +10,7 @@
 #include "model/arm_params.h"
 #include "model/chain_arm.h"
 #include "sim/simulator.h"
+#include "sim/uncertainty.h"
 
 namespace armtune {
 
@@ -27,6 +28,10 @@ struct RunCase {
 
   int joints() const { return plant_chain ? plant_chain->joints() : 2; }
 };
+
+// Plant k of a stream (sim/uncertainty.h) in place of c's plant: the
+// built-in arm's or the URDF chain's draw; the controller keeps its model.
+RunCase DrawCase(const RunCase& c, const UncertaintySpec& u, std::uint64_t seed, long k, PlantStream stream);
 
 // One run of `gains` on `c`. Throws InputError for invalid gains or settings;
 // divergence is a status in the result.

@@ -1,6 +1,7 @@
 #include "sim/simulator.h"
 
 #include <cmath>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -191,14 +192,27 @@ template <int NJ>
 struct ChainPlant {
   using V = JVec;
   static constexpr int kJoints = NJ;
-  ChainPlant(const ChainArm& plant, const Controller& c) : dyn(plant), nominal(*c.nominal_chain()), ctrl(c) {}
-  ChainDynamics dyn, nominal;
+  // When the controller's model is the plant itself (no [nominal], no
+  // mismatch), one workspace serves both and B(q) is formed once per
+  // right-hand side: 2 KDL recursions instead of 3.
+  ChainPlant(const ChainArm& plant, const Controller& c) : dyn(plant), ctrl(c) {
+    if (c.nominal_chain().get() == &plant) {
+      dyn.share_mass(true);
+      nominal = &dyn;
+    } else {
+      own_nominal.emplace(*c.nominal_chain());
+      nominal = &*own_nominal;
+    }
+  }
+  ChainDynamics dyn;
+  std::optional<ChainDynamics> own_nominal;
+  ChainDynamics* nominal;
   const Controller& ctrl;
   JVec q = JVec::Zero(NJ), dq = JVec::Zero(NJ), z = JVec::Zero(NJ), e = JVec::Zero(NJ), ddq = JVec::Zero(NJ);
 
   void Rhs(double t, const double* y, double* dy) {
     for (int i = 0; i < NJ; ++i) z[i] = y[i], q[i] = y[NJ + i], dq[i] = y[2 * NJ + i];
-    const JVec tau = ctrl.TorqueN(nominal, t, q, dq, z, &e);
+    const JVec tau = ctrl.TorqueN(*nominal, t, q, dq, z, &e);
     dyn.ForwardDynamics(q, dq, tau, &ddq);
     for (int i = 0; i < NJ; ++i) dy[i] = e[i], dy[NJ + i] = dq[i], dy[2 * NJ + i] = ddq[i];
   }
@@ -208,9 +222,9 @@ struct ChainPlant {
     for (int i = 0; i < NJ; ++i) ds[i] = s[NJ + i], ds[NJ + i] = ddq[i];
   }
   JVec Torque(double t, const JVec& qm, const JVec& dqm, const JVec& x, JVec* err) {
-    return ctrl.TorqueN(nominal, t, qm, dqm, x, err);
+    return ctrl.TorqueN(*nominal, t, qm, dqm, x, err);
   }
-  void TorqueBatch(PointBatch& b) { ctrl.TorqueBatchN(b, nominal); }
+  void TorqueBatch(PointBatch& b) { ctrl.TorqueBatchN(b, *nominal); }
 };
 
 bool StateSane(const double* q, const double* dq, int n, std::string* why) {

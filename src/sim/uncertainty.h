@@ -53,5 +53,7 @@ enum class PlantStream : std::uint64_t { kValidation = 0, kTraining = 0x74726169
 
 ArmParams DrawPlant(const ArmParams& nominal, const UncertaintySpec& u, std::uint64_t seed, long k,
                     PlantStream stream = PlantStream::kValidation);
+std::shared_ptr<const ChainArm> DrawPlant(const ChainArm& nominal, const UncertaintySpec& u, std::uint64_t seed,
+                                          long k, PlantStream stream = PlantStream::kValidation);
 
 }  // namespace armtune

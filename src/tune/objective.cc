@@ -46,9 +46,7 @@ PlantSet TrainingPlantSet(const RunCase& run, const UncertaintySpec& uncertainty
   std::vector<RunCase> plants;
   if (robust.include_nominal) plants.push_back(run);
   for (long k = 0; k < robust.draws; ++k) {
-    RunCase c = run;
-    c.plant = DrawPlant(run.plant, uncertainty, robust.seed, k, PlantStream::kTraining);
-    plants.push_back(c);
+    plants.push_back(DrawCase(run, uncertainty, robust.seed, k, PlantStream::kTraining));
   }
   for (const RunCase& c : plants) {
     set.cases.push_back(c);

@@ -9,6 +9,9 @@
 //                            dopri5 and scalar per-point evaluation: the
 //                            measured reason armtune has its own integrator.
 //   BM_EvaluateSet2PidSmcSampled  the same in sampled mode (1 kHz ZOH).
+//   BM_EvaluateUrdf/<problem>  the same evaluation through SimulateCase on a
+//                            URDF arm (KDL dynamics): set2-urdf (goal: within
+//                            2x BM_EvaluateSet2PidSmc), planar3, puma560.
 //   BM_TuneObjectiveThroughput/threads:N  objective evaluations per second with
 //                            N threads (64 candidate gain sets spread over the
 //                            tuning bounds, set 2 PID-SMC, as the tuner sees them).
@@ -51,6 +54,23 @@ void BM_EvaluateSet2PidSmc(benchmark::State& state) {
   state.counters["rhs_evals"] = static_cast<double>(evals);
 }
 BENCHMARK(BM_EvaluateSet2PidSmc)->Unit(benchmark::kMillisecond);
+
+void BM_EvaluateUrdf(benchmark::State& state, const char* problem) {
+  const ProblemSpec spec = LoadProblemFile(std::string(ARMTUNE_SOURCE_DIR "/problems/") + problem + ".toml");
+  const RunCase run = spec.Case();
+  const ControllerGains gains = spec.PaperGains(ControllerKind::kPidSmc);
+  long evals = 0;
+  for (auto _ : state) {
+    const SimResult r = SimulateCase(run, gains);
+    benchmark::DoNotOptimize(r.metrics.ise);
+    evals = r.rhs_evals;
+  }
+  state.counters["rhs_evals"] = static_cast<double>(evals);
+  state.counters["us_per_rhs"] = benchmark::Counter(static_cast<double>(evals) * 1e-6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK_CAPTURE(BM_EvaluateUrdf, set2_urdf, "set2-urdf")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_EvaluateUrdf, planar3, "planar3")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_EvaluateUrdf, puma560, "puma560")->Unit(benchmark::kMillisecond);
 
 void BM_EvaluateSet2PidSmcBoost(benchmark::State& state) {
   const ProblemSpec& spec = Set2();

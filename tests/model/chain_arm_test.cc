@@ -6,6 +6,8 @@
 //     Lagrangian by Richardson-extrapolated central differences;
 //   - energy conservation of the unforced PUMA 560 over 10 s.
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <random>
 #include <string>
 
@@ -56,8 +58,9 @@ TEST(ChainArm, TheSet2UrdfIsTheBuiltInArm) {
 // --- an independent Euler-Lagrange model of a URDF chain -------------------
 
 struct ElLink {
-  Eigen::Isometry3d origin;  // joint frame in the parent link's frame
+  Eigen::Isometry3d origin;  // joint frame in the parent link's frame (a rider's: in its path link's)
   Eigen::Vector3d axis;      // in the joint frame; zero for a fixed joint
+  bool rider = false;        // fixed to a path link off the path (it does not advance the chain)
   double mass = 0;
   Eigen::Vector3d com;       // in the link frame
   Eigen::Matrix3d inertia;   // about the com, in the link frame
@@ -76,7 +79,8 @@ class LagrangeModel {
     const auto model = urdf::parseURDFFile(path);
     std::vector<urdf::LinkConstSharedPtr> chain;
     for (auto l = model->getLink(tip); l && l->name != base; l = l->getParent()) chain.insert(chain.begin(), l);
-    for (const auto& l : chain) {
+    for (size_t c = 0; c < chain.size(); ++c) {
+      const auto& l = chain[c];
       ElLink e;
       e.origin = ToEigen(l->parent_joint->parent_to_joint_origin_transform);
       e.axis = l->parent_joint->type == urdf::Joint::FIXED
@@ -95,6 +99,31 @@ class LagrangeModel {
       }
       links_.push_back(e);
       if (!e.axis.isZero()) ++n_;
+      AddRiders(*l, c + 1 < chain.size() ? chain[c + 1].get() : nullptr, Eigen::Isometry3d::Identity());
+    }
+  }
+  // Links fixed to `l` off the path, recursively, at `at` in the path link's frame.
+  void AddRiders(const urdf::Link& l, const urdf::Link* on_path, const Eigen::Isometry3d& at) {
+    for (const auto& child : l.child_links) {
+      if (child.get() == on_path || child->parent_joint->type != urdf::Joint::FIXED) continue;
+      const Eigen::Isometry3d t = at * ToEigen(child->parent_joint->parent_to_joint_origin_transform);
+      ElLink e;
+      e.origin = t;
+      e.axis.setZero();
+      e.rider = true;
+      e.com.setZero();
+      e.inertia.setZero();
+      if (child->inertial) {
+        const Eigen::Isometry3d io = ToEigen(child->inertial->origin);
+        const auto& in = *child->inertial;
+        Eigen::Matrix3d ic;
+        ic << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+        e.mass = in.mass;
+        e.com = io.translation();
+        e.inertia = io.linear() * ic * io.linear().transpose();
+      }
+      links_.push_back(e);
+      AddRiders(*child, nullptr, t);
     }
   }
   int n() const { return n_; }
@@ -107,22 +136,32 @@ class LagrangeModel {
     std::vector<Eigen::Vector3d> axes, points;
     int j = 0;
     for (const ElLink& l : links_) {
+      if (l.rider) {
+        const Eigen::Isometry3d tr = t * l.origin;
+        AddBody(tr, l, axes, points, b, grav);
+        continue;
+      }
       t = t * l.origin;
       if (!l.axis.isZero()) {
         axes.push_back(t.linear() * l.axis);
         points.push_back(t.translation());
         t.linear() = t.linear() * Eigen::AngleAxisd(q[j++], l.axis).toRotationMatrix();
       }
-      const Eigen::Vector3d pc = t * l.com;
-      const Eigen::Matrix3d iw = t.linear() * l.inertia * t.linear().transpose();
-      Eigen::MatrixXd jv = Eigen::MatrixXd::Zero(3, n_), jw = Eigen::MatrixXd::Zero(3, n_);
-      for (size_t k = 0; k < axes.size(); ++k) {
-        jv.col(static_cast<Eigen::Index>(k)) = axes[k].cross(pc - points[k]);
-        jw.col(static_cast<Eigen::Index>(k)) = axes[k];
-      }
-      *b += l.mass * jv.transpose() * jv + jw.transpose() * iw * jw;
-      *grav += l.mass * g_ * jv.row(2).transpose();  // dV/dq, V = m g z
+      AddBody(t, l, axes, points, b, grav);
     }
+  }
+  // One link's share of B and G, its frame at t, moved by the joints so far.
+  void AddBody(const Eigen::Isometry3d& t, const ElLink& l, const std::vector<Eigen::Vector3d>& axes,
+               const std::vector<Eigen::Vector3d>& points, Eigen::MatrixXd* b, Eigen::VectorXd* grav) const {
+    const Eigen::Vector3d pc = t * l.com;
+    const Eigen::Matrix3d iw = t.linear() * l.inertia * t.linear().transpose();
+    Eigen::MatrixXd jv = Eigen::MatrixXd::Zero(3, n_), jw = Eigen::MatrixXd::Zero(3, n_);
+    for (size_t k = 0; k < axes.size(); ++k) {
+      jv.col(static_cast<Eigen::Index>(k)) = axes[k].cross(pc - points[k]);
+      jw.col(static_cast<Eigen::Index>(k)) = axes[k];
+    }
+    *b += l.mass * jv.transpose() * jv + jw.transpose() * iw * jw;
+    *grav += l.mass * g_ * jv.row(2).transpose();  // dV/dq, V = m g z
   }
   Eigen::MatrixXd Mass(const Eigen::VectorXd& q) const {
     Eigen::MatrixXd b;
@@ -181,6 +220,61 @@ TEST(ChainArm, ThePuma560MatchesAnIndependentEulerLagrangeModel) {
   EXPECT_LT(worst_g, 1e-9);
   EXPECT_LT(worst_c, 1e-9);
   RecordProperty("worst_relative_error_B_G_C", fmt::format("{:.2e} {:.2e} {:.2e}", worst_b, worst_g, worst_c));
+}
+
+// Fixed joints fold into their links: a mass-carrying link fixed on the path
+// (between joint 1 and joint 2, tilted) and one fixed off the path (a motor
+// on link 2, its own child hanging off it) give the dynamics of the
+// Euler-Lagrange model, which treats every link on its own.
+TEST(ChainArm, FixedLinksOnAndOffThePathFoldIntoTheirBodies) {
+  std::ifstream in(Arm("planar-3link.urdf"));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string xml = ss.str();
+  const std::string extra = R"(
+  <joint name="bracket_joint" type="fixed"><parent link="link1"/><child link="bracket"/>
+    <origin xyz="0.02 0.01 0.25" rpy="0.3 -0.2 0.1"/></joint>
+  <link name="bracket"><inertial><origin xyz="0.03 -0.02 0.05" rpy="0.1 0.2 0.3"/><mass value="0.7"/>
+    <inertia ixx="0.004" ixy="0.0005" ixz="-0.0003" iyy="0.006" iyz="0.0002" izz="0.003"/></inertial></link>
+  <joint name="motor_joint" type="fixed"><parent link="link2"/><child link="motor"/>
+    <origin xyz="0.05 0.04 0.1" rpy="0 0.5 0"/></joint>
+  <link name="motor"><inertial><origin xyz="0 0 0.02"/><mass value="0.5"/>
+    <inertia ixx="0.001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="0.0005"/></inertial></link>
+  <joint name="encoder_joint" type="fixed"><parent link="motor"/><child link="encoder"/>
+    <origin xyz="0 0.03 0.04" rpy="0.4 0 0"/></joint>
+  <link name="encoder"><inertial><origin xyz="0.01 0 0"/><mass value="0.2"/>
+    <inertia ixx="0.0002" ixy="0" ixz="0" iyy="0.0003" iyz="0" izz="0.0001"/></inertial></link>
+</robot>)";
+  // Joint 2 now hangs from the bracket, at the same place as before.
+  const std::string joint2 = "<parent link=\"link1\"/>\n    <child link=\"link2\"/>";
+  ASSERT_NE(xml.find(joint2), std::string::npos);
+  xml.replace(xml.find(joint2), joint2.size(), "<parent link=\"bracket\"/>\n    <child link=\"link2\"/>");
+  xml.replace(xml.rfind("</robot>"), 8, extra);
+  const std::string path = ::testing::TempDir() + "/folded.urdf";
+  std::ofstream(path) << xml;
+  const ChainArm chain = ChainArm::FromFile(path, "base", "tool", 9.81);
+  ASSERT_EQ(chain.joints(), 3);
+  EXPECT_NEAR(chain.body_mass(0), 3.0 + 0.7, 1e-15);
+  EXPECT_NEAR(chain.body_mass(1), 2.0 + 0.5 + 0.2, 1e-15);
+  const LagrangeModel el(path, "base", "tool", 9.81);
+  ChainDynamics dyn(chain);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  double worst = 0;
+  for (int k = 0; k < 100; ++k) {
+    Eigen::VectorXd q(3), dq(3);
+    for (int i = 0; i < 3; ++i) q[i] = u(rng), dq[i] = u(rng);
+    Eigen::MatrixXd b_ref;
+    Eigen::VectorXd g_ref;
+    el.MassAndGravity(q, &b_ref, &g_ref);
+    JMat b;
+    JVec g, c;
+    dyn.MassMatrix(JVec(q), &b);
+    dyn.Gravity(JVec(q), &g);
+    dyn.Coriolis(JVec(q), JVec(dq), &c);
+    worst = std::max({worst, RelErr(b, JMat(b_ref)), RelErr(g, JVec(g_ref)), RelErr(c, JVec(el.Coriolis(q, dq)))});
+  }
+  EXPECT_LT(worst, 1e-9);
 }
 
 TEST(ChainArm, TheUnforcedPuma560ConservesEnergy) {

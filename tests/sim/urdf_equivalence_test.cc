@@ -10,8 +10,8 @@
 // Also a quintic tracking move. There PID-SMC chatters (SPEC section 9 runs,
 // ~776k right-hand sides): near the sliding surface the adaptive integrator
 // amplifies the rounding-level difference into other step sequences, and the
-// torque's total variation and energy agree to ~1e-7 only; the test holds
-// them to 1e-6 and every other metric to 1e-9.
+// metrics agree to ~1e-7 only (the torque's energy, the worst); that case is
+// held to 1e-6, PID's quintic run to 1e-9.
 #include <cmath>
 #include <string>
 
@@ -31,27 +31,27 @@ void ExpectClose(double urdf, double builtin, const std::string& what, double re
   EXPECT_NEAR(urdf, builtin, tol) << what;
 }
 
-void ExpectSameMetrics(const Metrics& u, const Metrics& b, const std::string& label, double torque_rel) {
+void ExpectSameMetrics(const Metrics& u, const Metrics& b, const std::string& label, double rel) {
   ASSERT_EQ(u.joints, 2);
-  ExpectClose(u.ise, b.ise, label + " ise");
-  ExpectClose(u.iae, b.iae, label + " iae");
-  ExpectClose(u.itae, b.itae, label + " itae");
+  ExpectClose(u.ise, b.ise, label + " ise", rel);
+  ExpectClose(u.iae, b.iae, label + " iae", rel);
+  ExpectClose(u.itae, b.itae, label + " itae", rel);
   ASSERT_EQ(u.settling_time.has_value(), b.settling_time.has_value()) << label;
-  if (b.settling_time) ExpectClose(*u.settling_time, *b.settling_time, label + " settling_time");
-  ExpectClose(u.overshoot_pct, b.overshoot_pct, label + " overshoot");
-  ExpectClose(u.peak_torque, b.peak_torque, label + " peak_torque");
-  ExpectClose(u.chattering_tv, b.chattering_tv, label + " chattering_tv", torque_rel);
-  ExpectClose(u.control_energy, b.control_energy, label + " control_energy", torque_rel);
-  ExpectClose(u.max_error, b.max_error, label + " max_error");
-  ExpectClose(u.rms_error, b.rms_error, label + " rms_error");
+  if (b.settling_time) ExpectClose(*u.settling_time, *b.settling_time, label + " settling_time", rel);
+  ExpectClose(u.overshoot_pct, b.overshoot_pct, label + " overshoot", rel);
+  ExpectClose(u.peak_torque, b.peak_torque, label + " peak_torque", rel);
+  ExpectClose(u.chattering_tv, b.chattering_tv, label + " chattering_tv", rel);
+  ExpectClose(u.control_energy, b.control_energy, label + " control_energy", rel);
+  ExpectClose(u.max_error, b.max_error, label + " max_error", rel);
+  ExpectClose(u.rms_error, b.rms_error, label + " rms_error", rel);
   for (int i = 0; i < 2; ++i) {
     const std::string j = fmt::format(" joint {}", i + 1);
-    ExpectClose(u.ise_per_joint[i], b.ise_per_joint[i], label + " ise" + j);
-    ExpectClose(u.peak_torque_per_joint[i], b.peak_torque_per_joint[i], label + " peak_torque" + j);
-    ExpectClose(u.overshoot_pct_per_joint[i], b.overshoot_pct_per_joint[i], label + " overshoot" + j);
+    ExpectClose(u.ise_per_joint[i], b.ise_per_joint[i], label + " ise" + j, rel);
+    ExpectClose(u.peak_torque_per_joint[i], b.peak_torque_per_joint[i], label + " peak_torque" + j, rel);
+    ExpectClose(u.overshoot_pct_per_joint[i], b.overshoot_pct_per_joint[i], label + " overshoot" + j, rel);
     ASSERT_EQ(u.settling_time_per_joint[i].has_value(), b.settling_time_per_joint[i].has_value()) << label << j;
     if (b.settling_time_per_joint[i])
-      ExpectClose(*u.settling_time_per_joint[i], *b.settling_time_per_joint[i], label + " settling_time" + j);
+      ExpectClose(*u.settling_time_per_joint[i], *b.settling_time_per_joint[i], label + " settling_time" + j, rel);
   }
 }
 
