@@ -51,6 +51,7 @@ if(ARMTUNE_WITH_NLOPT AND ARMTUNE_WITH_CERES AND ARMTUNE_WITH_PAGMO)
     cli/reliability_test.cc
     cli/kill_test.cc
     cli/tracking_cli_test.cc
+    cli/urdf_cli_test.cc
     compare/compare_test.cc
     pareto/pareto_test.cc
   )

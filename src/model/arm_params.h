@@ -49,9 +49,9 @@ struct ArmParams {
     if (kBoth || !urdf) {
       a->Visit(Field("m", &m).Required(!urdf));
       a->Visit(Field("l", &l).Required(!urdf));
-      a->Visit(Field("model", &model));
     }
     a->Visit(Field("g", &g));
+    if (kBoth || !urdf) a->Visit(Field("model", &model));
   }
   bool operator==(const ArmParams&) const = default;
 

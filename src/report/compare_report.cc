@@ -66,7 +66,8 @@ nlohmann::json CompareJson(const ProblemSpec& spec, const CompareResult& r) {
   nlohmann::json j;
   j["command"] = "compare";
   j["problem"] = {{"source", spec.source}, {"name", spec.name}, {"sha256", spec.IdentityHash()}};
-  j["model"] = std::string(ToString(spec.robot.model));
+  j["model"] = spec.arm ? std::string("urdf") : std::string(ToString(spec.robot.model));
+  if (spec.arm) j["urdf"] = *spec.robot.urdf;
   j["rows"] = nlohmann::json::array();
   for (const GainSet& g : r.rows)
     j["rows"].push_back({{"label", g.label}, {"source", g.source}, {"controller", ToString(g.kind)}, {"gains", GainsToJson(g.gains)}});

@@ -102,7 +102,9 @@ nlohmann::json TuneReportJson(const TuneReportInput& in) {
   if (!s.urdf_text.empty()) j["problem"]["robot_urdf"] = s.urdf_text;
   if (!s.nominal_urdf_text.empty()) j["problem"]["nominal_urdf"] = s.nominal_urdf_text;
   j["controller"] = std::string(ToString(obj.kind()));
-  j["model"] = std::string(ToString(s.robot.model));
+  j["model"] = s.arm ? std::string("urdf") : std::string(ToString(s.robot.model));
+  if (s.arm) j["urdf"] = {{"file", *s.robot.urdf}, {"base", *s.robot.base}, {"tip", *s.robot.tip}, {"joints", s.joints()},
+                          {"joint_names", s.joint_names()}};
   j["mode"] = std::string(ToString(s.sim.mode));
   j["simulation"] = {{"duration", s.sim.duration_s}, {"rtol", s.sim.rtol}, {"atol", s.sim.atol},
                      {"metric_step", s.sim.metric_step_s}, {"sample_time", s.sim.sample_time_s},
@@ -164,9 +166,12 @@ std::string TuneReportMarkdown(const TuneReportInput& in, const nlohmann::json& 
   const Objective& obj = *in.objective;
   std::string md = fmt::format("# Tuning report: {} — {}\n\n", j["problem"]["name"].get<std::string>(),
                                j["controller"].get<std::string>());
-  md += fmt::format("Problem `{}` (sha256 `{}`), model `{}`, mode `{}`, rtol {:g}, atol {:g}, metric step {:g} s.\n\n",
+  const std::string arm = in.problem->arm ? fmt::format("URDF arm `{}` ({} joints: {})", *in.problem->robot.urdf,
+                                                        in.problem->joints(), fmt::join(in.problem->joint_names(), ", "))
+                                          : fmt::format("model `{}`", j["model"].get<std::string>());
+  md += fmt::format("Problem `{}` (sha256 `{}`), {}, mode `{}`, rtol {:g}, atol {:g}, metric step {:g} s.\n\n",
                     j["problem"]["source"].get<std::string>(), j["problem"]["sha256"].get<std::string>().substr(0, 16),
-                    j["model"].get<std::string>(), j["mode"].get<std::string>(), in.problem->sim.rtol,
+                    arm, j["mode"].get<std::string>(), in.problem->sim.rtol,
                     in.problem->sim.atol, in.problem->sim.metric_step_s);
   md += fmt::format("Optimizer `{}`, seed {}, {} evaluations, stop: {}{}. Result: **{}**.\n\n",
                     j["optimizer"]["optimizer"].get<std::string>(), in.seed, in.result->evaluations,

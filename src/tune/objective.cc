@@ -27,8 +27,7 @@ class ErrorResiduals final : public GridObserver {
   void OnBatch(const PointBatch& b) override {
     for (int k = 0; k < b.n; ++k, ++i_) {
       const double w = (i_ == 0 || i_ == n_ - 1) ? end_ : s_;
-      *r_++ = b.e[0][k] * w;
-      *r_++ = b.e[1][k] * w;
+      for (int j = 0; j < b.nj; ++j) *r_++ = b.e[j][k] * w;
     }
   }
 
@@ -80,7 +79,12 @@ Metrics AggregateMetrics(const std::vector<SimResult>& runs, Aggregate a, double
   out.max_error = agg([](const Metrics& m) { return m.max_error; });
   out.rms_error = agg([](const Metrics& m) { return m.rms_error; });
   out.has_final_value = runs[0].metrics.has_final_value;  // one reference for the whole set
-  for (int i = 0; i < 2; ++i) {
+  const int n = runs[0].metrics.joints;
+  out.joints = n;
+  out.ise_per_joint.setZero(n);
+  out.overshoot_pct_per_joint.setZero(n);
+  out.peak_torque_per_joint.setZero(n);
+  for (int i = 0; i < n; ++i) {
     out.ise_per_joint[i] = agg([i](const Metrics& m) { return m.ise_per_joint[i]; });
     out.overshoot_pct_per_joint[i] = agg([i](const Metrics& m) { return m.overshoot_pct_per_joint[i]; });
     out.peak_torque_per_joint[i] = agg([i](const Metrics& m) { return m.peak_torque_per_joint[i]; });
@@ -198,7 +202,9 @@ Evaluation Objective::EvaluateGains(const ControllerGains& gains) const {
 
 Evaluation Objective::Evaluate(const double* x) const { return EvaluateGains(codec_.Decode(x)); }
 
-int Objective::num_residuals() const { return static_cast<int>(2 * grid_points_ + limits_.size() + 1); }
+int Objective::num_residuals() const {
+  return static_cast<int>(run_case().joints() * grid_points_ + static_cast<long>(limits_.size()) + 1);
+}
 
 bool Objective::Residuals(const double* x, double penalty, double* r, Evaluation* ev) const {
   if (robust()) throw InputError("the least-squares form (--optimizer ceres) tunes the nominal plant only, not --robust");
@@ -207,7 +213,7 @@ bool Objective::Residuals(const double* x, double penalty, double* r, Evaluation
   const bool ok = res[0].status.ok();
   *ev = Finish(std::move(res));
   if (!ok) return false;
-  double* tail = r + 2 * grid_points_;
+  double* tail = r + run_case().joints() * grid_points_;
   const double w = std::sqrt(penalty);
   for (size_t j = 0; j < ev->g.size(); ++j) tail[j] = w * std::max(0.0, ev->g[j]);
   return true;

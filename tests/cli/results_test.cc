@@ -86,7 +86,8 @@ TEST(CommittedResults, SimulateMetricsResimulate) {
     for (const json& run : ReadJson(f)) {
       const ProblemSpec spec = LoadProblemFile(kSrc / run["problem"].get<std::string>());
       RunCase c = spec.Case();
-      ASSERT_TRUE(ParseDynamicsModel(run["model"].get<std::string>(), &c.plant.model));
+      if (run["model"] != "urdf")  // a URDF arm has no model choice
+        ASSERT_TRUE(ParseDynamicsModel(run["model"].get<std::string>(), &c.plant.model));
       ASSERT_TRUE(ParseSimMode(run["mode"].get<std::string>(), &c.sim.mode));
       c.sim.rtol = run["rtol"];
       c.sim.atol = run["atol"];

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstdlib>
 #include <new>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -63,6 +64,42 @@ TEST(NoAllocation, TrackingEveryReferenceAllocatesNothing) {
       ASSERT_TRUE(r.status.ok()) << name;
       EXPECT_EQ(after - before, 0) << name << " " << ToString(mode);
       EXPECT_GT(r.rhs_evals, 1000);
+    }
+  }
+}
+
+// A URDF arm's workspaces (KDL's solvers and their arrays, per plant and
+// per controller model) are built when Simulate starts, so a run allocates a
+// fixed number of times whatever its length: the loop allocates nothing.
+TEST(NoAllocation, UrdfArmsAllocateOnlyAtSetup) {
+  for (const char* name : {"set2-urdf", "planar3", "puma560"}) {
+    const ProblemSpec spec = LoadProblemFile(std::string(ARMTUNE_SOURCE_DIR) + "/problems/" + name + ".toml");
+    for (bool tracking : {false, true}) {
+      RunCase c = spec.Case();
+      if (tracking) {
+        c.reference = Reference::Quintic(c.q0, c.qf, 1.0);
+        c.control.compensation = Compensation::kFull;
+        c.nominal_chain = std::make_shared<const ChainArm>(c.plant_chain->Perturbed(
+            std::vector<double>(static_cast<size_t>(c.joints()), 1.1), 0.1));  // its own workspace
+      }
+      const auto ctrl = MakeController(c.nominal_chain, tracking ? c.reference : Reference::Step(c.qf), c.control,
+                                       c.limits, spec.PaperGains(ControllerKind::kPid));
+      for (SimMode mode : {SimMode::kContinuous, SimMode::kSampled}) {
+        long count[2];
+        for (int k = 0; k < 2; ++k) {
+          SimConfig cfg = c.sim;
+          cfg.mode = mode;
+          cfg.duration_s = k == 0 ? 1.0 : 3.0;
+          const long before = g_allocations.load();
+          const SimResult r = Simulate(*c.plant_chain, *ctrl, c.q0, cfg);
+          count[k] = g_allocations.load() - before;
+          ASSERT_TRUE(r.status.ok()) << name << ": " << r.status.reason;
+          EXPECT_GT(r.rhs_evals, 100);
+        }
+        EXPECT_EQ(count[0], count[1]) << name << (tracking ? " tracking " : " step ") << ToString(mode)
+                                      << ": allocations grow with the horizon";
+        EXPECT_LT(count[0], 100) << name;
+      }
     }
   }
 }
