@@ -259,7 +259,7 @@ std::string ReadUrdf(const std::filesystem::path& path, const std::string& where
 }
 
 // [robot] urdf (and [nominal] urdf): reads and builds the chains.
-void LoadUrdfArms(ProblemSpec* spec, const toml::table& table, const ProblemAttachments& files) {
+void LoadUrdfArms(ProblemSpec* spec, const ProblemAttachments& files) {
   const std::filesystem::path dir = std::filesystem::path(spec->source).parent_path();
   auto load = [&](const std::string& file, const char* section, const std::optional<std::string>& embedded,
                   std::string* text) {
@@ -331,7 +331,7 @@ ProblemSpec ParseProblem(std::string_view text, std::string_view source, const P
           toml_archive::Fail(toml_archive::Where{spec.source, fmt::format("[{}] ", section)}, n, *sub, key,
                              "is not read with urdf (the URDF file gives the arm's masses, geometry and dynamics)");
   ReadToml(text, source, static_cast<ProblemConfig*>(&spec));
-  if (spec.robot.urdf) LoadUrdfArms(&spec, table, files);
+  if (spec.robot.urdf) LoadUrdfArms(&spec, files);
   FitJointCounts(&spec, table);
   if (spec.task.reference == ReferenceKind::kCsv)
     LoadCsvReference(&spec, table.at_path("task.qf").node() != nullptr, files.reference_csv);
