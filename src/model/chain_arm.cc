@@ -234,9 +234,10 @@ ChainArm ChainArm::Perturbed(std::span<const double> scale, double payload_kg) c
 ChainDynamics::ChainDynamics(const ChainArm& arm)
     : arm_(arm),
       n_(arm.joints()),
-      dyn_(arm.chain(), KDL::Vector(0, 0, -arm.g())),
-      rne_(arm.chain(), KDL::Vector(0, 0, -arm.g())),
-      rne_free_(arm.chain(), KDL::Vector::Zero()),
+      chain_(arm.chain()),
+      dyn_(chain_, KDL::Vector(0, 0, -arm.g())),
+      rne_(chain_, KDL::Vector(0, 0, -arm.g())),
+      rne_free_(chain_, KDL::Vector::Zero()),
       q_(arm.chain().getNrOfJoints()),
       dq_(arm.chain().getNrOfJoints()),
       ddq_(arm.chain().getNrOfJoints()),
@@ -316,13 +317,13 @@ double ChainDynamics::KineticEnergy(const JVec& q, const JVec& dq) {
 
 double ChainDynamics::PotentialEnergy(const JVec& q) {
   // Forward kinematics of every segment; this is not on a hot path.
-  KDL::ChainFkSolverPos_recursive fk(arm_.chain());
+  KDL::ChainFkSolverPos_recursive fk(chain_);
   Load(q, &q_);
   double pe = 0;
-  for (unsigned s = 0; s < arm_.chain().getNrOfSegments(); ++s) {
+  for (unsigned s = 0; s < chain_.getNrOfSegments(); ++s) {
     KDL::Frame f;
     fk.JntToCart(q_, f, static_cast<int>(s) + 1);
-    const KDL::RigidBodyInertia& in = arm_.chain().getSegment(s).getInertia();
+    const KDL::RigidBodyInertia& in = chain_.getSegment(s).getInertia();
     pe += in.getMass() * arm_.g() * (f * in.getCOG()).z();
   }
   return pe;

@@ -17,9 +17,12 @@
 // moving joint (a gripper finger) are not part of the chain and are ignored.
 // Gravity acts along -z of the base link.
 //
-// ChainArm is immutable and shared between threads; KDL's solvers keep
-// scratch state, so each thread that evaluates the dynamics owns a
-// ChainDynamics (allocated once; its calls allocate nothing).
+// ChainArm is immutable and shared between threads. KDL is not: its
+// solvers keep scratch state, and even KDL::Joint::pose caches the last
+// angle in mutable members, so two threads evaluating one KDL::Chain race.
+// Each ChainDynamics therefore owns a copy of the chain and its solvers
+// (allocated once, when a run starts; its calls allocate nothing), and
+// nothing else touches ChainArm::chain() on a hot path.
 #pragma once
 
 #include <memory>
@@ -112,6 +115,7 @@ class ChainDynamics {
 
   const ChainArm& arm_;
   int n_;
+  KDL::Chain chain_;  // this workspace's own copy (see the top of the file)
   KDL::ChainDynParam dyn_;
   KDL::ChainIdSolver_RNE rne_;       // with gravity: C + G
   KDL::ChainIdSolver_RNE rne_free_;  // without gravity: B v and C

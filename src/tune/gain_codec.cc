@@ -68,16 +68,9 @@ GainCodec::GainCodec(const ControllerGains& reference, const TuningSpec& spec)
     lo_.push_back(log ? std::log10(lo) : lo);
     hi_.push_back(log ? std::log10(hi) : hi);
   }
-  ref_ = reference;
-  if (auto* smc = std::get_if<PidSmcGains>(&ref_)) smc->per_joint = per_joint_;  // as Decode writes it
-  ref_x_ = Encode(reference);
 }
 
 ControllerGains GainCodec::Decode(const double* x) const {
-  // The reference's own point decodes to the reference exactly: 10^log10(g)
-  // can miss g by an ulp, and a limit set at the reference's value must not
-  // reject the reference itself (restart 0 starts there).
-  if (std::equal(ref_x_.begin(), ref_x_.end(), x)) return ref_;
   const std::vector<double> v = GainValues(x);
   const int n = n_;
   PidGains p;

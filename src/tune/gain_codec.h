@@ -48,8 +48,6 @@ class GainCodec {
   std::vector<std::string> names_;
   std::vector<bool> log_;
   std::vector<double> lo_, hi_;
-  ControllerGains ref_;        // the reference gains, and
-  std::vector<double> ref_x_;  // their decision vector
 };
 
 }  // namespace armtune

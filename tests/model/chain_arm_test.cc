@@ -10,6 +10,7 @@
 #include <sstream>
 #include <random>
 #include <string>
+#include <thread>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -310,6 +311,38 @@ TEST(ChainArm, TheUnforcedPuma560ConservesEnergy) {
   // Relative to the energy that moves: the largest kinetic energy of the run
   // (the potential energy's zero is arbitrary).
   EXPECT_LT(worst / ke_max, 1e-8) << "energy drift " << worst << " J of " << ke_max << " J";
+}
+
+// KDL::Joint::pose caches the last angle in mutable members: workspaces on
+// one shared ChainArm must not share a KDL chain. Four threads evaluate the
+// same states on one arm and must agree with a single-threaded pass exactly.
+TEST(ChainArm, WorkspacesOnOneSharedArmDoNotRace) {
+  const auto arm = std::make_shared<const ChainArm>(ChainArm::FromFile(Arm("puma560.urdf"), "base", "tool", 9.81));
+  std::vector<JVec> qs;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (int k = 0; k < 2000; ++k) {
+    JVec q(6);
+    for (int i = 0; i < 6; ++i) q[i] = u(rng);
+    qs.push_back(q);
+  }
+  auto pass = [&](std::vector<double>* out) {
+    ChainDynamics dyn(*arm);
+    JMat b;
+    JVec g;
+    for (const JVec& q : qs) {
+      dyn.MassMatrix(q, &b);
+      dyn.Gravity(q, &g);
+      out->push_back(b.sum() + g.sum());
+    }
+  };
+  std::vector<double> want;
+  pass(&want);
+  std::vector<std::vector<double>> got(4);
+  std::vector<std::thread> threads;
+  for (auto& v : got) threads.emplace_back(pass, &v);
+  for (auto& t : threads) t.join();
+  for (const auto& v : got) EXPECT_EQ(v, want);
 }
 
 // --- bad input ---------------------------------------------------------------
