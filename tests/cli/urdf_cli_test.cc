@@ -57,7 +57,9 @@ TEST_F(UrdfCli, EveryCommandRunsOnTheThreeLinkArm) {
   const auto tj = nlohmann::json::parse(tune.out);
   EXPECT_EQ(tj["gains"]["tuned"]["kp"].size(), 3u);
   EXPECT_TRUE(tj["feasible"].get<bool>());
-  EXPECT_LE(tj["metrics"]["tuned"]["ise"].get<double>(), tj["metrics"]["paper"]["ise"].get<double>());
+  // (40 evaluations may find nothing better: then the start, the reference
+  // gains through log10 and back, equal to rounding.)
+  EXPECT_LE(tj["metrics"]["tuned"]["ise"].get<double>(), tj["metrics"]["paper"]["ise"].get<double>() * (1 + 1e-9));
   EXPECT_TRUE(tj["problem"].contains("robot_urdf"));
   // verify re-simulates from the report alone: the URDF is embedded.
   const auto ver = RunArmtune("verify t/report.json", dir_);
