@@ -206,7 +206,8 @@ TEST(CommittedResults, OnlyCheckableFilesAreCommittedAndTheyStayUnder12MB) {
     EXPECT_NE(name, "timing.json") << line << ": wall times are not results";
   }
   EXPECT_GT(files, 20);
-  // 7.3 MB for the step problems, 3.9 MB more for the three tracking problems (mostly figures).
+  // 7.3 MB for the step problems, 3.9 MB more for the three tracking problems (mostly figures),
+  // 0.58 MB for the two URDF arms' tunes.
   EXPECT_LT(bytes, 12u << 20) << bytes << " bytes";
 }
 
