@@ -61,7 +61,11 @@ std::vector<Scenario> MakeScenarios(const RunCase& base, const CompareSpec& cs, 
       RunCase c = base;
       c.limits.max_abs = cs.torque_limit ? *cs.torque_limit : JVec(cs.torque_limit_ratio * paper_peak);
       std::vector<double> lim(c.limits.max_abs.begin(), c.limits.max_abs.end());
-      out.push_back({"torque-limit", fmt::format("actuators saturate at +-{:.2f} N m", fmt::join(lim, " / +-")),
+      // Two decimals, as the paper's arm needs; small wrist limits in significant digits.
+      const bool tiny = c.limits.max_abs.minCoeff() < 0.1;
+      out.push_back({"torque-limit",
+                     tiny ? fmt::format("actuators saturate at +-{:.3g} N m", fmt::join(lim, " / +-"))
+                          : fmt::format("actuators saturate at +-{:.2f} N m", fmt::join(lim, " / +-")),
                      {{"torque_limit", lim}}, 0, [c](long) { return c; }});
     } else if (name == "mismatch") {
       const double payload = base.plant_chain ? uncertainty.PayloadMax(*base.plant_chain) : uncertainty.PayloadMax(base.plant);
