@@ -157,9 +157,10 @@ std::vector<std::string> ProblemSpec::joint_names() const {
 }
 
 namespace {
-constexpr std::uintmax_t kMaxCsvBytes = 64u << 20;
+constexpr std::uintmax_t kMaxCsvBytes = 64u << 20;  // a reference CSV or a URDF file
 
-std::string ReadCsvFile(const std::filesystem::path& path, const std::string& where) {
+// A file the problem refers to (a reference CSV, a URDF), read whole.
+std::string ReadReferredFile(const std::filesystem::path& path, const std::string& where) {
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(status)) throw InputError(fmt::format("{}: no such file ({})", where, path.string()));
@@ -185,7 +186,7 @@ void LoadCsvReference(ProblemSpec* spec, bool qf_given, const std::optional<std:
   const std::filesystem::path rel(*spec->task.file);
   const std::filesystem::path path = rel.is_absolute() ? rel : std::filesystem::path(spec->source).parent_path() / rel;
   const std::string where = fmt::format("{}: [task] file = \"{}\"", spec->source, rel.string().substr(0, 200));
-  const std::string bytes = embedded ? *embedded : ReadCsvFile(path, where);
+  const std::string bytes = embedded ? *embedded : ReadReferredFile(path, where);
   std::vector<double> t;
   std::vector<JVec> q;
   std::istringstream lines(bytes);
@@ -244,19 +245,6 @@ void LoadCsvReference(ProblemSpec* spec, bool qf_given, const std::optional<std:
   spec->csv_text = bytes;
 }
 
-std::string ReadUrdf(const std::filesystem::path& path, const std::string& where) {
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status)) throw InputError(fmt::format("{}: no such file ({})", where, path.string()));
-  if (!std::filesystem::is_regular_file(status)) throw InputError(fmt::format("{}: not a regular file", where));
-  if (std::filesystem::file_size(path, ec) > kMaxCsvBytes)
-    throw InputError(fmt::format("{}: larger than {} bytes", where, kMaxCsvBytes));
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (!in && !in.eof()) throw InputError(fmt::format("{}: cannot read {}", where, path.string()));
-  return ss.str();
-}
 
 // [robot] urdf (and [nominal] urdf): reads and builds the chains.
 void LoadUrdfArms(ProblemSpec* spec, const ProblemAttachments& files) {
@@ -266,7 +254,7 @@ void LoadUrdfArms(ProblemSpec* spec, const ProblemAttachments& files) {
     const std::filesystem::path rel(file);
     const std::filesystem::path path = rel.is_absolute() ? rel : dir / rel;
     const std::string where = fmt::format("{}: [{}] urdf = \"{}\"", spec->source, section, file.substr(0, 200));
-    *text = embedded ? *embedded : ReadUrdf(path, where);
+    *text = embedded ? *embedded : ReadReferredFile(path, where);
     try {
       return std::make_shared<const ChainArm>(
           ChainArm::FromText(*text, path.lexically_normal().string(), *spec->robot.base, *spec->robot.tip, spec->robot.g));

@@ -87,21 +87,24 @@ class LagrangeModel {
       e.axis = l->parent_joint->type == urdf::Joint::FIXED
                    ? Eigen::Vector3d::Zero()
                    : Eigen::Vector3d(l->parent_joint->axis.x, l->parent_joint->axis.y, l->parent_joint->axis.z).normalized();
-      e.com.setZero();
-      e.inertia.setZero();
-      if (l->inertial) {
-        const Eigen::Isometry3d io = ToEigen(l->inertial->origin);
-        const auto& in = *l->inertial;
-        Eigen::Matrix3d ic;
-        ic << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-        e.mass = in.mass;
-        e.com = io.translation();
-        e.inertia = io.linear() * ic * io.linear().transpose();
-      }
+      SetInertial(*l, &e);
       links_.push_back(e);
       if (!e.axis.isZero()) ++n_;
       AddRiders(*l, c + 1 < chain.size() ? chain[c + 1].get() : nullptr, Eigen::Isometry3d::Identity());
     }
+  }
+  // The link's mass, centre of mass and inertia about it, in the link frame.
+  static void SetInertial(const urdf::Link& l, ElLink* e) {
+    e->com.setZero();
+    e->inertia.setZero();
+    if (!l.inertial) return;
+    const Eigen::Isometry3d io = ToEigen(l.inertial->origin);
+    const auto& in = *l.inertial;
+    Eigen::Matrix3d ic;
+    ic << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+    e->mass = in.mass;
+    e->com = io.translation();
+    e->inertia = io.linear() * ic * io.linear().transpose();
   }
   // Links fixed to `l` off the path, recursively, at `at` in the path link's frame.
   void AddRiders(const urdf::Link& l, const urdf::Link* on_path, const Eigen::Isometry3d& at) {
@@ -112,17 +115,7 @@ class LagrangeModel {
       e.origin = t;
       e.axis.setZero();
       e.rider = true;
-      e.com.setZero();
-      e.inertia.setZero();
-      if (child->inertial) {
-        const Eigen::Isometry3d io = ToEigen(child->inertial->origin);
-        const auto& in = *child->inertial;
-        Eigen::Matrix3d ic;
-        ic << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-        e.mass = in.mass;
-        e.com = io.translation();
-        e.inertia = io.linear() * ic * io.linear().transpose();
-      }
+      SetInertial(*child, &e);
       links_.push_back(e);
       AddRiders(*child, nullptr, t);
     }
