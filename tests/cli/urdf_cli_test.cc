@@ -41,7 +41,8 @@ class UrdfCli : public ::testing::Test {
 };
 
 TEST_F(UrdfCli, EveryCommandRunsOnTheThreeLinkArm) {
-  const std::string problem = Planar3("p3.toml", "\n[compare]\ndraws = 4\n");
+  const std::string problem =
+      Planar3("p3.toml", "\n[compare]\ndraws = 4\n\n[tuning.robust]\ndraws = 2\nvalidate_draws = 4\n");
   const auto sim = RunArmtune("simulate --problem " + problem + " --json --out s", dir_);
   ASSERT_EQ(sim.status, 0) << sim.err;
   const auto sj = nlohmann::json::parse(sim.out);
@@ -64,6 +65,12 @@ TEST_F(UrdfCli, EveryCommandRunsOnTheThreeLinkArm) {
   // verify re-simulates from the report alone: the URDF is embedded.
   const auto ver = RunArmtune("verify t/report.json", dir_);
   EXPECT_EQ(ver.status, 0) << ver.out << ver.err;
+
+  // Robust tuning draws perturbed chains (mass and inertia per body, a tip payload); verify re-checks it.
+  const auto rob = RunArmtune("tune --problem " + problem + " --controller pid --robust --max-evals 10 --out r", dir_);
+  ASSERT_EQ(rob.status, 0) << rob.err;
+  const auto rver = RunArmtune("verify r/report.json", dir_);
+  EXPECT_EQ(rver.status, 0) << rver.out << rver.err;
 
   const auto cmp = RunArmtune("compare --problem " + problem + " --tuned t/report.json --scenarios nominal,mismatch,torque-limit --out c --json", dir_);
   ASSERT_EQ(cmp.status, 0) << cmp.err;
