@@ -209,12 +209,6 @@ ChainArm ChainArm::FromText(std::string_view xml, const std::string& source, con
 
 double ChainArm::body_mass(int k) const { return chain_.getSegment(static_cast<unsigned>(k)).getInertia().getMass(); }
 
-double ChainArm::total_mass() const {
-  double m = 0;
-  for (int k = 0; k < joints(); ++k) m += body_mass(k);
-  return m;
-}
-
 ChainArm ChainArm::Perturbed(std::span<const double> scale, double payload_kg) const {
   if (static_cast<int>(scale.size()) != joints()) throw std::logic_error("ChainArm::Perturbed: one scale per joint");
   ChainArm out;

@@ -60,8 +60,6 @@ class ChainArm {
   // The mass [kg] moved by joint k alone: the links between joint k and the
   // next joint (k = 0..N-1).
   double body_mass(int k) const;
-  // Total mass of the moving links [kg].
-  double total_mass() const;
 
   // A copy whose body k has its mass and rotational inertia scaled by
   // scale[k] (centres of mass unchanged), with a point mass `payload_kg` at
