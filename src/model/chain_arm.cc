@@ -258,10 +258,22 @@ void ChainDynamics::MassMatrix(const JVec& q, JMat* b) {
 }
 
 void ChainDynamics::Bias(const JVec& q, const JVec& dq, JVec* c_plus_g) {
+  // Shared with the controller's model (full compensation), the right-hand
+  // side asks for C + G at the same state twice: compute it once.
+  if (share_mass_ && bias_valid_ && bias_q_ == q && bias_dq_ == dq) {
+    *c_plus_g = bias_;
+    return;
+  }
   Load(q, &q_);
   Load(dq, &dq_);
   rne_.CartToJnt(q_, dq_, zero_, f_ext_, out_);
   Store(out_, c_plus_g);
+  if (share_mass_) {
+    bias_ = *c_plus_g;
+    bias_q_ = q;
+    bias_dq_ = dq;
+    bias_valid_ = true;
+  }
 }
 
 void ChainDynamics::Coriolis(const JVec& q, const JVec& dq, JVec* c) {

@@ -97,7 +97,7 @@ class ChainDynamics {
   void MassTimes(const JVec& q, const JVec& v, JVec* out);
   // For a workspace that serves both the plant and the controller's model
   // (the same arm): the right-hand side then forms B(q) once, for B^ f and
-  // for the forward dynamics.
+  // for the forward dynamics, and C + G once with full compensation.
   void share_mass(bool on) { share_mass_ = on; }
 
   // 0.5 dq^T B dq [J] and the potential energy sum_i m_i g z_i of the
@@ -123,6 +123,8 @@ class ChainDynamics {
   JMat b_;
   JVec b_at_;              // the q that b_ belongs to
   bool b_valid_ = false;
+  JVec bias_, bias_q_, bias_dq_;  // the last C + G and its state (shared workspaces only)
+  bool bias_valid_ = false;
   bool share_mass_ = false;
 };
 
