@@ -1,5 +1,6 @@
 #include "cli/cli_common.h"
 
+#include <cmath>
 #include <csignal>
 #include <fstream>
 #include <iostream>
@@ -13,9 +14,19 @@
 
 namespace armtune::cli {
 
+CLI::Validator InRange(double lo, double hi) {
+  const std::string range = fmt::format("[{:g}, {:g}]", lo, hi);
+  return CLI::Validator(
+      [lo, hi, range](const std::string& text) {
+        double v = 0;
+        if (CLI::detail::lexical_cast(text, v) && std::isfinite(v) && v >= lo && v <= hi) return std::string();
+        return fmt::format("{} is not a number in {}", text.substr(0, 60), range);
+      },
+      "in " + range);
+}
+
 void AddProblemOptions(CLI::App* cmd, ProblemArgs* args) {
-  auto* set = cmd->add_option("--set", args->set, "Paper parameter set N: problems/setN.toml")
-                  ->check(CLI::PositiveNumber);
+  auto* set = cmd->add_option("--set", args->set, "Paper parameter set N: problems/setN.toml")->check(InRange(1, 1000));
   auto* prob = cmd->add_option("--problem", args->problem, "Problem file (TOML)");
   set->excludes(prob);
 }

@@ -23,6 +23,10 @@ struct ProblemArgs {
 
 void AddProblemOptions(CLI::App* cmd, ProblemArgs* args);
 
+// A flag's value must be a finite number in [lo, hi]; the message prints
+// both bounds readably (never DBL_MAX) and refuses nan and inf.
+CLI::Validator InRange(double lo, double hi);
+
 // --set N looks for problems/setN.toml in the working directory first, then
 // in the source tree armtune was built from. Throws InputError naming the flag.
 ProblemSpec LoadProblem(const ProblemArgs& args);

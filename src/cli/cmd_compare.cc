@@ -3,9 +3,12 @@
 
 #include <fmt/format.h>
 
+#include "io/json_file.h"
+
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "common/error.h"
+#include "common/parallel.h"
 #include "compare/compare.h"
 #include "report/compare_report.h"
 #include "report/gains_json.h"
@@ -83,7 +86,7 @@ void Run(const CompareOptions& o) {
   PrintWarnings(out);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (o.json) {
-    std::cout << CompareJson(spec, res).dump() << "\n";
+    std::cout << DumpJson(CompareJson(spec, res)) << "\n";
   } else {
     std::cout << CompareMarkdown(spec, res);
   }
@@ -100,7 +103,7 @@ void SetupCompare(CLI::App& app) {
                   "Tuning report(s) whose tuned gains join the comparison (default: results/<problem>/tune-*/report.json)");
   cmd->add_option("--scenarios", o->scenarios,
                   "Comma-separated subset of nominal,sampled,paper-printed,torque-limit,mismatch,noise");
-  cmd->add_option("--threads", o->threads, "Threads (default: all cores)")->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", o->threads, "Threads (default: all cores)")->check(InRange(1, kMaxThreads));
   cmd->add_option("--out", o->out, "Output folder (default results/<problem>/compare)");
   cmd->add_flag("--json", o->json, "Print compare.json's object on stdout");
   cmd->callback([o] { Run(*o); });

@@ -1,3 +1,5 @@
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <sstream>
 #include <thread>
@@ -8,6 +10,7 @@
 #include "cli/commands.h"
 #include "cli/progress.h"
 #include "common/error.h"
+#include "common/parallel.h"
 #include "pareto/pareto.h"
 #include "report/pareto_report.h"
 #include "tune/versions.h"
@@ -38,6 +41,8 @@ void Run(const ParetoCmdOptions& c) {
       if (!ParseMetricKey(item, &k)) throw InputError(fmt::format("--objectives: unknown metric '{}'", item));
       if (NeedsFinalValue(k) && spec.task.reference == ReferenceKind::kSine)
         throw InputError(fmt::format("--objectives: {} has no meaning with reference = \"sine\" in {} (no final value)", item, spec.source));
+      if (std::find(ps.objectives.begin(), ps.objectives.end(), k) != ps.objectives.end())
+        throw InputError(fmt::format("--objectives: {} is named twice; give 2 to 4 different metrics", item));
       ps.objectives.push_back(k);
     }
     if (ps.objectives.size() < 2 || ps.objectives.size() > 4) throw InputError("--objectives: give 2 to 4 metrics");
@@ -113,13 +118,21 @@ void SetupPareto(CLI::App& app) {
   cmd->add_option("--objectives", o->objectives, "2 to 4 comma-separated metrics (default ise,peak_torque)");
   cmd->add_option("--algorithm", o->algorithm, "nsga2 | moead | nspso | eps-constraint (default nsga2)")
       ->check(CLI::IsMember({"nsga2", "moead", "nspso", "eps-constraint"}));
-  cmd->add_option("--pop", o->pop, "Population size (default 64)")->check(CLI::Range(8, 100000));
-  cmd->add_option("--gens", o->gens, "Generations (default 100)")->check(CLI::Range(1, 1000000));
-  cmd->add_option("--seed", o->seed, "Seed (default 1)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--threads", o->threads, "Threads (default: all cores)")->check(CLI::PositiveNumber);
+  cmd->add_option("--pop", o->pop, "Population size (default 64)")->check(InRange(8, 100000));
+  cmd->add_option("--gens", o->gens, "Generations (default 100)")->check(InRange(1, 1000000));
+  cmd->add_option("--seed", o->seed, "Seed (default 1)")->check(InRange(0, 9007199254740992.0));
+  cmd->add_option("--threads", o->threads, "Threads (default: all cores)")->check(InRange(1, kMaxThreads));
   cmd->add_flag("--no-check", o->no_check, "Skip the epsilon-constraint cross-check");
   cmd->add_option("--time-budget", o->time_budget,
-                  "Stop after this many seconds and export the front found (exit 0)")->check(CLI::Range(0.001, 1e7));
+                  "Stop after this many seconds and export the front found (exit 0)")
+      ->check(CLI::Validator(
+          [](const std::string& text) {
+            double v = 0;
+            return CLI::detail::lexical_cast(text, v) && std::isfinite(v) && v >= 0.001 && v <= 1e7
+                       ? std::string()
+                       : "--time-budget " + text + ": expected a number of seconds in [0.001, 1e7]";
+          },
+          "SECONDS in [0.001, 1e7]"));
   cmd->add_option("--out", o->out, "Output folder (default results/<problem>/pareto-<controller>[-objectives])");
   cmd->callback([o] { Run(*o); });
 }

@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include "io/json_file.h"
+
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "common/error.h"
@@ -77,7 +79,7 @@ void Run(const SimulateOptions& o) {
 
   const SimulateRun& main_run = runs[0].kind == kind ? runs[0] : runs[1];
   if (o.json) {
-    std::cout << SimulateJson(spec, main_run).dump() << "\n";
+    std::cout << DumpJson(SimulateJson(spec, main_run)) << "\n";
   } else {
     const std::string arm = spec.arm ? fmt::format("URDF {} ({} joints)", *spec.robot.urdf, spec.joints())
                                      : fmt::format("model {}", ToString(plant.model));
@@ -108,11 +110,11 @@ void SetupSimulate(CLI::App& app) {
   cmd->add_option("--model", o->model, "lagrange | paper-printed (default: the problem's)")
       ->check(CLI::IsMember({"lagrange", "paper-printed"}));
   cmd->add_option("--rtol", o->rtol, "Integrator relative tolerance (default: the problem's)")
-      ->check(CLI::Range(1e-14, 0.5));
+      ->check(InRange(1e-14, 0.5));
   cmd->add_option("--atol", o->atol, "Integrator absolute tolerance (default: the problem's)")
-      ->check(CLI::Range(1e-16, 1.0));
+      ->check(InRange(1e-16, 1.0));
   cmd->add_option("--sample-time", o->sample_time, "Controller period Ts in sampled mode [s]")
-      ->check(CLI::PositiveNumber);
+      ->check(InRange(1e-7, 1e5));
   cmd->add_option("--out", o->out, "Output folder (default results/<problem>/simulate)");
   cmd->add_flag("--json", o->json, "Print one JSON object on stdout (SPEC section 7)");
   cmd->callback([o] { Run(*o); });

@@ -1,13 +1,17 @@
+#include <cmath>
 #include <iostream>
 #include <optional>
 #include <thread>
 
 #include <fmt/format.h>
 
+#include "io/json_file.h"
+
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "cli/progress.h"
 #include "common/error.h"
+#include "common/parallel.h"
 #include "report/compare_report.h"
 #include "report/gains_json.h"
 #include "report/tune_report.h"
@@ -31,9 +35,14 @@ struct TuneCmdOptions {
 // What relaxing each binding constraint by 10% buys: a COBYLA polish from the
 // tuned point under the looser limit.
 std::vector<Sensitivity> Sensitivities(const RunCase& run, const Objective& obj, const TuneResult& res,
-                                       const TuneOptions& base) {
+                                       const TuneOptions& base, long* evaluations) {
   std::vector<Sensitivity> out;
   const auto names = obj.ConstraintNames();
+  long binding = 0;
+  for (size_t j = 0; j < obj.limits().size(); ++j) binding += res.best.ok && res.best.g[j] >= -1e-3;
+  if (binding > 0 && !(base.stop && base.stop->load()))
+    std::cerr << fmt::format("armtune: sensitivity: a 300-evaluation polish under each of the {} binding limit{} x 1.1\n",
+                             binding, binding == 1 ? "" : "s");
   for (size_t j = 0; j < obj.limits().size(); ++j) {
     Sensitivity s;
     s.constraint = names[j];
@@ -51,7 +60,11 @@ std::vector<Sensitivity> Sensitivities(const RunCase& run, const Objective& obj,
       o.start = res.x;
       o.progress = nullptr;
       const TuneResult r2 = Tune(o2, o);
+      // The tuned point stays feasible under the looser limit, so the cost
+      // there is at most the tuned cost, whatever the short polish finds.
       s.relaxed_cost = r2.found_feasible ? r2.best.cost : std::nan("");
+      if (res.best.feasible && !(s.relaxed_cost <= res.best.cost)) s.relaxed_cost = res.best.cost;
+      *evaluations += r2.evaluations;
     }
     out.push_back(s);
   }
@@ -91,39 +104,57 @@ void Run(const TuneCmdOptions& c) {
   const auto t0 = std::chrono::steady_clock::now();
   TuneResult res = Tune(obj, o);
   // The sensitivity study re-tunes per binding limit: nominal tuning only
-  // (on the training set it would cost as much as the search itself).
-  std::vector<Sensitivity> sens = c.robust ? std::vector<Sensitivity>{} : Sensitivities(run, obj, res, o);
+  // (on the training set it would cost as much as the search itself), and
+  // not under --max-evals, which caps every evaluation of the command.
+  std::string sensitivity_skipped;
+  if (!c.robust && c.max_evals >= 0)
+    sensitivity_skipped = fmt::format("--max-evals {} caps every evaluation of the command", c.max_evals);
+  long sensitivity_evals = 0;
+  std::vector<Sensitivity> sens = c.robust || !sensitivity_skipped.empty()
+                                      ? std::vector<Sensitivity>{}
+                                      : Sensitivities(run, obj, res, o, &sensitivity_evals);
   std::optional<RobustCheck> robust;
   if (c.robust && !Interrupted()) {
-    std::cerr << fmt::format("armtune: validating on {} unseen plants\n", spec.tuning.robust.validate_draws);
-    robust = CheckRobust(spec, obj, res.gains, o.threads);
+    std::cerr << fmt::format("armtune: validating on {} unseen plants (Ctrl-C stops)\n", spec.tuning.robust.validate_draws);
+    robust = CheckRobust(spec, obj, res.gains, o.threads, o.stop);
+    if (robust->validation.interrupted) {
+      std::cerr << "armtune: validation interrupted; the report keeps the tuned gains without it\n";
+      robust.reset();
+    }
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   progress.Finish();
   res.interrupted = res.interrupted || Interrupted();
 
   const nlohmann::json timing{{"wall_seconds", seconds}, {"threads", o.threads},
-                              {"evaluations", res.evaluations},
+                              {"evaluations", res.evaluations}, {"sensitivity_evaluations", sensitivity_evals},
                               {"evaluations_per_second", static_cast<double>(res.evaluations) / std::max(seconds, 1e-9)}};
-  const TuneReportInput in{&spec, &obj, &res, o.seed, sens, LibraryVersions(), robust ? &*robust : nullptr};
+  const TuneReportInput in{&spec, &obj, &res, o.seed, sens, LibraryVersions(), robust ? &*robust : nullptr, sensitivity_skipped};
   // An interrupted run's best-so-far report goes beside a complete one, never over it.
   if (res.interrupted) out = std::make_unique<ReportFolder>(dir.string() + ".interrupted");
   WriteTuneReport(*out, in, timing);
   out->Commit();
   PrintWarnings(*out);
   if (c.json) {
-    std::cout << TuneReportJson(in).dump() << "\n";
+    std::cout << DumpJson(TuneReportJson(in)) << "\n";
   } else {
     const Metrics& a = obj.paper_metrics();
+    // A URDF arm's start gains are the problem file's, not the paper's.
+    const std::string reference_label = spec.arm ? "reference" : "paper";
     const Metrics& b = res.best.metrics;
     std::cout << fmt::format("{} ({}), {}: {} evaluations in {:.1f} s, {}\n", spec.name, spec.source, ToString(kind),
                              res.evaluations, seconds, res.found_feasible ? "feasible" : "NO FEASIBLE POINT");
     if (obj.robust())
       std::cout << fmt::format("  (the {} over the {} training runs)\n", ToString(obj.plant_set().aggregate),
                                obj.plant_set().cases.size());
+    // A metric that has no value (a joint that never settles, a sine's
+    // settling time) prints as a word, never as inf or nan.
+    auto value = [](double v) { return std::isfinite(v) ? fmt::format("{:>12.6f}", v) : fmt::format("{:>12}", "n/a"); };
     auto row = [&](const char* name, double x, double y) {
-      std::cout << fmt::format("  {:<16} paper {:>12.6f}   tuned {:>12.6f}   {:+7.1f}%\n", name, x, y,
-                               x != 0 ? 100 * (y - x) / x : 0.0);
+      const std::string change = std::isfinite(x) && std::isfinite(y) && x != 0 ? fmt::format("{:+7.1f}%", 100 * (y - x) / x)
+                                 : std::isfinite(x) && std::isfinite(y)       ? std::string("   +0.0%")
+                                                                              : std::string("    n/a");
+      std::cout << fmt::format("  {:<16} {} {}   tuned {}   {}\n", name, reference_label, value(x), value(y), change);
     };
     if (res.best.ok) {
       row("ise", a.ise, b.ise);
@@ -132,10 +163,11 @@ void Run(const TuneCmdOptions& c) {
       row("peak_torque", a.peak_torque, b.peak_torque);
       row("chattering_tv", a.chattering_tv, b.chattering_tv);
     }
-    std::cout << "  tuned gains: " << GainsToJson(res.gains).dump() << "\n";
+    std::cout << "  tuned gains: " << DumpJson(GainsToJson(res.gains)) << "\n";
     if (robust) {
       const ScenarioResult& v = robust->validation.scenarios.at(0);
-      std::cout << fmt::format("  validation on {} unseen plants (paper -> tuned):\n", v.summary[0].draws);
+      std::cout << fmt::format("  validation on {} unseen plants ({} -> tuned):\n", v.summary[0].draws,
+                               spec.arm ? "reference" : "paper");
       std::cout << fmt::format("    settled share     {:>11} -> {}\n", SettledShareText(v.summary[0]), SettledShareText(v.summary[1]));
       const std::vector<MetricKey> keys = AllMetricKeys();
       for (size_t k = 0; k < keys.size(); ++k)
@@ -159,9 +191,9 @@ void SetupTune(CLI::App& app) {
   cmd->add_option("--controller", o->controller, "pid-smc | pid (default pid-smc)")
       ->check(CLI::IsMember({"pid", "pid-smc"}));
   cmd->add_option("--optimizer", o->optimizer, "default | ceres | nlopt:<ALGORITHM> (default: the problem's [tuning])");
-  cmd->add_option("--max-evals", o->max_evals, "Evaluation budget (default: the optimizer's)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--seed", o->seed, "Random seed (default: [tuning] seed, 1)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--threads", o->threads, "Threads for restarts (default: all cores)")->check(CLI::PositiveNumber);
+  cmd->add_option("--max-evals", o->max_evals, "Evaluation budget (default: the optimizer's)")->check(InRange(0, 1e8));
+  cmd->add_option("--seed", o->seed, "Random seed (default: [tuning] seed, 1)")->check(InRange(0, 9007199254740992.0));
+  cmd->add_option("--threads", o->threads, "Threads for restarts (default: all cores)")->check(InRange(1, kMaxThreads));
   cmd->add_option("--out", o->out, "Output folder (default results/<problem>/tune-<controller>)");
   cmd->add_flag("--json", o->json, "Print the report object on stdout");
   cmd->add_flag("--robust", o->robust,

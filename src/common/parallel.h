@@ -14,6 +14,9 @@
 
 namespace armtune {
 
+// The most threads any command starts (--threads, [tuning|compare|pareto] threads).
+inline constexpr int kMaxThreads = 1024;
+
 template <class Fn>
 void ParallelFor(long n, int threads, Fn fn) {
   std::atomic<long> next{0};

@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "common/parallel.h"
+
 namespace armtune {
 
 const std::vector<std::string>& CompareScenarioNames() {
@@ -29,7 +31,8 @@ std::string CompareSpec::Validate() const {
   if (!(noise_q_rad >= 0)) return fmt::format("noise_q = {} must be >= 0 rad", noise_q_rad);
   if (!(noise_dq_rad_s >= 0)) return fmt::format("noise_dq = {} must be >= 0 rad/s", noise_dq_rad_s);
   if (!(noise_rate_hz > 0) || noise_rate_hz > 1e6) return fmt::format("noise_rate_hz = {} must lie in (0, 1e6] Hz", noise_rate_hz);
-  if (threads < 0 || threads > 1024) return fmt::format("threads = {} must lie in [0, 1024] (0 = all cores)", threads);
+  if (threads < 0 || threads > kMaxThreads)
+    return fmt::format("threads = {} must lie in [0, {}] (0 = all cores)", threads, kMaxThreads);
   return {};
 }
 

@@ -13,17 +13,44 @@
 namespace armtune {
 
 namespace {
-constexpr std::uintmax_t kMaxJsonBytes = 64u << 20;
-
 // Thrown from the parser callback; turned into an InputError with context.
 struct JsonRule {
   std::string what;
 };
 }  // namespace
 
+size_t FirstInvalidUtf8(std::string_view s) {
+  size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    int len;
+    std::uint32_t cp;
+    if (c < 0x80) len = 1, cp = c;
+    else if ((c & 0xE0) == 0xC0) len = 2, cp = c & 0x1F;
+    else if ((c & 0xF0) == 0xE0) len = 3, cp = c & 0x0F;
+    else if ((c & 0xF8) == 0xF0) len = 4, cp = c & 0x07;
+    else return i;
+    if (i + static_cast<size_t>(len) > s.size()) return i;
+    for (int k = 1; k < len; ++k) {
+      const auto d = static_cast<unsigned char>(s[i + static_cast<size_t>(k)]);
+      if ((d & 0xC0) != 0x80) return i;
+      cp = (cp << 6) | (d & 0x3F);
+    }
+    // Overlong forms, surrogates and code points beyond U+10FFFF are not UTF-8.
+    static constexpr std::uint32_t kMin[] = {0, 0, 0x80, 0x800, 0x10000};
+    if (cp < kMin[len] || (cp >= 0xD800 && cp <= 0xDFFF) || cp > 0x10FFFF) return i;
+    i += static_cast<size_t>(len);
+  }
+  return std::string_view::npos;
+}
+
+std::string DumpJson(const nlohmann::json& j, int indent) {
+  return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 std::string ShowJson(const nlohmann::json& j, size_t max) {
   // Containers deeper than the limit never get here; dump() is safe.
-  std::string s = j.dump();
+  std::string s = DumpJson(j);
   return s.size() > max ? s.substr(0, max) + "..." : s;
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <mutex>
+#include <set>
 #include <sstream>
 
 #include <console_bridge/console.h>
@@ -11,6 +12,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 #include "common/error.h"
 
@@ -56,16 +58,59 @@ KDL::RigidBodyInertia InertiaOf(const urdf::Link& link) {
   return KDL::RigidBodyInertia(in.mass, origin.p, rotated.getRotationalInertia());
 }
 
+bool Finite(const urdf::Vector3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool Finite(const urdf::Pose& p) {
+  return Finite(p.position) && std::isfinite(p.rotation.x) && std::isfinite(p.rotation.y) && std::isfinite(p.rotation.z) &&
+         std::isfinite(p.rotation.w);
+}
+
+// A link's <inertial> must describe a physical body: finite mass >= 0, a
+// finite origin, and a symmetric inertia tensor whose principal moments are
+// >= 0 and obey the triangle inequality (each at most the sum of the other
+// two), as every rigid body's do. Anything else would run some other arm.
+void CheckInertial(const urdf::Link& link, const std::string& source) {
+  if (!link.inertial) return;
+  const urdf::Inertial& in = *link.inertial;
+  const std::string where = fmt::format("{}: link '{}': <inertial>", source, link.name);
+  if (!std::isfinite(in.mass) || in.mass < 0)
+    throw InputError(fmt::format("{} <mass value> = {} must be finite and >= 0 kg", where, in.mass));
+  if (!Finite(in.origin)) throw InputError(fmt::format("{} <origin>: xyz and rpy must be finite", where));
+  const std::pair<const char*, double> entries[] = {{"ixx", in.ixx}, {"iyy", in.iyy}, {"izz", in.izz},
+                                                    {"ixy", in.ixy}, {"ixz", in.ixz}, {"iyz", in.iyz}};
+  for (const auto& [name, v] : entries)
+    if (!std::isfinite(v)) throw InputError(fmt::format("{} <inertia {}> = {} must be finite (kg m^2)", where, name, v));
+  Eigen::Matrix3d i;
+  i << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  const Eigen::Vector3d m = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(i, Eigen::EigenvaluesOnly).eigenvalues();
+  const double tol = 1e-9 * std::max(m.cwiseAbs().maxCoeff(), 1e-300);
+  if (m.minCoeff() < -tol)
+    throw InputError(fmt::format("{} <inertia>: not positive semi-definite (principal moments {:.6g}, {:.6g}, {:.6g} kg m^2; "
+                                 "a body's are all >= 0)",
+                                 where, m[0], m[1], m[2]));
+  if (m[2] > m[0] + m[1] + tol)
+    throw InputError(fmt::format("{} <inertia>: principal moments {:.6g}, {:.6g}, {:.6g} kg m^2 break the triangle "
+                                 "inequality (the largest exceeds the sum of the other two), which every rigid body obeys",
+                                 where, m[0], m[1], m[2]));
+}
+
 // The link's inertia plus that of every link fixed to it off the path,
 // recursively, all in the link's frame; `has_inertial` is set if any of them
-// carries an <inertial> element.
-KDL::RigidBodyInertia FoldedInertia(const urdf::Link& link, const urdf::Link* on_path_child, bool* has_inertial) {
+// carries an <inertial> element. `seen` guards against a cycle of joints.
+KDL::RigidBodyInertia FoldedInertia(const urdf::Link& link, const urdf::Link* on_path_child, bool* has_inertial,
+                                    const std::string& source, std::set<const urdf::Link*>* seen) {
+  if (!seen->insert(&link).second)
+    throw InputError(fmt::format("{}: link '{}' is reached twice through fixed joints: the URDF's joints form a cycle, "
+                                 "and a robot's must form a tree",
+                                 source, link.name));
+  CheckInertial(link, source);
   KDL::RigidBodyInertia total = InertiaOf(link);
   if (link.inertial) *has_inertial = true;
   for (const auto& child : link.child_links) {
     if (child.get() == on_path_child || !child->parent_joint || child->parent_joint->type != urdf::Joint::FIXED) continue;
+    if (!Finite(child->parent_joint->parent_to_joint_origin_transform))
+      throw InputError(fmt::format("{}: joint '{}': <origin> xyz and rpy must be finite", source, child->parent_joint->name));
     const KDL::Frame to_child = ToKdl(child->parent_joint->parent_to_joint_origin_transform);
-    total = total + to_child * FoldedInertia(*child, nullptr, has_inertial);
+    total = total + to_child * FoldedInertia(*child, nullptr, has_inertial, source, seen);
   }
   return total;
 }
@@ -99,6 +144,22 @@ ChainArm ChainArm::FromFile(const std::string& path, const std::string& base, co
   return FromText(text.str(), path, base, tip, g);
 }
 
+int ChainArm::CountJoints(std::string_view xml, const std::string& base, const std::string& tip) {
+  std::string errors;
+  const urdf::ModelInterfaceSharedPtr model = ParseCollecting(std::string(xml), &errors);
+  if (!model) return -1;
+  const urdf::LinkConstSharedPtr base_link = model->getLink(base), tip_link = model->getLink(tip);
+  if (!base_link || !tip_link) return -1;
+  std::set<const urdf::Link*> seen;
+  int n = 0;
+  for (urdf::LinkConstSharedPtr l = tip_link; l; l = l->getParent()) {
+    if (!seen.insert(l.get()).second) return -1;
+    if (l == base_link) return n;
+    if (l->parent_joint && (l->parent_joint->type == urdf::Joint::REVOLUTE || l->parent_joint->type == urdf::Joint::CONTINUOUS)) ++n;
+  }
+  return -1;
+}
+
 ChainArm ChainArm::FromText(std::string_view xml, const std::string& source, const std::string& base,
                             const std::string& tip, double g) {
   if (!std::isfinite(g) || g < 0) throw InputError(fmt::format("[robot] g = {} must be finite and >= 0", g));
@@ -115,9 +176,15 @@ ChainArm ChainArm::FromText(std::string_view xml, const std::string& source, con
   if (!tip_link)
     throw InputError(fmt::format("{}: [robot] tip = '{}': no link of that name (links: {})", source, tip, LinkNames(*model)));
 
-  // The path tip -> base through parents, then reversed.
+  // The path tip -> base through parents, then reversed. A cycle of joints
+  // below the root would make this walk endless: it keeps a visited set.
   std::vector<urdf::LinkConstSharedPtr> path;
+  std::set<const urdf::Link*> on_path;
   for (urdf::LinkConstSharedPtr l = tip_link; l; l = l->getParent()) {
+    if (!on_path.insert(l.get()).second)
+      throw InputError(fmt::format("{}: the joints above link '{}' form a cycle (through link '{}'); a robot's joints must "
+                                   "form a tree",
+                                   source, tip, l->name));
     path.push_back(l);
     if (l == base_link) break;
   }
@@ -142,10 +209,13 @@ ChainArm ChainArm::FromText(std::string_view xml, const std::string& source, con
     bool has_inertial = false;
   };
   std::vector<Body> bodies;
+  std::set<const urdf::Link*> folded;  // links whose inertia is in a body: each once
   KDL::Frame since = KDL::Frame::Identity();  // the current link's frame in the last body's (or base's) frame
   for (size_t i = 1; i < path.size(); ++i) {
     const urdf::Link& link = *path[i];
     const urdf::Joint& joint = *link.parent_joint;
+    if (!Finite(joint.parent_to_joint_origin_transform))
+      throw InputError(fmt::format("{}: joint '{}': <origin> xyz and rpy must be finite", source, joint.name));
     const KDL::Frame origin = ToKdl(joint.parent_to_joint_origin_transform);
     const urdf::Link* next = i + 1 < path.size() ? path[i + 1].get() : nullptr;
     switch (joint.type) {
@@ -155,6 +225,7 @@ ChainArm ChainArm::FromText(std::string_view xml, const std::string& source, con
       case urdf::Joint::REVOLUTE:
       case urdf::Joint::CONTINUOUS: {
         const KDL::Vector axis = ToKdl(joint.axis);
+        if (!Finite(joint.axis)) throw InputError(fmt::format("{}: joint '{}': <axis xyz> must be finite", source, joint.name));
         if (!(axis.Norm() > 0)) throw InputError(fmt::format("{}: joint '{}': its <axis> is zero", source, joint.name));
         Body b;
         b.name = link.name;
@@ -172,7 +243,7 @@ ChainArm ChainArm::FromText(std::string_view xml, const std::string& source, con
     }
     if (!bodies.empty()) {  // this link rides on the last body, at `since` in its frame
       bool has_inertial = false;
-      const KDL::RigidBodyInertia inertia = FoldedInertia(link, next, &has_inertial);
+      const KDL::RigidBodyInertia inertia = FoldedInertia(link, next, &has_inertial, source, &folded);
       bodies.back().inertia = bodies.back().inertia + since * inertia;
       bodies.back().has_inertial = bodies.back().has_inertial || has_inertial;
     }

@@ -21,6 +21,8 @@ std::span<const EnumName<DynamicsModel>> EnumNames(DynamicsModel) {
 std::string ArmParams::Validate() const {
   if (urdf) {
     if (urdf->empty()) return "urdf = \"\" must name a URDF file";
+    if (!base || base->empty()) return "base is required with urdf: the name of the link the arm is mounted on";
+    if (!tip || tip->empty()) return "tip is required with urdf: the name of the arm's last link";
     if (!std::isfinite(g) || g < 0) return fmt::format("g = {} must be finite and >= 0", g);
     return {};
   }

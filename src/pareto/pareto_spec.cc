@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "common/parallel.h"
+
 namespace armtune {
 
 std::string ParetoSpec::Validate() const {
@@ -20,7 +22,8 @@ std::string ParetoSpec::Validate() const {
   if (algorithm == "nsga2" && pop % 4 != 0)
     return fmt::format("pop = {} must be a multiple of 4 for NSGA-II", pop);
   if (gens < 1 || gens > 1'000'000) return fmt::format("gens = {} must lie in [1, 1e6]", gens);
-  if (threads < 0 || threads > 1024) return fmt::format("threads = {} must lie in [0, 1024] (0 = all cores)", threads);
+  if (threads < 0 || threads > kMaxThreads)
+    return fmt::format("threads = {} must lie in [0, {}] (0 = all cores)", threads, kMaxThreads);
   if (std::string e = ValidateLimits("constraints", constraints); !e.empty()) return e;
   if (!std::isfinite(ref_factor) || ref_factor <= 1) return fmt::format("ref_factor = {} must be > 1", ref_factor);
   if (eps_points < 2 || eps_points > 1000) return fmt::format("eps_points = {} must lie in [2, 1000]", eps_points);

@@ -1,5 +1,6 @@
 #include "problem/problem_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <memory>
@@ -9,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "common/error.h"
+#include "io/json_file.h"
 #include "io/sha256.h"
 #include "io/toml_archive.h"
 
@@ -157,7 +159,12 @@ std::vector<std::string> ProblemSpec::joint_names() const {
 }
 
 namespace {
-constexpr std::uintmax_t kMaxCsvBytes = 64u << 20;  // a reference CSV or a URDF file
+// A reference CSV or a URDF file. Tune reports embed these files, so the
+// bound keeps every report within what the report reader accepts
+// (kMaxJsonBytes in io/json_file.h).
+constexpr std::uintmax_t kMaxCsvBytes = 8u << 20;
+constexpr double kMaxCsvTime = 1e5;      // s: the longest [task] duration
+constexpr double kMinCsvSpacing = 1e-6;  // s: the closest two rows may be
 
 // A file the problem refers to (a reference CSV, a URDF), read whole.
 std::string ReadReferredFile(const std::filesystem::path& path, const std::string& where) {
@@ -172,7 +179,12 @@ std::string ReadReferredFile(const std::filesystem::path& path, const std::strin
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) throw InputError(fmt::format("{}: cannot read {}", where, path.string()));
-  return ss.str();
+  std::string text = ss.str();
+  if (const size_t bad = FirstInvalidUtf8(text); bad != std::string::npos)
+    throw InputError(fmt::format("{}: line {}: not UTF-8 text (byte {} of the file is 0x{:02X})", where,
+                                 1 + std::count(text.begin(), text.begin() + static_cast<long>(bad), '\n'), bad + 1,
+                                 static_cast<unsigned char>(text[bad])));
+  return text;
 }
 
 // Reads the reference CSV of [task] file (or its bytes embedded in a report):
@@ -198,13 +210,34 @@ void LoadCsvReference(ProblemSpec* spec, bool qf_given, const std::optional<std:
     if (!line.empty() && line.back() == '\r') line.pop_back();
     const size_t first = line.find_first_not_of(" \t");
     if (first == std::string::npos || line[first] == '#') continue;
+    if (line.find('\0') != std::string::npos)
+      throw InputError(fmt::format("{}: line {}: holds a NUL byte; a reference CSV is text", where, line_no));
+    // Fields are separated by commas or semicolons (each one separator, so an
+    // empty field is an error), or else by blanks.
     std::vector<std::string> fields;
     {
-      std::string flat = line.substr(first);
-      for (char& ch : flat)
-        if (ch == ',' || ch == ';' || ch == '\t') ch = ' ';
-      std::istringstream fs(flat);
-      for (std::string f; fs >> f;) fields.push_back(f);
+      const std::string rest = line.substr(first);
+      if (rest.find_first_of(",;") != std::string::npos) {
+        size_t start = 0;
+        for (int k = 1;; ++k) {
+          const size_t sep = rest.find_first_of(",;", start);
+          std::string f = rest.substr(start, sep == std::string::npos ? std::string::npos : sep - start);
+          const size_t a = f.find_first_not_of(" \t"), b = f.find_last_not_of(" \t");
+          f = a == std::string::npos ? std::string() : f.substr(a, b - a + 1);
+          if (f.empty())
+            throw InputError(fmt::format("{}: line {}: field {} is empty (a trailing or doubled separator?): \"{}\"", where,
+                                         line_no, k, line.substr(0, 80)));
+          fields.push_back(f);
+          if (sep == std::string::npos) break;
+          start = sep + 1;
+        }
+      } else {
+        std::string flat = rest;
+        for (char& ch : flat)
+          if (ch == '\t') ch = ' ';
+        std::istringstream fs(flat);
+        for (std::string f; fs >> f;) fields.push_back(f);
+      }
     }
     std::vector<double> v;
     bool numeric = true, any_numeric = false;
@@ -230,6 +263,13 @@ void LoadCsvReference(ProblemSpec* spec, bool qf_given, const std::optional<std:
     if (t.empty() && v[0] != 0.0) throw InputError(fmt::format("{}: line {}: the first row has t = {}; it must start at t = 0", where, line_no, v[0]));
     if (!t.empty() && !(v[0] > t.back()))
       throw InputError(fmt::format("{}: line {}: t = {} is not greater than the previous row's t = {}; t must increase strictly", where, line_no, v[0], t.back()));
+    if (v[0] > kMaxCsvTime)
+      throw InputError(fmt::format("{}: line {}: t = {} s is beyond the longest horizon armtune runs ({:g} s)", where, line_no,
+                                   v[0], kMaxCsvTime));
+    if (!t.empty() && v[0] - t.back() < kMinCsvSpacing)
+      throw InputError(fmt::format("{}: line {}: t = {} is only {:.3g} s after the previous row; rows must be at least {:g} s "
+                                   "apart (closer rows make the spline's accelerations more than the integrator can resolve)",
+                                   where, line_no, v[0], v[0] - t.back(), kMinCsvSpacing));
     if (t.size() >= 1'000'000) throw InputError(fmt::format("{}: line {}: more than 1e6 rows", where, line_no));
     t.push_back(v[0]);
     q.push_back(Eigen::Map<const Eigen::VectorXd>(v.data() + 1, nj));
@@ -268,6 +308,32 @@ void LoadUrdfArms(ProblemSpec* spec, const ProblemAttachments& files) {
   if (spec->nominal_arm && spec->nominal_arm->joints() != spec->arm->joints())
     throw InputError(fmt::format("{}: [nominal] urdf: its chain has {} joints, the robot's has N = {}", spec->source,
                                  spec->nominal_arm->joints(), spec->arm->joints()));
+}
+
+// Throws the URDF chain's joint-limit error if [robot] names a URDF chain
+// of more than kMaxJoints joints; does nothing otherwise (whatever else is
+// wrong is reported by the caller's own error).
+void BlameJointLimit(const toml::table& table, const std::string& source, const ProblemAttachments& files) {
+  const auto urdf = table.at_path("robot.urdf").value<std::string>();
+  const auto base = table.at_path("robot.base").value<std::string>();
+  const auto tip = table.at_path("robot.tip").value<std::string>();
+  if (!urdf || !base || !tip || urdf->empty()) return;
+  std::string text;
+  try {
+    if (files.robot_urdf) {
+      text = *files.robot_urdf;
+    } else {
+      const std::filesystem::path rel(*urdf);
+      text = ReadReferredFile(rel.is_absolute() ? rel : std::filesystem::path(source).parent_path() / rel, source);
+    }
+  } catch (const InputError&) {
+    return;
+  }
+  const int n = ChainArm::CountJoints(text, *base, *tip);
+  if (n > kMaxJoints)
+    throw InputError(fmt::format("{}: [robot] urdf = \"{}\": the chain from '{}' to '{}' has {} joints; armtune handles arms of "
+                                 "at most {} joints",
+                                 source, urdf->substr(0, 200), base->substr(0, 200), tip->substr(0, 200), n, kMaxJoints));
 }
 
 // Every per-joint array of the problem has N entries (a scalar k_sal or
@@ -318,7 +384,14 @@ ProblemSpec ParseProblem(std::string_view text, std::string_view source, const P
         if (const toml::node* n = sub->get(key))
           toml_archive::Fail(toml_archive::Where{spec.source, fmt::format("[{}] ", section)}, n, *sub, key,
                              "is not read with urdf (the URDF file gives the arm's masses, geometry and dynamics)");
-  ReadToml(text, source, static_cast<ProblemConfig*>(&spec));
+  try {
+    ReadToml(text, source, static_cast<ProblemConfig*>(&spec));
+  } catch (const InputError&) {
+    // An arm of more joints than armtune handles fails first on its per-joint
+    // arrays (q0 has 8 entries): blame the arm, not the array.
+    BlameJointLimit(table, spec.source, files);
+    throw;
+  }
   if (spec.robot.urdf) LoadUrdfArms(&spec, files);
   FitJointCounts(&spec, table);
   if (spec.task.reference == ReferenceKind::kCsv)
@@ -327,6 +400,8 @@ ProblemSpec ParseProblem(std::string_view text, std::string_view source, const P
 }
 
 ProblemSpec LoadProblemFile(const std::filesystem::path& path) {
+  if (FirstInvalidUtf8(path.string()) != std::string::npos)
+    throw InputError(fmt::format("{}: the problem file's name is not UTF-8; rename it", path.string()));
   if (path.string().size() > 4096) throw InputError(fmt::format("{}...: no such problem file (name too long)", path.string().substr(0, 200)));
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);

@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "io/json_file.h"
+
 #include "cost/metric_key.h"
 #include "report/gains_json.h"
 
@@ -230,8 +232,8 @@ void WriteCompareReport(ReportFolder& out, const ProblemSpec& spec, const Compar
     out.Figure(BoxPlotFigure("montecarlo.png", "montecarlo.csv", labels, spec.name + ": " + s.description, has_final));
   }
   out.Write("compare.csv", CompareCsv(res));
-  out.Write("compare.md", CompareMarkdown(spec, res));
-  out.Write("compare.json", CompareJson(spec, res).dump(2) + "\n");
+  out.Write("compare.md", out.WithFigureNotes(CompareMarkdown(spec, res)));
+  out.Write("compare.json", DumpJson(CompareJson(spec, res), 2) + "\n");
 }
 
 }  // namespace armtune

@@ -1,5 +1,11 @@
 #include "report/gnuplot.h"
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdlib>
 
 #include <fmt/format.h>
@@ -7,14 +13,6 @@
 #include "sim/trajectory_recorder.h"
 
 namespace armtune {
-namespace {
-// A shell single-quoted word.
-std::string ShellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-}  // namespace
 
 GnuplotScript::GnuplotScript(const std::string& png, int width, int height) : png_(png) {
   text_ = "# Written by armtune; rerun with: gnuplot " + png.substr(0, png.rfind('.')) + ".gp\n";
@@ -24,16 +22,19 @@ GnuplotScript::GnuplotScript(const std::string& png, int width, int height) : pn
 }
 
 std::string GnuplotScript::Str(std::string_view s) {
-  std::string out = "\"";
+  // A single-quoted gnuplot string is the one form gnuplot never looks into:
+  // no backslash escapes, no `command` substitution, no @macro expansion
+  // (all three happen inside double quotes or on the bare line). Its only
+  // special character is the quote itself, written twice. A line break would
+  // end the command, so control characters become spaces.
+  std::string out = "'";
   for (const char c : s) {
     const auto u = static_cast<unsigned char>(c);
-    if (c == '"' || c == '\\') out += '\\', out += c;
-    else if (c == '\n') out += "\\n";
-    else if (c == '\t') out += "\\t";
-    else if (u < 0x20 || u == 0x7f) out += fmt::format("\\{:03o}", u);
+    if (c == '\'') out += "''";
+    else if (u < 0x20 || u == 0x7f) out += ' ';
     else out += c;
   }
-  return out + "\"";
+  return out + "'";
 }
 
 GnuplotScript ResponseFigure(const std::vector<PlotSeries>& series, const std::string& png, const std::string& title,
@@ -133,13 +134,32 @@ std::string BoxPlotRow(size_t group, const Metrics& m) {
 
 bool RunGnuplot(const std::filesystem::path& dir, const std::string& script, const std::string& png,
                 std::string* warning) {
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+  // gnuplot runs with no shell in between (posix_spawnp, in `dir`, reading
+  // the script by name), so no file or folder name is ever parsed as a command.
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addchdir_np(&actions, dir.c_str());
+  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  std::string arg0 = "gnuplot", arg1 = script;
+  char* argv[] = {arg0.data(), arg1.data(), nullptr};
+  pid_t pid = -1;
+  const int err = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (err == ENOENT) {
     *warning = fmt::format("gnuplot not found: wrote {} but no {} (install gnuplot-nox)", script, png);
     return false;
   }
-  const std::string cmd = fmt::format("cd {} && gnuplot {} >/dev/null 2>&1", ShellQuote(dir.string()), ShellQuote(script));
+  int status = 0;
+  bool ok = err == 0;
+  if (ok) {
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  }
   std::error_code ec;
-  if (std::system(cmd.c_str()) != 0 || !std::filesystem::exists(dir / (png + ".tmp"))) {
+  if (!ok || !std::filesystem::exists(dir / (png + ".tmp"))) {
     *warning = fmt::format("gnuplot failed on {}", script);
     std::filesystem::remove(dir / (png + ".tmp"), ec);
     return false;

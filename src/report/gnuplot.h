@@ -4,9 +4,10 @@
 // still written and one warning is printed.
 //
 // Every string a script embeds (titles, labels, legend entries, file names)
-// goes through GnuplotScript::Str, which escapes it for a gnuplot
-// double-quoted string; the terminal is `noenhanced`, so no character of a
-// problem's name is markup.
+// goes through GnuplotScript::Str, which writes it as a gnuplot single-quoted
+// string: the one form in which gnuplot substitutes nothing (no `command`,
+// no @macro, no escapes). The terminal is `noenhanced`, so no character of a
+// problem's name is markup either, and gnuplot is started without a shell.
 #pragma once
 
 #include <filesystem>
@@ -24,8 +25,9 @@ class GnuplotScript {
   // RunGnuplot) at width x height pixels, reading comma-separated data.
   GnuplotScript(const std::string& png, int width, int height);
 
-  // A gnuplot string literal of s: "..." with \ and " escaped and control
-  // characters written as escapes.
+  // A gnuplot string literal of s that gnuplot takes literally: '...' with
+  // ' doubled and control characters (a line break would end the command)
+  // written as spaces.
   static std::string Str(std::string_view s);
 
   // Appends gnuplot code; user text in it must come from Str().

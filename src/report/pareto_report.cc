@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "io/json_file.h"
+
 #include "cost/metric_key.h"
 #include "report/gains_json.h"
 #include "sim/trajectory_recorder.h"
@@ -184,7 +186,7 @@ std::string WriteParetoReport(ReportFolder& out, const ProblemSpec& spec, Contro
   auto desc = [&](const FrontPoint& p) {
     std::string s;
     for (size_t i = 0; i < on.size(); ++i) s += fmt::format("{}{} = {:.4f}", i ? ", " : "", on[i], p.f[i]);
-    return s + "; gains " + GainsToJson(p.gains).dump();
+    return s + "; gains " + DumpJson(GainsToJson(p.gains));
   };
   md += "\n## Decision support\n\n";
   md += fmt::format("- Paper gains: {}.\n", [&] {
@@ -206,10 +208,13 @@ std::string WriteParetoReport(ReportFolder& out, const ProblemSpec& spec, Contro
   if (!ps.best_under.empty())
     md += r.best_under >= 0 ? fmt::format("- Lowest {} under the [pareto] best_under limits: {}.\n", on[0], desc(r.front[static_cast<size_t>(r.best_under)]))
                             : "- No front point meets the [pareto] best_under limits.\n";
-  md += "\n## Figures\n\n![front](front.png)\n\n![hypervolume](hypervolume.png)\n\n![knee response](response.png)\n";
+  md += "\n## Figures\n\n![front](front.png)\n";
+  md += r.hv_history.empty() ? "\n*(no hypervolume figure: no generation ran)*\n" : "\n![hypervolume](hypervolume.png)\n";
+  md += r.knee >= 0 ? "\n![knee response](response.png)\n" : "\n*(no knee response figure: the front has no knee point)*\n";
+  md = out.WithFigureNotes(md);
   out.Write("pareto.md", md);
-  out.Write("timing.json", timing.dump(2) + "\n");
-  out.Write("front.json", j.dump(2) + "\n");
+  out.Write("timing.json", DumpJson(timing, 2) + "\n");
+  out.Write("front.json", DumpJson(j, 2) + "\n");
   return md;
 }
 

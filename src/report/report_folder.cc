@@ -8,7 +8,9 @@
 
 #include <cerrno>
 #include <cstring>
+#include <algorithm>
 #include <fstream>
+#include <set>
 
 #include <fmt/format.h>
 
@@ -35,18 +37,63 @@ void RemoveStale(const fs::path& parent, const std::string& name) {
     }
   }
 }
+
+// Why armtune may not replace `dir` (empty: it may). The folder must be
+// empty, or hold a manifest of armtune's and nothing it does not list.
+std::string WhyNotReplaceable(const fs::path& dir) {
+  std::error_code ec;
+  std::vector<std::string> entries;
+  for (const auto& e : fs::directory_iterator(dir, ec)) entries.push_back(e.path().filename().string());
+  if (ec) return fmt::format("cannot list it ({})", ec.message());
+  if (entries.empty()) return {};
+  std::set<std::string> listed;
+  bool has_manifest = false;
+  {
+    std::ifstream in(dir / ReportFolder::kManifest);
+    has_manifest = static_cast<bool>(in);
+    for (std::string line; std::getline(in, line);)
+      if (!line.empty() && line[0] != '#') listed.insert(line);
+  }
+  std::vector<std::string> foreign;
+  for (const std::string& n : entries)
+    if (n != ReportFolder::kManifest && !listed.count(n)) foreign.push_back(n);
+  if (foreign.empty()) return {};
+  std::sort(foreign.begin(), foreign.end());
+  const size_t shown = std::min<size_t>(foreign.size(), 5);
+  const std::string names = fmt::format("{}{}", fmt::join(foreign.begin(), foreign.begin() + static_cast<long>(shown), ", "),
+                                        foreign.size() > shown ? fmt::format(" and {} more", foreign.size() - shown) : "");
+  return has_manifest ? fmt::format("it holds files that armtune did not write there ({})", names)
+                      : fmt::format("it is not empty and armtune did not write it (no {}; it holds {})",
+                                    ReportFolder::kManifest, names);
+}
 }  // namespace
 
 ReportFolder::ReportFolder(fs::path target) : target_(std::move(target)) {
-  if (target_.filename().empty()) target_ = target_.parent_path();
-  parent_ = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
-  const fs::path& parent = parent_;
-  const std::string name = target_.filename().string();
   std::error_code ec;
+  if (target_.empty()) throw InputError("--out \"\": give a folder");
+  // Resolve the path once: symlinks, "." and ".." included.
+  real_ = fs::weakly_canonical(fs::absolute(target_, ec), ec);
+  if (ec) throw OutputError(fmt::format("cannot resolve the output folder {}: {}", target_.string(), ec.message()));
+  if (real_.filename().empty() || real_ == real_.root_path())
+    throw InputError(fmt::format("--out {}: the file system's root cannot be an output folder", target_.string()));
+  parent_ = real_.parent_path();
+  const fs::path& parent = parent_;
+  const std::string name = real_.filename().string();
+  if (fs::is_symlink(fs::symlink_status(real_, ec)))
+    throw InputError(fmt::format("--out {}: a symbolic link to a missing path; give a folder", target_.string()));
   fs::create_directories(parent, ec);
   if (ec) throw OutputError(fmt::format("cannot create the output folder {}: {}", parent.string(), ec.message()));
-  if (fs::exists(target_, ec) && !fs::is_directory(target_, ec))
-    throw OutputError(fmt::format("the output path {} exists and is not a folder", target_.string()));
+  if (fs::exists(real_, ec) && !fs::is_directory(real_, ec))
+    throw InputError(fmt::format("--out {}: the path exists and is not a folder; armtune writes a folder of files there",
+                                 target_.string()));
+  auto refuse_foreign = [&] {
+    if (!fs::is_directory(real_, ec)) return;
+    if (const std::string why = WhyNotReplaceable(real_); !why.empty())
+      throw InputError(fmt::format("--out {}: armtune replaces the whole output folder, and will not replace this one: {}. "
+                                   "Choose another --out (a new or empty folder), or remove that folder first",
+                                   target_.string(), why));
+  };
+  refuse_foreign();
   const fs::path lock = parent / fmt::format(".{}.lock", name);
   lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (lock_fd_ < 0) throw OutputError(fmt::format("cannot create the lock {}: {}", lock.string(), std::strerror(errno)));
@@ -64,11 +111,19 @@ ReportFolder::ReportFolder(fs::path target) : target_(std::move(target)) {
   if (ftruncate(lock_fd_, 0) != 0 || pwrite(lock_fd_, pid.data(), pid.size(), 0) < 0) {
     // The pid is only for the message of a second run; the lock itself holds.
   }
+  refuse_foreign();  // again under the lock
   RemoveStale(parent, name);
   staging_ = parent / fmt::format(".{}.staging-{}", name, getpid());
   fs::remove_all(staging_, ec);
   fs::create_directory(staging_, ec);
   if (ec) throw OutputError(fmt::format("cannot write into {}: {}", parent.string(), ec.message()));
+  // The folder must be writable now, not after an hour of search.
+  const fs::path probe = staging_ / kManifest;
+  {
+    std::ofstream out(probe, std::ios::binary);
+    out << "#\n";
+    if (!out) throw OutputError(fmt::format("cannot write into {}: {}", parent.string(), std::strerror(errno)));
+  }
 }
 
 ReportFolder::~ReportFolder() {
@@ -83,6 +138,7 @@ void ReportFolder::Write(std::string_view name, std::string_view content) {
   out.write(content.data(), static_cast<std::streamsize>(content.size()));
   out.close();
   if (!out) throw OutputError(fmt::format("cannot write {}", (target_ / std::string(name)).string()));
+  if (std::find(written_.begin(), written_.end(), name) == written_.end()) written_.emplace_back(name);
 }
 
 void ReportFolder::Figure(const GnuplotScript& script) {
@@ -90,17 +146,51 @@ void ReportFolder::Figure(const GnuplotScript& script) {
   const std::string gp = png.substr(0, png.rfind('.')) + ".gp";
   Write(gp, script.Text());
   std::string w;
-  if (!RunGnuplot(staging_, gp, png, &w)) warnings_.push_back(w);
+  if (RunGnuplot(staging_, gp, png, &w)) {
+    if (std::find(written_.begin(), written_.end(), png) == written_.end()) written_.push_back(png);
+  } else {
+    warnings_.push_back(w);
+    missing_figures_.emplace_back(png, w);
+  }
+}
+
+std::string ReportFolder::WithFigureNotes(std::string md) const {
+  for (const auto& [png, why] : missing_figures_) {
+    const std::string tail = "](" + png + ")";
+    for (size_t at = md.find(tail); at != std::string::npos; at = md.find(tail)) {
+      const size_t open = md.rfind("![", at);
+      if (open == std::string::npos) break;
+      const std::string alt = md.substr(open + 2, at - open - 2);
+      const std::string note = fmt::format("*(figure \"{}\" was not drawn: {}; its data and script {} are in this folder)*",
+                                           alt, why, png.substr(0, png.rfind('.')) + ".gp");
+      md.replace(open, at + tail.size() - open, note);
+    }
+  }
+  return md;
 }
 
 void ReportFolder::Commit() {
   std::error_code ec;
-  if (fs::exists(target_, ec)) {
-    if (renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) != 0) {
+  {
+    std::vector<std::string> names = written_;
+    std::sort(names.begin(), names.end());
+    std::string manifest =
+        "# armtune wrote this folder: these files. The next armtune run with this folder as --out replaces it,\n"
+        "# and refuses to if the folder holds anything not listed here.\n";
+    for (const std::string& n : names) manifest += n + "\n";
+    std::ofstream out(staging_ / kManifest, std::ios::binary | std::ios::trunc);
+    out << manifest;
+    out.close();
+    if (!out) throw OutputError(fmt::format("cannot write {}", (target_ / kManifest).string()));
+  }
+  if (fs::exists(real_, ec)) {
+    if (const std::string why = WhyNotReplaceable(real_); !why.empty())
+      throw InputError(fmt::format("--out {}: armtune will not replace this folder: {}", target_.string(), why));
+    if (renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, real_.c_str(), RENAME_EXCHANGE) != 0) {
       // No atomic exchange on this file system: move the old set aside first.
-      const fs::path old = parent_ / fmt::format(".{}.old-{}", target_.filename().string(), getpid());
-      fs::rename(target_, old, ec);
-      if (!ec) fs::rename(staging_, target_, ec);
+      const fs::path old = parent_ / fmt::format(".{}.old-{}", real_.filename().string(), getpid());
+      fs::rename(real_, old, ec);
+      if (!ec) fs::rename(staging_, real_, ec);
       if (ec) throw OutputError(fmt::format("cannot replace {}: {}", target_.string(), ec.message()));
       fs::remove_all(old, ec);
       committed_ = true;
@@ -108,7 +198,7 @@ void ReportFolder::Commit() {
     }
     fs::remove_all(staging_, ec);  // now holds the old set
   } else {
-    fs::rename(staging_, target_, ec);
+    fs::rename(staging_, real_, ec);
     if (ec) throw OutputError(fmt::format("cannot create {}: {}", target_.string(), ec.message()));
   }
   committed_ = true;

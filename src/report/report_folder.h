@@ -12,6 +12,18 @@
 // "<parent>/.<name>.lock" (released when the process ends, however it ends)
 // and a second run on the same target fails at once with an InputError
 // naming the lock and the process that holds it.
+//
+// The target is resolved once, symlinks and all (weakly_canonical): the lock,
+// the staging folder and the swap all act on the real folder, so two aliases
+// of one folder share one lock, and a symlinked --out stays a symlink to the
+// new set.
+//
+// armtune replaces only what it wrote. Every set carries a manifest,
+// ".armtune-output", listing the files of the set. An existing target is
+// replaced only if it is empty, or if it holds a manifest and nothing that
+// the manifest does not list; anything else (a folder of the user's, the
+// current folder, a file added to a report folder) is an InputError before
+// any work is done, and again at Commit if it appeared meanwhile.
 #pragma once
 
 #include <filesystem>
@@ -40,8 +52,11 @@ class ReportFolder {
   ReportFolder(const ReportFolder&) = delete;
   ReportFolder& operator=(const ReportFolder&) = delete;
 
+  // The path as given (for messages); real_target() is what it resolves to.
   const std::filesystem::path& target() const { return target_; }
+  const std::filesystem::path& real_target() const { return real_; }
   const std::filesystem::path& staging() const { return staging_; }
+  static constexpr const char* kManifest = ".armtune-output";
 
   // Writes one file of the set (a plain name, no folders).
   void Write(std::string_view name, std::string_view content);
@@ -49,14 +64,19 @@ class ReportFolder {
   // failing gnuplot is a warning.
   void Figure(const GnuplotScript& script);
   const std::vector<std::string>& warnings() const { return warnings_; }
+  // Markdown of a report that links its figures as ![alt](name.png): each
+  // link to a figure that was not drawn becomes a note saying why.
+  std::string WithFigureNotes(std::string markdown) const;
 
   // Swaps the staged set in. Throws OutputError on failure.
   void Commit();
 
  private:
-  std::filesystem::path target_, parent_, staging_;
+  std::filesystem::path target_, real_, parent_, staging_;
+  std::vector<std::string> written_;  // file names of the set, for the manifest
   int lock_fd_ = -1;
   std::vector<std::string> warnings_;
+  std::vector<std::pair<std::string, std::string>> missing_figures_;  // png, why
   bool committed_ = false;
 };
 

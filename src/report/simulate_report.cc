@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "io/json_file.h"
+
 #include "report/gains_json.h"
 #include "report/gnuplot.h"
 
@@ -110,7 +112,7 @@ void WriteSimulateReport(ReportFolder& out, const ProblemSpec& spec, const std::
     all.push_back(j);
     series.push_back({csv, r->label});
   }
-  out.Write("metrics.json", all.dump(2) + "\n");
+  out.Write("metrics.json", DumpJson(all, 2) + "\n");
   out.Write("problem.resolved.toml", DumpResolvedProblem(spec));
   const std::string model = spec.arm ? fmt::format("URDF {}", *spec.robot.urdf)
                                      : fmt::format("model {}", ToString(runs.front()->model));

@@ -49,7 +49,8 @@ std::vector<RunOutcome> TrainingRuns(const Objective& obj, const ControllerGains
 
 }  // namespace
 
-RobustCheck CheckRobust(const ProblemSpec& spec, const Objective& obj, const ControllerGains& tuned, int threads) {
+RobustCheck CheckRobust(const ProblemSpec& spec, const Objective& obj, const ControllerGains& tuned, int threads,
+                        const std::atomic<bool>* stop) {
   RobustCheck c;
   c.train_paper_runs = TrainingRuns(obj, obj.paper_gains());
   c.train_tuned_runs = TrainingRuns(obj, tuned);
@@ -62,7 +63,7 @@ RobustCheck CheckRobust(const ProblemSpec& spec, const Objective& obj, const Con
   const ControllerKind kind = obj.kind();
   const std::vector<GainSet> rows{{fmt::format("{} (paper)", ToString(kind)), "paper", kind, obj.paper_gains()},
                                   {fmt::format("{} (robust)", ToString(kind)), "tuned", kind, tuned}};
-  c.validation = RunCompare(spec.Case(), cs, spec.uncertainty, rows, {"mismatch"}, threads, false);
+  c.validation = RunCompare(spec.Case(), cs, spec.uncertainty, rows, {"mismatch"}, threads, false, stop);
   return c;
 }
 
@@ -158,6 +159,7 @@ nlohmann::json TuneReportJson(const TuneReportInput& in) {
   for (const Sensitivity& x : in.sensitivity)
     sens.push_back({{"constraint", x.constraint}, {"binding", x.binding}, {"cost_with_limit_x1.1", FiniteOrNull(x.relaxed_cost)}});
   j["sensitivity"] = sens;
+  if (!in.sensitivity_skipped.empty()) j["sensitivity_skipped"] = in.sensitivity_skipped;
   j["libraries"] = in.libraries;
   return j;
 }
@@ -198,6 +200,8 @@ std::string TuneReportMarkdown(const TuneReportInput& in, const nlohmann::json& 
   for (const auto& c : j["constraints"])
     md += fmt::format("| {} | {} | {} | {} |\n", c["name"].get<std::string>(), Fixed(c["g_paper"], 4),
                       Fixed(c["g_tuned"], 4), c.contains("binding") ? (c["binding"].get<bool>() ? "yes" : "no") : "");
+  if (!in.sensitivity_skipped.empty())
+    md += fmt::format("\n## Sensitivity\n\nNot run: {}.\n", in.sensitivity_skipped);
   if (!j["sensitivity"].empty()) {
     md += fmt::format("\n## Sensitivity: the cost if one limit were 10% looser (tuned cost {})\n\n"
                       "| constraint | binding | cost with limit × 1.1 |\n|---|---|---|\n",
@@ -281,9 +285,9 @@ void WriteTuneReport(ReportFolder& out, const TuneReportInput& in, const nlohman
                              {"paper, training", "tuned, training", "paper, validation", "tuned, validation"},
                              in.problem->name + ": " + ctrl + ", training plants and unseen validation plants", has_final));
   }
-  out.Write("timing.json", timing.dump(2) + "\n");
-  out.Write("report.md", TuneReportMarkdown(in, j));
-  out.Write("report.json", j.dump(2) + "\n");
+  out.Write("timing.json", DumpJson(timing, 2) + "\n");
+  out.Write("report.md", out.WithFigureNotes(TuneReportMarkdown(in, j)));
+  out.Write("report.json", DumpJson(j, 2) + "\n");
 }
 
 namespace {
@@ -364,17 +368,14 @@ std::vector<std::string> VerifyTuneReport(const nlohmann::json& r, const std::st
   const ControllerGains& ref = in.paper;
   const ControllerGains& tuned = in.tuned;
   std::vector<std::string> fails;
+  // The cheap checks first: a report whose problem or reference gains were
+  // changed fails at once, without minutes of re-simulation.
   if (spec.IdentityHash() != r["problem"]["sha256"])
     fails.push_back(fmt::format("problem.sha256: report {} but the embedded problem's identity is {}",
                                 ShowJson(r["problem"]["sha256"]), spec.IdentityHash()));
   if (GainsToJson(ref) != GainsToJson(spec.PaperGains(kind)))
     fails.push_back("gains.paper: not the paper's gains of the embedded problem");
-  if (r.contains("robust")) {
-    // Rebuild the training set from the embedded problem and re-run training and validation.
-    const Objective obj(TrainingPlantSet(spec.Case(), spec.uncertainty, spec.tuning.robust), ref, spec.tuning);
-    const RobustCheck check = CheckRobust(spec, obj, tuned, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
-    Compare(r["robust"], RobustJson(spec, obj, check), "robust", &fails);
-  }
+  if (!fails.empty()) return fails;
   const RunCase run = spec.Case();
   for (const auto& [name, gains] : {std::pair{"paper", ref}, std::pair{"tuned", tuned}}) {
     const SimResult s = SimulateCase(run, gains);
@@ -396,6 +397,15 @@ std::vector<std::string> VerifyTuneReport(const nlohmann::json& r, const std::st
       }
       Compare(want[it.key()], *it, fmt::format("metrics.{}.{}", name, it.key()), &fails);
     }
+  }
+  // The nominal runs take a fraction of a second; the robust re-run (training
+  // and validation plants) only follows if they reproduce.
+  if (!fails.empty()) return fails;
+  if (r.contains("robust")) {
+    // Rebuild the training set from the embedded problem and re-run training and validation.
+    const Objective obj(TrainingPlantSet(spec.Case(), spec.uncertainty, spec.tuning.robust), ref, spec.tuning);
+    const RobustCheck check = CheckRobust(spec, obj, tuned, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+    Compare(r["robust"], RobustJson(spec, obj, check), "robust", &fails);
   }
   return fails;
 }

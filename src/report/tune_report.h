@@ -20,6 +20,7 @@
 #pragma once
 
 #include <filesystem>
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -51,7 +52,7 @@ struct RobustCheck {
   CompareResult validation;            // rows: paper, tuned; one "mismatch" scenario
 };
 RobustCheck CheckRobust(const ProblemSpec& spec, const Objective& objective, const ControllerGains& tuned,
-                        int threads);
+                        int threads, const std::atomic<bool>* stop = nullptr);
 nlohmann::json RobustJson(const ProblemSpec& spec, const Objective& objective, const RobustCheck& check);
 
 struct TuneReportInput {
@@ -62,6 +63,7 @@ struct TuneReportInput {
   std::vector<Sensitivity> sensitivity;
   nlohmann::json libraries;
   const RobustCheck* robust = nullptr;  // set for `tune --robust`
+  std::string sensitivity_skipped;      // why there is no sensitivity study (empty: none, or robust)
 };
 
 nlohmann::json TuneReportJson(const TuneReportInput& in);

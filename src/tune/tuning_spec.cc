@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "common/parallel.h"
+
 namespace armtune {
 
 namespace {
@@ -96,7 +98,8 @@ std::string TuningSpec::Validate() const {
     return fmt::format("optimizer = \"{}\" must be {}", optimizer, KnownOptimizersText());
   if (max_evals < 0 || max_evals > 100'000'000)
     return fmt::format("max_evals = {} must lie in [0, 1e8] (0 = the optimizer's default)", max_evals);
-  if (threads < 0 || threads > 1024) return fmt::format("threads = {} must lie in [0, 1024] (0 = all cores)", threads);
+  if (threads < 0 || threads > kMaxThreads)
+    return fmt::format("threads = {} must lie in [0, {}] (0 = all cores)", threads, kMaxThreads);
   if (restarts < 0 || restarts > 10'000) return fmt::format("restarts = {} must lie in [0, 10000]", restarts);
   if (!std::isfinite(bound_factor) || bound_factor <= 1 || bound_factor > 1e6)
     return fmt::format("bound_factor = {} must lie in (1, 1e6]", bound_factor);
