@@ -52,6 +52,7 @@ if(ARMTUNE_WITH_NLOPT AND ARMTUNE_WITH_CERES AND ARMTUNE_WITH_PAGMO)
     cli/kill_test.cc
     cli/tracking_cli_test.cc
     cli/urdf_cli_test.cc
+    cli/hostile_input_test.cc
     compare/compare_test.cc
     pareto/pareto_test.cc
   )

@@ -60,8 +60,8 @@ void Run(const ParetoCmdOptions& c) {
     PrintStepProgress(g, o.gens,
                       fmt::format("pareto gen {}/{}: hypervolume {:.6g}, front {} points, {:.1f} s", g, o.gens, hv, n, elapsed()));
   };
-  // Ctrl-C and the time budget both stop the search at the next generation
-  // or epsilon point; a watchdog turns either into one flag.
+  // Ctrl-C and the time budget both stop the search within one evaluation;
+  // a watchdog turns either into one flag.
   const std::atomic<bool>* sigint = CatchInterrupt();
   std::atomic<bool> halt{false}, time_up{false}, done{false};
   struct Watchdog {
@@ -84,6 +84,10 @@ void Run(const ParetoCmdOptions& c) {
              }),
              &done};
   o.stop = &halt;
+  o.on_initial = [&](long k, long n) {
+    PrintStepProgress(static_cast<int>(k), static_cast<int>(n),
+                      fmt::format("pareto: initial population {}/{} evaluated, {:.1f} s", k, n, elapsed()));
+  };
   o.on_eps_point = [&](int k, int n) {
     PrintStepProgress(k, n, fmt::format("pareto epsilon-constraint point {}/{}, {:.1f} s", k, n, elapsed()));
   };

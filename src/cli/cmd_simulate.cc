@@ -48,7 +48,7 @@ void Run(const SimulateOptions& o) {
   if (std::string err = cfg.Validate(); !err.empty()) throw InputError("flags: " + err);
 
   ControllerGains gains;
-  std::string label = fmt::format("{} (paper gains)", ToString(kind));
+  std::string label = fmt::format("{} ({} gains)", ToString(kind), spec.reference_label());
   if (!o.gains_file.empty()) {
     const nlohmann::json j = ReadJsonFile(o.gains_file, "--gains");
     if (j.is_object() && j.contains("gains") && j["gains"].is_object() && j["gains"].contains("tuned"))
@@ -67,7 +67,7 @@ void Run(const SimulateOptions& o) {
   const ControllerKind other = kind == ControllerKind::kPid ? ControllerKind::kPidSmc : ControllerKind::kPid;
   if (spec.HasGains(other))
     runs.push_back(RunOne(run_case, other, spec.PaperGains(other),
-                          fmt::format("{} (paper gains)", ToString(other))));
+                          fmt::format("{} ({} gains)", ToString(other), spec.reference_label())));
   if (runs.size() == 2 && kind == ControllerKind::kPidSmc) std::swap(runs[0], runs[1]);
 
   std::vector<const SimulateRun*> ptrs;

@@ -12,6 +12,8 @@ namespace armtune::cli {
 
 void PrintStepProgress(int k, int n, const std::string& line) {
   static const bool tty = isatty(STDERR_FILENO) == 1;
+  static std::mutex mu;  // callers may report from worker threads
+  const std::lock_guard<std::mutex> lock(mu);
   if (tty)
     std::fprintf(stderr, "\r%s\033[K%s", line.c_str(), k == n ? "\n" : "");
   else if (k == 1 || k % std::max(1, n / 10) == 0 || k == n)

@@ -64,10 +64,11 @@ bool Finite(const urdf::Pose& p) {
          std::isfinite(p.rotation.w);
 }
 
-// A link's <inertial> must describe a physical body: finite mass >= 0, a
-// finite origin, and a symmetric inertia tensor whose principal moments are
-// >= 0 and obey the triangle inequality (each at most the sum of the other
-// two), as every rigid body's do. Anything else would run some other arm.
+// A link's <inertial> must describe a body: finite mass >= 0, a finite
+// origin, and a finite inertia tensor that is positive semi-definite.
+// Anything else would run some other arm. (The triangle inequality of the
+// principal moments is not required: published models such as the PUMA 560's
+// give only the moment about the one axis that matters.)
 void CheckInertial(const urdf::Link& link, const std::string& source) {
   if (!link.inertial) return;
   const urdf::Inertial& in = *link.inertial;
@@ -86,10 +87,6 @@ void CheckInertial(const urdf::Link& link, const std::string& source) {
   if (m.minCoeff() < -tol)
     throw InputError(fmt::format("{} <inertia>: not positive semi-definite (principal moments {:.6g}, {:.6g}, {:.6g} kg m^2; "
                                  "a body's are all >= 0)",
-                                 where, m[0], m[1], m[2]));
-  if (m[2] > m[0] + m[1] + tol)
-    throw InputError(fmt::format("{} <inertia>: principal moments {:.6g}, {:.6g}, {:.6g} kg m^2 break the triangle "
-                                 "inequality (the largest exceeds the sum of the other two), which every rigid body obeys",
                                  where, m[0], m[1], m[2]));
 }
 
@@ -167,6 +164,9 @@ ChainArm ChainArm::FromText(std::string_view xml, const std::string& source, con
   const urdf::ModelInterfaceSharedPtr model = ParseCollecting(std::string(xml), &errors);
   if (!model)
     throw InputError(fmt::format("{}: not a valid URDF robot{}", source, errors.empty() ? "" : ": " + errors));
+  // urdfdom logs an element it cannot read (a mass of "nan", an inertia of
+  // "inf") as an error and goes on without it, which would run another arm.
+  if (!errors.empty()) throw InputError(fmt::format("{}: {}", source, errors));
   if (base.empty()) throw InputError(fmt::format("{}: [robot] base is required with urdf: the link the arm is mounted on", source));
   if (tip.empty()) throw InputError(fmt::format("{}: [robot] tip is required with urdf: the arm's last link", source));
   const urdf::LinkConstSharedPtr base_link = model->getLink(base);

@@ -4,7 +4,10 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <map>
+#include <optional>
 #include <mutex>
 
 #include <fmt/format.h>
@@ -42,22 +45,57 @@ std::vector<double> ObjectivesOf(const Evaluation& ev, const std::vector<MetricK
   return f;
 }
 
-// The arm as a pagmo user-defined problem.
+// Every evaluation of a run, by decision vector: the final population and
+// the archive need the full metrics, which pagmo's fitness drops, and
+// evaluating them again would double the cost of a stopped run.
+class EvaluationCache {
+ public:
+  void Put(const std::vector<double>& x, const Evaluation& ev) {
+    const std::lock_guard<std::mutex> lock(mu_);
+    map_.emplace(x, ev);
+  }
+  std::optional<Evaluation> Get(const std::vector<double>& x) const {
+    const std::lock_guard<std::mutex> lock(mu_);
+    const auto it = map_.find(x);
+    if (it == map_.end()) return std::nullopt;
+    return it->second;
+  }
+
+ private:
+  mutable std::mutex mu_;
+  std::map<std::vector<double>, Evaluation> map_;
+};
+
+// Shared by every copy of the problem that pagmo makes.
+struct UdpState {
+  std::atomic<long> evals{0};
+  EvaluationCache cache;
+  const std::atomic<bool>* stop = nullptr;
+  std::function<void(long)> on_evaluation;  // while the initial population is evaluated
+};
+
+// The arm as a pagmo user-defined problem. Once `stop` is set, fitness
+// skips the simulation and returns NaN objectives: the caller discards the
+// batch they belong to.
 struct ArmUdp {
   std::shared_ptr<const Objective> obj;
   std::vector<MetricKey> objs;
   std::vector<double> paper;
-  std::shared_ptr<std::atomic<long>> evals;  // shared by every copy pagmo makes
+  std::shared_ptr<UdpState> state;
   pagmo::vector_double fitness(const pagmo::vector_double& x) const {
-    evals->fetch_add(1);
-    return ObjectivesOf(obj->Evaluate(x.data()), objs, paper);
+    if (state->stop && state->stop->load()) return pagmo::vector_double(objs.size(), std::nan(""));
+    const Evaluation ev = obj->Evaluate(x.data());
+    state->cache.Put(x, ev);
+    const long n = state->evals.fetch_add(1) + 1;
+    if (state->on_evaluation) state->on_evaluation(n);
+    return ObjectivesOf(ev, objs, paper);
   }
   std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
     return {obj->codec().lower(), obj->codec().upper()};
   }
   pagmo::vector_double::size_type get_nobj() const { return objs.size(); }
   pagmo::thread_safety get_thread_safety() const { return pagmo::thread_safety::constant; }
-  std::string get_name() const { return "armtune 2-DOF arm"; }
+  std::string get_name() const { return "armtune arm"; }
 };
 
 
@@ -143,11 +181,12 @@ int Knee(const std::vector<FrontPoint>& all, const std::vector<double>& ref) {
 }
 
 FrontPoint MakePoint(const Objective& obj, const std::vector<double>& x, const std::vector<MetricKey>& objs,
-                     const std::vector<double>& paper) {
+                     const std::vector<double>& paper, const EvaluationCache* cache = nullptr) {
   FrontPoint p;
   p.x = x;
   p.gains = obj.codec().Decode(x.data());
-  const Evaluation ev = obj.Evaluate(x.data());
+  std::optional<Evaluation> cached = cache ? cache->Get(x) : std::nullopt;
+  const Evaluation ev = cached ? *cached : obj.Evaluate(x.data());
   p.f = ObjectivesOf(ev, objs, paper);
   p.metrics = ev.metrics;
   p.feasible = ev.feasible;
@@ -205,37 +244,69 @@ void Evolve(Run& run) {
   if (o.algorithm == "nsga2" && (o.pop < 8 || o.pop % 4 != 0))
     throw InputError(fmt::format("--pop {}: NSGA-II needs a population that is a multiple of 4 and at least 8", o.pop));
   pagmo::algorithm algo = MakeAlgorithm(o);
-  auto counter = std::make_shared<std::atomic<long>>(0);
-  pagmo::problem prob{ArmUdp{run.obj, run.ps.objectives, res.paper, counter}};
+  auto state = std::make_shared<UdpState>();
+  state->stop = o.stop;
+  if (o.on_initial) state->on_evaluation = [&o](long n) { if (n < o.pop) o.on_initial(n, o.pop); };
+  pagmo::problem prob{ArmUdp{run.obj, run.ps.objectives, res.paper, state}};
   pagmo::population pop(prob, pagmo::bfe{PoolBfe{o.threads}}, static_cast<pagmo::population::size_type>(o.pop - 1),
                         static_cast<unsigned>(o.seed));
   pop.push_back(obj.start());  // the paper's gains join the initial population
+  state->on_evaluation = nullptr;
+  if (o.on_initial) o.on_initial(o.pop, o.pop);
+  // The points of a population that were evaluated (a stop skips the rest
+  // of a batch; those carry NaN objectives).
+  auto evaluated = [](const pagmo::population& p) {
+    std::vector<FrontPoint> pts;
+    const auto xs = p.get_x();
+    const auto fs = p.get_f();
+    for (size_t i = 0; i < fs.size(); ++i) {
+      if (std::isnan(fs[i][0])) continue;
+      FrontPoint q;
+      q.x = xs[i];
+      q.f = fs[i];
+      pts.push_back(q);
+    }
+    return pts;
+  };
   // NSGA-II's crowding truncation drops front points once the front fills
   // the population; the archive never does (its hypervolume is monotone).
   std::vector<FrontPoint> archive;
   for (int g = 0; g < o.gens && !run.Stopped(); ++g) {
-    pop = algo.evolve(pop);
+    pagmo::population next;
+    try {
+      next = algo.evolve(pop);
+    } catch (const std::exception&) {
+      if (run.Stopped()) break;  // pagmo may object to the NaN objectives of a skipped batch
+      throw;
+    }
+    if (run.Stopped()) break;  // a generation cut short is discarded whole
+    pop = std::move(next);
     std::vector<FrontPoint> pts = archive;
-    const auto xs = pop.get_x();
-    const auto fs = pop.get_f();
-    for (size_t i = 0; i < fs.size(); ++i) {
-      FrontPoint p;
-      p.x = xs[i];
-      p.f = fs[i];
-      p.feasible = fs[i][0] < kFailFactor * res.paper[0];
-      pts.push_back(p);
+    for (FrontPoint& p : evaluated(pop)) {
+      p.feasible = p.f[0] < kFailFactor * res.paper[0];
+      pts.push_back(std::move(p));
     }
     archive = NonDominated(pts);
     res.hv_history.push_back(Hypervolume(Objectives(archive), res.ref_point));
     res.front_size_history.push_back(archive.size());
     if (o.on_generation) o.on_generation(g + 1, res.hv_history.back(), archive.size());
   }
-  res.evaluations = counter->load();
-  // Final population with full metrics (re-evaluated: the fitness keeps only objectives).
-  const auto xs = pop.get_x();
+  if (archive.empty()) {  // stopped before a generation completed: the front of what was evaluated
+    for (FrontPoint& p : evaluated(pop)) {
+      p.feasible = p.f[0] < kFailFactor * res.paper[0];
+      archive.push_back(std::move(p));
+    }
+    archive = NonDominated(archive);
+  }
+  res.evaluations = state->evals.load();
+  // Final population with full metrics (from the cache: the fitness keeps only objectives).
+  const std::vector<FrontPoint> pop_points = evaluated(pop);
+  std::vector<std::vector<double>> xs;
+  for (const FrontPoint& p : pop_points) xs.push_back(p.x);
   res.population.resize(xs.size());
   ParallelFor(static_cast<long>(xs.size()), o.threads, [&](long i) {
-    res.population[static_cast<size_t>(i)] = MakePoint(obj, xs[static_cast<size_t>(i)], run.ps.objectives, res.paper);
+    res.population[static_cast<size_t>(i)] =
+        MakePoint(obj, xs[static_cast<size_t>(i)], run.ps.objectives, res.paper, &state->cache);
   });
   std::vector<pagmo::vector_double> fs;
   for (const auto& p : res.population) fs.push_back(p.f);
@@ -247,7 +318,8 @@ void Evolve(Run& run) {
   // The evolutionary front is the archive, re-evaluated for its full metrics.
   res.evolution_front.resize(archive.size());
   ParallelFor(static_cast<long>(archive.size()), o.threads, [&](long i) {
-    res.evolution_front[static_cast<size_t>(i)] = MakePoint(obj, archive[static_cast<size_t>(i)].x, run.ps.objectives, res.paper);
+    res.evolution_front[static_cast<size_t>(i)] =
+        MakePoint(obj, archive[static_cast<size_t>(i)].x, run.ps.objectives, res.paper, &state->cache);
   });
   res.evolution_front = NonDominated(res.evolution_front);
   for (FrontPoint& p : res.evolution_front) p.method = o.algorithm;

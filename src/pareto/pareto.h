@@ -49,9 +49,13 @@ struct ParetoOptions {
   // and after each epsilon-constraint point with (point, points).
   std::function<void(int, double, size_t)> on_generation;
   std::function<void(int, int)> on_eps_point;
-  // When it becomes true, the run stops at the next generation or epsilon
-  // point and RunPareto returns what it has, marked interrupted (the caller
-  // decides whether that was Ctrl-C or a time budget).
+  // Called with (evaluated, size) while the initial population is
+  // evaluated (the first generation can be long on a large arm).
+  std::function<void(long, long)> on_initial;
+  // When it becomes true, the run stops within one evaluation (the rest of
+  // an evaluation batch is skipped and that generation discarded) and
+  // RunPareto returns the front of what it evaluated, marked interrupted
+  // (the caller decides whether that was Ctrl-C or a time budget).
   const std::atomic<bool>* stop = nullptr;
 };
 

@@ -173,6 +173,10 @@ struct ProblemSpec : ProblemConfig {
 
   // N: 2 for the built-in arm, the chain's joints for a URDF arm.
   int joints() const { return arm ? arm->joints() : 2; }
+  // What the problem's own gains are called in tables, legends and
+  // messages: "paper" for the built-in arm (the paper's Table I), "reference"
+  // for a URDF arm (its problem file's start gains are nobody's paper).
+  std::string reference_label() const { return arm ? "reference" : "paper"; }
   // Joint names for reports: the URDF's, or "joint1", "joint2".
   std::vector<std::string> joint_names() const;
 

@@ -59,8 +59,9 @@ nlohmann::json SummaryStatsJson(const McSummary& m) {
 
 std::vector<GainSet> PaperGainSets(const ProblemSpec& spec) {
   std::vector<GainSet> rows;
-  if (spec.gains.pid) rows.push_back({"pid (paper)", "paper", ControllerKind::kPid, *spec.gains.pid});
-  if (spec.gains.pid_smc) rows.push_back({"pid-smc (paper)", "paper", ControllerKind::kPidSmc, *spec.gains.pid_smc});
+  const std::string ref = spec.reference_label();
+  if (spec.gains.pid) rows.push_back({"pid (" + ref + ")", "paper", ControllerKind::kPid, *spec.gains.pid});
+  if (spec.gains.pid_smc) rows.push_back({"pid-smc (" + ref + ")", "paper", ControllerKind::kPidSmc, *spec.gains.pid_smc});
   return rows;
 }
 
@@ -134,8 +135,8 @@ std::string Cell(double v, double ref, bool show_change) {
 
 std::string CompareMarkdown(const ProblemSpec& spec, const CompareResult& r) {
   std::string md = fmt::format("# Comparison: {}\n\nProblem `{}`. Every metric is lower-is-better; "
-                               "(±%) is the change against the paper's gains of the same controller in the same scenario.\n",
-                               spec.name, spec.source);
+                               "(±%) is the change against the {} gains of the same controller in the same scenario.\n",
+                               spec.name, spec.source, spec.arm ? "reference" : "paper's");
   const std::vector<MetricKey> kShown = Shown(spec);
   std::string head = "| gain set |";
   std::string rule = "|---|";

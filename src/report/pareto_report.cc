@@ -31,7 +31,8 @@ std::string Row(const FrontPoint& p, const GainCodec& codec, bool on_front) {
   return s + fmt::format("{},{},{},{}\n", p.rank, p.feasible ? 1 : 0, on_front ? 1 : 0, p.method);
 }
 
-GnuplotScript FrontFigure(const ParetoResult& r, const std::string& title, const std::vector<std::string>& names) {
+GnuplotScript FrontFigure(const ParetoResult& r, const std::string& title, const std::vector<std::string>& names,
+                          const std::string& ref_label) {
   const size_t m = r.objectives.size(), ng = names.size();
   GnuplotScript s("front.png", 1200, 900);
   s << "set grid\nset key top right\n";
@@ -55,9 +56,9 @@ GnuplotScript FrontFigure(const ParetoResult& r, const std::string& title, const
       if (!r.eps_front.empty())
         s << fmt::format("     'front-eps.csv' using {}:{} every ::1 with points pt 2 ps 1.5 lw 2 lc rgb '#cc3333' title 'epsilon-constraint points', \\\n", ca, cb);
       s << fmt::format("     'front.csv' using {}:{} every ::1 with lines lw 2 lc rgb '#1f5fbf' title 'the front (union of both)', \\\n", ca, cb);
-      s << fmt::format("     '-' using 1:2 with points pt 3 ps 3 lw 2 lc rgb 'black' title 'paper gains', \\\n"
+      s << fmt::format("     '-' using 1:2 with points pt 3 ps 3 lw 2 lc rgb 'black' title '{} gains', \\\n"
                        "     '-' using 1:2 with points pt 6 ps 3 lw 2 lc rgb '#22aa22' title 'knee'\n"
-                       "{:.10g},{:.10g}\ne\n", r.paper[a], r.paper[b]);
+                       "{:.10g},{:.10g}\ne\n", ref_label, r.paper[a], r.paper[b]);
       if (r.knee >= 0) s << fmt::format("{:.10g},{:.10g}\n", r.front[static_cast<size_t>(r.knee)].f[a], r.front[static_cast<size_t>(r.knee)].f[b]);
       s << "e\n";
     }
@@ -85,7 +86,7 @@ nlohmann::json ParetoJson(const ProblemSpec& spec, ControllerKind kind, const Pa
   j["paper"] = nlohmann::json::object();
   for (size_t i = 0; i < names.size(); ++i) j["paper"][names[i]] = r.paper[i];
   j["reference_point"] = r.ref_point;
-  j["reference_point_rule"] = fmt::format("{:g} x the paper gains' objectives", spec.pareto.ref_factor);
+  j["reference_point_rule"] = fmt::format("{:g} x the {} gains' objectives", spec.pareto.ref_factor, spec.reference_label());
   j["hypervolume"] = r.hypervolume;
   j["hypervolume_history"] = r.hv_history;
   j["front_size_history"] = r.front_size_history;
@@ -145,7 +146,7 @@ std::string WriteParetoReport(ReportFolder& out, const ProblemSpec& spec, Contro
   for (size_t g = 0; g < r.hv_history.size(); ++g) hv += fmt::format("{},{:.10g},{}\n", g + 1, r.hv_history[g], r.front_size_history[g]);
   out.Write("hypervolume.csv", hv);
   const std::string title = fmt::format("{}: {} Pareto front (inside the hypervolume reference box)", spec.name, ToString(kind));
-  out.Figure(FrontFigure(r, title, codec.names()));
+  out.Figure(FrontFigure(r, title, codec.names(), spec.reference_label()));
   if (!r.hv_history.empty()) {
     GnuplotScript hvs("hypervolume.png", 900, 500);
     hvs << "set grid\nset xlabel 'generation'\nset ylabel 'hypervolume'\n"
@@ -160,7 +161,7 @@ std::string WriteParetoReport(ReportFolder& out, const ProblemSpec& spec, Contro
     SimulateCase(run, r.front[static_cast<size_t>(r.knee)].gains, &knee);
     out.Write("trajectory-paper.csv", paper.ToCsv());
     out.Write("trajectory-knee.csv", knee.ToCsv());
-    out.Figure(ResponseFigure({{"trajectory-paper.csv", "paper gains"}, {"trajectory-knee.csv", "knee point"}}, "response.png",
+    out.Figure(ResponseFigure({{"trajectory-paper.csv", spec.reference_label() + " gains"}, {"trajectory-knee.csv", "knee point"}}, "response.png",
                               title + ": response of the knee point", !run.reference.is_step(),
                               run.joints()));
   }
@@ -174,8 +175,8 @@ std::string WriteParetoReport(ReportFolder& out, const ProblemSpec& spec, Contro
                                                            r.stopped_by.empty() ? "Ctrl-C" : r.stopped_by)
                                              : std::string());
   md += fmt::format("The front ({} points, `front.csv`) is the non-dominated union of every method's front. Its hypervolume "
-                    "is {:.6g} against the reference point ({:.6g}) = {:g} x the paper gains' objectives.\n",
-                    r.front.size(), r.hypervolume, fmt::join(r.ref_point, ", "), ps.ref_factor);
+                    "is {:.6g} against the reference point ({:.6g}) = {:g} x the {} gains' objectives.\n",
+                    r.front.size(), r.hypervolume, fmt::join(r.ref_point, ", "), ps.ref_factor, spec.reference_label());
   if (!r.evolution_front.empty())
     md += fmt::format("- {} (`{}`): {} points, hypervolume {:.6g} ({:.4f} of the front's).\n", r.evolution_front.front().method,
                       EvolutionCsv(r), r.evolution_front.size(), r.evolution_hypervolume,
@@ -199,10 +200,10 @@ std::string WriteParetoReport(ReportFolder& out, const ProblemSpec& spec, Contro
     std::string imp;
     for (size_t i = 0; i < on.size(); ++i)
       imp += fmt::format("{}{} {:.1f}% lower", i ? ", " : "", on[i], 100 * (r.paper[i] - d.f[i]) / r.paper[i]);
-    md += fmt::format("- **The paper's gains are dominated** (by front point {}, the most balanced of those that dominate them): {}. "
-                      "That point: {}.\n", r.dominates_paper, imp, desc(d));
+    md += fmt::format("- **The {} gains are dominated** (by front point {}, the most balanced of those that dominate them): {}. "
+                      "That point: {}.\n", spec.arm ? "reference" : "paper's", r.dominates_paper, imp, desc(d));
   } else {
-    md += "- The paper's gains are not dominated by any front point.\n";
+    md += fmt::format("- The {} gains are not dominated by any front point.\n", spec.arm ? "reference" : "paper's");
   }
   if (r.knee >= 0) md += fmt::format("- Knee point (front point {}): {}.\n", r.knee, desc(r.front[static_cast<size_t>(r.knee)]));
   if (!ps.best_under.empty())

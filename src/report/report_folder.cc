@@ -84,8 +84,7 @@ ReportFolder::ReportFolder(fs::path target) : target_(std::move(target)) {
   fs::create_directories(parent, ec);
   if (ec) throw OutputError(fmt::format("cannot create the output folder {}: {}", parent.string(), ec.message()));
   if (fs::exists(real_, ec) && !fs::is_directory(real_, ec))
-    throw InputError(fmt::format("--out {}: the path exists and is not a folder; armtune writes a folder of files there",
-                                 target_.string()));
+    throw OutputError(fmt::format("the output path {} exists and is not a folder", target_.string()));
   auto refuse_foreign = [&] {
     if (!fs::is_directory(real_, ec)) return;
     if (const std::string why = WhyNotReplaceable(real_); !why.empty())

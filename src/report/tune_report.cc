@@ -61,7 +61,7 @@ RobustCheck CheckRobust(const ProblemSpec& spec, const Objective& obj, const Con
   cs.draws = spec.tuning.robust.validate_draws;
   cs.seed = spec.tuning.robust.seed;
   const ControllerKind kind = obj.kind();
-  const std::vector<GainSet> rows{{fmt::format("{} (paper)", ToString(kind)), "paper", kind, obj.paper_gains()},
+  const std::vector<GainSet> rows{{fmt::format("{} ({})", ToString(kind), spec.reference_label()), "paper", kind, obj.paper_gains()},
                                   {fmt::format("{} (robust)", ToString(kind)), "tuned", kind, tuned}};
   c.validation = RunCompare(spec.Case(), cs, spec.uncertainty, rows, {"mismatch"}, threads, false, stop);
   return c;
@@ -179,12 +179,13 @@ std::string TuneReportMarkdown(const TuneReportInput& in, const nlohmann::json& 
                     j["optimizer"]["optimizer"].get<std::string>(), in.seed, in.result->evaluations,
                     in.result->stop_reason, in.result->interrupted ? " (INTERRUPTED: best so far)" : "",
                     in.result->found_feasible ? "feasible" : "no feasible point found");
-  md += "## Gains\n\n| gain | paper | tuned |\n|---|---|---|\n";
+  const std::string ref_label = in.problem->reference_label();
+  md += fmt::format("## Gains\n\n| gain | {} | tuned |\n|---|---|---|\n", ref_label);
   const auto& gr = j["gains"]["paper"];
   const auto& gt = j["gains"]["tuned"];
   for (auto it = gr.begin(); it != gr.end(); ++it)
     md += fmt::format("| {} | {} | {} |\n", it.key(), Fixed(*it, 4), Fixed(gt[it.key()], 4));
-  md += "\n## Metrics\n\n| metric | paper | tuned | change |\n|---|---|---|---|\n";
+  md += fmt::format("\n## Metrics\n\n| metric | {} | tuned | change |\n|---|---|---|---|\n", ref_label);
   const auto& mr = j["metrics"]["paper"];
   const auto& mt = j["metrics"]["tuned"];
   for (MetricKey k : AllMetricKeys()) {
@@ -196,7 +197,8 @@ std::string TuneReportMarkdown(const TuneReportInput& in, const nlohmann::json& 
       change = fmt::format("{:+.1f}%", 100.0 * (b.get<double>() - a.get<double>()) / a.get<double>());
     md += fmt::format("| {} | {} | {} | {} |\n", key, Fixed(a), Fixed(b), change);
   }
-  md += "\n## Constraints (g = metric / limit − 1, satisfied when ≤ 0)\n\n| constraint | paper g | tuned g | binding |\n|---|---|---|---|\n";
+  md += fmt::format("\n## Constraints (g = metric / limit − 1, satisfied when ≤ 0)\n\n| constraint | {} g | tuned g | binding |\n|---|---|---|---|\n",
+                    ref_label);
   for (const auto& c : j["constraints"])
     md += fmt::format("| {} | {} | {} | {} |\n", c["name"].get<std::string>(), Fixed(c["g_paper"], 4),
                       Fixed(c["g_tuned"], 4), c.contains("binding") ? (c["binding"].get<bool>() ? "yes" : "no") : "");
@@ -234,7 +236,7 @@ std::string TuneReportMarkdown(const TuneReportInput& in, const nlohmann::json& 
                           Fixed(rb["training"]["tuned"][stat][key], 4), Fixed(rb["validation"]["paper"][stat][key], 4),
                           Fixed(rb["validation"]["tuned"][stat][key], 4));
   }
-  md += "\n## Figures\n\n![paper vs tuned](response.png)\n\n![convergence](convergence.png)\n\n";
+  md += "\n## Figures\n\n![" + ref_label + " vs tuned](response.png)\n\n![convergence](convergence.png)\n\n";
   if (j.contains("robust")) md += "![training and validation plants](robust.png)\n\n";
   md += "Verify this report: `armtune verify report.json`. Simulate the tuned gains: "
         "`armtune simulate --problem " + in.problem->source + " --controller " + std::string(ToString(obj.kind())) +
@@ -258,8 +260,9 @@ void WriteTuneReport(ReportFolder& out, const TuneReportInput& in, const nlohman
   out.Write("trajectory-paper.csv", paper.ToCsv());
   out.Write("trajectory-tuned.csv", tuned.ToCsv());
   const std::string ctrl(ToString(obj.kind()));
-  out.Figure(ResponseFigure({{"trajectory-paper.csv", ctrl + " (paper gains)"}, {"trajectory-tuned.csv", ctrl + " (tuned)"}},
-                            "response.png", in.problem->name + ": paper vs tuned " + ctrl, !run.reference.is_step(),
+  const std::string ref_label = in.problem->reference_label();
+  out.Figure(ResponseFigure({{"trajectory-paper.csv", ctrl + " (" + ref_label + " gains)"}, {"trajectory-tuned.csv", ctrl + " (tuned)"}},
+                            "response.png", in.problem->name + ": " + ref_label + " vs tuned " + ctrl, !run.reference.is_step(),
                             run.joints()));
   GnuplotScript conv("convergence.png", 1000, 600);
   conv << "set grid\nset logscale y\nset key top right\n"
@@ -267,7 +270,7 @@ void WriteTuneReport(ReportFolder& out, const TuneReportInput& in, const nlohman
               GnuplotScript::Str(fmt::format("{}: convergence of {} ({})", in.problem->name, ctrl,
                                              j["optimizer"]["optimizer"].get<std::string>())) +
               "\n"
-       << "set xlabel 'evaluation'\nset ylabel 'cost (1 = paper gains)'\n"
+       << "set xlabel 'evaluation'\nset ylabel " + GnuplotScript::Str("cost (1 = " + ref_label + " gains)") + "\n"
           "plot 'history.csv' using 1:($5==1 ? $3 : 1/0) every ::1 with points pt 7 ps 0.3 lc rgb '#9999cc' title 'feasible evaluations', \\\n"
           "     'history.csv' using 1:6 every ::1 with lines lw 2 lc rgb '#cc3333' title 'best feasible so far'\n";
   out.Figure(conv);
@@ -282,7 +285,7 @@ void WriteTuneReport(ReportFolder& out, const TuneReportInput& in, const nlohman
         if (x.ok) csv += BoxPlotRow(g, x.metrics);
     out.Write("robust.csv", csv);
     out.Figure(BoxPlotFigure("robust.png", "robust.csv",
-                             {"paper, training", "tuned, training", "paper, validation", "tuned, validation"},
+                             {ref_label + ", training", "tuned, training", ref_label + ", validation", "tuned, validation"},
                              in.problem->name + ": " + ctrl + ", training plants and unseen validation plants", has_final));
   }
   out.Write("timing.json", DumpJson(timing, 2) + "\n");

@@ -107,9 +107,11 @@ TEST(ReportFolder, AnUnwritableTargetIsAnOutputErrorNamingThePath) {
   EXPECT_THROW(ReportFolder(d / "file" / "below"), OutputError);
 }
 
-TEST(Gnuplot, StringsAreEscapedForGnuplot) {
-  EXPECT_EQ(GnuplotScript::Str("O'Brien \"arm\" \\ x"), "\"O'Brien \\\"arm\\\" \\\\ x\"");
-  EXPECT_EQ(GnuplotScript::Str("a\nb"), "\"a\\nb\"");
+// Single quotes: the one gnuplot string form with no substitution at all.
+TEST(Gnuplot, StringsAreSingleQuotedForGnuplot) {
+  EXPECT_EQ(GnuplotScript::Str("O'Brien \"arm\" \\ x"), "'O''Brien \"arm\" \\ x'");
+  EXPECT_EQ(GnuplotScript::Str("a\nb"), "'a b'");
+  EXPECT_EQ(GnuplotScript::Str("`id` @m $(x)"), "'`id` @m $(x)'");
 }
 
 // A problem name with ', " and \ gives a figure (gnuplot parses the script).
