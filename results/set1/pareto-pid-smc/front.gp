@@ -1,16 +1,16 @@
 # Written by armtune; rerun with: gnuplot front.gp
 set terminal pngcairo size 1200,900 noenhanced font 'Sans,10'
-set output "front.png.tmp"
+set output 'front.png.tmp'
 set datafile separator ','
 set grid
 set key top right
-set title "Parameter set 1 (paper, Table I): pid-smc Pareto front (inside the hypervolume reference box)"
+set title 'Parameter set 1 (paper, Table I): pid-smc Pareto front (inside the hypervolume reference box)'
 set xlabel 'ise'
 set ylabel 'peak_torque'
 set xrange [0:14.7989]
 set yrange [0:264.63]
 plot 'population.csv' using (column(22)==1 ? $9 : 1/0):10 every ::1 with points pt 7 ps 0.5 lc rgb '#bbbbbb' title 'final population', \
-     "front-nsga2.csv" using 9:10 every ::1 with points pt 7 ps 0.6 lc rgb '#7fa7df' title 'front of nsga2', \
+     'front-nsga2.csv' using 9:10 every ::1 with points pt 7 ps 0.6 lc rgb '#7fa7df' title 'front of nsga2', \
      'front-eps.csv' using 9:10 every ::1 with points pt 2 ps 1.5 lw 2 lc rgb '#cc3333' title 'epsilon-constraint points', \
      'front.csv' using 9:10 every ::1 with lines lw 2 lc rgb '#1f5fbf' title 'the front (union of both)', \
      '-' using 1:2 with points pt 3 ps 3 lw 2 lc rgb 'black' title 'paper gains', \
