@@ -40,6 +40,20 @@ urdf::ModelInterfaceSharedPtr ParseCollecting(const std::string& xml, std::strin
   return model;
 }
 
+// urdfdom links hold their children by shared_ptr, so a URDF whose joints
+// form a cycle leaves a reference cycle that is never freed: on scope exit
+// this drops every link's children, which breaks any cycle.
+struct BreakCycles {
+  urdf::ModelInterfaceSharedPtr model;
+  ~BreakCycles() {
+    if (!model) return;
+    for (auto& [name, link] : model->links_) {
+      link->child_links.clear();
+      link->child_joints.clear();
+    }
+  }
+};
+
 KDL::Vector ToKdl(const urdf::Vector3& v) { return KDL::Vector(v.x, v.y, v.z); }
 KDL::Frame ToKdl(const urdf::Pose& p) {
   return KDL::Frame(KDL::Rotation::Quaternion(p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w),
@@ -144,6 +158,7 @@ ChainArm ChainArm::FromFile(const std::string& path, const std::string& base, co
 int ChainArm::CountJoints(std::string_view xml, const std::string& base, const std::string& tip) {
   std::string errors;
   const urdf::ModelInterfaceSharedPtr model = ParseCollecting(std::string(xml), &errors);
+  const BreakCycles guard{model};
   if (!model) return -1;
   const urdf::LinkConstSharedPtr base_link = model->getLink(base), tip_link = model->getLink(tip);
   if (!base_link || !tip_link) return -1;
@@ -162,6 +177,7 @@ ChainArm ChainArm::FromText(std::string_view xml, const std::string& source, con
   if (!std::isfinite(g) || g < 0) throw InputError(fmt::format("[robot] g = {} must be finite and >= 0", g));
   std::string errors;
   const urdf::ModelInterfaceSharedPtr model = ParseCollecting(std::string(xml), &errors);
+  const BreakCycles guard{model};
   if (!model)
     throw InputError(fmt::format("{}: not a valid URDF robot{}", source, errors.empty() ? "" : ": " + errors));
   // urdfdom logs an element it cannot read (a mass of "nan", an inertia of
