@@ -3,13 +3,12 @@
 
 #include <fmt/format.h>
 
-#include "io/json_file.h"
-
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "common/error.h"
 #include "common/parallel.h"
 #include "compare/compare.h"
+#include "io/json_file.h"
 #include "report/compare_report.h"
 #include "report/gains_json.h"
 

@@ -1,5 +1,4 @@
 #include <algorithm>
-#include <cmath>
 #include <iostream>
 #include <sstream>
 #include <thread>
@@ -129,14 +128,7 @@ void SetupPareto(CLI::App& app) {
   cmd->add_flag("--no-check", o->no_check, "Skip the epsilon-constraint cross-check");
   cmd->add_option("--time-budget", o->time_budget,
                   "Stop after this many seconds and export the front found (exit 0)")
-      ->check(CLI::Validator(
-          [](const std::string& text) {
-            double v = 0;
-            return CLI::detail::lexical_cast(text, v) && std::isfinite(v) && v >= 0.001 && v <= 1e7
-                       ? std::string()
-                       : "--time-budget " + text + ": expected a number of seconds in [0.001, 1e7]";
-          },
-          "SECONDS in [0.001, 1e7]"));
+      ->check(InRange(0.001, 1e7));
   cmd->add_option("--out", o->out, "Output folder (default results/<problem>/pareto-<controller>[-objectives])");
   cmd->callback([o] { Run(*o); });
 }

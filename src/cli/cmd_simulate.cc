@@ -3,11 +3,10 @@
 
 #include <fmt/format.h>
 
-#include "io/json_file.h"
-
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "common/error.h"
+#include "io/json_file.h"
 #include "report/gains_json.h"
 #include "report/simulate_report.h"
 

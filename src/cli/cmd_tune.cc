@@ -5,13 +5,12 @@
 
 #include <fmt/format.h>
 
-#include "io/json_file.h"
-
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "cli/progress.h"
 #include "common/error.h"
 #include "common/parallel.h"
+#include "io/json_file.h"
 #include "report/compare_report.h"
 #include "report/gains_json.h"
 #include "report/tune_report.h"
@@ -38,15 +37,16 @@ std::vector<Sensitivity> Sensitivities(const RunCase& run, const Objective& obj,
                                        const TuneOptions& base, long* evaluations) {
   std::vector<Sensitivity> out;
   const auto names = obj.ConstraintNames();
+  auto is_binding = [&](size_t j) { return res.best.ok && res.best.g[j] >= -1e-3; };
   long binding = 0;
-  for (size_t j = 0; j < obj.limits().size(); ++j) binding += res.best.ok && res.best.g[j] >= -1e-3;
+  for (size_t j = 0; j < obj.limits().size(); ++j) binding += is_binding(j);
   if (binding > 0 && !(base.stop && base.stop->load()))
     std::cerr << fmt::format("armtune: sensitivity: a 300-evaluation polish under each of the {} binding limit{} x 1.1\n",
                              binding, binding == 1 ? "" : "s");
   for (size_t j = 0; j < obj.limits().size(); ++j) {
     Sensitivity s;
     s.constraint = names[j];
-    s.binding = res.best.ok && res.best.g[j] >= -1e-3;
+    s.binding = is_binding(j);
     s.relaxed_cost = res.best.feasible ? res.best.cost : std::nan("");
     if (s.binding && !(base.stop && base.stop->load())) {
       TuningSpec relaxed = obj.tuning();
@@ -139,8 +139,7 @@ void Run(const TuneCmdOptions& c) {
     std::cout << DumpJson(TuneReportJson(in)) << "\n";
   } else {
     const Metrics& a = obj.paper_metrics();
-    // A URDF arm's start gains are the problem file's, not the paper's.
-    const std::string reference_label = spec.arm ? "reference" : "paper";
+    const std::string reference_label = spec.reference_label();
     const Metrics& b = res.best.metrics;
     std::cout << fmt::format("{} ({}), {}: {} evaluations in {:.1f} s, {}\n", spec.name, spec.source, ToString(kind),
                              res.evaluations, seconds, res.found_feasible ? "feasible" : "NO FEASIBLE POINT");
@@ -151,9 +150,9 @@ void Run(const TuneCmdOptions& c) {
     // settling time) prints as a word, never as inf or nan.
     auto value = [](double v) { return std::isfinite(v) ? fmt::format("{:>12.6f}", v) : fmt::format("{:>12}", "n/a"); };
     auto row = [&](const char* name, double x, double y) {
-      const std::string change = std::isfinite(x) && std::isfinite(y) && x != 0 ? fmt::format("{:+7.1f}%", 100 * (y - x) / x)
-                                 : std::isfinite(x) && std::isfinite(y)       ? std::string("   +0.0%")
-                                                                              : std::string("    n/a");
+      const std::string change = std::isfinite(x) && std::isfinite(y)
+                                     ? fmt::format("{:+7.1f}%", x != 0 ? 100 * (y - x) / x : 0.0)
+                                     : std::string("    n/a");
       std::cout << fmt::format("  {:<16} {} {}   tuned {}   {}\n", name, reference_label, value(x), value(y), change);
     };
     if (res.best.ok) {
@@ -166,8 +165,7 @@ void Run(const TuneCmdOptions& c) {
     std::cout << "  tuned gains: " << DumpJson(GainsToJson(res.gains)) << "\n";
     if (robust) {
       const ScenarioResult& v = robust->validation.scenarios.at(0);
-      std::cout << fmt::format("  validation on {} unseen plants ({} -> tuned):\n", v.summary[0].draws,
-                               spec.arm ? "reference" : "paper");
+      std::cout << fmt::format("  validation on {} unseen plants ({} -> tuned):\n", v.summary[0].draws, reference_label);
       std::cout << fmt::format("    settled share     {:>11} -> {}\n", SettledShareText(v.summary[0]), SettledShareText(v.summary[1]));
       const std::vector<MetricKey> keys = AllMetricKeys();
       for (size_t k = 0; k < keys.size(); ++k)

@@ -72,6 +72,24 @@ KDL::RigidBodyInertia InertiaOf(const urdf::Link& link) {
   return KDL::RigidBodyInertia(in.mass, origin.p, rotated.getRotationalInertia());
 }
 
+// The links from `tip` up through its parents to `base`, tip first. Empty
+// if `base` is not above `tip`; a cycle of joints (which would make the walk
+// endless) sets *cycle_at to a link on it.
+std::vector<urdf::LinkConstSharedPtr> PathUp(const urdf::LinkConstSharedPtr& tip, const urdf::LinkConstSharedPtr& base,
+                                             std::string* cycle_at) {
+  std::vector<urdf::LinkConstSharedPtr> path;
+  std::set<const urdf::Link*> seen;
+  for (urdf::LinkConstSharedPtr l = tip; l; l = l->getParent()) {
+    if (!seen.insert(l.get()).second) {
+      *cycle_at = l->name;
+      return {};
+    }
+    path.push_back(l);
+    if (l == base) return path;
+  }
+  return {};
+}
+
 bool Finite(const urdf::Vector3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 bool Finite(const urdf::Pose& p) {
   return Finite(p.position) && std::isfinite(p.rotation.x) && std::isfinite(p.rotation.y) && std::isfinite(p.rotation.z) &&
@@ -162,14 +180,15 @@ int ChainArm::CountJoints(std::string_view xml, const std::string& base, const s
   if (!model) return -1;
   const urdf::LinkConstSharedPtr base_link = model->getLink(base), tip_link = model->getLink(tip);
   if (!base_link || !tip_link) return -1;
-  std::set<const urdf::Link*> seen;
+  std::string cycle_at;
+  const std::vector<urdf::LinkConstSharedPtr> path = PathUp(tip_link, base_link, &cycle_at);
+  if (path.empty()) return -1;
   int n = 0;
-  for (urdf::LinkConstSharedPtr l = tip_link; l; l = l->getParent()) {
-    if (!seen.insert(l.get()).second) return -1;
-    if (l == base_link) return n;
-    if (l->parent_joint && (l->parent_joint->type == urdf::Joint::REVOLUTE || l->parent_joint->type == urdf::Joint::CONTINUOUS)) ++n;
+  for (size_t i = 0; i + 1 < path.size(); ++i) {
+    const auto type = path[i]->parent_joint->type;
+    n += type == urdf::Joint::REVOLUTE || type == urdf::Joint::CONTINUOUS;
   }
-  return -1;
+  return n;
 }
 
 ChainArm ChainArm::FromText(std::string_view xml, const std::string& source, const std::string& base,
@@ -192,19 +211,14 @@ ChainArm ChainArm::FromText(std::string_view xml, const std::string& source, con
   if (!tip_link)
     throw InputError(fmt::format("{}: [robot] tip = '{}': no link of that name (links: {})", source, tip, LinkNames(*model)));
 
-  // The path tip -> base through parents, then reversed. A cycle of joints
-  // below the root would make this walk endless: it keeps a visited set.
-  std::vector<urdf::LinkConstSharedPtr> path;
-  std::set<const urdf::Link*> on_path;
-  for (urdf::LinkConstSharedPtr l = tip_link; l; l = l->getParent()) {
-    if (!on_path.insert(l.get()).second)
-      throw InputError(fmt::format("{}: the joints above link '{}' form a cycle (through link '{}'); a robot's joints must "
-                                   "form a tree",
-                                   source, tip, l->name));
-    path.push_back(l);
-    if (l == base_link) break;
-  }
-  if (path.back() != base_link)
+  // The path tip -> base through parents, then reversed.
+  std::string cycle_at;
+  std::vector<urdf::LinkConstSharedPtr> path = PathUp(tip_link, base_link, &cycle_at);
+  if (!cycle_at.empty())
+    throw InputError(fmt::format("{}: the joints above link '{}' form a cycle (through link '{}'); a robot's joints must "
+                                 "form a tree",
+                                 source, tip, cycle_at));
+  if (path.empty())
     throw InputError(fmt::format("{}: no chain from base '{}' to tip '{}': '{}' is not a descendant of '{}'", source,
                                  base, tip, tip, base));
   std::reverse(path.begin(), path.end());

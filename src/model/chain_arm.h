@@ -50,12 +50,12 @@ class ChainArm {
   // kMaxJoints joints, or a mass matrix that is singular at q = 0.
   static ChainArm FromFile(const std::string& path, const std::string& base, const std::string& tip, double g);
   // The same from the file's text; `source` names it in messages.
+  static ChainArm FromText(std::string_view xml, const std::string& source, const std::string& base,
+                           const std::string& tip, double g);
   // The number of revolute and continuous joints from base to tip, or -1
   // if the text is not a URDF with such a path (no message: for a caller
   // that only asks whether the arm exceeds kMaxJoints).
   static int CountJoints(std::string_view xml, const std::string& base, const std::string& tip);
-  static ChainArm FromText(std::string_view xml, const std::string& source, const std::string& base,
-                           const std::string& tip, double g);
 
   int joints() const { return static_cast<int>(joint_names_.size()); }
   const std::vector<std::string>& joint_names() const { return joint_names_; }

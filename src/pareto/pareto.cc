@@ -254,8 +254,8 @@ void Evolve(Run& run) {
   state->on_evaluation = nullptr;
   if (o.on_initial) o.on_initial(o.pop, o.pop);
   // The points of a population that were evaluated (a stop skips the rest
-  // of a batch; those carry NaN objectives).
-  auto evaluated = [](const pagmo::population& p) {
+  // of a batch; those carry NaN objectives), feasible unless penalized.
+  auto evaluated = [&res](const pagmo::population& p) {
     std::vector<FrontPoint> pts;
     const auto xs = p.get_x();
     const auto fs = p.get_f();
@@ -264,6 +264,7 @@ void Evolve(Run& run) {
       FrontPoint q;
       q.x = xs[i];
       q.f = fs[i];
+      q.feasible = fs[i][0] < kFailFactor * res.paper[0];
       pts.push_back(q);
     }
     return pts;
@@ -282,31 +283,21 @@ void Evolve(Run& run) {
     if (run.Stopped()) break;  // a generation cut short is discarded whole
     pop = std::move(next);
     std::vector<FrontPoint> pts = archive;
-    for (FrontPoint& p : evaluated(pop)) {
-      p.feasible = p.f[0] < kFailFactor * res.paper[0];
-      pts.push_back(std::move(p));
-    }
+    for (FrontPoint& p : evaluated(pop)) pts.push_back(std::move(p));
     archive = NonDominated(pts);
     res.hv_history.push_back(Hypervolume(Objectives(archive), res.ref_point));
     res.front_size_history.push_back(archive.size());
     if (o.on_generation) o.on_generation(g + 1, res.hv_history.back(), archive.size());
   }
-  if (archive.empty()) {  // stopped before a generation completed: the front of what was evaluated
-    for (FrontPoint& p : evaluated(pop)) {
-      p.feasible = p.f[0] < kFailFactor * res.paper[0];
-      archive.push_back(std::move(p));
-    }
-    archive = NonDominated(archive);
-  }
+  // Stopped before a generation completed: the front of what was evaluated.
+  if (archive.empty()) archive = NonDominated(evaluated(pop));
   res.evaluations = state->evals.load();
   // Final population with full metrics (from the cache: the fitness keeps only objectives).
   const std::vector<FrontPoint> pop_points = evaluated(pop);
-  std::vector<std::vector<double>> xs;
-  for (const FrontPoint& p : pop_points) xs.push_back(p.x);
-  res.population.resize(xs.size());
-  ParallelFor(static_cast<long>(xs.size()), o.threads, [&](long i) {
+  res.population.resize(pop_points.size());
+  ParallelFor(static_cast<long>(pop_points.size()), o.threads, [&](long i) {
     res.population[static_cast<size_t>(i)] =
-        MakePoint(obj, xs[static_cast<size_t>(i)], run.ps.objectives, res.paper, &state->cache);
+        MakePoint(obj, pop_points[static_cast<size_t>(i)].x, run.ps.objectives, res.paper, &state->cache);
   });
   std::vector<pagmo::vector_double> fs;
   for (const auto& p : res.population) fs.push_back(p.f);

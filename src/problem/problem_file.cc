@@ -166,6 +166,13 @@ constexpr std::uintmax_t kMaxCsvBytes = 8u << 20;
 constexpr double kMaxCsvTime = 1e5;      // s: the longest [task] duration
 constexpr double kMinCsvSpacing = 1e-6;  // s: the closest two rows may be
 
+// Where a file the problem refers to is: `file` as written, relative to the
+// problem file's folder.
+std::filesystem::path ReferredPath(const std::string& source, const std::string& file) {
+  const std::filesystem::path rel(file);
+  return rel.is_absolute() ? rel : std::filesystem::path(source).parent_path() / rel;
+}
+
 // A file the problem refers to (a reference CSV, a URDF), read whole.
 std::string ReadReferredFile(const std::filesystem::path& path, const std::string& where) {
   std::error_code ec;
@@ -196,7 +203,7 @@ void LoadCsvReference(ProblemSpec* spec, bool qf_given, const std::optional<std:
   const size_t cols = static_cast<size_t>(nj) + 1;
   const std::string names = nj == 2 ? "t, q1, q2" : fmt::format("t, q1, ..., q{}", nj);
   const std::filesystem::path rel(*spec->task.file);
-  const std::filesystem::path path = rel.is_absolute() ? rel : std::filesystem::path(spec->source).parent_path() / rel;
+  const std::filesystem::path path = ReferredPath(spec->source, *spec->task.file);
   const std::string where = fmt::format("{}: [task] file = \"{}\"", spec->source, rel.string().substr(0, 200));
   const std::string bytes = embedded ? *embedded : ReadReferredFile(path, where);
   std::vector<double> t;
@@ -288,11 +295,9 @@ void LoadCsvReference(ProblemSpec* spec, bool qf_given, const std::optional<std:
 
 // [robot] urdf (and [nominal] urdf): reads and builds the chains.
 void LoadUrdfArms(ProblemSpec* spec, const ProblemAttachments& files) {
-  const std::filesystem::path dir = std::filesystem::path(spec->source).parent_path();
   auto load = [&](const std::string& file, const char* section, const std::optional<std::string>& embedded,
                   std::string* text) {
-    const std::filesystem::path rel(file);
-    const std::filesystem::path path = rel.is_absolute() ? rel : dir / rel;
+    const std::filesystem::path path = ReferredPath(spec->source, file);
     const std::string where = fmt::format("{}: [{}] urdf = \"{}\"", spec->source, section, file.substr(0, 200));
     *text = embedded ? *embedded : ReadReferredFile(path, where);
     try {
@@ -320,12 +325,7 @@ void BlameJointLimit(const toml::table& table, const std::string& source, const 
   if (!urdf || !base || !tip || urdf->empty()) return;
   std::string text;
   try {
-    if (files.robot_urdf) {
-      text = *files.robot_urdf;
-    } else {
-      const std::filesystem::path rel(*urdf);
-      text = ReadReferredFile(rel.is_absolute() ? rel : std::filesystem::path(source).parent_path() / rel, source);
-    }
+    text = files.robot_urdf ? *files.robot_urdf : ReadReferredFile(ReferredPath(source, *urdf), source);
   } catch (const InputError&) {
     return;
   }

@@ -177,6 +177,8 @@ struct ProblemSpec : ProblemConfig {
   // messages: "paper" for the built-in arm (the paper's Table I), "reference"
   // for a URDF arm (its problem file's start gains are nobody's paper).
   std::string reference_label() const { return arm ? "reference" : "paper"; }
+  // The same before "gains" in a sentence: "the paper's gains", "the reference gains".
+  std::string reference_possessive() const { return arm ? "reference" : "paper's"; }
   // Joint names for reports: the URDF's, or "joint1", "joint2".
   std::vector<std::string> joint_names() const;
 

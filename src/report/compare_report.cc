@@ -5,9 +5,8 @@
 
 #include <fmt/format.h>
 
-#include "io/json_file.h"
-
 #include "cost/metric_key.h"
+#include "io/json_file.h"
 #include "report/gains_json.h"
 
 namespace armtune {
@@ -136,7 +135,7 @@ std::string Cell(double v, double ref, bool show_change) {
 std::string CompareMarkdown(const ProblemSpec& spec, const CompareResult& r) {
   std::string md = fmt::format("# Comparison: {}\n\nProblem `{}`. Every metric is lower-is-better; "
                                "(±%) is the change against the {} gains of the same controller in the same scenario.\n",
-                               spec.name, spec.source, spec.arm ? "reference" : "paper's");
+                               spec.name, spec.source, spec.reference_possessive());
   const std::vector<MetricKey> kShown = Shown(spec);
   std::string head = "| gain set |";
   std::string rule = "|---|";

@@ -5,9 +5,8 @@
 
 #include <fmt/format.h>
 
-#include "io/json_file.h"
-
 #include "cost/metric_key.h"
+#include "io/json_file.h"
 #include "report/gains_json.h"
 #include "sim/trajectory_recorder.h"
 #include "tune/gain_codec.h"
@@ -201,9 +200,9 @@ std::string WriteParetoReport(ReportFolder& out, const ProblemSpec& spec, Contro
     for (size_t i = 0; i < on.size(); ++i)
       imp += fmt::format("{}{} {:.1f}% lower", i ? ", " : "", on[i], 100 * (r.paper[i] - d.f[i]) / r.paper[i]);
     md += fmt::format("- **The {} gains are dominated** (by front point {}, the most balanced of those that dominate them): {}. "
-                      "That point: {}.\n", spec.arm ? "reference" : "paper's", r.dominates_paper, imp, desc(d));
+                      "That point: {}.\n", spec.reference_possessive(), r.dominates_paper, imp, desc(d));
   } else {
-    md += fmt::format("- The {} gains are not dominated by any front point.\n", spec.arm ? "reference" : "paper's");
+    md += fmt::format("- The {} gains are not dominated by any front point.\n", spec.reference_possessive());
   }
   if (r.knee >= 0) md += fmt::format("- Knee point (front point {}): {}.\n", r.knee, desc(r.front[static_cast<size_t>(r.knee)]));
   if (!ps.best_under.empty())

@@ -6,11 +6,10 @@
 #include <stdio.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
-#include <algorithm>
 #include <fstream>
-#include <set>
 
 #include <fmt/format.h>
 
@@ -66,6 +65,16 @@ std::string WhyNotReplaceable(const fs::path& dir) {
                       : fmt::format("it is not empty and armtune did not write it (no {}; it holds {})",
                                     ReportFolder::kManifest, names);
 }
+
+// Throws the InputError for a folder that WhyNotReplaceable refuses.
+void RefuseForeign(const fs::path& real, const fs::path& given) {
+  std::error_code ec;
+  if (!fs::is_directory(real, ec)) return;
+  if (const std::string why = WhyNotReplaceable(real); !why.empty())
+    throw InputError(fmt::format("--out {}: armtune replaces the whole output folder, and will not replace this one: {}. "
+                                 "Choose another --out (a new or empty folder), or remove that folder first",
+                                 given.string(), why));
+}
 }  // namespace
 
 ReportFolder::ReportFolder(fs::path target) : target_(std::move(target)) {
@@ -85,14 +94,7 @@ ReportFolder::ReportFolder(fs::path target) : target_(std::move(target)) {
   if (ec) throw OutputError(fmt::format("cannot create the output folder {}: {}", parent.string(), ec.message()));
   if (fs::exists(real_, ec) && !fs::is_directory(real_, ec))
     throw OutputError(fmt::format("the output path {} exists and is not a folder", target_.string()));
-  auto refuse_foreign = [&] {
-    if (!fs::is_directory(real_, ec)) return;
-    if (const std::string why = WhyNotReplaceable(real_); !why.empty())
-      throw InputError(fmt::format("--out {}: armtune replaces the whole output folder, and will not replace this one: {}. "
-                                   "Choose another --out (a new or empty folder), or remove that folder first",
-                                   target_.string(), why));
-  };
-  refuse_foreign();
+  RefuseForeign(real_, target_);
   const fs::path lock = parent / fmt::format(".{}.lock", name);
   lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (lock_fd_ < 0) throw OutputError(fmt::format("cannot create the lock {}: {}", lock.string(), std::strerror(errno)));
@@ -110,7 +112,7 @@ ReportFolder::ReportFolder(fs::path target) : target_(std::move(target)) {
   if (ftruncate(lock_fd_, 0) != 0 || pwrite(lock_fd_, pid.data(), pid.size(), 0) < 0) {
     // The pid is only for the message of a second run; the lock itself holds.
   }
-  refuse_foreign();  // again under the lock
+  RefuseForeign(real_, target_);  // again under the lock
   RemoveStale(parent, name);
   staging_ = parent / fmt::format(".{}.staging-{}", name, getpid());
   fs::remove_all(staging_, ec);
@@ -137,7 +139,7 @@ void ReportFolder::Write(std::string_view name, std::string_view content) {
   out.write(content.data(), static_cast<std::streamsize>(content.size()));
   out.close();
   if (!out) throw OutputError(fmt::format("cannot write {}", (target_ / std::string(name)).string()));
-  if (std::find(written_.begin(), written_.end(), name) == written_.end()) written_.emplace_back(name);
+  written_.emplace(name);
 }
 
 void ReportFolder::Figure(const GnuplotScript& script) {
@@ -146,7 +148,7 @@ void ReportFolder::Figure(const GnuplotScript& script) {
   Write(gp, script.Text());
   std::string w;
   if (RunGnuplot(staging_, gp, png, &w)) {
-    if (std::find(written_.begin(), written_.end(), png) == written_.end()) written_.push_back(png);
+    written_.insert(png);
   } else {
     warnings_.push_back(w);
     missing_figures_.emplace_back(png, w);
@@ -171,20 +173,17 @@ std::string ReportFolder::WithFigureNotes(std::string md) const {
 void ReportFolder::Commit() {
   std::error_code ec;
   {
-    std::vector<std::string> names = written_;
-    std::sort(names.begin(), names.end());
     std::string manifest =
         "# armtune wrote this folder: these files. The next armtune run with this folder as --out replaces it,\n"
         "# and refuses to if the folder holds anything not listed here.\n";
-    for (const std::string& n : names) manifest += n + "\n";
+    for (const std::string& n : written_) manifest += n + "\n";
     std::ofstream out(staging_ / kManifest, std::ios::binary | std::ios::trunc);
     out << manifest;
     out.close();
     if (!out) throw OutputError(fmt::format("cannot write {}", (target_ / kManifest).string()));
   }
   if (fs::exists(real_, ec)) {
-    if (const std::string why = WhyNotReplaceable(real_); !why.empty())
-      throw InputError(fmt::format("--out {}: armtune will not replace this folder: {}", target_.string(), why));
+    RefuseForeign(real_, target_);  // a file may have been added during the run
     if (renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, real_.c_str(), RENAME_EXCHANGE) != 0) {
       // No atomic exchange on this file system: move the old set aside first.
       const fs::path old = parent_ / fmt::format(".{}.old-{}", real_.filename().string(), getpid());

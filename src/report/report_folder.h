@@ -28,6 +28,7 @@
 
 #include <filesystem>
 #include <stdexcept>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -73,7 +74,7 @@ class ReportFolder {
 
  private:
   std::filesystem::path target_, real_, parent_, staging_;
-  std::vector<std::string> written_;  // file names of the set, for the manifest
+  std::set<std::string> written_;  // file names of the set, for the manifest
   int lock_fd_ = -1;
   std::vector<std::string> warnings_;
   std::vector<std::pair<std::string, std::string>> missing_figures_;  // png, why

@@ -16,7 +16,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "support/run_cli.h"
+#include "support/cli_fixture.h"
 
 namespace {
 
@@ -27,27 +27,9 @@ using Clock = std::chrono::steady_clock;
 
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-class Hostile : public ::testing::Test {
+class Hostile : public armtune::testing::CliFixture {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("armtune_hostile_" + std::to_string(getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    set2_ = Slurp(kSrc / "problems/set2.toml");
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path Write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name, std::ios::binary) << text;
-    return dir_ / name;
-  }
-  void ExpectInputError(const std::string& cmd, const std::string& mention) {
-    const auto r = RunArmtune(cmd, dir_);
-    const std::string args = cmd.substr(0, 120), err = r.err.substr(0, 600);
-    EXPECT_EQ(r.status, 2) << args << ": " << err;
-    EXPECT_NE(r.err.find(mention), std::string::npos) << args << ": " << err;
-    EXPECT_EQ(r.err.find("internal error"), std::string::npos) << args << ": " << err;
-  }
+  Hostile() : CliFixture("armtune_hostile_") {}
   // A one-joint URDF arm problem on `urdf_text`, with tip `tip`.
   std::string OneJoint(const std::string& name, const std::string& urdf_text, const std::string& robot_keys) {
     Write(name + ".urdf", urdf_text);
@@ -70,9 +52,17 @@ class Hostile : public ::testing::Test {
            "\" ixz=\"0\" iyz=\"0\"/>";
   }
   const fs::path kSrc = ARMTUNE_SOURCE_DIR;
-  fs::path dir_;
-  std::string set2_;
 };
+
+// The wall-time bounds below are responsiveness bounds of the acceptance
+// list, not speed targets; on a shared machine the fastest of `tries` runs
+// is taken, so that another job's burst does not fail them.
+template <class Fn>
+double FastestOf(int tries, double bound, Fn run) {
+  double best = 1e9;
+  for (int k = 0; k < tries && best >= bound; ++k) best = std::min(best, run());
+  return best;
+}
 
 // Backticks, $(...) and system(...) in the problem's name reach every
 // figure of every command (titles, legends, box-plot labels); gnuplot must
@@ -130,16 +120,8 @@ TEST_F(Hostile, ASymlinkedOutStaysALinkAndAliasesShareOneLock) {
   EXPECT_TRUE(fs::is_symlink(dir_ / "alias"));
   EXPECT_NE(Slurp(dir_ / "real/metrics.json").find("set1.toml"), std::string::npos) << "the link's target was rewritten";
   // Two runs on two aliases of one folder at once: the second is refused by the first's lock.
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (chdir(dir_.c_str()) != 0) _exit(127);
-    const int null = open("/dev/null", O_WRONLY);
-    dup2(null, 1);
-    dup2(null, 2);
-    execl(ARMTUNE_BIN, ARMTUNE_BIN, "tune", "--set", "2", "--max-evals", "3000", "--threads", "1", "--out", "real",
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  const pid_t pid =
+      armtune::testing::SpawnArmtune(dir_, {"tune", "--set", "2", "--max-evals", "3000", "--threads", "1", "--out", "real"});
   std::this_thread::sleep_for(std::chrono::milliseconds(400));
   const auto second = RunArmtune("simulate --set 2 --out alias", dir_);
   kill(pid, SIGKILL);
@@ -149,7 +131,6 @@ TEST_F(Hostile, ASymlinkedOutStaysALinkAndAliasesShareOneLock) {
 }
 
 TEST_F(Hostile, ACyclicUrdfIsAnInputErrorInUnderASecond) {
-  const std::string body = "<inertial><mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>";
   for (const char* seed : {"cycle-fixed.urdf", "cycle-below-root.urdf"}) {
     Write(seed, Slurp(kSrc / "tests/fuzz/corpus/urdf" / seed));
     Write("c.toml", std::string("name = \"c\"\n[robot]\nurdf = \"") + seed +
@@ -159,7 +140,6 @@ TEST_F(Hostile, ACyclicUrdfIsAnInputErrorInUnderASecond) {
     ExpectInputError("simulate --problem c.toml --controller pid --out o", "cycle");
     EXPECT_LT(Since(t0), 1.0) << seed;
   }
-  (void)body;
 }
 
 TEST_F(Hostile, NonFiniteNegativeAndIndefiniteInertiasAreInputErrorsNamingTheLink) {
@@ -235,18 +215,14 @@ TEST_F(Hostile, EveryLimitHoldsAtEveryDoor) {
   EXPECT_FALSE(fs::exists(dir_ / "o"));
 }
 
-// The wall-time bounds below are responsiveness bounds of the acceptance
-// list, not speed targets; on a shared machine the fastest of three runs
-// is taken, so that another job's burst does not fail them.
 TEST_F(Hostile, MaxEvalsCapsTheWholeTuneCommand) {
-  double secs = 1e9;
   armtune::testing::CliResult r;
-  for (int k = 0; k < 3 && secs >= 1.0; ++k) {
+  const double secs = FastestOf(3, 1.0, [&] {
     const auto t0 = Clock::now();
     r = RunArmtune("tune --set 2 --max-evals 10 --out t", dir_);
-    secs = std::min(secs, Since(t0));
-    ASSERT_EQ(r.status, 0) << r.err;
-  }
+    return Since(t0);
+  });
+  ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_LT(secs, 1.0);
   const auto report = nlohmann::json::parse(Slurp(dir_ / "t/report.json"));
   const auto timing = nlohmann::json::parse(Slurp(dir_ / "t/timing.json"));
@@ -281,17 +257,9 @@ TEST_F(Hostile, ParetoTimeBudgetStopsInsideTheFirstGenerationOfThePuma) {
 double CtrlCDuringValidation(const fs::path& dir, int* status) {
   int err_pipe[2];
   if (pipe(err_pipe) != 0) return 1e9;
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (chdir(dir.c_str()) != 0) _exit(127);
-    const int null = open("/dev/null", O_WRONLY);
-    dup2(null, 1);
-    dup2(err_pipe[1], 2);
-    close(err_pipe[0]);
-    execl(ARMTUNE_BIN, ARMTUNE_BIN, "tune", "--problem", "long.toml", "--robust", "--max-evals", "20", "--threads", "2",
-          "--out", "r", static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  fcntl(err_pipe[0], F_SETFD, FD_CLOEXEC);
+  const pid_t pid = armtune::testing::SpawnArmtune(
+      dir, {"tune", "--problem", "long.toml", "--robust", "--max-evals", "20", "--threads", "2", "--out", "r"}, err_pipe[1]);
   close(err_pipe[1]);
   std::string err;
   char buf[512];
@@ -313,12 +281,11 @@ double CtrlCDuringValidation(const fs::path& dir, int* status) {
 
 TEST_F(Hostile, TheFirstCtrlCEndsRobustValidationWithinTwoSeconds) {
   Write("long.toml", set2_ + "\n[tuning.robust]\ndraws = 1\nvalidate_draws = 200000\n");
-  double secs = 1e9;
   int status = 0;
-  for (int k = 0; k < 2 && secs >= 2.0; ++k) {
+  const double secs = FastestOf(2, 2.0, [&] {
     fs::remove_all(dir_ / "r.interrupted");
-    secs = std::min(secs, CtrlCDuringValidation(dir_, &status));
-  }
+    return CtrlCDuringValidation(dir_, &status);
+  });
   EXPECT_LT(secs, 2.0) << "the report is written within the bound too";
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << "an interrupted run exits 1";
   EXPECT_TRUE(fs::exists(dir_ / "r.interrupted/report.json"));
@@ -332,13 +299,12 @@ TEST_F(Hostile, VerifyOfATamperedReportFailsWithinASecond) {
   text.replace(text.find("duration = 10.0"), 15, "duration = 9.0");
   j["problem"]["text"] = text;
   std::ofstream(dir_ / "tampered.json") << j.dump(2);
-  double secs = 1e9;
   armtune::testing::CliResult v;
-  for (int k = 0; k < 3 && secs >= 1.0; ++k) {
+  const double secs = FastestOf(3, 1.0, [&] {
     const auto t0 = Clock::now();
     v = RunArmtune("verify tampered.json", dir_);
-    secs = std::min(secs, Since(t0));
-  }
+    return Since(t0);
+  });
   EXPECT_LT(secs, 1.0);
   EXPECT_EQ(v.status, 1);
   EXPECT_NE(v.out.find("problem.sha256"), std::string::npos) << v.out;

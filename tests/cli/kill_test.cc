@@ -28,18 +28,8 @@ using armtune::testing::Slurp;
 
 // Starts `armtune tune ...` in dir with its output discarded; returns the pid.
 pid_t Start(const fs::path& dir, int seed) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (chdir(dir.c_str()) != 0) _exit(127);
-    const int null = open("/dev/null", O_WRONLY);
-    dup2(null, 1);
-    dup2(null, 2);
-    const std::string s = std::to_string(seed);
-    execl(ARMTUNE_BIN, ARMTUNE_BIN, "tune", "--set", "2", "--max-evals", "500", "--threads", "2", "--seed", s.c_str(),
-          "--out", "k", static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  return pid;
+  return armtune::testing::SpawnArmtune(
+      dir, {"tune", "--set", "2", "--max-evals", "500", "--threads", "2", "--seed", std::to_string(seed), "--out", "k"});
 }
 
 // One complete set: report.json verifies, and history.csv and report.md

@@ -12,7 +12,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "support/run_cli.h"
+#include "support/cli_fixture.h"
 
 namespace {
 
@@ -20,32 +20,9 @@ namespace fs = std::filesystem;
 using armtune::testing::RunArmtune;
 using armtune::testing::Slurp;
 
-class Reliability : public ::testing::Test {
+class Reliability : public armtune::testing::CliFixture {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("armtune_rel_" + std::to_string(getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    std::ifstream in(std::string(ARMTUNE_SOURCE_DIR) + "/problems/set2.toml");
-    set2_.assign(std::istreambuf_iterator<char>(in), {});
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path Write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
-  // Exit 2, every word of `mention` in the message, no "internal error".
-  void ExpectInputError(const std::string& cmd, const std::string& mention) {
-    const auto r = RunArmtune(cmd, dir_);
-    const std::string args = cmd.substr(0, 120), err = r.err.substr(0, 400);
-    EXPECT_EQ(r.status, 2) << args << ": " << err;
-    EXPECT_NE(r.err.find(mention), std::string::npos) << args << ": " << err;
-    EXPECT_EQ(r.err.find("internal error"), std::string::npos) << args << ": " << err;
-    EXPECT_LT(r.err.size(), 2000u) << "values echoed in messages are truncated";
-  }
-  fs::path dir_;
-  std::string set2_;
+  Reliability() : CliFixture("armtune_rel_") {}
 };
 
 TEST_F(Reliability, DeeplyNestedGainsFileIsAnInputErrorNotAStackOverflow) {

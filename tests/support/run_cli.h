@@ -1,7 +1,9 @@
 // Runs the armtune binary as a user would, for the CLI tests.
 #pragma once
 
+#include <fcntl.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -9,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace armtune::testing {
 
@@ -32,6 +35,24 @@ inline CliResult RunArmtune(const std::string& args, const std::filesystem::path
   std::ifstream in(err_file);
   r.err.assign(std::istreambuf_iterator<char>(in), {});
   return r;
+}
+
+// Starts `armtune <args>` in `cwd` without waiting for it: stdout goes to
+// /dev/null, stderr to `stderr_fd` (or /dev/null). Returns the pid.
+inline pid_t SpawnArmtune(const std::filesystem::path& cwd, std::vector<std::string> args, int stderr_fd = -1) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (chdir(cwd.c_str()) != 0) _exit(127);
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    dup2(stderr_fd >= 0 ? stderr_fd : null, 2);
+    std::vector<char*> argv{const_cast<char*>(ARMTUNE_BIN)};
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(ARMTUNE_BIN, argv.data());
+    _exit(127);
+  }
+  return pid;
 }
 
 inline std::string Slurp(const std::filesystem::path& p) {
