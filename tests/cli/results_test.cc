@@ -188,7 +188,7 @@ TEST(CommittedResults, ParetoFrontPointsResimulateToTheirObjectives) {
   }
 }
 
-TEST(CommittedResults, OnlyCheckableFilesAreCommittedAndTheyStayUnder12MB) {
+TEST(CommittedResults, OnlyCheckableFilesAreCommittedAndTheyStayUnder8MiB) {
   const std::string cmd = "git -C '" + kSrc.string() + "' ls-files results > /dev/null 2>&1";
   if (std::system(cmd.c_str()) != 0) GTEST_SKIP() << "not a git checkout";
   const fs::path list = fs::temp_directory_path() / "armtune_results_files.txt";
@@ -204,11 +204,13 @@ TEST(CommittedResults, OnlyCheckableFilesAreCommittedAndTheyStayUnder12MB) {
     const std::string name = p.filename().string();
     EXPECT_FALSE(name.rfind("trajectory", 0) == 0) << line << ": trajectories are regenerated, not committed";
     EXPECT_NE(name, "timing.json") << line << ": wall times are not results";
+    for (const char* data : {"history.csv", "population.csv", "montecarlo.csv", "robust.csv", "compare.csv"})
+      EXPECT_NE(name, data) << line << ": the data behind a figure is regenerated, not committed";
+    EXPECT_FALSE(name.rfind("front-", 0) == 0) << line << ": the per-method fronts are regenerated; front.csv is committed";
   }
   EXPECT_GT(files, 20);
-  // 7.3 MB for the step problems, 3.9 MB more for the three tracking problems (mostly figures),
-  // 0.58 MB for the two URDF arms' tunes.
-  EXPECT_LT(bytes, 12u << 20) << bytes << " bytes";
+  // Reports, fronts and figures: 8.2 MB, 6.1 MB of it figures.
+  EXPECT_LT(bytes, 8u << 20) << bytes << " bytes";
 }
 
 // ', " and \ in a problem's name reach every figure title: each command's
