@@ -1,4 +1,4 @@
-// The layering rule of README "Layout", checked on the sources: a file may
+// The layering rule of docs/design.md "Layout", checked on the sources: a file may
 // include its own folder and the folders of lower layers only. In particular
 // io/ includes nothing but common/ (it knows no armtune type), and no folder
 // of the core (common io model control cost sim) reaches up into tuning,
@@ -30,7 +30,7 @@ TEST(Layering, NoFileIncludesAFolderAboveItsOwn) {
     const std::string ext = e.path().extension().string();
     if (ext != ".h" && ext != ".cc") continue;
     const std::string folder = fs::relative(e.path(), src).begin()->string();
-    ASSERT_TRUE(kRank.count(folder)) << "src/" << folder << " has no layer: add it to kRank and README's layout";
+    ASSERT_TRUE(kRank.count(folder)) << "src/" << folder << " has no layer: add it to kRank and the layout in docs/design.md";
     ++files;
     std::ifstream in(e.path());
     std::string line;

@@ -1,4 +1,4 @@
-// The [pareto] section of a problem file (keys in README.md "Pareto fronts").
+// The [pareto] section of a problem file (keys in docs/usage.md "pareto").
 #pragma once
 
 #include <cstdint>

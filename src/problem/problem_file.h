@@ -5,7 +5,7 @@
 // struct's Validate), and the resolved dump writes every key from the same
 // lists, so it reads back to an equal problem by construction.
 //
-// Sections (units SI, angles rad; README.md "Problem files" has the table):
+// Sections (units SI, angles rad; docs/problem-files.md has the table):
 //   name                          string, required
 //   [robot]        ArmParams      m, l (required), g, model; or urdf, base, tip (SPEC section 10)
 //   [task]         TaskSpec       q0, qf (angles), duration, all required; reference,

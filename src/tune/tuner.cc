@@ -94,7 +94,7 @@ struct Plan {
   std::string polish_algorithm;
 };
 
-// The default pipeline, chosen by measurement (README "Tuning"): multi-start
+// The default pipeline, chosen by measurement (docs/results.md "Optimizers compared"): multi-start
 // COBYLA (constraints handled natively) from the paper's gains and seeded
 // random points, then an augmented-Lagrangian polish (AUGLAG around LN_SBPLX)
 // of the best point.

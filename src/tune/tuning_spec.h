@@ -7,7 +7,7 @@
 // limit_j absolute or a ratio to the paper gains' value. A run that diverges,
 // exceeds its RHS budget or does not settle is infeasible.
 //
-// [tuning] keys (README.md "Tuning" has the table):
+// [tuning] keys (docs/problem-files.md has the table):
 //   cost         = { ise = 1.0, ... }              default { ise = 1.0 }
 //   constraints  = { peak_torque = "1.0x", ... }   "<r>x" = r times the paper gains' value,
 //                                                  a number = absolute limit;
