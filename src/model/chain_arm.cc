@@ -1,5 +1,6 @@
 #include "model/chain_arm.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <mutex>
@@ -29,7 +30,34 @@ class CollectingHandler : public console_bridge::OutputHandler {
   std::string text_;
 };
 
+// The line of the first '%' outside an XML comment, or 0. urdfdom builds
+// some of its error messages by pasting the offending attribute text into a
+// printf format (console_bridge), so a value such as "%.999999999f" or "%n"
+// is run as a format: it hangs or crashes the reader. No number, name or
+// path of a URDF needs a '%', so armtune refuses one before urdfdom sees it.
+long PercentOutsideComment(std::string_view xml) {
+  long line = 1;
+  for (size_t i = 0; i < xml.size(); ++i) {
+    if (xml.compare(i, 4, "<!--") == 0) {
+      const size_t end = xml.find("-->", i + 4);
+      if (end == std::string_view::npos) return 0;  // unterminated: urdfdom rejects it
+      line += std::count(xml.begin() + static_cast<long>(i), xml.begin() + static_cast<long>(end), '\n');
+      i = end + 2;
+      continue;
+    }
+    if (xml[i] == '\n') ++line;
+    if (xml[i] == '%') return line;
+  }
+  return 0;
+}
+
 urdf::ModelInterfaceSharedPtr ParseCollecting(const std::string& xml, std::string* errors) {
+  if (const long line = PercentOutsideComment(xml); line > 0) {
+    *errors = fmt::format("line {}: a '%' outside a comment (the URDF reader, urdfdom, would run it as a printf format; "
+                          "no URDF value needs one)",
+                          line);
+    return nullptr;
+  }
   static std::mutex mu;  // console_bridge's handler is process-wide
   std::lock_guard lock(mu);
   CollectingHandler handler;

@@ -159,6 +159,18 @@ TEST_F(Hostile, NonFiniteNegativeAndIndefiniteInertiasAreInputErrorsNamingTheLin
   EXPECT_EQ(RunArmtune("simulate --controller pid --problem " + OneJoint("good", arm(Body()), keys) + " --out o", dir_).status, 0);
 }
 
+// urdfdom pastes an attribute it cannot read into a printf format: "%.999999999f"
+// would hang it for seconds, "%n" crash it. armtune refuses a '%' outside a comment.
+TEST_F(Hostile, APrintfFormatInAUrdfValueIsRefusedBeforeUrdfdomSeesIt) {
+  const std::string urdf = "<robot name=\"r\">\n<!-- 100% comment -->\n" + Link("base") +
+                           "<link name=\"arm\"><inertial><origin xyz=\"0 %.999999999f 0.5\"/>" + Body() + "</inertial></link>\n" +
+                           Revolute("j1", "base", "arm") + "</robot>";
+  const auto t0 = Clock::now();
+  ExpectInputError("simulate --controller pid --problem " + OneJoint("fmt", urdf, "base = \"base\"\ntip = \"arm\"\n") + " --out o",
+                   "line 4: a '%' outside a comment");
+  EXPECT_LT(Since(t0), 1.0);
+}
+
 TEST_F(Hostile, UrdfWithoutTipOrBaseNamesTheKey) {
   const std::string urdf = "<robot name=\"r\">" + Link("base") + Link("arm", Body()) + Revolute("j1", "base", "arm") + "</robot>";
   ExpectInputError("simulate --controller pid --problem " + OneJoint("notip", urdf, "base = \"base\"\n") + " --out o",

@@ -44,10 +44,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   const std::vector<std::string> links = LinkNames(text);
   if (links.size() < 2) return 0;
+  // CountJoints must agree with the chain FromText builds.
+  const int counted = armtune::ChainArm::CountJoints(text, links.front(), links.back());
   for (const auto& [base, tip] : {std::pair{links.front(), links.back()}, std::pair{links.back(), links.front()}}) {
-    (void)armtune::ChainArm::CountJoints(text, base, tip);
     try {
-      Check(armtune::ChainArm::FromText(text, "fuzz.urdf", base, tip, 9.81));
+      const armtune::ChainArm arm = armtune::ChainArm::FromText(text, "fuzz.urdf", base, tip, 9.81);
+      if (base == links.front() && counted != arm.joints()) __builtin_trap();
+      Check(arm);
     } catch (const armtune::InputError&) {
     }
   }
