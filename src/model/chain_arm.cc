@@ -16,6 +16,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "common/error.h"
+#include "io/json_file.h"
 
 namespace armtune {
 namespace {
@@ -52,6 +53,15 @@ long PercentOutsideComment(std::string_view xml) {
 }
 
 urdf::ModelInterfaceSharedPtr ParseCollecting(const std::string& xml, std::string* errors) {
+  // TinyXML 2.6 (under urdfdom) reads past the end of its buffer on a
+  // multi-byte UTF-8 lead byte with too few bytes after it: only UTF-8 text
+  // reaches it (the URDF fuzzer found the overflow).
+  if (const size_t bad = FirstInvalidUtf8(xml); bad != std::string::npos) {
+    *errors = fmt::format("line {}: not UTF-8 text (byte {} is 0x{:02X})",
+                          1 + std::count(xml.begin(), xml.begin() + static_cast<long>(bad), '\n'), bad + 1,
+                          static_cast<unsigned char>(xml[bad]));
+    return nullptr;
+  }
   if (const long line = PercentOutsideComment(xml); line > 0) {
     *errors = fmt::format("line {}: a '%' outside a comment (the URDF reader, urdfdom, would run it as a printf format; "
                           "no URDF value needs one)",

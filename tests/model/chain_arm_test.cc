@@ -383,6 +383,12 @@ TEST(ChainArm, BadInputNamesTheFileAndTheElement) {
   EXPECT_NE(LoadError(TwoLinks("revolute", "")).find("link 'l2' (moved by joint 'j2') has no <inertial>"),
             std::string::npos);
   EXPECT_NE(LoadError(TwoLinks("revolute", kInertial), "base", "base").find("same link"), std::string::npos);
+  // What the URDF reader itself mishandles never reaches it: text that is not
+  // UTF-8 (TinyXML reads past its buffer on a cut multi-byte character) and a
+  // '%' outside a comment (urdfdom runs some values as printf formats).
+  EXPECT_NE(LoadError(TwoLinks("revolute", kInertial) + "<!-- x --><a name=\"\xd8").find("not UTF-8 text"), std::string::npos);
+  EXPECT_EQ(LoadError("<!-- 5% -->\n" + TwoLinks("revolute", kInertial)), "(no error)") << "a '%' in a comment is fine";
+  EXPECT_NE(LoadError(TwoLinks("revolute", kInertial) + "<a b=\"%n\"/>").find("a '%' outside a comment"), std::string::npos);
   try {
     ChainArm::FromFile("/nonexistent/arm.urdf", "base", "tool", 9.81);
     ADD_FAILURE();
