@@ -227,6 +227,32 @@ TEST_F(Hostile, EveryLimitHoldsAtEveryDoor) {
   EXPECT_FALSE(fs::exists(dir_ / "o"));
 }
 
+// A URDF arm's start gains come from its problem file, not from the paper:
+// every table, legend, compare row and message says "reference".
+TEST_F(Hostile, AUrdfArmsStartGainsAreReferenceGainsEverywhere) {
+  std::string text = Slurp(kSrc / "problems/planar3.toml");
+  const std::string rel = "\"arms/planar-3link.urdf\"";
+  text.replace(text.find(rel), rel.size(), "\"" + (kSrc / "problems/arms/planar-3link.urdf").string() + "\"");
+  Write("p3.toml", text + "\n[compare]\ndraws = 3\n\n[tuning.robust]\ndraws = 1\nvalidate_draws = 3\n");
+  std::string shown;  // everything a user reads: stdout, stderr, reports, figure scripts
+  for (const std::string cmd : {"simulate --problem p3.toml --out s", "tune --problem p3.toml --max-evals 20 --out t",
+                                "tune --problem p3.toml --max-evals 10 --robust --out r",
+                                "compare --problem p3.toml --tuned t/report.json --scenarios nominal,mismatch --out c",
+                                "pareto --problem p3.toml --pop 8 --gens 2 --no-check --out p"}) {
+    const auto r = RunArmtune(cmd, dir_);
+    ASSERT_EQ(r.status, 0) << cmd << ": " << r.err;
+    shown += r.out + r.err;
+  }
+  for (const auto& e : fs::recursive_directory_iterator(dir_)) {
+    const std::string ext = e.path().extension().string();
+    if (ext == ".md" || ext == ".gp") shown += Slurp(e.path());
+  }
+  for (const char* word : {"paper gains", "(paper)", "| paper ", "paper vs", "paper's gains", "paper ->", "paper,"})
+    EXPECT_EQ(shown.find(word), std::string::npos) << "\"" << word << "\" is shown for a URDF arm";
+  for (const char* word : {"reference gains", "(reference)", "| reference ", "reference vs"})
+    EXPECT_NE(shown.find(word), std::string::npos) << word;
+}
+
 TEST_F(Hostile, MaxEvalsCapsTheWholeTuneCommand) {
   armtune::testing::CliResult r;
   const double secs = FastestOf(3, 1.0, [&] {
