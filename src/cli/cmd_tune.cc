@@ -213,7 +213,9 @@ void SetupVerify(CLI::App& app) {
     }
     const bool interrupted = r.contains("interrupted") && r["interrupted"] == true;
     if (fails.empty()) {
-      std::cout << "verified " << *file << ": problem hash and every metric of the paper's and the tuned gains reproduce"
+      const bool urdf = r["problem"].is_object() && r["problem"].contains("robot_urdf");
+      std::cout << "verified " << *file << ": problem hash and every metric of the " << (urdf ? "reference" : "paper's")
+                << " and the tuned gains reproduce"
                 << (r.contains("robust") ? ", and so do the robust training and validation" : "")
                 << (interrupted ? " (an INTERRUPTED run: its gains are the best found before Ctrl-C)" : "") << "\n";
       return;

@@ -238,7 +238,7 @@ TEST_F(Hostile, AUrdfArmsStartGainsAreReferenceGainsEverywhere) {
   for (const std::string cmd : {"simulate --problem p3.toml --out s", "tune --problem p3.toml --max-evals 20 --out t",
                                 "tune --problem p3.toml --max-evals 10 --robust --out r",
                                 "compare --problem p3.toml --tuned t/report.json --scenarios nominal,mismatch --out c",
-                                "pareto --problem p3.toml --pop 8 --gens 2 --no-check --out p"}) {
+                                "pareto --problem p3.toml --pop 8 --gens 2 --no-check --out p", "verify t/report.json"}) {
     const auto r = RunArmtune(cmd, dir_);
     ASSERT_EQ(r.status, 0) << cmd << ": " << r.err;
     shown += r.out + r.err;
@@ -247,7 +247,7 @@ TEST_F(Hostile, AUrdfArmsStartGainsAreReferenceGainsEverywhere) {
     const std::string ext = e.path().extension().string();
     if (ext == ".md" || ext == ".gp") shown += Slurp(e.path());
   }
-  for (const char* word : {"paper gains", "(paper)", "| paper ", "paper vs", "paper's gains", "paper ->", "paper,"})
+  for (const char* word : {"paper gains", "(paper)", "| paper ", "paper vs", "paper's", "paper ->", "paper,"})
     EXPECT_EQ(shown.find(word), std::string::npos) << "\"" << word << "\" is shown for a URDF arm";
   for (const char* word : {"reference gains", "(reference)", "| reference ", "reference vs"})
     EXPECT_NE(shown.find(word), std::string::npos) << word;
