@@ -196,8 +196,9 @@ TEST_F(Hostile, BadCsvRowsAreInputErrorsWithTheLine) {
   text.replace(text.find("[task]"), 6, "[task]\nreference = \"csv\"\nfile = \"p.csv\"");
   text.erase(text.find("qf = "), text.find('\n', text.find("qf = ")) - text.find("qf = ") + 1);
   Write("csv.toml", text);
+  using namespace std::string_literals;
   const std::pair<std::string, std::string> cases[] = {
-      {std::string("t,q1,q2\n0,3.14159,1.5708\n1,1.5\0,3\n", 36), "line 3: holds a NUL byte"},
+      {"t,q1,q2\n0,3.14159,1.5708\n1,1.5\0,3\n"s, "line 3: holds a NUL byte"},
       {"0,3.14159,1.5708,\n1,1.5708,3.14159\n", "line 1: field 4 is empty"},
       {"0,3.14159,1.5708\n1e9,1.5708,3.14159\n", "line 2: t = 1000000000 s is beyond the longest horizon"},
       {"0,3.14159,1.5708\n1e-9,1.5708,3.14159\n", "line 2: t = 1e-09 is only 1e-09 s after the previous row"},
