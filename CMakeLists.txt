@@ -47,6 +47,8 @@ add_library(armtune_core STATIC
   src/io/json_file.cc
   src/model/two_link_arm.cc
   src/model/chain_arm.cc
+  src/model/arm.cc
+  src/model/uncertainty.cc
   src/control/reference.cc
   src/control/controller.cc
   src/control/pid_controller.cc
@@ -57,7 +59,6 @@ add_library(armtune_core STATIC
   src/sim/simulator.cc
   src/sim/trajectory_recorder.cc
   src/sim/run_case.cc
-  src/sim/uncertainty.cc
 )
 target_include_directories(armtune_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(armtune_core PUBLIC Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json

@@ -46,18 +46,19 @@ void Run(const ParetoCmdOptions& c) {
     }
     if (ps.objectives.size() < 2 || ps.objectives.size() > 4) throw InputError("--objectives: give 2 to 4 metrics");
   }
+  // The flags override the problem's [pareto] keys; the report states what ran.
+  if (!c.algorithm.empty()) EnumFromString(c.algorithm, &ps.algorithm);
+  if (c.pop > 0) ps.pop = c.pop;
+  if (c.gens > 0) ps.gens = c.gens;
+  if (c.seed >= 0) ps.seed = static_cast<std::uint64_t>(c.seed);
+  if (c.no_check) ps.cross_check = false;
   ParetoOptions o;
-  o.algorithm = c.algorithm.empty() ? ps.algorithm : c.algorithm;
-  o.pop = c.pop > 0 ? c.pop : ps.pop;
-  o.gens = c.gens > 0 ? c.gens : ps.gens;
-  o.seed = c.seed >= 0 ? static_cast<std::uint64_t>(c.seed) : ps.seed;
   o.threads = ResolveThreads(c.threads, ps.threads);
-  o.cross_check = ps.cross_check && !c.no_check;
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   o.on_generation = [&](int g, double hv, size_t n) {
-    PrintStepProgress(g, o.gens,
-                      fmt::format("pareto gen {}/{}: hypervolume {:.6g}, front {} points, {:.1f} s", g, o.gens, hv, n, elapsed()));
+    PrintStepProgress(g, ps.gens,
+                      fmt::format("pareto gen {}/{}: hypervolume {:.6g}, front {} points, {:.1f} s", g, ps.gens, hv, n, elapsed()));
   };
   // Ctrl-C and the time budget both stop the search within one evaluation;
   // a watchdog turns either into one flag.
@@ -101,7 +102,7 @@ void Run(const ParetoCmdOptions& c) {
   if (r.interrupted) r.stopped_by = by_ctrl_c ? "Ctrl-C" : fmt::format("the time budget ({:g} s)", c.time_budget);
   // A time budget is a chosen end: its front is the result. Ctrl-C's goes beside the complete one.
   if (by_ctrl_c) out = std::make_unique<ReportFolder>(dir.string() + ".interrupted");
-  const std::string md = WriteParetoReport(*out, spec, kind, r, o, LibraryVersions(),
+  const std::string md = WriteParetoReport(*out, spec, kind, r, LibraryVersions(),
                                            nlohmann::json{{"wall_seconds", secs}, {"threads", o.threads}});
   out->Commit();
   PrintWarnings(*out);
@@ -118,12 +119,22 @@ void SetupPareto(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("pareto", "Multi-objective Pareto front of 2 to 4 metrics");
   AddProblemOptions(cmd, &o->problem);
   cmd->add_option("--controller", o->controller, "pid-smc | pid (default pid-smc)")->check(CLI::IsMember({"pid", "pid-smc"}));
-  cmd->add_option("--objectives", o->objectives, "2 to 4 comma-separated metrics (default ise,peak_torque)");
-  cmd->add_option("--algorithm", o->algorithm, "nsga2 | moead | nspso | eps-constraint (default nsga2)")
-      ->check(CLI::IsMember({"nsga2", "moead", "nspso", "eps-constraint"}));
-  cmd->add_option("--pop", o->pop, "Population size (default 64)")->check(InRange(8, 100000));
-  cmd->add_option("--gens", o->gens, "Generations (default 100)")->check(InRange(1, 1000000));
-  cmd->add_option("--seed", o->seed, "Seed (default 1)")->check(InRange(0, 9007199254740992.0));
+  // Defaults in the help are the problem's [pareto] keys, shown as a problem
+  // without them has them (a test compares this text with ParetoSpec{}).
+  const ParetoSpec d;
+  std::vector<std::string> objectives;
+  for (MetricKey k : d.objectives) objectives.emplace_back(ToString(k));
+  cmd->add_option("--objectives", o->objectives,
+                  fmt::format("2 to 4 comma-separated metrics (default: [pareto] objectives, {})", fmt::join(objectives, ",")));
+  std::vector<std::string> algorithms;
+  for (const auto& e : EnumNames(ParetoAlgorithm{})) algorithms.emplace_back(e.name);
+  cmd->add_option("--algorithm", o->algorithm,
+                  fmt::format("{} (default: [pareto] algorithm, {})", fmt::join(algorithms, " | "), ToString(d.algorithm)))
+      ->check(CLI::IsMember(algorithms));
+  cmd->add_option("--pop", o->pop, fmt::format("Population size (default: [pareto] pop, {})", d.pop))->check(InRange(8, 100000));
+  cmd->add_option("--gens", o->gens, fmt::format("Generations (default: [pareto] gens, {})", d.gens))->check(InRange(1, 1000000));
+  cmd->add_option("--seed", o->seed, fmt::format("Seed (default: [pareto] seed, {})", d.seed))
+      ->check(InRange(0, 9007199254740992.0));
   cmd->add_option("--threads", o->threads, "Threads (default: all cores)")->check(InRange(1, kMaxThreads));
   cmd->add_flag("--no-check", o->no_check, "Skip the epsilon-constraint cross-check");
   cmd->add_option("--time-budget", o->time_budget,

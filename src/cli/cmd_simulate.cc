@@ -23,7 +23,7 @@ struct SimulateOptions {
 };
 
 SimulateRun RunOne(const RunCase& c, ControllerKind kind, const ControllerGains& gains, std::string label) {
-  SimulateRun run{std::move(label), kind, gains, c.sim, c.plant.model, {}, {}};
+  SimulateRun run{std::move(label), kind, gains, c.sim, c.plant.dynamics_name(), c.plant.Label(), {}, {}};
   run.result = SimulateCase(c, gains, &run.trajectory);
   return run;
 }
@@ -34,12 +34,12 @@ void Run(const SimulateOptions& o) {
   ParseControllerKind(o.controller, &kind);
 
   RunCase run_case = spec.Case();  // the flags override the problem's plant model and settings
-  ArmParams& plant = run_case.plant;
   SimConfig& cfg = run_case.sim;
-  if (!o.model.empty() && spec.arm)
-    throw InputError(fmt::format("--model {}: the dynamics model is a choice of the built-in two-link arm; {} reads its arm "
-                                 "from URDF ({})", o.model, spec.source, *spec.robot.urdf));
-  if (!o.model.empty()) ParseDynamicsModel(o.model, &plant.model);
+  if (!o.model.empty()) {
+    DynamicsModel model;
+    ParseDynamicsModel(o.model, &model);
+    run_case.plant = run_case.plant.WithDynamicsModel(model, "--model " + o.model);
+  }
   if (!o.mode.empty()) ParseSimMode(o.mode, &cfg.mode);
   if (o.rtol > 0) cfg.rtol = o.rtol;
   if (o.atol > 0) cfg.atol = o.atol;
@@ -80,8 +80,7 @@ void Run(const SimulateOptions& o) {
   if (o.json) {
     std::cout << DumpJson(SimulateJson(spec, main_run)) << "\n";
   } else {
-    const std::string arm = spec.arm ? fmt::format("URDF {} ({} joints)", *spec.robot.urdf, spec.joints())
-                                     : fmt::format("model {}", ToString(plant.model));
+    const std::string arm = run_case.plant.Label();
     std::cout << fmt::format("{} ({}): {}, mode {}, rtol {:g}, atol {:g}\n\n", spec.name, spec.source, arm,
                              ToString(cfg.mode), cfg.rtol, cfg.atol)
               << MetricsTable(ptrs);

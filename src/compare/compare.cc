@@ -47,14 +47,14 @@ std::vector<Scenario> MakeScenarios(const RunCase& base, const CompareSpec& cs, 
                        {{"sample_time", c.sim.sample_time_s}}, 0, [c](long) { return c; }});
       }
     } else if (name == "paper-printed") {
-      if (base.plant_chain) {
+      RunCase c = base;
+      try {
+        c.plant = base.plant.WithDynamicsModel(DynamicsModel::kPaperPrinted, "--scenarios paper-printed");
+      } catch (const InputError& e) {
         // Eq. 16's misprint belongs to the built-in arm's equations; a URDF arm has none.
         if (names == CompareScenarioNames()) continue;  // dropped from the default list
-        throw InputError("--scenarios paper-printed: the misprinted eq. 16 belongs to the built-in two-link arm; a URDF arm "
-                         "has no printed variant (choose from nominal, sampled, torque-limit, mismatch, noise)");
+        throw InputError(fmt::format("{} (choose from nominal, sampled, torque-limit, mismatch, noise)", e.what()));
       }
-      RunCase c = base;
-      c.plant.model = DynamicsModel::kPaperPrinted;
       out.push_back({"paper-printed", "the plant follows eq. 16 as printed (misprinted C2)", {}, 0,
                      [c](long) { return c; }});
     } else if (name == "torque-limit") {
@@ -68,17 +68,12 @@ std::vector<Scenario> MakeScenarios(const RunCase& base, const CompareSpec& cs, 
                           : fmt::format("actuators saturate at +-{:.2f} N m", fmt::join(lim, " / +-")),
                      {{"torque_limit", lim}}, 0, [c](long) { return c; }});
     } else if (name == "mismatch") {
-      const double payload = base.plant_chain ? uncertainty.PayloadMax(*base.plant_chain) : uncertainty.PayloadMax(base.plant);
-      const double tm = uncertainty.mass_tolerance, tl = base.plant_chain ? 0.0 : uncertainty.length_tolerance;
+      const double payload = base.plant.PayloadMax(uncertainty);
+      const double tm = uncertainty.mass_tolerance, tl = base.plant.LengthTolerance(uncertainty);
       const std::uint64_t seed = cs.seed;
       out.push_back({"mismatch",
-                     base.plant_chain
-                         ? fmt::format("each moving body's mass and inertia x U(1-{0:g}, 1+{0:g}), payload U(0, {1:g}) kg "
-                                       "at the tip; the controller keeps the nominal model ({2} draws)",
-                                       tm, payload, cs.draws)
-                         : fmt::format("plant masses and lengths x U(1-{0:g}, 1+{0:g}) / U(1-{1:g}, 1+{1:g}), payload U(0, {2:g}) kg "
-                                       "on link 2; the controller keeps the nominal model ({3} draws)",
-                                       tm, tl, payload, cs.draws),
+                     fmt::format("{}; the controller keeps the nominal model ({} draws)", base.plant.DescribeDraw(uncertainty),
+                                 cs.draws),
                      {{"draws", cs.draws}, {"mass_tolerance", tm}, {"length_tolerance", tl}, {"payload_max", payload},
                       {"seed", seed}},
                      cs.draws, [base, uncertainty, seed](long d) {

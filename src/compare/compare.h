@@ -9,7 +9,7 @@
 //                  default torque_limit_ratio (0.8) x the smallest peak torque
 //                  of the paper's gains, per joint (so every gain set saturates)
 //   mismatch       Monte Carlo over the plant as [uncertainty] describes it
-//                  (sim/uncertainty.h: masses and lengths each x U(1 - tol, 1 + tol),
+//                  (model/uncertainty.h: masses and lengths each x U(1 - tol, 1 + tol),
 //                  a payload U(0, payload_max) at the end of link 2); the
 //                  controller keeps the nominal model B^. Every gain set meets
 //                  the same draws: plants 0..draws-1 of the validation stream.
@@ -34,7 +34,7 @@
 #include "control/gains.h"
 #include "cost/metrics.h"
 #include "sim/run_case.h"
-#include "sim/uncertainty.h"
+#include "model/uncertainty.h"
 #include "sim/trajectory_recorder.h"
 
 namespace armtune {

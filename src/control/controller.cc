@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include <fmt/format.h>
 
@@ -79,27 +80,11 @@ int JointsOf(const ControllerGains& g) {
   return std::visit([](const auto& x) { return x.joints(); }, g);
 }
 
-Controller::Controller(const TwoLinkArm& nominal, const Vec2& target, const TorqueLimits& limits)
-    : Controller(nominal, Reference::Step(target), ControlOptions{}, limits) {}
-
-Controller::Controller(const TwoLinkArm& nominal, const Reference& reference, const ControlOptions& options,
+Controller::Controller(const Arm& nominal, const Reference& reference, const ControlOptions& options,
                        const TorqueLimits& limits)
     : nominal_(nominal),
-      n_(2),
-      ref_(reference),
-      opt_(options),
-      limits_(limits),
-      plain_step_(reference.is_step() && options.compensation == Compensation::kNone) {
-  CheckSetup();
-  target2_ = ref_.final_value();
-  limit2_ = limits_.active() ? Vec2(limits_.max_abs) : Vec2::Constant(std::numeric_limits<double>::infinity());
-}
-
-Controller::Controller(std::shared_ptr<const ChainArm> nominal, const Reference& reference,
-                       const ControlOptions& options, const TorqueLimits& limits)
-    : nominal_(ArmParams{}),
-      chain_(std::move(nominal)),
-      n_(chain_->joints()),
+      two_(nominal_.two_link()),
+      n_(nominal_.joints()),
       ref_(reference),
       opt_(options),
       limits_(limits),
@@ -107,6 +92,10 @@ Controller::Controller(std::shared_ptr<const ChainArm> nominal, const Reference&
       limit2_(Vec2::Zero()),
       plain_step_(reference.is_step() && options.compensation == Compensation::kNone) {
   CheckSetup();
+  if (two_) {
+    target2_ = ref_.final_value();
+    limit2_ = limits_.active() ? Vec2(limits_.max_abs) : Vec2::Constant(std::numeric_limits<double>::infinity());
+  }
 }
 
 void Controller::CheckSetup() const {
@@ -120,103 +109,58 @@ void Controller::CheckSetup() const {
       throw InputError(fmt::format("torque_limit[{}] = {} must be > 0 N m", i + 1, limits_.max_abs[i]));
 }
 
-Vec2 Controller::Finish(Vec2 f, const Vec2& ddqd, const ArmTrig& trig, const Vec2& dq) const {
+template <class Nominal>
+typename Nominal::V Controller::Finish(typename Nominal::V f, const typename Nominal::V& ddqd, const Nominal& nominal,
+                                       const typename Nominal::V& dq) const {
   if (opt_.feedforward) f += ddqd;
-  Vec2 tau = nominal_.MassMatrixFromCos(trig.c2) * f;
-  if (opt_.compensation != Compensation::kNone) tau += nominal_.GravityTerm(trig);
-  if (opt_.compensation == Compensation::kFull) tau += nominal_.CoriolisTerm(trig, dq);
+  typename Nominal::V tau = nominal.MassTimes(f);
+  if (opt_.compensation != Compensation::kNone) nominal.AddCompensation(opt_.compensation, dq, &tau);
   return tau;
+}
+
+template <class Nominal>
+typename Nominal::V Controller::Torque(const Nominal& nominal, double t, const typename Nominal::V& q,
+                                       const typename Nominal::V& dq, const typename Nominal::V& x,
+                                       typename Nominal::V* e) const {
+  using V = typename Nominal::V;
+  if constexpr (std::is_same_v<Nominal, TwoLinkNominal>)
+    if (plain_step_) return PaperTorque(q, nominal.trig.c2, dq, x, e);
+  V qd, dqd, ddqd;
+  ref_.Eval(t, &qd, &dqd, &ddqd);
+  *e = qd - q;
+  return Saturate(Finish(Command(*e, V(dq - dqd), x), ddqd, nominal, dq));
 }
 
 Vec2 Controller::Torque(double t, const Vec2& q, const Vec2& dq, const Vec2& x, Vec2* e) const {
   if (plain_step_) return PaperTorque(q, FastCos(q[1]), dq, x, e);  // the paper's law needs cos q2 only
-  return Torque(t, q, ArmTrig::Of(q), dq, x, e);
+  TwoLinkNominal nominal{*two_};
+  nominal.At(q);
+  return Torque(nominal, t, q, dq, x, e);
 }
 
-Vec2 Controller::Torque(double t, const Vec2& q, const ArmTrig& trig, const Vec2& dq, const Vec2& x,
-                        Vec2* e) const {
-  if (!plain_step_) return TrackingTorque(t, q, trig, dq, x, e);
-  return PaperTorque(q, trig.c2, dq, x, e);
-}
-
-Vec2 Controller::TrackingTorque(double t, const Vec2& q, const ArmTrig& trig, const Vec2& dq, const Vec2& x,
-                                Vec2* e) const {
-  Vec2 qd = Vec2::Zero(), dqd = Vec2::Zero(), ddqd = Vec2::Zero();
-  ref_.Eval(t, &qd, &dqd, &ddqd);
-  *e = qd - q;
-  return Saturate(Finish(Command(*e, dq - dqd, x), ddqd, trig, dq));
-}
-
-void Controller::TorqueBatch(PointBatch& b) const {
+template <class Nominal>
+void Controller::TorqueBatch(PointBatch& b, Nominal& nominal) const {
+  using V = typename Nominal::V;
   const int n = b.n;
-  if (plain_step_) {
-    // q_d = qf, constant: the batch's owner filled b.qd once.
-    const Vec2& qf = target2_;
-    for (int k = 0; k < n; ++k) {
-      b.e[0][k] = qf[0] - b.q[0][k];
-      b.e[1][k] = qf[1] - b.q[1][k];
-    }
-    const double* const v[2] = {b.dq[0], b.dq[1]};
-    CommandBatch(b, v);
-    // B^ depends on q only through cos q2; B11 = a + 2c cos, B12 = b22 + c cos.
-    const Mat2 b0 = nominal_.MassMatrixFromCos(0.0);
-    const Mat2 b1 = nominal_.MassMatrixFromCos(1.0) - b0;
-    const double coef[5] = {b0(0, 0), b0(0, 1), b0(1, 1), b1(0, 0), b1(0, 1)};
-    kernels::ComputedTorque(b.q[1], b.f[0], b.f[1], n, coef, b.tau[0], b.tau[1]);
-  } else {
-    double* const qd[] = {b.qd[0], b.qd[1]};
-    double* const dqd[] = {b.dqd[0], b.dqd[1]};
-    double* const ddqd[] = {b.ddqd[0], b.ddqd[1]};
-    ref_.EvalBatch(b.t, n, qd, dqd, ddqd);
-    for (int j = 0; j < 2; ++j)
+  if constexpr (std::is_same_v<Nominal, TwoLinkNominal>) {
+    if (plain_step_) {
+      // q_d = qf, constant: the batch's owner filled b.qd once.
+      const Vec2& qf = target2_;
       for (int k = 0; k < n; ++k) {
-        b.e[j][k] = b.qd[j][k] - b.q[j][k];
-        b.v[j][k] = b.dq[j][k] - b.dqd[j][k];
+        b.e[0][k] = qf[0] - b.q[0][k];
+        b.e[1][k] = qf[1] - b.q[1][k];
       }
-    const double* const v[2] = {b.v[0], b.v[1]};
-    CommandBatch(b, v);
-    // Off the paper's path: one point at a time, the same arithmetic as Torque.
-    for (int k = 0; k < n; ++k) {
-      const Vec2 q(b.q[0][k], b.q[1][k]), dq(b.dq[0][k], b.dq[1][k]);
-      const Vec2 tau = Finish(Vec2(b.f[0][k], b.f[1][k]), Vec2(b.ddqd[0][k], b.ddqd[1][k]), ArmTrig::Of(q), dq);
-      b.tau[0][k] = tau[0];
-      b.tau[1][k] = tau[1];
+      const double* const v[2] = {b.dq[0], b.dq[1]};
+      CommandBatch(b, v);
+      // B^ depends on q only through cos q2; B11 = a + 2c cos, B12 = b22 + c cos.
+      const Mat2 b0 = two_->MassMatrixFromCos(0.0);
+      const Mat2 b1 = two_->MassMatrixFromCos(1.0) - b0;
+      const double coef[5] = {b0(0, 0), b0(0, 1), b0(1, 1), b1(0, 0), b1(0, 1)};
+      kernels::ComputedTorque(b.q[1], b.f[0], b.f[1], n, coef, b.tau[0], b.tau[1]);
+      SaturateBatch(b);
+      return;
     }
   }
-  SaturateBatch(b);
-}
-
-void Controller::SaturateBatch(PointBatch& b) const {
-  if (!limits_.active()) return;
-  for (int j = 0; j < n_; ++j)
-    for (int k = 0; k < b.n; ++k) b.tau[j][k] = std::clamp(b.tau[j][k], -limits_.max_abs[j], limits_.max_abs[j]);
-}
-
-JVec Controller::FinishN(JVec f, const JVec& ddqd, ChainDynamics& nominal, const JVec& q, const JVec& dq) const {
-  if (opt_.feedforward) f += ddqd;
-  JVec tau;
-  nominal.MassTimes(q, f, &tau);  // B^(q) f by Newton-Euler, without forming B^
-  if (opt_.compensation != Compensation::kNone) {
-    JVec bias;
-    if (opt_.compensation == Compensation::kFull)
-      nominal.Bias(q, dq, &bias);  // C^ + G^
-    else
-      nominal.Gravity(q, &bias);
-    tau += bias;
-  }
-  return tau;
-}
-
-JVec Controller::TorqueN(ChainDynamics& nominal, double t, const JVec& q, const JVec& dq, const JVec& x,
-                         JVec* e) const {
-  JVec qd, dqd, ddqd;
-  ref_.Eval(t, &qd, &dqd, &ddqd);
-  *e = qd - q;
-  return Saturate(FinishN(Command(*e, JVec(dq - dqd), x), ddqd, nominal, q, dq));
-}
-
-void Controller::TorqueBatchN(PointBatch& b, ChainDynamics& nominal) const {
-  const int n = b.n;
   double* qd[kMaxJoints];
   double* dqd[kMaxJoints];
   double* ddqd[kMaxJoints];
@@ -229,13 +173,32 @@ void Controller::TorqueBatchN(PointBatch& b, ChainDynamics& nominal) const {
       b.v[j][k] = b.dq[j][k] - b.dqd[j][k];
     }
   CommandBatch(b, v);
-  JVec q(n_), dq(n_), f(n_), dd(n_);
+  // Off the paper's path: one point at a time, the same arithmetic as Torque.
+  V q, dq, f, dd;
+  if constexpr (V::SizeAtCompileTime != 2) q.resize(n_), dq.resize(n_), f.resize(n_), dd.resize(n_);
   for (int k = 0; k < n; ++k) {
     for (int j = 0; j < n_; ++j) q[j] = b.q[j][k], dq[j] = b.dq[j][k], f[j] = b.f[j][k], dd[j] = b.ddqd[j][k];
-    const JVec tau = FinishN(f, dd, nominal, q, dq);
+    nominal.At(q);
+    const V tau = Finish(f, dd, nominal, dq);
     for (int j = 0; j < n_; ++j) b.tau[j][k] = tau[j];
   }
   SaturateBatch(b);
+}
+
+void Controller::TorqueBatch(PointBatch& b) const {
+  TwoLinkNominal nominal{*two_};
+  TorqueBatch(b, nominal);
+}
+
+template Vec2 Controller::Torque(const TwoLinkNominal&, double, const Vec2&, const Vec2&, const Vec2&, Vec2*) const;
+template JVec Controller::Torque(const ChainNominal&, double, const JVec&, const JVec&, const JVec&, JVec*) const;
+template void Controller::TorqueBatch(PointBatch&, TwoLinkNominal&) const;
+template void Controller::TorqueBatch(PointBatch&, ChainNominal&) const;
+
+void Controller::SaturateBatch(PointBatch& b) const {
+  if (!limits_.active()) return;
+  for (int j = 0; j < n_; ++j)
+    for (int k = 0; k < b.n; ++k) b.tau[j][k] = std::clamp(b.tau[j][k], -limits_.max_abs[j], limits_.max_abs[j]);
 }
 
 }  // namespace armtune

@@ -7,9 +7,12 @@
 // for a step (dq_d = 0) they see dq itself and every number is the paper's.
 // Then f += ddq_d (feedforward) and tau = B^ f (+ G^, or + C^ + G^).
 //
-// The nominal model is the built-in two-link arm (TwoLinkArm, the fast path
-// with Vec2 arithmetic) or a URDF chain (ChainArm, any N, JVec arithmetic;
-// the caller lends the ChainDynamics workspace that evaluates it).
+// The nominal model is an Arm (model/arm.h). The law is written once, as a
+// template over the policy that evaluates that model at one state:
+// TwoLinkNominal (the built-in arm, Vec2 arithmetic, closed form) or
+// ChainNominal (a URDF chain, JVec, through the ChainDynamics workspace the
+// simulator lends). The paper's own law keeps its fast path (PaperTorque
+// and the batch kernel), which needs cos q2 only.
 //
 // State is explicit (as in Drake): every law here has one state per joint,
 // the integrals x_i of the joint errors, owned by the simulator. In continuous
@@ -20,10 +23,11 @@
 #include <limits>
 #include <memory>
 
+#include "common/point_batch.h"
 #include "common/vec.h"
 #include "control/gains.h"
 #include "control/reference.h"
-#include "common/point_batch.h"
+#include "model/arm.h"
 #include "model/chain_arm.h"
 #include "model/two_link_arm.h"
 
@@ -35,15 +39,47 @@ struct TorqueLimits {
   bool active() const { return max_abs.size() > 0 && max_abs.array().isFinite().any(); }
 };
 
+// The nominal model at one state (set by At(q)): B^(q) f and the model
+// compensation G^(q) or C^(q, dq) + G^(q).
+struct TwoLinkNominal {
+  using V = Vec2;
+  const TwoLinkArm& arm;
+  ArmTrig trig{};
+  void At(const Vec2& q) { trig = ArmTrig::Of(q); }
+  Vec2 MassTimes(const Vec2& f) const { return arm.MassMatrixFromCos(trig.c2) * f; }
+  void AddCompensation(Compensation c, const Vec2& dq, Vec2* tau) const {
+    *tau += arm.GravityTerm(trig);
+    if (c == Compensation::kFull) *tau += arm.CoriolisTerm(trig, dq);
+  }
+};
+
+struct ChainNominal {
+  using V = JVec;
+  ChainDynamics& dyn;
+  JVec q{};
+  void At(const JVec& at) { q = at; }
+  // B^(q) f by Newton-Euler, without forming B^ (or from the B the plant formed).
+  JVec MassTimes(const JVec& f) const {
+    JVec tau;
+    dyn.MassTimes(q, f, &tau);
+    return tau;
+  }
+  void AddCompensation(Compensation c, const JVec& dq, JVec* tau) const {
+    JVec bias;
+    if (c == Compensation::kFull)
+      dyn.Bias(q, dq, &bias);  // C^ + G^, one pass
+    else
+      dyn.Gravity(q, &bias);
+    *tau += bias;
+  }
+};
+
 class Controller {
  public:
-  // A step to `target` with the default options (the paper's experiments).
-  Controller(const TwoLinkArm& nominal, const Vec2& target, const TorqueLimits& limits);
-  Controller(const TwoLinkArm& nominal, const Reference& reference, const ControlOptions& options,
+  Controller(const Arm& nominal, const Reference& reference, const ControlOptions& options,
              const TorqueLimits& limits);
-  // A URDF chain as the nominal model.
-  Controller(std::shared_ptr<const ChainArm> nominal, const Reference& reference, const ControlOptions& options,
-             const TorqueLimits& limits);
+  Controller(const Controller&) = delete;
+  Controller& operator=(const Controller&) = delete;
   virtual ~Controller() = default;
 
   virtual ControllerKind kind() const = 0;
@@ -51,8 +87,6 @@ class Controller {
 
   // Joints N; the law has N states (the error integrals).
   int joints() const { return n_; }
-  // Whether the nominal model is a URDF chain (then only the *N functions apply).
-  bool chain() const { return chain_ != nullptr; }
 
   // Acceleration-level command f [rad/s^2] (before feedforward) from the
   // error e = q_d - q [rad], the rate v = dq - dq_d [rad/s] (dq for a step)
@@ -63,60 +97,60 @@ class Controller {
   // and b.x; writes b.f.
   virtual void CommandBatch(PointBatch& b, const double* const v[]) const = 0;
 
-  // Step reference and no model compensation: the paper's law, for which
-  // PaperTorque may stand in for Torque.
-  bool paper_step() const { return plain_step_; }
+  // Step reference, no model compensation and the built-in arm as the
+  // nominal model: the paper's law, for which PaperTorque may stand in.
+  bool paper_step() const { return plain_step_ && two_ != nullptr; }
   // The paper's law tau = sat(B^(cos q2) f(qf - q, dq, x)) (valid when paper_step()).
   Vec2 PaperTorque(const Vec2& q, double cos_q2, const Vec2& dq, const Vec2& x, Vec2* e) const {
     *e = target2_ - q;
     const Vec2 f = Command(*e, dq, x);
-    return Saturate(Vec2(nominal_.MassMatrixFromCos(cos_q2) * f));
+    return Saturate(Vec2(two_->MassMatrixFromCos(cos_q2) * f));
   }
-  // Joint torque [N m] at time t for the state (q, dq, x); also returns e in *e.
+  // Joint torque [N m] at time t for the state (q, dq, x), `nominal` set At(q);
+  // also returns e = q_d - q in *e.
+  template <class Nominal>
+  typename Nominal::V Torque(const Nominal& nominal, double t, const typename Nominal::V& q,
+                             const typename Nominal::V& dq, const typename Nominal::V& x,
+                             typename Nominal::V* e) const;
+  // The built-in arm's torque, its nominal model evaluated here (tests, references).
   Vec2 Torque(double t, const Vec2& q, const Vec2& dq, const Vec2& x, Vec2* e) const;
-  // The same with the trigonometry of q at hand (the simulator's hot path).
-  Vec2 Torque(double t, const Vec2& q, const ArmTrig& trig, const Vec2& dq, const Vec2& x, Vec2* e) const;
   // The same for b.n points at times b.t: reads b.q, b.dq, b.x; writes b.e,
   // b.f, b.tau, and for a tracking reference b.qd, b.dqd, b.ddqd and b.v too
-  // (a step's constant q_d is the batch owner's to fill, once).
-  void TorqueBatch(PointBatch& b) const;
-
-  // Any N with a chain as the nominal model: `nominal` evaluates it (the
-  // caller's workspace, built from nominal_chain()). The same law as Torque.
-  JVec TorqueN(ChainDynamics& nominal, double t, const JVec& q, const JVec& dq, const JVec& x, JVec* e) const;
-  void TorqueBatchN(PointBatch& b, ChainDynamics& nominal) const;
+  // (a step's constant q_d is the batch owner's to fill, once). `nominal` is
+  // moved At each point's q.
+  template <class Nominal>
+  void TorqueBatch(PointBatch& b, Nominal& nominal) const;
+  void TorqueBatch(PointBatch& b) const;  // the built-in arm (tests)
 
   // The final value of the reference (qf for a step).
   const JVec& target() const { return ref_.final_value(); }
   const Reference& reference() const { return ref_; }
   const ControlOptions& options() const { return opt_; }
-  const TwoLinkArm& nominal() const { return nominal_; }
-  const std::shared_ptr<const ChainArm>& nominal_chain() const { return chain_; }
+  // The controller's own model of the arm.
+  const Arm& nominal() const { return nominal_; }
 
  private:
-  Vec2 Finish(Vec2 f, const Vec2& ddqd, const ArmTrig& trig, const Vec2& dq) const;
-  JVec FinishN(JVec f, const JVec& ddqd, ChainDynamics& nominal, const JVec& q, const JVec& dq) const;
+  template <class Nominal>
+  typename Nominal::V Finish(typename Nominal::V f, const typename Nominal::V& ddqd, const Nominal& nominal,
+                             const typename Nominal::V& dq) const;
   void SaturateBatch(PointBatch& b) const;
   void CheckSetup() const;
   // sat(tau): each joint clipped to +-torque_limit (no-op without limits).
-  Vec2 Saturate(const Vec2& tau) const {
-    return limits_.active() ? Vec2(tau.cwiseMax(-limit2_).cwiseMin(limit2_)) : tau;
+  template <class V>
+  V Saturate(const V& tau) const {
+    if (!limits_.active()) return tau;
+    if constexpr (V::SizeAtCompileTime == 2) return V(tau.cwiseMax(-limit2_).cwiseMin(limit2_));
+    else return V(tau.cwiseMax(-limits_.max_abs).cwiseMin(limits_.max_abs));
   }
-  JVec Saturate(const JVec& tau) const {
-    return limits_.active() ? JVec(tau.cwiseMax(-limits_.max_abs).cwiseMin(limits_.max_abs)) : tau;
-  }
-  // Torque off the paper's path (a reference other than a step, or model compensation).
-  [[gnu::noinline]] Vec2 TrackingTorque(double t, const Vec2& q, const ArmTrig& trig, const Vec2& dq, const Vec2& x,
-                                        Vec2* e) const;
 
-  TwoLinkArm nominal_;  // the built-in model (unused with a chain)
-  std::shared_ptr<const ChainArm> chain_;
+  Arm nominal_;
+  const TwoLinkArm* two_;  // nominal_'s built-in arm, or null (a chain)
   int n_;
   Reference ref_;
   ControlOptions opt_;
   TorqueLimits limits_;
   Vec2 target2_, limit2_;  // the built-in arm's target and limits, fixed-size
-  bool plain_step_;  // step reference, no model compensation: the paper's law
+  bool plain_step_;  // step reference, no model compensation
 };
 
 }  // namespace armtune

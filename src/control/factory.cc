@@ -5,27 +5,12 @@
 
 namespace armtune {
 
-std::unique_ptr<Controller> MakeController(const TwoLinkArm& nominal, const Vec2& target,
-                                           const TorqueLimits& limits,
-                                           const ControllerGains& gains) {
-  return MakeController(nominal, Reference::Step(target), ControlOptions{}, limits, gains);
-}
-
-std::unique_ptr<Controller> MakeController(const TwoLinkArm& nominal, const Reference& reference,
+std::unique_ptr<Controller> MakeController(const Arm& nominal, const Reference& reference,
                                            const ControlOptions& options, const TorqueLimits& limits,
                                            const ControllerGains& gains) {
   if (const auto* pid = std::get_if<PidGains>(&gains))
     return std::make_unique<PidController>(nominal, reference, options, limits, *pid);
   return std::make_unique<PidSmcController>(nominal, reference, options, limits, std::get<PidSmcGains>(gains));
-}
-
-std::unique_ptr<Controller> MakeController(std::shared_ptr<const ChainArm> nominal, const Reference& reference,
-                                           const ControlOptions& options, const TorqueLimits& limits,
-                                           const ControllerGains& gains) {
-  if (const auto* pid = std::get_if<PidGains>(&gains))
-    return std::make_unique<PidController>(std::move(nominal), reference, options, limits, *pid);
-  return std::make_unique<PidSmcController>(std::move(nominal), reference, options, limits,
-                                            std::get<PidSmcGains>(gains));
 }
 
 std::vector<ControllerKind> AllControllerKinds() {

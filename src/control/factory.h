@@ -8,17 +8,9 @@
 
 namespace armtune {
 
-// Throws InputError if the gains are invalid.
-std::unique_ptr<Controller> MakeController(const TwoLinkArm& nominal, const Vec2& target,
-                                           const TorqueLimits& limits,
-                                           const ControllerGains& gains);
-// The same for any reference and options.
-std::unique_ptr<Controller> MakeController(const TwoLinkArm& nominal, const Reference& reference,
-                                           const ControlOptions& options, const TorqueLimits& limits,
-                                           const ControllerGains& gains);
-
-// The same with a URDF chain as the nominal model.
-std::unique_ptr<Controller> MakeController(std::shared_ptr<const ChainArm> nominal, const Reference& reference,
+// The law of `gains` with `nominal` as its model of the arm. Throws
+// InputError if the gains, the reference or the limits do not fit the arm.
+std::unique_ptr<Controller> MakeController(const Arm& nominal, const Reference& reference,
                                            const ControlOptions& options, const TorqueLimits& limits,
                                            const ControllerGains& gains);
 

@@ -14,16 +14,9 @@ void CheckPid(const PidGains& g, int n) {
 }
 }  // namespace
 
-PidController::PidController(const TwoLinkArm& nominal, const Reference& reference,
-                             const ControlOptions& options, const TorqueLimits& limits,
-                             const PidGains& gains)
+PidController::PidController(const Arm& nominal, const Reference& reference, const ControlOptions& options,
+                             const TorqueLimits& limits, const PidGains& gains)
     : Controller(nominal, reference, options, limits), g_(gains) {
-  CheckPid(g_, joints());
-}
-
-PidController::PidController(std::shared_ptr<const ChainArm> nominal, const Reference& reference,
-                             const ControlOptions& options, const TorqueLimits& limits, const PidGains& gains)
-    : Controller(std::move(nominal), reference, options, limits), g_(gains) {
   CheckPid(g_, joints());
 }
 

@@ -9,10 +9,8 @@ namespace armtune {
 class PidController final : public Controller {
  public:
   // Throws InputError if gains.Validate() reports a problem.
-  PidController(const TwoLinkArm& nominal, const Reference& reference, const ControlOptions& options,
-                const TorqueLimits& limits, const PidGains& gains);
-  PidController(std::shared_ptr<const ChainArm> nominal, const Reference& reference, const ControlOptions& options,
-                const TorqueLimits& limits, const PidGains& gains);
+  PidController(const Arm& nominal, const Reference& reference, const ControlOptions& options, const TorqueLimits& limits,
+                const PidGains& gains);
 
   ControllerKind kind() const override { return ControllerKind::kPid; }
   ControllerGains gains() const override { return g_; }

@@ -15,17 +15,9 @@ void CheckSmc(const PidSmcGains& g, int n) {
 }
 }  // namespace
 
-PidSmcController::PidSmcController(const TwoLinkArm& nominal, const Reference& reference,
-                                   const ControlOptions& options, const TorqueLimits& limits,
-                                   const PidSmcGains& gains)
+PidSmcController::PidSmcController(const Arm& nominal, const Reference& reference, const ControlOptions& options,
+                                   const TorqueLimits& limits, const PidSmcGains& gains)
     : Controller(nominal, reference, options, limits), g_(gains) {
-  CheckSmc(g_, joints());
-}
-
-PidSmcController::PidSmcController(std::shared_ptr<const ChainArm> nominal, const Reference& reference,
-                                   const ControlOptions& options, const TorqueLimits& limits,
-                                   const PidSmcGains& gains)
-    : Controller(std::move(nominal), reference, options, limits), g_(gains) {
   CheckSmc(g_, joints());
 }
 

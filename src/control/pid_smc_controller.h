@@ -12,10 +12,8 @@ namespace armtune {
 class PidSmcController final : public Controller {
  public:
   // Throws InputError if gains.Validate() reports a problem.
-  PidSmcController(const TwoLinkArm& nominal, const Reference& reference, const ControlOptions& options,
-                   const TorqueLimits& limits, const PidSmcGains& gains);
-  PidSmcController(std::shared_ptr<const ChainArm> nominal, const Reference& reference, const ControlOptions& options,
-                   const TorqueLimits& limits, const PidSmcGains& gains);
+  PidSmcController(const Arm& nominal, const Reference& reference, const ControlOptions& options, const TorqueLimits& limits,
+                   const PidSmcGains& gains);
 
   ControllerKind kind() const override { return ControllerKind::kPidSmc; }
   ControllerGains gains() const override { return g_; }

@@ -217,42 +217,48 @@ struct Run {
   bool Stopped() const { return o.stop && o.stop->load(); }
 };
 
-pagmo::algorithm MakeAlgorithm(const ParetoOptions& o) {
-  const unsigned seed = static_cast<unsigned>(o.seed);
-  if (o.algorithm == "nsga2") {
+// pagmo seeds are 32-bit: fold the high half of a 64-bit seed in, so that
+// seeds that differ only above bit 31 give different runs (a seed below
+// 2^32 is used as it is).
+unsigned PagmoSeed(std::uint64_t seed) { return static_cast<unsigned>(seed ^ (seed >> 32)); }
+
+pagmo::algorithm MakeAlgorithm(const ParetoSpec& ps, const ParetoOptions& o) {
+  const unsigned seed = PagmoSeed(ps.seed);
+  if (ps.algorithm == ParetoAlgorithm::kNsga2) {
     pagmo::nsga2 a(1u, 0.95, 10., 0.01, 50., seed);
     a.set_bfe(pagmo::bfe{PoolBfe{o.threads}});
     return pagmo::algorithm{a};
   }
-  if (o.algorithm == "nspso") {
+  if (ps.algorithm == ParetoAlgorithm::kNspso) {
     pagmo::nspso a(1u, 0.6, 2.0, 2.0, 1.0, 0.5, 60u, "crowding distance", false, seed);
     a.set_bfe(pagmo::bfe{PoolBfe{o.threads}});
     return pagmo::algorithm{a};
   }
-  if (o.algorithm == "moead")
+  if (ps.algorithm == ParetoAlgorithm::kMoead)
     return pagmo::algorithm{pagmo::moead(1u, "grid", "tchebycheff",
-                                         std::min<pagmo::population::size_type>(20u, static_cast<pagmo::population::size_type>(o.pop - 1)),
+                                         std::min<pagmo::population::size_type>(20u, static_cast<pagmo::population::size_type>(ps.pop - 1)),
                                          1.0, 0.5, 20., 0.9, 2u, true, seed)};
-  throw InputError(fmt::format("--algorithm {}: expected nsga2, moead, nspso or eps-constraint", o.algorithm));
+  throw std::logic_error("MakeAlgorithm: eps-constraint is not an evolutionary algorithm");
 }
 
 // Phase 1: evolution, with an external archive of every non-dominated point.
 void Evolve(Run& run) {
+  const ParetoSpec& ps = run.ps;
   const ParetoOptions& o = run.o;
   ParetoResult& res = run.res;
   const Objective& obj = *run.obj;
-  if (o.algorithm == "nsga2" && (o.pop < 8 || o.pop % 4 != 0))
-    throw InputError(fmt::format("--pop {}: NSGA-II needs a population that is a multiple of 4 and at least 8", o.pop));
-  pagmo::algorithm algo = MakeAlgorithm(o);
+  if (ps.algorithm == ParetoAlgorithm::kNsga2 && (ps.pop < 8 || ps.pop % 4 != 0))
+    throw InputError(fmt::format("--pop {}: NSGA-II needs a population that is a multiple of 4 and at least 8", ps.pop));
+  pagmo::algorithm algo = MakeAlgorithm(ps, o);
   auto state = std::make_shared<UdpState>();
   state->stop = o.stop;
-  if (o.on_initial) state->on_evaluation = [&o](long n) { if (n < o.pop) o.on_initial(n, o.pop); };
+  if (o.on_initial) state->on_evaluation = [&o, &ps](long n) { if (n < ps.pop) o.on_initial(n, ps.pop); };
   pagmo::problem prob{ArmUdp{run.obj, run.ps.objectives, res.paper, state}};
-  pagmo::population pop(prob, pagmo::bfe{PoolBfe{o.threads}}, static_cast<pagmo::population::size_type>(o.pop - 1),
-                        static_cast<unsigned>(o.seed));
+  pagmo::population pop(prob, pagmo::bfe{PoolBfe{o.threads}}, static_cast<pagmo::population::size_type>(ps.pop - 1),
+                        PagmoSeed(ps.seed));
   pop.push_back(obj.start());  // the paper's gains join the initial population
   state->on_evaluation = nullptr;
-  if (o.on_initial) o.on_initial(o.pop, o.pop);
+  if (o.on_initial) o.on_initial(ps.pop, ps.pop);
   // The points of a population that were evaluated (a stop skips the rest
   // of a batch; those carry NaN objectives), feasible unless penalized.
   auto evaluated = [&res](const pagmo::population& p) {
@@ -272,7 +278,7 @@ void Evolve(Run& run) {
   // NSGA-II's crowding truncation drops front points once the front fills
   // the population; the archive never does (its hypervolume is monotone).
   std::vector<FrontPoint> archive;
-  for (int g = 0; g < o.gens && !run.Stopped(); ++g) {
+  for (int g = 0; g < ps.gens && !run.Stopped(); ++g) {
     pagmo::population next;
     try {
       next = algo.evolve(pop);
@@ -313,13 +319,14 @@ void Evolve(Run& run) {
         MakePoint(obj, archive[static_cast<size_t>(i)].x, run.ps.objectives, res.paper, &state->cache);
   });
   res.evolution_front = NonDominated(res.evolution_front);
-  for (FrontPoint& p : res.evolution_front) p.method = o.algorithm;
-  for (FrontPoint& p : res.population) p.method = o.algorithm;
+  const std::string method(ToString(ps.algorithm));
+  for (FrontPoint& p : res.evolution_front) p.method = method;
+  for (FrontPoint& p : res.population) p.method = method;
   res.evolution_hypervolume = Hypervolume(Objectives(res.evolution_front), res.ref_point);
-  res.settings = {{"algorithm", o.algorithm}, {"library", "pagmo " PAGMO_VERSION}, {"pop", o.pop}, {"gens", o.gens},
-                  {"seed", o.seed}, {"initial_population", "seeded uniform in the bounds, plus the paper's gains"},
+  res.settings = {{"algorithm", method}, {"library", "pagmo " PAGMO_VERSION}, {"pop", ps.pop}, {"gens", ps.gens},
+                  {"seed", ps.seed}, {"initial_population", "seeded uniform in the bounds, plus the paper's gains"},
                   {"front", "external archive of every non-dominated point evaluated"}};
-  if (o.algorithm == "nsga2") res.settings["parameters"] = {{"cr", 0.95}, {"eta_c", 10.0}, {"m", 0.01}, {"eta_m", 50.0}};
+  if (ps.algorithm == ParetoAlgorithm::kNsga2) res.settings["parameters"] = {{"cr", 0.95}, {"eta_c", 10.0}, {"m", 0.01}, {"eta_m", 50.0}};
 }
 
 // Phase 2: minimize objective 1 subject to objective 2 <= eps (and the
@@ -361,7 +368,7 @@ void EpsilonSweep(Run& run, const RunCase& rc, const ControllerGains& paper, con
     to.max_evals = polish ? ps.eps_evals : std::max(ps.eps_evals, 1000L);  // alone, a sweep needs a real search
     to.restarts = restarts;
     to.threads = threads;
-    to.seed = o.seed + static_cast<std::uint64_t>(k);
+    to.seed = ps.seed + static_cast<std::uint64_t>(k);
     to.start = start;
     to.stop = o.stop;
     const TuneResult tr = Tune(o2, to);
@@ -411,7 +418,7 @@ void EpsilonSweep(Run& run, const RunCase& rc, const ControllerGains& paper, con
   res.evaluations += used;
   res.eps_front = NonDominated(eps_pts);
   res.eps_hypervolume = Hypervolume(Objectives(res.eps_front), res.ref_point);
-  if (o.algorithm == "eps-constraint") {
+  if (ps.algorithm == ParetoAlgorithm::kEpsConstraint) {
     res.population = eps_pts;
     res.settings = {{"algorithm", "eps-constraint"}, {"points", ps.eps_points}, {"evaluations_per_point", std::max(ps.eps_evals, 1000L)},
                     {"solver", "armtune default pipeline (COBYLA restarts + AUGLAG polish), continuation from the tightest bound"}};
@@ -456,7 +463,7 @@ void DecisionSupport(Run& run) {
 ParetoResult RunPareto(const RunCase& rc, const ControllerGains& paper, const TuningSpec& tuning, const ParetoSpec& ps,
                        const ParetoOptions& o) {
   if (ps.objectives.size() < 2 || ps.objectives.size() > 4) throw InputError("--objectives: give 2 to 4 metrics");
-  if (o.algorithm == "eps-constraint" && ps.objectives.size() != 2)
+  if (ps.algorithm == ParetoAlgorithm::kEpsConstraint && ps.objectives.size() != 2)
     throw InputError(fmt::format("--algorithm eps-constraint: needs exactly 2 objectives, got {}", ps.objectives.size()));
   // The objective carries the [pareto] constraints (the objectives themselves stay free).
   TuningSpec t = tuning;
@@ -467,8 +474,9 @@ ParetoResult RunPareto(const RunCase& rc, const ControllerGains& paper, const Tu
   res.objectives = ps.objectives;
   for (MetricKey k : ps.objectives) res.paper.push_back(MetricValue(run.obj->paper_metrics(), k));
   for (double v : res.paper) res.ref_point.push_back(ps.ref_factor * v);
-  if (o.algorithm != "eps-constraint") Evolve(run);
-  if (ps.objectives.size() == 2 && (o.algorithm == "eps-constraint" || o.cross_check) && !run.Stopped())
+  const bool alone = ps.algorithm == ParetoAlgorithm::kEpsConstraint;
+  if (!alone) Evolve(run);
+  if (ps.objectives.size() == 2 && (alone || ps.cross_check) && !run.Stopped())
     EpsilonSweep(run, rc, paper, tuning);
   UniteFronts(run);
   DecisionSupport(run);

@@ -39,12 +39,9 @@ struct FrontPoint {
   std::string method;        // what found it: the evolutionary algorithm's name or "eps-constraint"
 };
 
+// How one run is carried out; what it searches is the ParetoSpec.
 struct ParetoOptions {
-  std::string algorithm = "nsga2";
-  int pop = 64, gens = 100;
-  std::uint64_t seed = 1;
   int threads = 1;
-  bool cross_check = true;
   // Called after each generation with (generation, hypervolume, front size),
   // and after each epsilon-constraint point with (point, points).
   std::function<void(int, double, size_t)> on_generation;

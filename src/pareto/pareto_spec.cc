@@ -9,6 +9,15 @@
 
 namespace armtune {
 
+std::span<const EnumName<ParetoAlgorithm>> EnumNames(ParetoAlgorithm) {
+  static constexpr EnumName<ParetoAlgorithm> kNames[] = {{ParetoAlgorithm::kNsga2, "nsga2"},
+                                                         {ParetoAlgorithm::kMoead, "moead"},
+                                                         {ParetoAlgorithm::kNspso, "nspso"},
+                                                         {ParetoAlgorithm::kEpsConstraint, "eps-constraint"}};
+  return kNames;
+}
+std::string_view ToString(ParetoAlgorithm a) { return EnumToString(a); }
+
 std::string ParetoSpec::Validate() const {
   if (objectives.size() < 2 || objectives.size() > 4)
     return fmt::format("objectives must name 2 to 4 metrics, not {}", objectives.size());
@@ -16,10 +25,8 @@ std::string ParetoSpec::Validate() const {
     for (size_t j = 0; j < i; ++j)
       if (objectives[i] == objectives[j])
         return fmt::format("objectives names {} twice", ToString(objectives[i]));
-  if (algorithm != "nsga2" && algorithm != "moead" && algorithm != "nspso" && algorithm != "eps-constraint")
-    return fmt::format("algorithm = \"{}\" must be nsga2, moead, nspso or eps-constraint", algorithm);
   if (pop < 8 || pop > 100'000) return fmt::format("pop = {} must lie in [8, 100000]", pop);
-  if (algorithm == "nsga2" && pop % 4 != 0)
+  if (algorithm == ParetoAlgorithm::kNsga2 && pop % 4 != 0)
     return fmt::format("pop = {} must be a multiple of 4 for NSGA-II", pop);
   if (gens < 1 || gens > 1'000'000) return fmt::format("gens = {} must lie in [1, 1e6]", gens);
   if (threads < 0 || threads > kMaxThreads)

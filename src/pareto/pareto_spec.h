@@ -11,16 +11,21 @@
 
 namespace armtune {
 
+// The search: an evolutionary algorithm of pagmo (then, for 2 objectives,
+// the epsilon-constraint cross-check), or the epsilon-constraint sweep alone.
+enum class ParetoAlgorithm { kNsga2, kMoead, kNspso, kEpsConstraint };
+std::span<const EnumName<ParetoAlgorithm>> EnumNames(ParetoAlgorithm);
+std::string_view ToString(ParetoAlgorithm a);
+
 struct ParetoSpec {
   std::vector<MetricKey> objectives{MetricKey::kIse, MetricKey::kPeakTorque};  // 2 to 4, distinct
-  std::string algorithm = "nsga2";       // nsga2 | moead | nspso | eps-constraint
+  ParetoAlgorithm algorithm = ParetoAlgorithm::kNsga2;  // nsga2 | moead | nspso | eps-constraint
   int pop = 64;                          // population (nsga2: a multiple of 4, >= 8)
   int gens = 250;                        // generations
   std::uint64_t seed = 1;
   int threads = 0;                       // 0 = all cores
   // Upper limits folded into a penalty. Default: chattering TV no more than 3x
-  // the paper's (issue 12's measure: a front of gains that chatter more is of
-  // no use); {} = none.
+  // the paper's (a front of gains that chatter more is of no use); {} = none.
   std::vector<MetricLimit> constraints{{MetricKey::kChatteringTv, 3.0, true}};
   double ref_factor = 2.0;               // hypervolume reference point = ref_factor x the paper's objectives
   int eps_points = 40;                   // points of the epsilon-constraint cross-check (2 objectives)

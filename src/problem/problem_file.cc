@@ -95,19 +95,26 @@ std::string ProblemConfig::Validate() const {
   return {};
 }
 
+Arm ProblemSpec::Plant() const {
+  if (arm) return Arm(arm, *robot.urdf);
+  return Arm(robot);
+}
+
+Arm ProblemSpec::Nominal() const {
+  if (nominal_arm) return Arm(nominal_arm, *nominal->urdf);
+  if (!nominal || arm) return Plant();
+  ArmParams p = robot;  // [nominal] changes the masses and lengths; g and the model stay the plant's
+  p.m = nominal->m;
+  p.l = nominal->l;
+  return Arm(p);
+}
+
 RunCase ProblemSpec::Case() const {
   RunCase c;
-  c.plant_chain = arm;
-  c.nominal_chain = nominal_arm ? nominal_arm : arm;
-  c.plant = robot;
-  c.nominal = robot;  // [nominal] changes the masses and lengths; g and the model stay the plant's
-  if (nominal && !arm) {
-    c.nominal.m = nominal->m;
-    c.nominal.l = nominal->l;
-  }
+  c.plant = Plant();
+  c.nominal = nominal_arm || nominal ? Nominal() : c.plant;  // one object: the simulator shares its workspace
   if (actuators.torque_limit_Nm) c.limits.max_abs = *actuators.torque_limit_Nm;
   c.q0 = task.q0;
-  c.qf = task.qf;
   c.sim = sim;
   c.control = controller;
   switch (task.reference) {
@@ -153,10 +160,7 @@ std::string ProblemSpec::IdentityHash() const {
   return Sha256Hex(os.str());
 }
 
-std::vector<std::string> ProblemSpec::joint_names() const {
-  if (arm) return arm->joint_names();
-  return {"joint1", "joint2"};
-}
+std::vector<std::string> ProblemSpec::joint_names() const { return Plant().joint_names(); }
 
 namespace {
 // A reference CSV or a URDF file. Tune reports embed these files, so the

@@ -39,7 +39,7 @@
 #include "pareto/pareto_spec.h"
 #include "sim/run_case.h"
 #include "sim/simulator.h"
-#include "sim/uncertainty.h"
+#include "model/uncertainty.h"
 #include "tune/tuning_spec.h"
 
 namespace armtune {
@@ -171,14 +171,21 @@ struct ProblemSpec : ProblemConfig {
   std::shared_ptr<const ChainArm> arm, nominal_arm;
   std::string urdf_text, nominal_urdf_text;
 
+  // The simulated arm ([robot]) and the controller's model of it ([nominal],
+  // by default the same arm).
+  Arm Plant() const;
+  Arm Nominal() const;
   // N: 2 for the built-in arm, the chain's joints for a URDF arm.
-  int joints() const { return arm ? arm->joints() : 2; }
+  int joints() const { return Plant().joints(); }
   // What the problem's own gains are called in tables, legends and
   // messages: "paper" for the built-in arm (the paper's Table I), "reference"
   // for a URDF arm (its problem file's start gains are nobody's paper).
-  std::string reference_label() const { return arm ? "reference" : "paper"; }
+  std::string reference_label() const { return Plant().reference_label(); }
   // The same before "gains" in a sentence: "the paper's gains", "the reference gains".
-  std::string reference_possessive() const { return arm ? "reference" : "paper's"; }
+  std::string reference_possessive() const {
+    const std::string l = reference_label();
+    return l == "paper" ? "paper's" : l;
+  }
   // Joint names for reports: the URDF's, or "joint1", "joint2".
   std::vector<std::string> joint_names() const;
 

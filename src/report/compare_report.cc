@@ -68,8 +68,9 @@ nlohmann::json CompareJson(const ProblemSpec& spec, const CompareResult& r) {
   nlohmann::json j;
   j["command"] = "compare";
   j["problem"] = {{"source", spec.source}, {"name", spec.name}, {"sha256", spec.IdentityHash()}};
-  j["model"] = spec.arm ? std::string("urdf") : std::string(ToString(spec.robot.model));
-  if (spec.arm) j["urdf"] = *spec.robot.urdf;
+  const Arm plant = spec.Plant();
+  j["model"] = plant.dynamics_name();
+  if (const std::string* urdf = plant.urdf_file()) j["urdf"] = *urdf;
   j["rows"] = nlohmann::json::array();
   for (const GainSet& g : r.rows)
     j["rows"].push_back({{"label", g.label}, {"source", g.source}, {"controller", ToString(g.kind)}, {"gains", GainsToJson(g.gains)}});

@@ -117,12 +117,11 @@ nlohmann::json ParetoJson(const ProblemSpec& spec, ControllerKind kind, const Pa
 
 
 std::string WriteParetoReport(ReportFolder& out, const ProblemSpec& spec, ControllerKind kind, const ParetoResult& r,
-                              const ParetoOptions& o, const nlohmann::json& libraries, const nlohmann::json& timing) {
+                              const nlohmann::json& libraries, const nlohmann::json& timing) {
   const ParetoSpec& ps = spec.pareto;
   const GainCodec codec(spec.PaperGains(kind), spec.tuning);
   std::string header;
   for (const auto& n : codec.names()) header += n + ",";
-  std::vector<std::string> names;
   for (MetricKey k : ps.objectives) header += "objective_" + std::string(ToString(k)) + ",";
   for (MetricKey k : AllMetricKeys()) header += std::string(ToString(k)) + ",";
   header += "rank,feasible,on_front,method\n";
@@ -169,7 +168,7 @@ std::string WriteParetoReport(ReportFolder& out, const ProblemSpec& spec, Contro
   for (MetricKey k : ps.objectives) on.emplace_back(ToString(k));
   std::string md = fmt::format("# Pareto front: {} — {}\n\nObjectives {} (all minimized), algorithm `{}`, pop {}, gens {}, seed {}, "
                                "{} evaluations.{}\n\n",
-                               spec.name, ToString(kind), fmt::join(on, " vs "), o.algorithm, o.pop, o.gens, o.seed, r.evaluations,
+                               spec.name, ToString(kind), fmt::join(on, " vs "), ToString(ps.algorithm), ps.pop, ps.gens, ps.seed, r.evaluations,
                                r.interrupted ? fmt::format(" **Stopped by {}: the front found until then.**",
                                                            r.stopped_by.empty() ? "Ctrl-C" : r.stopped_by)
                                              : std::string());

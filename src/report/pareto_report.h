@@ -25,6 +25,6 @@ nlohmann::json ParetoJson(const ProblemSpec& spec, ControllerKind kind, const Pa
 
 // Writes the files above into `out`; returns pareto.md's text.
 std::string WriteParetoReport(ReportFolder& out, const ProblemSpec& spec, ControllerKind kind, const ParetoResult& r,
-                              const ParetoOptions& o, const nlohmann::json& libraries, const nlohmann::json& timing);
+                              const nlohmann::json& libraries, const nlohmann::json& timing);
 
 }  // namespace armtune

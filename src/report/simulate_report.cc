@@ -13,10 +13,11 @@ nlohmann::json SimulateJson(const ProblemSpec& spec, const SimulateRun& run) {
   nlohmann::json j;
   j["problem"] = spec.source;
   j["controller"] = std::string(ToString(run.kind));
-  j["model"] = spec.arm ? std::string("urdf") : std::string(ToString(run.model));
-  if (spec.arm) {
-    j["urdf"] = *spec.robot.urdf;
-    j["joints"] = spec.joints();
+  j["model"] = run.model;
+  const Arm arm = spec.Plant();
+  if (const std::string* urdf = arm.urdf_file()) {
+    j["urdf"] = *urdf;
+    j["joints"] = arm.joints();
   }
   j["mode"] = std::string(ToString(run.config.mode));
   j["gains"] = GainsToJson(run.gains);
@@ -114,9 +115,7 @@ void WriteSimulateReport(ReportFolder& out, const ProblemSpec& spec, const std::
   }
   out.Write("metrics.json", DumpJson(all, 2) + "\n");
   out.Write("problem.resolved.toml", DumpResolvedProblem(spec));
-  const std::string model = spec.arm ? fmt::format("URDF {}", *spec.robot.urdf)
-                                     : fmt::format("model {}", ToString(runs.front()->model));
-  const std::string title = fmt::format("{}: {}, mode {}, rtol {:g}, atol {:g}", spec.name, model,
+  const std::string title = fmt::format("{}: {}, mode {}, rtol {:g}, atol {:g}", spec.name, runs.front()->arm,
                                         ToString(runs.front()->config.mode), runs.front()->config.rtol,
                                         runs.front()->config.atol);
   out.Figure(ResponseFigure(series, "response.png", title, spec.task.reference != ReferenceKind::kStep, spec.joints()));

@@ -27,7 +27,8 @@ struct SimulateRun {
   ControllerKind kind;
   ControllerGains gains;
   SimConfig config;        // as run (mode, tolerances)
-  DynamicsModel model;     // plant model as run
+  std::string model;       // plant dynamics as run: lagrange, paper-printed or urdf
+  std::string arm;         // the plant as run, Arm::Label()
   SimResult result;
   TrajectoryRecorder trajectory;
 };

@@ -70,12 +70,13 @@ RobustCheck CheckRobust(const ProblemSpec& spec, const Objective& obj, const Con
 nlohmann::json RobustJson(const ProblemSpec& spec, const Objective& obj, const RobustCheck& c) {
   const RobustSpec& r = spec.tuning.robust;
   const UncertaintySpec& u = spec.uncertainty;
+  const Arm plant = spec.Plant();  // the draws perturb this arm (what they apply, not what the file says)
   nlohmann::json j;
   j["settings"] = {{"draws", r.draws}, {"aggregate", ToString(r.aggregate)}, {"alpha", r.alpha},
                    {"include_nominal", r.include_nominal}, {"validate_draws", r.validate_draws}, {"seed", r.seed},
                    {"sample_rates_hz", r.sample_rates_hz},
-                   {"uncertainty", {{"mass_tolerance", u.mass_tolerance}, {"length_tolerance", u.length_tolerance},
-                                    {"payload_max", u.PayloadMax(spec.robot)}}}};
+                   {"uncertainty", {{"mass_tolerance", u.mass_tolerance}, {"length_tolerance", plant.LengthTolerance(u)},
+                                    {"payload_max", plant.PayloadMax(u)}}}};
   j["training"] = {{"runs", obj.plant_set().cases.size()},
                    {"stream", "training (plants 0..draws-1), plus the nominal plant"},
                    {"aggregate", {{"paper", MetricsToJson(obj.paper().metrics)},
@@ -103,9 +104,11 @@ nlohmann::json TuneReportJson(const TuneReportInput& in) {
   if (!s.urdf_text.empty()) j["problem"]["robot_urdf"] = s.urdf_text;
   if (!s.nominal_urdf_text.empty()) j["problem"]["nominal_urdf"] = s.nominal_urdf_text;
   j["controller"] = std::string(ToString(obj.kind()));
-  j["model"] = s.arm ? std::string("urdf") : std::string(ToString(s.robot.model));
-  if (s.arm) j["urdf"] = {{"file", *s.robot.urdf}, {"base", *s.robot.base}, {"tip", *s.robot.tip}, {"joints", s.joints()},
-                          {"joint_names", s.joint_names()}};
+  const Arm plant = s.Plant();
+  j["model"] = plant.dynamics_name();
+  if (const std::string* urdf = plant.urdf_file())
+    j["urdf"] = {{"file", *urdf}, {"base", *s.robot.base}, {"tip", *s.robot.tip}, {"joints", plant.joints()},
+                 {"joint_names", plant.joint_names()}};
   j["mode"] = std::string(ToString(s.sim.mode));
   j["simulation"] = {{"duration", s.sim.duration_s}, {"rtol", s.sim.rtol}, {"atol", s.sim.atol},
                      {"metric_step", s.sim.metric_step_s}, {"sample_time", s.sim.sample_time_s},
@@ -168,9 +171,7 @@ std::string TuneReportMarkdown(const TuneReportInput& in, const nlohmann::json& 
   const Objective& obj = *in.objective;
   std::string md = fmt::format("# Tuning report: {} — {}\n\n", j["problem"]["name"].get<std::string>(),
                                j["controller"].get<std::string>());
-  const std::string arm = in.problem->arm ? fmt::format("URDF arm `{}` ({} joints: {})", *in.problem->robot.urdf,
-                                                        in.problem->joints(), fmt::join(in.problem->joint_names(), ", "))
-                                          : fmt::format("model `{}`", j["model"].get<std::string>());
+  const std::string arm = in.problem->Plant().Describe();
   md += fmt::format("Problem `{}` (sha256 `{}`), {}, mode `{}`, rtol {:g}, atol {:g}, metric step {:g} s.\n\n",
                     j["problem"]["source"].get<std::string>(), j["problem"]["sha256"].get<std::string>().substr(0, 16),
                     arm, j["mode"].get<std::string>(), in.problem->sim.rtol,
@@ -218,12 +219,10 @@ std::string TuneReportMarkdown(const TuneReportInput& in, const nlohmann::json& 
     md += fmt::format("\n## Robustness: training and unseen validation plants\n\n"
                       "Training: {} runs (the nominal plant{} and {} plants of the training stream), aggregate `{}`"
                       " (alpha {}); every candidate met the same plants. Validation: {} plants of a stream the optimizer "
-                      "never saw (seed {}; masses and lengths x U(1 ± {:g}/{:g}), payload up to {:g} kg). Metrics above are "
-                      "the nominal plant's.\n\n",
+                      "never saw (seed {}; {}). Metrics above are the nominal plant's.\n\n",
                       rb["training"]["runs"].get<long>(), st["include_nominal"].get<bool>() ? "" : " excluded", st["draws"].get<int>(),
                       st["aggregate"].get<std::string>(), st["alpha"].get<double>(), st["validate_draws"].get<int>(),
-                      st["seed"].get<std::uint64_t>(), st["uncertainty"]["mass_tolerance"].get<double>(),
-                      st["uncertainty"]["length_tolerance"].get<double>(), st["uncertainty"]["payload_max"].get<double>());
+                      st["seed"].get<std::uint64_t>(), in.problem->Plant().DrawBounds(in.problem->uncertainty));
     md += "| | training: paper | training: tuned | validation: paper | validation: tuned |\n|---|---|---|---|---|\n";
     auto share = [&](const nlohmann::json& x) {
       return x["settled_share"].is_null() ? std::string("n/a") : fmt::format("{:.1f}%", 100.0 * x["settled_share"].get<double>());

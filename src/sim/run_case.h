@@ -7,30 +7,28 @@
 
 #include "control/controller.h"
 #include "control/gains.h"
-#include "model/arm_params.h"
-#include "model/chain_arm.h"
+#include "model/arm.h"
 #include "sim/simulator.h"
-#include "sim/uncertainty.h"
+#include "model/uncertainty.h"
 
 namespace armtune {
 
 struct RunCase {
-  ArmParams plant;      // the arm that is simulated (the built-in model)
-  ArmParams nominal;    // the controller's model B^ of it (tau = B^(q) f)
-  // A URDF arm (SPEC section 10): when set, these replace plant and nominal.
-  std::shared_ptr<const ChainArm> plant_chain, nominal_chain;
+  Arm plant{ArmParams{}};    // the arm that is simulated
+  Arm nominal{ArmParams{}};  // the controller's model B^ of it (tau = B^(q) f)
   TorqueLimits limits;  // actuator saturation (none by default)
   JVec q0 = JVec::Zero(2);  // start angles [rad]; the arm starts at rest
-  JVec qf = JVec::Zero(2);  // target angles [rad]
   SimConfig sim;        // mode, horizon, tolerances, metric grid, RHS budget
-  Reference reference;  // q_d(t) (SPEC section 9); a step goes to qf whatever its own target
+  Reference reference = Reference::Step(JVec::Zero(2));  // q_d(t) (SPEC section 9); a step's target is qf
   ControlOptions control;  // feedforward, model compensation
 
-  int joints() const { return plant_chain ? plant_chain->joints() : 2; }
+  int joints() const { return plant.joints(); }
+  // The final value of the reference (qf for a step).
+  const JVec& qf() const { return reference.final_value(); }
 };
 
-// Plant k of a stream (sim/uncertainty.h) in place of c's plant: the
-// built-in arm's or the URDF chain's draw; the controller keeps its model.
+// Plant k of a stream (model/uncertainty.h) in place of c's plant; the
+// controller keeps its model.
 RunCase DrawCase(const RunCase& c, const UncertaintySpec& u, std::uint64_t seed, long k, PlantStream stream);
 
 // One run of `gains` on `c`. Throws InputError for invalid gains or settings;

@@ -159,15 +159,23 @@ template <bool kPaperStep>
 struct BuiltinPlant {
   using V = Vec2;
   static constexpr int kJoints = 2;
+  BuiltinPlant(const TwoLinkArm& p, const Controller& c) : plant(p), ctrl(c), nominal{*c.nominal().two_link()} {}
   const TwoLinkArm& plant;
   const Controller& ctrl;
+  TwoLinkNominal nominal;  // the controller's model, evaluated at the state
 
   // Continuous right-hand side, y = [x q dq].
   void Rhs(double t, const double* y, double* dy) {
     const Vec2 q(y[2], y[3]), dq(y[4], y[5]), z(y[0], y[1]);
     const ArmTrig trig = ArmTrig::Of(q);
     Vec2 e;
-    const Vec2 tau = kPaperStep ? ctrl.PaperTorque(q, trig.c2, dq, z, &e) : ctrl.Torque(t, q, trig, dq, z, &e);
+    Vec2 tau;
+    if constexpr (kPaperStep) {
+      tau = ctrl.PaperTorque(q, trig.c2, dq, z, &e);
+    } else {
+      nominal.trig = trig;
+      tau = ctrl.Torque(nominal, t, q, dq, z, &e);
+    }
     const Vec2 ddq = plant.ForwardDynamics(trig, dq, tau);
     dy[0] = e[0];
     dy[1] = e[1];
@@ -184,8 +192,12 @@ struct BuiltinPlant {
     ds[2] = ddq[0];
     ds[3] = ddq[1];
   }
-  Vec2 Torque(double t, const Vec2& q, const Vec2& dq, const Vec2& x, Vec2* e) { return ctrl.Torque(t, q, dq, x, e); }
-  void TorqueBatch(PointBatch& b) { ctrl.TorqueBatch(b); }
+  Vec2 Torque(double t, const Vec2& q, const Vec2& dq, const Vec2& x, Vec2* e) {
+    if (ctrl.paper_step()) return ctrl.PaperTorque(q, FastCos(q[1]), dq, x, e);  // the paper's law needs cos q2 only
+    nominal.At(q);
+    return ctrl.Torque(nominal, t, q, dq, x, e);
+  }
+  void TorqueBatch(PointBatch& b) { ctrl.TorqueBatch(b, nominal); }
 };
 
 template <int NJ>
@@ -195,24 +207,18 @@ struct ChainPlant {
   // When the controller's model is the plant itself (no [nominal], no
   // mismatch), one workspace serves both and B(q) is formed once per
   // right-hand side: 2 KDL recursions instead of 3.
-  ChainPlant(const ChainArm& plant, const Controller& c) : dyn(plant), ctrl(c) {
-    if (c.nominal_chain().get() == &plant) {
-      dyn.share_mass(true);
-      nominal = &dyn;
-    } else {
-      own_nominal.emplace(*c.nominal_chain());
-      nominal = &*own_nominal;
-    }
-  }
+  ChainPlant(const Arm& plant, const Controller& c)
+      : dyn(*plant.chain()), ctrl(c), nominal{Workspace(plant, c)} {}
   ChainDynamics dyn;
   std::optional<ChainDynamics> own_nominal;
-  ChainDynamics* nominal;
   const Controller& ctrl;
+  ChainNominal nominal;  // the controller's model, through `dyn` or `own_nominal`
   JVec q = JVec::Zero(NJ), dq = JVec::Zero(NJ), z = JVec::Zero(NJ), e = JVec::Zero(NJ), ddq = JVec::Zero(NJ);
 
   void Rhs(double t, const double* y, double* dy) {
     for (int i = 0; i < NJ; ++i) z[i] = y[i], q[i] = y[NJ + i], dq[i] = y[2 * NJ + i];
-    const JVec tau = ctrl.TorqueN(*nominal, t, q, dq, z, &e);
+    nominal.At(q);
+    const JVec tau = ctrl.Torque(nominal, t, q, dq, z, &e);
     dyn.ForwardDynamics(q, dq, tau, &ddq);
     for (int i = 0; i < NJ; ++i) dy[i] = e[i], dy[NJ + i] = dq[i], dy[2 * NJ + i] = ddq[i];
   }
@@ -222,9 +228,19 @@ struct ChainPlant {
     for (int i = 0; i < NJ; ++i) ds[i] = s[NJ + i], ds[NJ + i] = ddq[i];
   }
   JVec Torque(double t, const JVec& qm, const JVec& dqm, const JVec& x, JVec* err) {
-    return ctrl.TorqueN(*nominal, t, qm, dqm, x, err);
+    nominal.At(qm);
+    return ctrl.Torque(nominal, t, qm, dqm, x, err);
   }
-  void TorqueBatch(PointBatch& b) { ctrl.TorqueBatchN(b, *nominal); }
+  void TorqueBatch(PointBatch& b) { ctrl.TorqueBatch(b, nominal); }
+
+ private:
+  ChainDynamics& Workspace(const Arm& plant, const Controller& c) {
+    if (plant.SameObject(c.nominal())) {
+      dyn.share_mass(true);
+      return dyn;
+    }
+    return own_nominal.emplace(*c.nominal().chain());
+  }
 };
 
 bool StateSane(const double* q, const double* dq, int n, std::string* why) {
@@ -376,7 +392,7 @@ SimResult Run(P& plant, const Controller& controller, const typename P::V& q0, c
 }
 
 template <int NJ>
-SimResult RunChain(const ChainArm& plant, const Controller& controller, const JVec& q0, const SimConfig& config,
+SimResult RunChain(const Arm& plant, const Controller& controller, const JVec& q0, const SimConfig& config,
                    GridObserver* observer) {
   ChainPlant<NJ> p(plant, controller);
   return Run(p, controller, q0, config, observer);
@@ -384,23 +400,22 @@ SimResult RunChain(const ChainArm& plant, const Controller& controller, const JV
 
 }  // namespace
 
-SimResult Simulate(const TwoLinkArm& plant, const Controller& controller, const Vec2& q0,
-                   const SimConfig& config, GridObserver* observer) {
-  if (std::string err = config.Validate(); !err.empty()) throw InputError("[simulation] " + err);
-  if (controller.chain()) throw std::logic_error("Simulate: the built-in arm needs a controller with the built-in model");
-  if (controller.paper_step()) {
-    BuiltinPlant<true> p{plant, controller};
-    return Run(p, controller, q0, config, observer);
-  }
-  BuiltinPlant<false> p{plant, controller};
-  return Run(p, controller, q0, config, observer);
-}
-
-SimResult Simulate(const ChainArm& plant, const Controller& controller, const JVec& q0, const SimConfig& config,
+// The one place that picks the plant policy by the kind of arm.
+SimResult Simulate(const Arm& plant, const Controller& controller, const JVec& q0, const SimConfig& config,
                    GridObserver* observer) {
   if (std::string err = config.Validate(); !err.empty()) throw InputError("[simulation] " + err);
-  if (!controller.chain() || controller.joints() != plant.joints() || q0.size() != plant.joints())
-    throw std::logic_error("Simulate: the chain, its controller and q0 disagree on N");
+  if (controller.joints() != plant.joints() || q0.size() != plant.joints() ||
+      (plant.two_link() == nullptr) != (controller.nominal().two_link() == nullptr))
+    throw std::logic_error("Simulate: the arm, its controller's model and q0 disagree on the arm or on N");
+  if (const TwoLinkArm* two = plant.two_link()) {
+    const Vec2 q(q0);
+    if (controller.paper_step()) {
+      BuiltinPlant<true> p(*two, controller);
+      return Run(p, controller, q, config, observer);
+    }
+    BuiltinPlant<false> p(*two, controller);
+    return Run(p, controller, q, config, observer);
+  }
   switch (plant.joints()) {
     case 1: return RunChain<1>(plant, controller, q0, config, observer);
     case 2: return RunChain<2>(plant, controller, q0, config, observer);

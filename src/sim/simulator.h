@@ -24,7 +24,7 @@
 #include "control/controller.h"
 #include "common/point_batch.h"
 #include "cost/metrics.h"
-#include "model/two_link_arm.h"
+#include "model/arm.h"
 
 namespace armtune {
 
@@ -93,13 +93,10 @@ class GridObserver {
   virtual void OnBatch(const PointBatch& batch) = 0;
 };
 
-// Runs from rest (dq = 0, x = 0) at q0. Throws InputError if config is invalid.
-// No heap allocation happens after setup unless the run fails.
-SimResult Simulate(const TwoLinkArm& plant, const Controller& controller, const Vec2& q0,
-                   const SimConfig& config, GridObserver* observer = nullptr);
-// The same for a URDF chain (any N up to kMaxJoints); the controller's
-// nominal model must be a chain of the same N.
-SimResult Simulate(const ChainArm& plant, const Controller& controller, const JVec& q0, const SimConfig& config,
+// Runs `plant` from rest (dq = 0, x = 0) at q0 under `controller`, whose
+// nominal model must be an arm of the same kind and N. Throws InputError if
+// config is invalid. No heap allocation happens after setup unless the run fails.
+SimResult Simulate(const Arm& plant, const Controller& controller, const JVec& q0, const SimConfig& config,
                    GridObserver* observer = nullptr);
 
 }  // namespace armtune

@@ -107,7 +107,7 @@ Objective::Objective(const PlantSet& set, const ControllerGains& paper, const Tu
   if (set_.cases.empty()) throw InputError("a tuning objective needs at least one plant");
   paper_budget_ = set_.cases[0].sim.max_rhs_evals;
   const RunCase& run = set_.cases[0];
-  grid_points_ = MetricGrid::For(run.q0, run.qf, run.sim.duration_s, run.sim.metric_step_s).n_points;
+  grid_points_ = MetricGrid::For(run.q0, run.qf(), run.sim.duration_s, run.sim.metric_step_s).n_points;
   // The paper's gains run with the problem's own budget.
   std::vector<SimResult> runs;
   for (size_t k = 0; k < set_.cases.size(); ++k) {

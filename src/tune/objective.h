@@ -22,7 +22,7 @@
 #include "control/gains.h"
 #include "sim/run_case.h"
 #include "sim/simulator.h"
-#include "sim/uncertainty.h"
+#include "model/uncertainty.h"
 #include "tune/gain_codec.h"
 #include "tune/tuning_spec.h"
 

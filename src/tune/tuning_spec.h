@@ -70,7 +70,7 @@ std::string_view ToString(Aggregate a);
 double AggregateOf(std::vector<double>& v, Aggregate a, double alpha);
 
 // [tuning.robust] (SPEC section 8): every candidate meets the same training
-// plants (plants 0..draws-1 of the training stream of sim/uncertainty.h,
+// plants (plants 0..draws-1 of the training stream of model/uncertainty.h,
 // plus the nominal one), each at every rate of sample_rates_hz too.
 struct RobustSpec {
   int draws = 32;                      // training plants besides the nominal one, in [0, 10000]

@@ -42,11 +42,11 @@ const ProblemSpec& Set2() {
 
 void BM_EvaluateSet2PidSmc(benchmark::State& state) {
   const ProblemSpec& spec = Set2();
-  const TwoLinkArm plant(spec.robot);
+  const Arm plant(spec.robot);
   const ControllerGains gains = spec.PaperGains(ControllerKind::kPidSmc);
   long evals = 0;
   for (auto _ : state) {
-    const auto ctrl = MakeController(plant, spec.task.qf, spec.Case().limits, gains);
+    const auto ctrl = MakeController(plant, Reference::Step(spec.task.qf), {}, spec.Case().limits, gains);
     const SimResult r = Simulate(plant, *ctrl, spec.task.q0, spec.sim);
     benchmark::DoNotOptimize(r.metrics.ise);
     evals = r.rhs_evals;
@@ -75,7 +75,7 @@ BENCHMARK_CAPTURE(BM_EvaluateUrdf, puma560, "puma560")->Unit(benchmark::kMillise
 void BM_EvaluateSet2PidSmcBoost(benchmark::State& state) {
   const ProblemSpec& spec = Set2();
   const TwoLinkArm plant(spec.robot);
-  const auto ctrl = MakeController(plant, spec.task.qf, spec.Case().limits, spec.PaperGains(ControllerKind::kPidSmc));
+  const auto ctrl = MakeController(plant, Reference::Step(spec.task.qf), {}, spec.Case().limits, spec.PaperGains(ControllerKind::kPidSmc));
   long evals = 0;
   for (auto _ : state) {
     const auto r = testing::SimulateWithBoost(plant, *ctrl, spec.task.q0, spec.task.duration_s,
@@ -89,10 +89,10 @@ BENCHMARK(BM_EvaluateSet2PidSmcBoost)->Unit(benchmark::kMillisecond);
 
 void BM_EvaluateSet2PidSmcSampled(benchmark::State& state) {
   const ProblemSpec& spec = Set2();
-  const TwoLinkArm plant(spec.robot);
+  const Arm plant(spec.robot);
   SimConfig cfg = spec.sim;
   cfg.mode = SimMode::kSampled;
-  const auto ctrl = MakeController(plant, spec.task.qf, spec.Case().limits, spec.PaperGains(ControllerKind::kPidSmc));
+  const auto ctrl = MakeController(plant, Reference::Step(spec.task.qf), {}, spec.Case().limits, spec.PaperGains(ControllerKind::kPidSmc));
   long evals = 0;
   for (auto _ : state) {
     const SimResult r = Simulate(plant, *ctrl, spec.task.q0, cfg);

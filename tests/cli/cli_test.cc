@@ -10,10 +10,13 @@
 #include <regex>
 #include <string>
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <gtest/gtest.h>
-
-#include "support/run_cli.h"
 #include <nlohmann/json.hpp>
+
+#include "problem/problem_file.h"
+#include "support/run_cli.h"
 
 namespace {
 
@@ -184,3 +187,31 @@ TEST_F(Cli, ReportFilesAreReplacedAtomically) {
 }
 
 }  // namespace
+
+namespace armtune {
+namespace {
+
+using testing::RunArmtune;
+
+// `pareto --help` states the defaults a problem without a [pareto] section
+// runs with: the values of ParetoSpec{}, not numbers written into the text.
+TEST(CliHelp, ParetoHelpStatesTheRealDefaults) {
+  const auto help = RunArmtune("pareto --help", std::filesystem::temp_directory_path());
+  ASSERT_EQ(help.status, 0) << help.err;
+  const ParetoSpec d;
+  std::vector<std::string> objectives;
+  for (MetricKey k : d.objectives) objectives.emplace_back(ToString(k));
+  // CLI11 wraps nothing inside a description, so each default is one run of text.
+  for (const std::string& expected :
+       {fmt::format("(default: [pareto] objectives, {})", fmt::join(objectives, ",")),
+        fmt::format("(default: [pareto] algorithm, {})", ToString(d.algorithm)),
+        fmt::format("(default: [pareto] pop, {})", d.pop), fmt::format("(default: [pareto] gens, {})", d.gens),
+        fmt::format("(default: [pareto] seed, {})", d.seed)})
+    EXPECT_NE(help.out.find(expected), std::string::npos) << "missing '" << expected << "' in\n" << help.out;
+  // And a problem without [pareto] has those values.
+  const ProblemSpec set2 = LoadProblemFile(std::string(ARMTUNE_SOURCE_DIR) + "/problems/set2.toml");
+  EXPECT_EQ(set2.pareto, d);
+}
+
+}  // namespace
+}  // namespace armtune

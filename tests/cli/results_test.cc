@@ -86,8 +86,11 @@ TEST(CommittedResults, SimulateMetricsResimulate) {
     for (const json& run : ReadJson(f)) {
       const ProblemSpec spec = LoadProblemFile(kSrc / run["problem"].get<std::string>());
       RunCase c = spec.Case();
-      if (run["model"] != "urdf")  // a URDF arm has no model choice
-        ASSERT_TRUE(ParseDynamicsModel(run["model"].get<std::string>(), &c.plant.model));
+      if (run["model"] != "urdf") {  // a URDF arm has no model choice
+        DynamicsModel model;
+        ASSERT_TRUE(ParseDynamicsModel(run["model"].get<std::string>(), &model));
+        c.plant = c.plant.WithDynamicsModel(model, "metrics.json");
+      }
       ASSERT_TRUE(ParseSimMode(run["mode"].get<std::string>(), &c.sim.mode));
       c.sim.rtol = run["rtol"];
       c.sim.atol = run["atol"];

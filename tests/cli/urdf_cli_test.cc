@@ -86,6 +86,36 @@ TEST_F(UrdfCli, EveryCommandRunsOnTheThreeLinkArm) {
   EXPECT_TRUE(fs::exists(dir_ / "p" / "front.csv"));
 }
 
+// A robust report on a URDF arm states what its draws apply: the payload
+// bound of that arm (0.2 x the mass its last joint moves) and no length
+// tolerance (a URDF arm's geometry is taken as exact), in report.json, in
+// README.md and in compare's mismatch scenario, which draws the same plants.
+TEST_F(UrdfCli, ARobustReportOnThePumaStatesThePayloadBoundItDrew) {
+  std::string text = Slurp(std::string(ARMTUNE_SOURCE_DIR) + "/problems/puma560.toml");
+  const std::string rel = "\"arms/puma560.urdf\"";
+  text.replace(text.find(rel), rel.size(), "\"" + kArms + "puma560.urdf\"");
+  Write("puma.toml", text + "\n[tuning.robust]\ndraws = 2\nvalidate_draws = 3\n\n[compare]\ndraws = 3\n");
+  const auto rob = RunArmtune("tune --problem puma.toml --controller pid --robust --max-evals 4 --threads 2 --out r", dir_);
+  ASSERT_EQ(rob.status, 0) << rob.err;
+  const auto j = nlohmann::json::parse(Slurp(dir_ / "r" / "report.json"));
+  const auto& u = j["robust"]["settings"]["uncertainty"];
+  const double link6_kg = 0.09;  // <mass value="0.09"/> of link6 in problems/arms/puma560.urdf; the tool link is massless
+  EXPECT_DOUBLE_EQ(u["payload_max"].get<double>(), 0.2 * link6_kg);
+  EXPECT_EQ(u["length_tolerance"].get<double>(), 0.0);
+  const std::string md = Slurp(dir_ / "r" / "report.md");
+  EXPECT_NE(md.find("payload up to 0.018 kg at the tip; geometry exact"), std::string::npos) << md;
+  EXPECT_EQ(md.find("masses and lengths"), std::string::npos) << md;
+  const auto ver = RunArmtune("verify r/report.json", dir_);
+  EXPECT_EQ(ver.status, 0) << ver.out << ver.err;
+
+  const auto cmp = RunArmtune("compare --problem puma.toml --scenarios mismatch --threads 2 --out c --json", dir_);
+  ASSERT_EQ(cmp.status, 0) << cmp.err;
+  const auto cj = nlohmann::json::parse(cmp.out);
+  const auto& settings = cj["scenarios"][0]["settings"];
+  EXPECT_DOUBLE_EQ(settings["payload_max"].get<double>(), 0.2 * link6_kg) << settings;
+  EXPECT_EQ(settings["length_tolerance"].get<double>(), 0.0) << settings;
+}
+
 // Every kind of bad input exits 2 with a message naming the file and the element.
 TEST_F(UrdfCli, BadInputExitsTwoNamingTheFileAndTheElement) {
   const std::string good = Slurp(kArms + "planar-3link.urdf");

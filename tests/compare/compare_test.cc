@@ -29,7 +29,7 @@ TEST(Compare, NominalScenarioEqualsAPlainSimulation) {
   const CompareResult r = RunCompare(spec.Case(), spec.compare, spec.uncertainty, rows, {"nominal"}, 2, false);
   for (size_t k = 0; k < rows.size(); ++k) {
     const TwoLinkArm plant(spec.robot);
-    const auto ctrl = MakeController(plant, spec.task.qf, spec.Case().limits, rows[k].gains);
+    const auto ctrl = MakeController(plant, Reference::Step(spec.task.qf), {}, spec.Case().limits, rows[k].gains);
     const SimResult s = Simulate(plant, *ctrl, spec.task.q0, spec.sim);
     EXPECT_EQ(r.scenarios[0].runs[k].metrics.ise, s.metrics.ise);
     EXPECT_EQ(r.scenarios[0].runs[k].metrics.chattering_tv, s.metrics.chattering_tv);

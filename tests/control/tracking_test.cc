@@ -225,8 +225,7 @@ TEST(Tracking, SampledModeReadsTheReferenceAtEachSampleAndHoldsIt) {
   const ControllerGains gains = spec.PaperGains(ControllerKind::kPidSmc);
   TrajectoryRecorder traj;
   ASSERT_TRUE(SimulateCase(c, gains, &traj).status.ok());
-  const TwoLinkArm nominal(c.nominal);
-  const auto ctrl = MakeController(nominal, c.reference, c.control, c.limits, gains);
+  const auto ctrl = MakeController(c.nominal, c.reference, c.control, c.limits, gains);
   const auto& rows = traj.rows();
   int checked = 0;
   for (size_t k = 0; k + 4 < rows.size(); k += 4) {

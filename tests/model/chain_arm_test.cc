@@ -6,6 +6,7 @@
 //     Lagrangian by Richardson-extrapolated central differences;
 //   - energy conservation of the unforced PUMA 560 over 10 s.
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <random>
@@ -413,6 +414,42 @@ TEST(ChainArm, PerturbedScalesEachBodyAndAddsThePayloadAtTheTip) {
   EXPECT_LT(RelErr(b, JMat(arm.MassMatrix(q))), 1e-13);
   EXPECT_DOUBLE_EQ(p.body_mass(0), 5.5);
   EXPECT_DOUBLE_EQ(p.body_mass(1), 5.0);
+}
+
+}  // namespace
+}  // namespace armtune
+
+namespace armtune {
+namespace {
+
+// The check Pinocchio's tests make: B(q) v by Newton-Euler (zero rate, no
+// gravity, ddq = v) and B(q) by the composite-rigid-body algorithm are two
+// algorithms, so MassTimes(q, e_i) = column i of MassMatrix(q) checks each
+// against the other, on every arm shipped in problems/arms/.
+TEST(ChainArm, MassTimesAUnitVectorIsThatColumnOfTheMassMatrixOnEveryShippedArm) {
+  int arms = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(ARMTUNE_SOURCE_DIR) + "/problems/arms")) {
+    if (entry.path().extension() != ".urdf") continue;
+    ++arms;
+    const ChainArm arm = ChainArm::FromFile(entry.path().string(), "base", "tool", 9.81);
+    ChainDynamics dyn(arm);
+    const int n = arm.joints();
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-3.0, 3.0);
+    for (int trial = 0; trial < 20; ++trial) {
+      JVec q(n);
+      for (int i = 0; i < n; ++i) q[i] = u(rng);
+      JMat b;
+      dyn.MassMatrix(q, &b);
+      for (int i = 0; i < n; ++i) {
+        const JVec e = JVec::Unit(n, i);
+        JVec col;
+        dyn.MassTimes(q, e, &col);
+        EXPECT_LT(RelErr(col, b.col(i)), 1e-12) << entry.path().filename() << " column " << i + 1 << " at trial " << trial;
+      }
+    }
+  }
+  EXPECT_GE(arms, 3);
 }
 
 }  // namespace

@@ -13,13 +13,14 @@ namespace {
 ProblemSpec Set2() { return LoadProblemFile(std::string(ARMTUNE_SOURCE_DIR) + "/problems/set2.toml"); }
 
 ParetoResult Small(const ProblemSpec& spec, int threads, std::uint64_t seed, bool check = false) {
+  ParetoSpec ps = spec.pareto;
+  ps.pop = 16;
+  ps.gens = 8;
+  ps.seed = seed;
+  ps.cross_check = check;
   ParetoOptions o;
-  o.pop = 16;
-  o.gens = 8;
-  o.seed = seed;
   o.threads = threads;
-  o.cross_check = check;
-  return RunPareto(spec.Case(), spec.PaperGains(ControllerKind::kPidSmc), spec.tuning, spec.pareto, o);
+  return RunPareto(spec.Case(), spec.PaperGains(ControllerKind::kPidSmc), spec.tuning, ps, o);
 }
 
 TEST(Hypervolume, OfAStaircaseWithAKnownArea) {
@@ -48,7 +49,7 @@ TEST(Pareto, EveryFrontPointResimulatesToItsObjectives) {
   ASSERT_FALSE(r.front.empty());
   const TwoLinkArm plant(spec.robot);
   for (const FrontPoint& p : r.front) {
-    const auto ctrl = MakeController(plant, spec.task.qf, spec.Case().limits, p.gains);
+    const auto ctrl = MakeController(plant, Reference::Step(spec.task.qf), {}, spec.Case().limits, p.gains);
     const SimResult s = Simulate(plant, *ctrl, spec.task.q0, spec.sim);
     ASSERT_TRUE(s.status.ok());
     EXPECT_EQ(p.f[0], s.metrics.ise);
@@ -62,9 +63,9 @@ TEST(Pareto, PaperGainsAreDominatedAndTheEpsilonCheckRuns) {
   ProblemSpec spec = Set2();
   spec.pareto.eps_points = 4;
   spec.pareto.eps_evals = 120;
+  spec.pareto.pop = 32;
+  spec.pareto.gens = 20;
   ParetoOptions o;
-  o.pop = 32;
-  o.gens = 20;
   o.threads = 2;
   const ParetoResult r = RunPareto(spec.Case(), spec.PaperGains(ControllerKind::kPidSmc), spec.tuning, spec.pareto, o);
   ASSERT_GE(r.dominates_paper, 0);
@@ -121,12 +122,13 @@ TEST(Pareto, TheEpsilonPolishIsThreadIndependentAndNeverWorseThanItsStart) {
 }
 
 TEST(Pareto, BadSettingsAreInputErrors) {
-  const ProblemSpec spec = Set2();
-  ParetoOptions o;
-  o.pop = 18;  // NSGA-II needs a multiple of 4
+  ProblemSpec spec = Set2();
+  const ParetoOptions o;
+  spec.pareto.pop = 18;  // NSGA-II needs a multiple of 4
   EXPECT_THROW(RunPareto(spec.Case(), spec.PaperGains(ControllerKind::kPidSmc), spec.tuning, spec.pareto, o), InputError);
-  o.pop = 16;
-  o.algorithm = "simulated-annealing";
+  spec.pareto.pop = 16;
+  spec.pareto.algorithm = ParetoAlgorithm::kEpsConstraint;  // the sweep alone needs 2 objectives
+  spec.pareto.objectives.push_back(MetricKey::kSettlingTime);
   EXPECT_THROW(RunPareto(spec.Case(), spec.PaperGains(ControllerKind::kPidSmc), spec.tuning, spec.pareto, o), InputError);
 }
 

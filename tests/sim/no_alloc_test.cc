@@ -30,9 +30,9 @@ namespace {
 
 TEST(NoAllocation, SimulateAllocatesNothingInBothModes) {
   const ProblemSpec spec = LoadProblemFile(std::string(ARMTUNE_SOURCE_DIR) + "/problems/set2.toml");
-  const TwoLinkArm plant(spec.robot);
+  const Arm plant(spec.robot);
   for (ControllerKind kind : AllControllerKinds()) {
-    const auto ctrl = MakeController(plant, spec.task.qf, spec.Case().limits, spec.PaperGains(kind));
+    const auto ctrl = MakeController(plant, Reference::Step(spec.task.qf), {}, spec.Case().limits, spec.PaperGains(kind));
     for (SimMode mode : {SimMode::kContinuous, SimMode::kSampled}) {
       SimConfig cfg = spec.sim;
       cfg.mode = mode;
@@ -53,8 +53,8 @@ TEST(NoAllocation, TrackingEveryReferenceAllocatesNothing) {
     const ProblemSpec spec = LoadProblemFile(std::string(ARMTUNE_SOURCE_DIR) + "/problems/" + name + ".toml");
     RunCase c = spec.Case();
     c.control.compensation = Compensation::kFull;
-    const TwoLinkArm plant(c.plant), nominal(c.nominal);
-    const auto ctrl = MakeController(nominal, c.reference, c.control, c.limits, spec.PaperGains(ControllerKind::kPid));
+    const Arm& plant = c.plant;
+    const auto ctrl = MakeController(c.nominal, c.reference, c.control, c.limits, spec.PaperGains(ControllerKind::kPid));
     for (SimMode mode : {SimMode::kContinuous, SimMode::kSampled}) {
       SimConfig cfg = c.sim;
       cfg.mode = mode;
@@ -77,13 +77,13 @@ TEST(NoAllocation, UrdfArmsAllocateOnlyAtSetup) {
     for (bool tracking : {false, true}) {
       RunCase c = spec.Case();
       if (tracking) {
-        c.reference = Reference::Quintic(c.q0, c.qf, 1.0);
+        c.reference = Reference::Quintic(c.q0, c.qf(), 1.0);
         c.control.compensation = Compensation::kFull;
-        c.nominal_chain = std::make_shared<const ChainArm>(c.plant_chain->Perturbed(
-            std::vector<double>(static_cast<size_t>(c.joints()), 1.1), 0.1));  // its own workspace
+        c.nominal = Arm(std::make_shared<const ChainArm>(c.plant.chain()->Perturbed(
+                            std::vector<double>(static_cast<size_t>(c.joints()), 1.1), 0.1)),
+                        "perturbed");  // its own workspace
       }
-      const auto ctrl = MakeController(c.nominal_chain, tracking ? c.reference : Reference::Step(c.qf), c.control,
-                                       c.limits, spec.PaperGains(ControllerKind::kPid));
+      const auto ctrl = MakeController(c.nominal, c.reference, c.control, c.limits, spec.PaperGains(ControllerKind::kPid));
       for (SimMode mode : {SimMode::kContinuous, SimMode::kSampled}) {
         long count[2];
         for (int k = 0; k < 2; ++k) {
@@ -91,7 +91,7 @@ TEST(NoAllocation, UrdfArmsAllocateOnlyAtSetup) {
           cfg.mode = mode;
           cfg.duration_s = k == 0 ? 1.0 : 3.0;
           const long before = g_allocations.load();
-          const SimResult r = Simulate(*c.plant_chain, *ctrl, c.q0, cfg);
+          const SimResult r = Simulate(c.plant, *ctrl, c.q0, cfg);
           count[k] = g_allocations.load() - before;
           ASSERT_TRUE(r.status.ok()) << name << ": " << r.status.reason;
           EXPECT_GT(r.rhs_evals, 100);

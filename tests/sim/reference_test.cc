@@ -42,7 +42,7 @@ class PaperExperiment : public ::testing::TestWithParam<Expected> {
     const Expected& x = GetParam();
     spec_ = LoadProblemFile(std::string(ARMTUNE_SOURCE_DIR) + "/problems/set" + std::to_string(x.set) + ".toml");
     plant_ = std::make_unique<TwoLinkArm>(spec_.robot);
-    ctrl_ = MakeController(*plant_, spec_.task.qf, spec_.Case().limits, spec_.PaperGains(x.kind));
+    ctrl_ = MakeController(*plant_, Reference::Step(spec_.task.qf), {}, spec_.Case().limits, spec_.PaperGains(x.kind));
   }
   Metrics Armtune(double rtol, double atol) {
     SimConfig cfg = spec_.sim;

@@ -24,7 +24,7 @@ struct SimRun {
 
 SimRun Sim(const ProblemSpec& spec, ControllerKind kind, SimConfig cfg) {
   const TwoLinkArm plant(spec.robot);
-  const auto ctrl = MakeController(plant, spec.task.qf, spec.Case().limits, spec.PaperGains(kind));
+  const auto ctrl = MakeController(plant, Reference::Step(spec.task.qf), {}, spec.Case().limits, spec.PaperGains(kind));
   SimRun r;
   r.result = Simulate(plant, *ctrl, spec.task.q0, cfg, &r.traj);
   return r;
@@ -107,7 +107,7 @@ TEST(Simulator, DivergenceIsAStatusNotACrash) {
   g.kp = Vec2(0, 0);
   g.kd = Vec2(0, 0);
   g.ki = Vec2(1e6, 1e6);  // an integrator-only loop with huge gain: unstable
-  const auto ctrl = MakeController(plant, spec.task.qf, spec.Case().limits, g);
+  const auto ctrl = MakeController(plant, Reference::Step(spec.task.qf), {}, spec.Case().limits, g);
   SimConfig cfg = spec.sim;
   const SimResult r = Simulate(plant, *ctrl, spec.task.q0, cfg);
   EXPECT_FALSE(r.status.ok());
@@ -128,7 +128,7 @@ TEST(ControllerContract, EveryKindGivesZeroCommandAtRestOnTargetAndFiniteTorque)
   const ProblemSpec spec = Load(2);
   const TwoLinkArm arm(spec.robot);
   for (ControllerKind kind : AllControllerKinds()) {
-    const auto ctrl = MakeController(arm, spec.task.qf, spec.Case().limits, spec.PaperGains(kind));
+    const auto ctrl = MakeController(arm, Reference::Step(spec.task.qf), {}, spec.Case().limits, spec.PaperGains(kind));
     EXPECT_EQ(ctrl->kind(), kind);
     EXPECT_EQ(ctrl->Command(Vec2(Vec2::Zero()), Vec2(Vec2::Zero()), Vec2(Vec2::Zero())), Vec2::Zero());
     Vec2 e;
@@ -161,7 +161,7 @@ TEST(ControllerContract, TorqueLimitsSaturate) {
   TorqueLimits lim;
   lim.max_abs = Vec2(20, 5);
   for (ControllerKind kind : AllControllerKinds()) {
-    const auto ctrl = MakeController(arm, spec.task.qf, lim, spec.PaperGains(kind));
+    const auto ctrl = MakeController(arm, Reference::Step(spec.task.qf), {}, lim, spec.PaperGains(kind));
     Vec2 e;
     const Vec2 tau = ctrl->Torque(0.0, spec.task.q0, Vec2::Zero(), Vec2::Zero(), &e);
     EXPECT_DOUBLE_EQ(std::abs(tau[0]), 20.0);

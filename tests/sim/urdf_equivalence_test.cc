@@ -73,7 +73,7 @@ TEST_P(SetTwoUrdf, ReproducesTheBuiltInModel) {
     RunCase cu = urdf.Case(), cb = builtin.Case();
     for (RunCase* c : {&cu, &cb}) {
       c->sim.mode = v.mode;
-      if (v.quintic) c->reference = Reference::Quintic(c->q0, c->qf, 2.0);
+      if (v.quintic) c->reference = Reference::Quintic(c->q0, c->qf(), 2.0);
     }
     const SimResult ru = SimulateCase(cu, urdf.PaperGains(kind));
     const SimResult rb = SimulateCase(cb, builtin.PaperGains(kind));

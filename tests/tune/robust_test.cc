@@ -9,7 +9,7 @@
 #include "compare/compare.h"
 #include "problem/problem_file.h"
 #include "report/tune_report.h"
-#include "sim/uncertainty.h"
+#include "model/uncertainty.h"
 #include "tune/objective.h"
 #include "tune/optimizer.h"
 
@@ -28,6 +28,12 @@ TEST(Aggregate, MeanWorstAndCvarOnKnownValues) {
   EXPECT_DOUBLE_EQ(agg(v, Aggregate::kCvar, 0.0), 3.9);          // alpha 0: the mean
   for (Aggregate a : {Aggregate::kMean, Aggregate::kWorst, Aggregate::kCvar})
     EXPECT_EQ(agg({0.1 + 0.2}, a, 0.9), 0.1 + 0.2);              // one value: that value, bit for bit
+}
+
+// The built-in arm's parameters of plant k.
+ArmParams DrawPlant(const ArmParams& nominal, const UncertaintySpec& u, std::uint64_t seed, long k,
+                    PlantStream stream = PlantStream::kValidation) {
+  return Arm(nominal).Perturbed(u, seed, stream, k).two_link()->params();
 }
 
 TEST(Uncertainty, DrawsAreAPureFunctionOfSeedStreamAndIndex) {
@@ -69,9 +75,9 @@ TEST(RobustObjective, EveryCandidateMeetsTheSameTrainingPlants) {
   r.draws = 6;
   const Objective obj(TrainingPlantSet(s.Case(), s.uncertainty, r), s.PaperGains(ControllerKind::kPidSmc), s.tuning);
   ASSERT_EQ(obj.plant_set().cases.size(), 7u);
-  EXPECT_EQ(obj.plant_set().cases[0].plant, s.robot);  // the nominal plant first
+  EXPECT_EQ(obj.plant_set().cases[0].plant.two_link()->params(), s.robot);  // the nominal plant first
   for (long k = 0; k < 6; ++k)
-    EXPECT_EQ(obj.plant_set().cases[static_cast<size_t>(k) + 1].plant,
+    EXPECT_EQ(obj.plant_set().cases[static_cast<size_t>(k) + 1].plant.two_link()->params(),
               DrawPlant(s.robot, s.uncertainty, r.seed, k, PlantStream::kTraining));
   // Evaluating other candidates in between changes nothing (no generator state advances).
   std::vector<double> x = obj.start(), y = x;

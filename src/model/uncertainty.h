@@ -11,24 +11,22 @@
 // its geometry is taken as exact (length_tolerance does not apply). The controller keeps the
 // nominal model B^. Draws come from the counter-based generator of
 // common/random.h, so plant k is a pure function of (seed, stream, k):
-// identical for whoever asks, in any order, on any thread.
+// identical for whoever asks, in any order, on any thread. Arm::Perturbed
+// (model/arm.h) draws it; Arm::PayloadMax resolves the payload bound.
 #pragma once
 
 #include <cstdint>
-#include <memory>
 #include <optional>
 #include <string>
 
 #include "common/name_value.h"
-#include "model/arm_params.h"
-#include "model/chain_arm.h"
 
 namespace armtune {
 
 struct UncertaintySpec {
   double mass_tolerance = 0.2;           // relative, in [0, 1)
   double length_tolerance = 0.2;         // relative, in [0, 1)
-  std::optional<double> payload_max_kg;  // [kg], >= 0; unset = 0.2 x the last link's mass
+  std::optional<double> payload_max_kg;  // [kg], >= 0; unset = 0.2 x the mass the last joint moves
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -38,12 +36,6 @@ struct UncertaintySpec {
   }
   bool operator==(const UncertaintySpec&) const = default;
   std::string Validate() const;
-
-  double PayloadMax(const ArmParams& nominal) const { return payload_max_kg ? *payload_max_kg : 0.2 * nominal.m[1]; }
-  // A URDF arm: unset = 0.2 x the mass the last joint moves.
-  double PayloadMax(const ChainArm& nominal) const {
-    return payload_max_kg ? *payload_max_kg : 0.2 * nominal.body_mass(nominal.joints() - 1);
-  }
 };
 
 // Streams of plants. Validation and `compare`'s mismatch scenario draw from
@@ -51,9 +43,5 @@ struct UncertaintySpec {
 // own, so the optimizer never meets a validation plant.
 enum class PlantStream : std::uint64_t { kValidation = 0, kTraining = 0x747261696e696e67ULL };
 
-ArmParams DrawPlant(const ArmParams& nominal, const UncertaintySpec& u, std::uint64_t seed, long k,
-                    PlantStream stream = PlantStream::kValidation);
-std::shared_ptr<const ChainArm> DrawPlant(const ChainArm& nominal, const UncertaintySpec& u, std::uint64_t seed,
-                                          long k, PlantStream stream = PlantStream::kValidation);
 
 }  // namespace armtune

@@ -1,0 +1,121 @@
+#include "model/arm.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "common/error.h"
+#include "common/random.h"
+#include "model/chain_arm.h"
+
+namespace armtune {
+namespace {
+
+// SPEC section 8: the built-in arm's masses and lengths, the payload on link 2.
+ArmParams DrawPlant(const ArmParams& nominal, const UncertaintySpec& u, double payload_max, std::uint64_t seed, long k,
+                    PlantStream stream) {
+  const auto salt = static_cast<std::uint64_t>(stream);
+  auto sym = [&](int channel) { return 2.0 * Uniform01(seed, k, channel, salt) - 1.0; };
+  ArmParams p = nominal;
+  for (int i = 0; i < 2; ++i) {
+    p.m[i] *= 1.0 + u.mass_tolerance * sym(i);
+    p.l[i] *= 1.0 + u.length_tolerance * sym(2 + i);
+  }
+  p.m[1] += payload_max * Uniform01(seed, k, 4, salt);
+  return p;
+}
+
+// A URDF arm: each moving body's mass and inertia, the payload at the tip.
+std::shared_ptr<const ChainArm> DrawPlant(const ChainArm& nominal, const UncertaintySpec& u, double payload_max,
+                                          std::uint64_t seed, long k, PlantStream stream) {
+  const auto salt = static_cast<std::uint64_t>(stream);
+  const int n = nominal.joints();
+  std::vector<double> scale(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) scale[static_cast<size_t>(i)] = 1.0 + u.mass_tolerance * (2.0 * Uniform01(seed, k, i, salt) - 1.0);
+  const double payload = payload_max * Uniform01(seed, k, 2 * kMaxJoints, salt);
+  return std::make_shared<const ChainArm>(nominal.Perturbed(scale, payload));
+}
+
+}  // namespace
+
+Arm::Arm(std::shared_ptr<const ChainArm> chain, std::string source) : v_(std::move(chain)), source_(std::move(source)) {}
+
+const ChainArm* Arm::chain() const {
+  const auto* p = std::get_if<std::shared_ptr<const ChainArm>>(&v_);
+  return p ? p->get() : nullptr;
+}
+
+bool Arm::SameObject(const Arm& other) const {
+  const ChainArm* c = chain();
+  return c != nullptr && c == other.chain();
+}
+
+int Arm::joints() const { return chain() ? chain()->joints() : 2; }
+
+std::vector<std::string> Arm::joint_names() const {
+  if (const ChainArm* c = chain()) return c->joint_names();
+  return {"joint1", "joint2"};
+}
+
+std::string Arm::dynamics_name() const {
+  if (const TwoLinkArm* t = two_link()) return std::string(ToString(t->params().model));
+  return "urdf";
+}
+
+std::string Arm::Describe() const {
+  if (chain()) return fmt::format("URDF arm `{}` ({} joints: {})", source_, joints(), fmt::join(joint_names(), ", "));
+  return fmt::format("model `{}`", dynamics_name());
+}
+
+std::string Arm::Label() const {
+  if (chain()) return fmt::format("URDF {} ({} joints)", source_, joints());
+  return fmt::format("model {}", dynamics_name());
+}
+
+const std::string* Arm::urdf_file() const { return chain() ? &source_ : nullptr; }
+
+std::string Arm::reference_label() const { return chain() ? "reference" : "paper"; }
+
+Arm Arm::WithDynamicsModel(DynamicsModel model, const std::string& who) const {
+  const TwoLinkArm* t = two_link();
+  if (!t)
+    throw InputError(fmt::format("{}: the dynamics model (lagrange, or eq. 16 as printed) is a choice of the built-in "
+                                 "two-link arm's equations; this arm is read from URDF ({})", who, source_));
+  ArmParams p = t->params();
+  p.model = model;
+  return Arm(p);
+}
+
+double Arm::PayloadMax(const UncertaintySpec& u) const {
+  if (u.payload_max_kg) return *u.payload_max_kg;
+  if (const ChainArm* c = chain()) return 0.2 * c->body_mass(c->joints() - 1);
+  return 0.2 * two_link()->params().m[1];
+}
+
+double Arm::LengthTolerance(const UncertaintySpec& u) const { return chain() ? 0.0 : u.length_tolerance; }
+
+std::string Arm::DescribeDraw(const UncertaintySpec& u) const {
+  const double tm = u.mass_tolerance;
+  if (chain())
+    return fmt::format("each moving body's mass and inertia x U(1-{0:g}, 1+{0:g}), payload U(0, {1:g}) kg at the tip",
+                       tm, PayloadMax(u));
+  return fmt::format("plant masses and lengths x U(1-{0:g}, 1+{0:g}) / U(1-{1:g}, 1+{1:g}), payload U(0, {2:g}) kg "
+                     "on link 2",
+                     tm, u.length_tolerance, PayloadMax(u));
+}
+
+std::string Arm::DrawBounds(const UncertaintySpec& u) const {
+  if (chain())
+    return fmt::format("each moving body's mass and inertia x U(1 ± {:g}), payload up to {:g} kg at the tip; "
+                       "geometry exact", u.mass_tolerance, PayloadMax(u));
+  return fmt::format("masses and lengths x U(1 ± {:g}/{:g}), payload up to {:g} kg", u.mass_tolerance, u.length_tolerance,
+                     PayloadMax(u));
+}
+
+Arm Arm::Perturbed(const UncertaintySpec& u, std::uint64_t seed, PlantStream stream, long k) const {
+  if (const ChainArm* c = chain()) {
+    return Arm(DrawPlant(*c, u, PayloadMax(u), seed, k, stream), source_);
+  }
+  return Arm(DrawPlant(two_link()->params(), u, PayloadMax(u), seed, k, stream));
+}
+
+}  // namespace armtune
