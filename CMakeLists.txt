@@ -37,7 +37,8 @@ option(ARMTUNE_WITH_PAGMO "Build armtune pareto (pagmo2)" ON)
 #   armtune_compare  compare
 #   armtune_pareto   pareto    (pagmo)
 #   armtune_problem  problem   the problem file: the one header with every section
-#   armtune_report   report    every file a command writes
+#   armtune_report   report    every file a command writes (formats results; simulates nothing)
+#   armtune_runs     runs      the runs behind a report: nominal pairs, the robust check, verify
 #   armtune          cli
 add_library(armtune_core STATIC
   src/common/batch_kernels.cc
@@ -72,6 +73,7 @@ armtune_set_warnings(armtune_core)
 target_compile_options(armtune_core PRIVATE -fno-trapping-math)
 if(ARMTUNE_NATIVE)
   target_compile_options(armtune_core PUBLIC -march=native)
+  target_compile_definitions(armtune_core PRIVATE ARMTUNE_NO_CLONES)  # one build for this CPU: no clones
 endif()
 
 # --- armtune_tune: tuning spec, decision vector, objective, tuner; one adapter
@@ -133,6 +135,10 @@ if(ARMTUNE_WITH_PAGMO)
 endif()
 armtune_set_warnings(armtune_report)
 
+add_library(armtune_runs STATIC src/runs/tune_runs.cc)
+target_link_libraries(armtune_runs PUBLIC armtune_report)
+armtune_set_warnings(armtune_runs)
+
 # --- the command-line tool
 add_executable(armtune
   src/cli/main.cc
@@ -142,7 +148,7 @@ add_executable(armtune
   src/cli/progress.cc
   src/cli/cmd_compare.cc
 )
-target_link_libraries(armtune PRIVATE armtune_report CLI11::CLI11)
+target_link_libraries(armtune PRIVATE armtune_runs CLI11::CLI11)
 target_compile_definitions(armtune PRIVATE ARMTUNE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 if(ARMTUNE_WITH_PAGMO)
   target_sources(armtune PRIVATE src/cli/cmd_pareto.cc)

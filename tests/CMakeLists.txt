@@ -19,13 +19,14 @@ add_executable(armtune_core_tests
   sim/dopri5_test.cc
   sim/simulator_test.cc
   sim/urdf_equivalence_test.cc
-  sim/reference_test.cc
+  sim/paper_cases_test.cc
   control/tracking_test.cc
-  io/problem_file_test.cc
+  problem/problem_file_test.cc
+  problem/problem_reference_test.cc
   report/report_test.cc
   cli/cli_test.cc
 )
-target_link_libraries(armtune_core_tests PRIVATE armtune_testsupport armtune_report GTest::gtest_main
+target_link_libraries(armtune_core_tests PRIVATE armtune_testsupport armtune_runs GTest::gtest_main
                                                 urdfdom::urdfdom_model)
 target_compile_definitions(armtune_core_tests PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                       ARMTUNE_BIN="$<TARGET_FILE:armtune>")
@@ -56,7 +57,7 @@ if(ARMTUNE_WITH_NLOPT AND ARMTUNE_WITH_CERES AND ARMTUNE_WITH_PAGMO)
     compare/compare_test.cc
     pareto/pareto_test.cc
   )
-  target_link_libraries(armtune_tests PRIVATE armtune_testsupport armtune_report GTest::gtest_main)
+  target_link_libraries(armtune_tests PRIVATE armtune_testsupport armtune_runs GTest::gtest_main)
   target_compile_definitions(armtune_tests PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                    ARMTUNE_BIN="$<TARGET_FILE:armtune>")
   add_dependencies(armtune_tests armtune)

@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 // Lower rank = lower layer. Folders of equal rank may not include each other.
 const std::map<std::string, int> kRank = {
     {"common", 0}, {"io", 1},      {"model", 2},   {"control", 3}, {"cost", 4},   {"sim", 5},
-    {"tune", 6},   {"compare", 6}, {"pareto", 7},  {"problem", 8}, {"report", 9}, {"cli", 10},
+    {"tune", 6},   {"compare", 6}, {"pareto", 7},  {"problem", 8}, {"report", 9}, {"runs", 10}, {"cli", 11},
 };
 
 TEST(Layering, NoFileIncludesAFolderAboveItsOwn) {
@@ -47,6 +47,30 @@ TEST(Layering, NoFileIncludesAFolderAboveItsOwn) {
   }
   EXPECT_GT(files, 50);  // the scan saw the tree
   EXPECT_GT(edges, 100);
+}
+
+}  // namespace
+
+namespace {
+
+// Reports only render: no file in src/report/ runs a simulation, a search or
+// a comparison; the command layer and src/runs/ hand reports their results.
+TEST(Layering, ReportsCallNothingThatSimulates) {
+  const fs::path dir = fs::path(ARMTUNE_SOURCE_DIR) / "src" / "report";
+  const std::regex call(R"re(\b(Simulate|SimulateCase|SimulatePair|RunCompare|RunPareto|Tune|CheckRobust|Evaluate|EvaluateGains|PerPlant|TrainingPlantSet)\s*\()re");
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    std::ifstream in(e.path());
+    std::string line;
+    ++files;
+    for (int n = 1; std::getline(in, line); ++n) {
+      if (line.find("//") != std::string::npos) line.erase(line.find("//"));
+      std::smatch m;
+      EXPECT_FALSE(std::regex_search(line, m, call))
+          << "src/report/" << e.path().filename().string() << ":" << n << " calls " << m[1] << ", which simulates";
+    }
+  }
+  EXPECT_GT(files, 8);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "io/json_file.h"
 #include "report/compare_report.h"
 #include "report/gains_json.h"
+#include "runs/tune_runs.h"
 
 namespace armtune::cli {
 namespace {

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -12,6 +13,7 @@
 #include "common/parallel.h"
 #include "pareto/pareto.h"
 #include "report/pareto_report.h"
+#include "runs/tune_runs.h"
 #include "tune/versions.h"
 
 namespace armtune::cli {
@@ -102,7 +104,9 @@ void Run(const ParetoCmdOptions& c) {
   if (r.interrupted) r.stopped_by = by_ctrl_c ? "Ctrl-C" : fmt::format("the time budget ({:g} s)", c.time_budget);
   // A time budget is a chosen end: its front is the result. Ctrl-C's goes beside the complete one.
   if (by_ctrl_c) out = std::make_unique<ReportFolder>(dir.string() + ".interrupted");
-  const std::string md = WriteParetoReport(*out, spec, kind, r, LibraryVersions(),
+  std::optional<PairedRuns> knee;
+  if (r.knee >= 0) knee = SimulatePair(spec, spec.PaperGains(kind), r.front[static_cast<size_t>(r.knee)].gains);
+  const std::string md = WriteParetoReport(*out, spec, kind, r, knee ? &*knee : nullptr, LibraryVersions(),
                                            nlohmann::json{{"wall_seconds", secs}, {"threads", o.threads}});
   out->Commit();
   PrintWarnings(*out);

@@ -14,6 +14,7 @@
 #include "report/compare_report.h"
 #include "report/gains_json.h"
 #include "report/tune_report.h"
+#include "runs/tune_runs.h"
 #include "tune/versions.h"
 
 namespace armtune::cli {
@@ -129,7 +130,9 @@ void Run(const TuneCmdOptions& c) {
   const nlohmann::json timing{{"wall_seconds", seconds}, {"threads", o.threads},
                               {"evaluations", res.evaluations}, {"sensitivity_evaluations", sensitivity_evals},
                               {"evaluations_per_second", static_cast<double>(res.evaluations) / std::max(seconds, 1e-9)}};
-  const TuneReportInput in{&spec, &obj, &res, o.seed, sens, LibraryVersions(), robust ? &*robust : nullptr, sensitivity_skipped};
+  const PairedRuns nominal = SimulatePair(spec, obj.paper_gains(), res.gains);
+  const TuneReportInput in{&spec, &obj, &res, &nominal, o.seed, sens, LibraryVersions(), robust ? &*robust : nullptr,
+                           sensitivity_skipped};
   // An interrupted run's best-so-far report goes beside a complete one, never over it.
   if (res.interrupted) out = std::make_unique<ReportFolder>(dir.string() + ".interrupted");
   WriteTuneReport(*out, in, timing);

@@ -1,4 +1,4 @@
-// armtune: tune PID and PID-SMC gains for a 2-DOF planar arm.
+// armtune: tune PID and PID-SMC gains for the paper's 2-DOF planar arm or any serial arm from URDF.
 // Exit status: 0 ok, 2 bad input (flags, problem or gains files), 1 anything else.
 #include <iostream>
 
@@ -9,7 +9,7 @@
 #include "report/report_folder.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"armtune: measured, reproducible gain tuning for PID and PID-SMC control of a 2-DOF arm"};
+  CLI::App app{"armtune: measured, reproducible gain tuning for PID and PID-SMC control of robot arms"};
   app.set_version_flag("--version", ARMTUNE_VERSION);
   app.require_subcommand(1);
   armtune::cli::SetupSimulate(app);

@@ -5,7 +5,14 @@
 
 #include "common/fast_math.h"
 
+// Function multi-versioning needs x86-64 and the loader's ifunc support (ELF
+// with glibc); elsewhere, or when the build targets the host CPU anyway
+// (ARMTUNE_NATIVE), each kernel is compiled once for the target.
+#if defined(__x86_64__) && defined(__ELF__) && defined(__GLIBC__) && !defined(ARMTUNE_NO_CLONES)
 #define ARMTUNE_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define ARMTUNE_CLONES
+#endif
 
 namespace armtune::kernels {
 

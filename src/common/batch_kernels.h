@@ -1,8 +1,9 @@
 // The loops of the metric pass, over contiguous per-joint arrays of n points.
 //
-// Each is compiled three times (GCC target_clones: AVX-512, AVX2+FMA, and the
-// x86-64 baseline) and the best one for the running CPU is chosen when the
-// program loads, so one portable binary runs the 8-wide version where it can.
+// On x86-64 Linux each is compiled three times (GCC target_clones: AVX-512,
+// AVX2+FMA, and the x86-64 baseline) and the best one for the running CPU is
+// chosen when the program loads, so one portable binary runs the 8-wide
+// version where it can; elsewhere, and with ARMTUNE_NATIVE, once.
 // Measured on the 2-core EPYC build machine for the switching term: 12.6 ns
 // a point (baseline SSE2), 4.7 ns (AVX2), 2.3 ns (AVX-512).
 // (FMA contraction can change the last bit between clones: results are

@@ -147,23 +147,19 @@ CompareResult RunCompare(const RunCase& base, const CompareSpec& spec, const Unc
       for (size_t r = 0; r < rows.size(); ++r) tasks.push_back({s, r, -1});
     }
   }
-  try {
-    ParallelFor(static_cast<long>(tasks.size()), threads, [&](long i) {
-      if (stop && stop->load()) return;
-      const Task& t = tasks[static_cast<size_t>(i)];
-      const RunCase c = scen[t.s].make(t.draw);
-      if (t.draw < 0) {
-        GridObserver* obs = record_nominal && scen[t.s].name == "nominal" ? &res.nominal_trajectories[t.row] : nullptr;
-        res.scenarios[t.s].runs[t.row] = RunOne(rows[t.row], c, obs);
-      } else {
-        res.scenarios[t.s].samples[t.row][static_cast<size_t>(t.draw)] = RunOne(rows[t.row], c, nullptr);
-      }
-    });
-  } catch (const InputError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw InputError(e.what());
-  }
+  // Bad gains or settings throw InputError from the runs; anything else is a
+  // defect and propagates as what it is.
+  ParallelFor(static_cast<long>(tasks.size()), threads, [&](long i) {
+    if (stop && stop->load()) return;
+    const Task& t = tasks[static_cast<size_t>(i)];
+    const RunCase c = scen[t.s].make(t.draw);
+    if (t.draw < 0) {
+      GridObserver* obs = record_nominal && scen[t.s].name == "nominal" ? &res.nominal_trajectories[t.row] : nullptr;
+      res.scenarios[t.s].runs[t.row] = RunOne(rows[t.row], c, obs);
+    } else {
+      res.scenarios[t.s].samples[t.row][static_cast<size_t>(t.draw)] = RunOne(rows[t.row], c, nullptr);
+    }
+  });
   if (stop && stop->load()) {
     res.interrupted = true;
     return res;

@@ -9,8 +9,9 @@
 //                  default torque_limit_ratio (0.8) x the smallest peak torque
 //                  of the paper's gains, per joint (so every gain set saturates)
 //   mismatch       Monte Carlo over the plant as [uncertainty] describes it
-//                  (model/uncertainty.h: masses and lengths each x U(1 - tol, 1 + tol),
-//                  a payload U(0, payload_max) at the end of link 2); the
+//                  (model/arm.h, Arm::Perturbed: masses and lengths each x U(1 - tol,
+//                  1 + tol), a payload U(0, payload_max) at the end of the last
+//                  link; a URDF arm: body masses and inertias, the payload at the tip); the
 //                  controller keeps the nominal model B^. Every gain set meets
 //                  the same draws: plants 0..draws-1 of the validation stream.
 //   noise          sampled at noise_rate_hz (1000) with Gaussian noise on the

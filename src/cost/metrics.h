@@ -75,13 +75,13 @@ struct MetricGrid {
 };
 
 // Streams grid points in order (index 0 first) and folds them into Metrics,
-// so a simulation never stores its trajectory to be measured. Reads t, q, e
-// and tau of each batch. No allocation.
+// so a simulation never stores its trajectory to be measured. Reads q, e and
+// tau of each batch (a point's time is its grid index times h, not b.t). No
+// allocation.
 class MetricAccumulator {
  public:
   explicit MetricAccumulator(const MetricGrid& grid);
   void Add(const PointBatch& b);
-  long count() const { return count_; }
   // Metrics of the points added so far (the grid must be complete for the
   // settling rule to mean what SPEC says).
   Metrics Finish() const;

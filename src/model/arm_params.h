@@ -1,4 +1,5 @@
-// Physical parameters of the 2-DOF planar RR arm (SPEC section 1).
+// Physical parameters of the built-in 2-DOF planar RR arm of the paper (SPEC
+// section 1), or the URDF file that replaces it (SPEC section 10).
 //
 // Point masses m[i] sit at the ends of links of length l[i]; joint angles are
 // measured from the vertical axis (paper eqs. 3-6), so q = 0 points the arm

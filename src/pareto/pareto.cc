@@ -95,7 +95,7 @@ struct ArmUdp {
   }
   pagmo::vector_double::size_type get_nobj() const { return objs.size(); }
   pagmo::thread_safety get_thread_safety() const { return pagmo::thread_safety::constant; }
-  std::string get_name() const { return "armtune arm"; }
+  std::string get_name() const { return "armtune gains of a robot arm"; }
 };
 
 

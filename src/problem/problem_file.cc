@@ -369,12 +369,6 @@ void FitJointCounts(ProblemSpec* spec, const toml::table& table) {
 }
 }  // namespace
 
-ProblemSpec ParseProblem(std::string_view text, std::string_view source, const std::optional<std::string>& reference_csv) {
-  ProblemAttachments files;
-  files.reference_csv = reference_csv;
-  return ParseProblem(text, source, files);
-}
-
 ProblemSpec ParseProblem(std::string_view text, std::string_view source, const ProblemAttachments& files) {
   ProblemSpec spec;
   spec.source = std::string(source);

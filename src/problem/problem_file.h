@@ -205,16 +205,14 @@ struct ProblemSpec : ProblemConfig {
 
 // Reads and parses a file. Throws InputError (unreadable file, syntax, keys).
 ProblemSpec LoadProblemFile(const std::filesystem::path& path);
-// Parses TOML text; `source` names it in messages. A csv reference reads its
-// file relative to `source`, or uses `reference_csv` (a report's embedded copy).
-ProblemSpec ParseProblem(std::string_view text, std::string_view source,
-                         const std::optional<std::string>& reference_csv = std::nullopt);
 // Files a problem refers to, as embedded in a report (so that verify reads
 // no file): unset ones are read from disk relative to `source`.
 struct ProblemAttachments {
   std::optional<std::string> reference_csv, robot_urdf, nominal_urdf;
 };
-ProblemSpec ParseProblem(std::string_view text, std::string_view source, const ProblemAttachments& files);
+// Parses TOML text; `source` names it in messages, and the files it refers
+// to (a csv reference, URDF arms) are read relative to it unless given.
+ProblemSpec ParseProblem(std::string_view text, std::string_view source, const ProblemAttachments& files = {});
 
 // The problem with every key written out (defaults filled in), as TOML that
 // ParseProblem reads back to an equal ProblemConfig.

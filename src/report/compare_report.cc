@@ -56,14 +56,6 @@ nlohmann::json SummaryStatsJson(const McSummary& m) {
   return {{"median", med}, {"p95", p95}, {"worst", worst}};
 }
 
-std::vector<GainSet> PaperGainSets(const ProblemSpec& spec) {
-  std::vector<GainSet> rows;
-  const std::string ref = spec.reference_label();
-  if (spec.gains.pid) rows.push_back({"pid (" + ref + ")", "paper", ControllerKind::kPid, *spec.gains.pid});
-  if (spec.gains.pid_smc) rows.push_back({"pid-smc (" + ref + ")", "paper", ControllerKind::kPidSmc, *spec.gains.pid_smc});
-  return rows;
-}
-
 nlohmann::json CompareJson(const ProblemSpec& spec, const CompareResult& r) {
   nlohmann::json j;
   j["command"] = "compare";

@@ -18,8 +18,6 @@
 
 namespace armtune {
 
-// The paper's gains of every controller the problem defines, as rows.
-std::vector<GainSet> PaperGainSets(const ProblemSpec& spec);
 
 // {"median": {metric: v}, "p95": {...}, "worst": {...}} of a Monte Carlo
 // summary (null where a value is not finite, e.g. an unsettled settling time).

@@ -1,7 +1,7 @@
 // JSON forms of gains and metrics, shared by every command and report.
 //
 // Gains: the keys of a [gains.*] table: {"kp":[a,b], "kd":[..], "ki":[..]}
-// plus "k_sal" and "sigma" for pid-smc (numbers, or [2] arrays when per joint).
+// plus "k_sal" and "sigma" for pid-smc (numbers, or [N] arrays when per joint).
 // Metrics: the keys of SPEC section 4; an unset settling time is null.
 #pragma once
 

@@ -8,7 +8,6 @@
 #include "cost/metric_key.h"
 #include "io/json_file.h"
 #include "report/gains_json.h"
-#include "sim/trajectory_recorder.h"
 #include "tune/gain_codec.h"
 
 namespace armtune {
@@ -117,7 +116,7 @@ nlohmann::json ParetoJson(const ProblemSpec& spec, ControllerKind kind, const Pa
 
 
 std::string WriteParetoReport(ReportFolder& out, const ProblemSpec& spec, ControllerKind kind, const ParetoResult& r,
-                              const nlohmann::json& libraries, const nlohmann::json& timing) {
+                              const PairedRuns* knee, const nlohmann::json& libraries, const nlohmann::json& timing) {
   const ParetoSpec& ps = spec.pareto;
   const GainCodec codec(spec.PaperGains(kind), spec.tuning);
   std::string header;
@@ -152,16 +151,12 @@ std::string WriteParetoReport(ReportFolder& out, const ProblemSpec& spec, Contro
         << "plot 'hypervolume.csv' using 1:2 every ::1 with lines lw 2 notitle\n";
     out.Figure(hvs);
   }
-  if (r.knee >= 0) {
-    TrajectoryRecorder paper, knee;
-    const RunCase run = spec.Case();
-    SimulateCase(run, spec.PaperGains(kind), &paper);
-    SimulateCase(run, r.front[static_cast<size_t>(r.knee)].gains, &knee);
-    out.Write("trajectory-paper.csv", paper.ToCsv());
-    out.Write("trajectory-knee.csv", knee.ToCsv());
+  if (knee) {
+    out.Write("trajectory-paper.csv", knee->paper_trajectory.ToCsv());
+    out.Write("trajectory-knee.csv", knee->other_trajectory.ToCsv());
     out.Figure(ResponseFigure({{"trajectory-paper.csv", spec.reference_label() + " gains"}, {"trajectory-knee.csv", "knee point"}}, "response.png",
-                              title + ": response of the knee point", !run.reference.is_step(),
-                              run.joints()));
+                              title + ": response of the knee point", spec.task.reference != ReferenceKind::kStep,
+                              spec.joints()));
   }
   // pareto.md
   std::vector<std::string> on;

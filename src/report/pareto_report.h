@@ -17,14 +17,16 @@
 
 #include "pareto/pareto.h"
 #include "problem/problem_file.h"
+#include "report/paired_runs.h"
 #include "report/report_folder.h"
 
 namespace armtune {
 
 nlohmann::json ParetoJson(const ProblemSpec& spec, ControllerKind kind, const ParetoResult& r);
 
-// Writes the files above into `out`; returns pareto.md's text.
+// Writes the files above into `out`; returns pareto.md's text. `knee`: the
+// problem's gains and the knee point on the nominal run (null: no knee).
 std::string WriteParetoReport(ReportFolder& out, const ProblemSpec& spec, ControllerKind kind, const ParetoResult& r,
-                              const nlohmann::json& libraries, const nlohmann::json& timing);
+                              const PairedRuns* knee, const nlohmann::json& libraries, const nlohmann::json& timing);
 
 }  // namespace armtune

@@ -35,37 +35,11 @@ nlohmann::json SummaryJson(const McSummary& m) {
   return j;
 }
 
-// The nominal plant's metrics of `gains` (a robust report's metrics.* stay nominal).
-nlohmann::json NominalMetrics(const ProblemSpec& spec, const ControllerGains& gains) {
-  const SimResult r = SimulateCase(spec.Case(), gains);
+nlohmann::json MetricsOrNull(const SimResult& r) {
   return r.status.ok() ? MetricsToJson(r.metrics) : nlohmann::json(nullptr);
 }
 
-std::vector<RunOutcome> TrainingRuns(const Objective& obj, const ControllerGains& gains) {
-  std::vector<RunOutcome> runs;
-  for (const auto& m : obj.PerPlant(gains)) runs.push_back({m.has_value(), m ? "" : "did not complete", m ? *m : Metrics{}});
-  return runs;
-}
-
 }  // namespace
-
-RobustCheck CheckRobust(const ProblemSpec& spec, const Objective& obj, const ControllerGains& tuned, int threads,
-                        const std::atomic<bool>* stop) {
-  RobustCheck c;
-  c.train_paper_runs = TrainingRuns(obj, obj.paper_gains());
-  c.train_tuned_runs = TrainingRuns(obj, tuned);
-  c.train_paper = SummarizeDraws(c.train_paper_runs);
-  c.train_tuned = SummarizeDraws(c.train_tuned_runs);
-  c.tuned_aggregate = obj.EvaluateGains(tuned);
-  CompareSpec cs;
-  cs.draws = spec.tuning.robust.validate_draws;
-  cs.seed = spec.tuning.robust.seed;
-  const ControllerKind kind = obj.kind();
-  const std::vector<GainSet> rows{{fmt::format("{} ({})", ToString(kind), spec.reference_label()), "paper", kind, obj.paper_gains()},
-                                  {fmt::format("{} (robust)", ToString(kind)), "tuned", kind, tuned}};
-  c.validation = RunCompare(spec.Case(), cs, spec.uncertainty, rows, {"mismatch"}, threads, false, stop);
-  return c;
-}
 
 nlohmann::json RobustJson(const ProblemSpec& spec, const Objective& obj, const RobustCheck& c) {
   const RobustSpec& r = spec.tuning.robust;
@@ -140,7 +114,7 @@ nlohmann::json TuneReportJson(const TuneReportInput& in) {
   j["gains"] = {{"paper", GainsToJson(obj.paper_gains())}, {"tuned", GainsToJson(res.gains)}};
   const Evaluation& ref = obj.paper();
   if (obj.robust())  // the nominal plant's metrics; the training aggregate is in robust.training
-    j["metrics"] = {{"paper", NominalMetrics(s, obj.paper_gains())}, {"tuned", NominalMetrics(s, res.gains)}};
+    j["metrics"] = {{"paper", MetricsOrNull(in.nominal->paper)}, {"tuned", MetricsOrNull(in.nominal->other)}};
   else
     j["metrics"] = {{"paper", MetricsToJson(ref.metrics)},
                     {"tuned", res.best.ok ? MetricsToJson(res.best.metrics) : nlohmann::json(nullptr)}};
@@ -252,17 +226,13 @@ void WriteTuneReport(ReportFolder& out, const TuneReportInput& in, const nlohman
     hist += fmt::format("{},{},{},{},{},{}\n", h.eval, h.restart, num(h.cost), num(h.max_violation), h.feasible ? 1 : 0,
                         num(h.best_feasible));
   out.Write("history.csv", hist);
-  TrajectoryRecorder paper, tuned;
-  const RunCase run = in.problem->Case();
-  SimulateCase(run, obj.paper_gains(), &paper);
-  SimulateCase(run, in.result->gains, &tuned);
-  out.Write("trajectory-paper.csv", paper.ToCsv());
-  out.Write("trajectory-tuned.csv", tuned.ToCsv());
+  out.Write("trajectory-paper.csv", in.nominal->paper_trajectory.ToCsv());
+  out.Write("trajectory-tuned.csv", in.nominal->other_trajectory.ToCsv());
   const std::string ctrl(ToString(obj.kind()));
   const std::string ref_label = in.problem->reference_label();
   out.Figure(ResponseFigure({{"trajectory-paper.csv", ctrl + " (" + ref_label + " gains)"}, {"trajectory-tuned.csv", ctrl + " (tuned)"}},
-                            "response.png", in.problem->name + ": " + ref_label + " vs tuned " + ctrl, !run.reference.is_step(),
-                            run.joints()));
+                            "response.png", in.problem->name + ": " + ref_label + " vs tuned " + ctrl,
+                            in.problem->task.reference != ReferenceKind::kStep, in.problem->joints()));
   GnuplotScript conv("convergence.png", 1000, 600);
   conv << "set grid\nset logscale y\nset key top right\n"
        << "set title " +
@@ -291,43 +261,6 @@ void WriteTuneReport(ReportFolder& out, const TuneReportInput& in, const nlohman
   out.Write("report.md", out.WithFigureNotes(TuneReportMarkdown(in, j)));
   out.Write("report.json", DumpJson(j, 2) + "\n");
 }
-
-namespace {
-// The tracking metrics came later (SPEC section 9): older reports verify without them.
-bool AddedLater(const std::string& key) { return key == "max_error" || key == "rms_error"; }
-
-void Compare(const nlohmann::json& want, const nlohmann::json& got, const std::string& path,
-             std::vector<std::string>* fails) {
-  if (want.is_array() && got.is_array() && want.size() == got.size()) {
-    for (size_t i = 0; i < want.size(); ++i) Compare(want[i], got[i], fmt::format("{}[{}]", path, i), fails);
-    return;
-  }
-  if (want.is_object() && got.is_object()) {
-    for (auto it = got.begin(); it != got.end(); ++it) {
-      if (!want.contains(it.key())) {
-        if (!AddedLater(it.key())) fails->push_back(fmt::format("{}.{}: missing in the report", path, it.key()));
-      } else Compare(want[it.key()], *it, fmt::format("{}.{}", path, it.key()), fails);
-    }
-    return;
-  }
-  if (want.is_null() || got.is_null()) {
-    if (want.is_null() != got.is_null()) fails->push_back(fmt::format("{}: report {} but recomputed {}", path, ShowJson(want), ShowJson(got)));
-    return;
-  }
-  if ((want.is_string() || want.is_boolean()) && want.type() == got.type()) {
-    if (want != got) fails->push_back(fmt::format("{}: report {} but recomputed {}", path, ShowJson(want), ShowJson(got)));
-    return;
-  }
-  if (!want.is_number() || !got.is_number()) {
-    fails->push_back(fmt::format("{}: not a number in the report ({})", path, ShowJson(want)));
-    return;
-  }
-  const double a = want.get<double>(), b = got.get<double>();
-  if (!(std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)) + 1e-300))
-    fails->push_back(fmt::format("{}: report {:.17g} but recomputed {:.17g} (relative difference {:.2g})", path, a, b,
-                                 std::abs(a - b) / std::max(std::abs(a), std::abs(b))));
-}
-}  // namespace
 
 ParsedTuneReport ParseTuneReport(const nlohmann::json& r, const std::string& where) try {
   auto need = [&](bool ok, const char* what) {
@@ -361,55 +294,6 @@ ParsedTuneReport ParseTuneReport(const nlohmann::json& r, const std::string& whe
   return {std::move(spec), kind, paper, tuned};
 } catch (const nlohmann::json::exception& e) {
   throw InputError(fmt::format("{}: not a tuning report ({})", where, e.what()));
-}
-
-std::vector<std::string> VerifyTuneReport(const nlohmann::json& r, const std::string& where) {
-  const ParsedTuneReport in = ParseTuneReport(r, where);
-  const ProblemSpec& spec = in.spec;
-  const ControllerKind kind = in.kind;
-  const ControllerGains& ref = in.paper;
-  const ControllerGains& tuned = in.tuned;
-  std::vector<std::string> fails;
-  // The cheap checks first: a report whose problem or reference gains were
-  // changed fails at once, without minutes of re-simulation.
-  if (spec.IdentityHash() != r["problem"]["sha256"])
-    fails.push_back(fmt::format("problem.sha256: report {} but the embedded problem's identity is {}",
-                                ShowJson(r["problem"]["sha256"]), spec.IdentityHash()));
-  if (GainsToJson(ref) != GainsToJson(spec.PaperGains(kind)))
-    fails.push_back("gains.paper: not the paper's gains of the embedded problem");
-  if (!fails.empty()) return fails;
-  const RunCase run = spec.Case();
-  for (const auto& [name, gains] : {std::pair{"paper", ref}, std::pair{"tuned", tuned}}) {
-    const SimResult s = SimulateCase(run, gains);
-    const nlohmann::json want = r["metrics"][name];
-    if (!s.status.ok()) {
-      if (!want.is_null()) fails.push_back(fmt::format("metrics.{}: the run did not complete ({})", name, s.status.reason));
-      continue;
-    }
-    const nlohmann::json got = MetricsToJson(s.metrics);
-    if (!want.is_object()) {
-      fails.push_back(fmt::format("metrics.{}: missing in the report", name));
-      continue;
-    }
-    for (auto it = got.begin(); it != got.end(); ++it) {
-      if (!want.contains(it.key())) {
-        if (AddedLater(it.key())) continue;
-        fails.push_back(fmt::format("metrics.{}.{}: missing in the report", name, it.key()));
-        continue;
-      }
-      Compare(want[it.key()], *it, fmt::format("metrics.{}.{}", name, it.key()), &fails);
-    }
-  }
-  // The nominal runs take a fraction of a second; the robust re-run (training
-  // and validation plants) only follows if they reproduce.
-  if (!fails.empty()) return fails;
-  if (r.contains("robust")) {
-    // Rebuild the training set from the embedded problem and re-run training and validation.
-    const Objective obj(TrainingPlantSet(spec.Case(), spec.uncertainty, spec.tuning.robust), ref, spec.tuning);
-    const RobustCheck check = CheckRobust(spec, obj, tuned, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
-    Compare(r["robust"], RobustJson(spec, obj, check), "robust", &fails);
-  }
-  return fails;
 }
 
 }  // namespace armtune

@@ -1,4 +1,5 @@
-// What `armtune tune` writes, and what `armtune verify` checks.
+// What `armtune tune` writes, rendered from results it is given (the runs
+// behind them are made by runs/tune_runs.h; `armtune verify` is there too).
 //
 // Output folder (default results/<problem>/tune-<controller>/):
 //   report.json     the whole result (below); byte-identical between two runs
@@ -20,7 +21,6 @@
 #pragma once
 
 #include <filesystem>
-#include <atomic>
 #include <string>
 #include <vector>
 
@@ -28,6 +28,7 @@
 
 #include "compare/compare.h"
 #include "problem/problem_file.h"
+#include "report/paired_runs.h"
 #include "report/report_folder.h"
 #include "tune/objective.h"
 #include "tune/optimizer.h"
@@ -51,14 +52,13 @@ struct RobustCheck {
   Evaluation tuned_aggregate;          // the objective's view of the tuned gains
   CompareResult validation;            // rows: paper, tuned; one "mismatch" scenario
 };
-RobustCheck CheckRobust(const ProblemSpec& spec, const Objective& objective, const ControllerGains& tuned,
-                        int threads, const std::atomic<bool>* stop = nullptr);
 nlohmann::json RobustJson(const ProblemSpec& spec, const Objective& objective, const RobustCheck& check);
 
 struct TuneReportInput {
   const ProblemSpec* problem;
   const Objective* objective;
   const TuneResult* result;
+  const PairedRuns* nominal;  // the paper's (reference) and the tuned gains on the nominal plant
   std::uint64_t seed;
   std::vector<Sensitivity> sensitivity;
   nlohmann::json libraries;
@@ -81,11 +81,5 @@ struct ParsedTuneReport {
   ControllerGains paper, tuned;
 };
 ParsedTuneReport ParseTuneReport(const nlohmann::json& report, const std::string& where);
-
-// Re-simulates the paper's and the tuned gains of a report from its embedded
-// problem and checks the problem hash and every metric (relative 1e-9).
-// Returns the list of failures (empty = verified). Throws InputError if the
-// report cannot be read as a tuning report.
-std::vector<std::string> VerifyTuneReport(const nlohmann::json& report, const std::string& where);
 
 }  // namespace armtune

@@ -1,4 +1,4 @@
-// Ceres adapter: the only file that includes Ceres. Levenberg-Marquardt on
+// Ceres adapter: the one file that runs Ceres (versions.cc reads its version header). Levenberg-Marquardt on
 // the least-squares form of the problem (BoxProblem::residuals), Jacobians by
 // central differences with a step well above the integrator's noise, bounds
 // on every parameter. A residual evaluation that cannot be computed returns

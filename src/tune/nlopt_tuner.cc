@@ -1,4 +1,4 @@
-// NLopt adapter: the only file that includes nlopt.hpp.
+// NLopt adapter: the one file that runs NLopt (versions.cc reads its version).
 #include <cmath>
 #include <limits>
 

@@ -23,7 +23,13 @@ nlohmann::json LibraryVersions() {
 #endif
   j["eigen"] = fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION);
   j["fmt"] = FMT_VERSION;
+#if defined(__clang__)
+  j["compiler"] = fmt::format("clang {}.{}.{}", __clang_major__, __clang_minor__, __clang_patchlevel__);
+#elif defined(__GNUC__)
   j["compiler"] = fmt::format("g++ {}.{}.{}", __GNUC__, __GNUC_MINOR__, __GNUC_PATCHLEVEL__);
+#else
+  j["compiler"] = "unknown";
+#endif
   return j;
 }
 

@@ -5,6 +5,7 @@
 #include "common/error.h"
 #include "compare/compare.h"
 #include "report/compare_report.h"
+#include "runs/tune_runs.h"
 #include "control/factory.h"
 #include "problem/problem_file.h"
 

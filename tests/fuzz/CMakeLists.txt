@@ -3,6 +3,6 @@
 # flags; each harness links the fuzzer's main.
 foreach(target problem gains report urdf)
   add_executable(fuzz_${target} fuzz_${target}.cc)
-  target_link_libraries(fuzz_${target} PRIVATE armtune_report)
+  target_link_libraries(fuzz_${target} PRIVATE armtune_runs)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
 endforeach()

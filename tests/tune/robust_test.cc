@@ -9,6 +9,7 @@
 #include "compare/compare.h"
 #include "problem/problem_file.h"
 #include "report/tune_report.h"
+#include "runs/tune_runs.h"
 #include "model/uncertainty.h"
 #include "tune/objective.h"
 #include "tune/optimizer.h"
