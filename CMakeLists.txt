@@ -20,7 +20,6 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(Boost 1.74 REQUIRED)
 find_package(OpenSSL REQUIRED)
 # URDF arms (SPEC section 10): urdfdom reads the file, Orocos KDL evaluates the dynamics.
 find_package(orocos_kdl REQUIRED)
@@ -62,9 +61,9 @@ add_library(armtune_core STATIC
   src/sim/run_case.cc
 )
 target_include_directories(armtune_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# KDL and urdfdom are private: only model/chain_arm.cc includes them.
 target_link_libraries(armtune_core PUBLIC Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
-                                          ${orocos_kdl_LIBRARIES}
-                                   PRIVATE OpenSSL::Crypto urdfdom::urdfdom_model)
+                                   PRIVATE OpenSSL::Crypto urdfdom::urdfdom_model ${orocos_kdl_LIBRARIES})
 target_compile_definitions(armtune_core PUBLIC ARMTUNE_VERSION="${PROJECT_VERSION}")
 armtune_set_warnings(armtune_core)
 # -fno-trapping-math lets GCC if-convert the comparisons in common/fast_math.h
@@ -149,7 +148,15 @@ add_executable(armtune
   src/cli/cmd_compare.cc
 )
 target_link_libraries(armtune PRIVATE armtune_runs CLI11::CLI11)
-target_compile_definitions(armtune PRIVATE ARMTUNE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# `--set N` reads problems/setN.toml from ./problems, $ARMTUNE_DATA_DIR/problems,
+# or the data folder beside the binary: <prefix>/share/armtune when
+# installed, <build>/share/armtune (a link to the source tree's problems/) in
+# a build tree. No path is compiled in.
+include(GNUInstallDirs)
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/share/armtune)
+file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/problems ${CMAKE_CURRENT_BINARY_DIR}/share/armtune/problems SYMBOLIC)
+install(TARGETS armtune RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY problems DESTINATION ${CMAKE_INSTALL_DATADIR}/armtune)
 if(ARMTUNE_WITH_PAGMO)
   target_sources(armtune PRIVATE src/cli/cmd_pareto.cc)
   target_compile_definitions(armtune PRIVATE ARMTUNE_HAVE_PAGMO)

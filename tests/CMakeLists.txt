@@ -1,5 +1,8 @@
+# Test-only dependencies: GoogleTest, Boost (Odeint, the second integrator
+# of the tests) and Google Benchmark (the benchmarks, built when found).
 find_package(GTest REQUIRED)
-find_package(benchmark REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(benchmark)
 include(GoogleTest)
 
 # Independent reference integrators (Boost.Odeint) shared by tests and benchmarks.
@@ -33,6 +36,11 @@ target_compile_definitions(armtune_core_tests PRIVATE ARMTUNE_SOURCE_DIR="${PROJ
 add_dependencies(armtune_core_tests armtune)
 gtest_discover_tests(armtune_core_tests DISCOVERY_TIMEOUT 60)
 
+# The install rules: binary and data folder, and --set N found beside the binary.
+add_test(NAME Install.SetTwoRunsFromTheInstalledDataFolder
+         COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install-test
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+
 # Its own binary: it replaces the global operator new to count allocations.
 add_executable(armtune_noalloc_test sim/no_alloc_test.cc)
 target_link_libraries(armtune_noalloc_test PRIVATE armtune_problem GTest::gtest_main)
@@ -63,7 +71,11 @@ if(ARMTUNE_WITH_NLOPT AND ARMTUNE_WITH_CERES AND ARMTUNE_WITH_PAGMO)
   add_dependencies(armtune_tests armtune)
   gtest_discover_tests(armtune_tests DISCOVERY_TIMEOUT 60)
 
-  add_executable(armtune_bench bench/bench_main.cc)
-  target_link_libraries(armtune_bench PRIVATE armtune_testsupport armtune_problem benchmark::benchmark)
-  target_compile_definitions(armtune_bench PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(benchmark_FOUND)
+    add_executable(armtune_bench bench/bench_main.cc)
+    target_link_libraries(armtune_bench PRIVATE armtune_testsupport armtune_problem benchmark::benchmark)
+    target_compile_definitions(armtune_bench PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  else()
+    message(STATUS "Google Benchmark not found: tests/bench is not built")
+  endif()
 endif()

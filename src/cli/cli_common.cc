@@ -1,6 +1,7 @@
 #include "cli/cli_common.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <csignal>
 #include <fstream>
 #include <iostream>
@@ -9,6 +10,7 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "common/error.h"
 
@@ -47,11 +49,28 @@ ProblemSpec LoadProblem(const ProblemArgs& args) {
     return LoadProblemFile(args.problem);
   }
   const std::string rel = fmt::format("problems/set{}.toml", args.set);
-  if (std::filesystem::exists(rel)) return LoadProblemFile(rel);
-  const std::filesystem::path src = std::filesystem::path(ARMTUNE_SOURCE_DIR) / rel;
-  if (std::filesystem::exists(src)) return LoadProblemFile(src);
-  throw InputError(fmt::format("--set {}: no problem file {} (looked in ./problems and {}/problems)",
-                               args.set, rel, ARMTUNE_SOURCE_DIR));
+  std::vector<std::filesystem::path> looked;
+  for (const std::filesystem::path& dir : DataFolders()) {
+    const std::filesystem::path p = dir == "." ? std::filesystem::path(rel) : dir / rel;  // reports name it as given
+    std::error_code ec;
+    if (std::filesystem::exists(p, ec)) return LoadProblemFile(p);
+    looked.push_back(dir / "problems");
+  }
+  std::vector<std::string> names;
+  for (const auto& p : looked) names.push_back(p.string());
+  throw InputError(fmt::format("--set {}: no problem file {} (looked in {})", args.set, rel, fmt::join(names, ", ")));
+}
+
+std::vector<std::filesystem::path> DataFolders() {
+  std::vector<std::filesystem::path> dirs{"."};
+  if (const char* env = std::getenv("ARMTUNE_DATA_DIR"); env && *env) dirs.emplace_back(env);
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    dirs.push_back(exe.parent_path().parent_path() / "share" / "armtune");  // installed: <prefix>/bin/armtune
+    dirs.push_back(exe.parent_path() / "share" / "armtune");                // a build tree
+  }
+  return dirs;
 }
 
 std::filesystem::path DefaultOutDir(const ProblemSpec& spec, std::string_view command) {

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <filesystem>
 #include <string>
+#include <vector>
 #include <string_view>
 
 #include <CLI/CLI.hpp>
@@ -30,6 +31,10 @@ CLI::Validator InRange(double lo, double hi);
 // --set N looks for problems/setN.toml in the working directory first, then
 // in the source tree armtune was built from. Throws InputError naming the flag.
 ProblemSpec LoadProblem(const ProblemArgs& args);
+// Where `--set N` looks for problems/setN.toml, in order: the working
+// folder, $ARMTUNE_DATA_DIR, the installed data folder (<prefix>/share/armtune)
+// and a build tree's (<build>/share/armtune).
+std::vector<std::filesystem::path> DataFolders();
 
 // results/<problem stem>/<command>, relative to the working directory.
 std::filesystem::path DefaultOutDir(const ProblemSpec& spec, std::string_view command);

@@ -65,11 +65,19 @@ void Run(const CompareOptions& o) {
     for (const GainSet& g : rows) same += g.label.rfind(rows.back().label, 0) == 0;
     if (same > 1) rows.back().label += fmt::format(" #{}", same);
   }
-  std::vector<std::string> scenarios = spec.compare.scenarios;
+  std::vector<CompareScenario> scenarios = spec.compare.scenarios;
   if (!o.scenarios.empty()) {
     scenarios.clear();
     std::stringstream ss(o.scenarios);
-    for (std::string item; std::getline(ss, item, ',');) scenarios.push_back(item);
+    for (std::string item; std::getline(ss, item, ',');) {
+      CompareScenario s;
+      if (!EnumFromString(item, &s)) {
+        std::vector<std::string_view> all;
+        for (const auto& e : EnumNames(CompareScenario{})) all.push_back(e.name);
+        throw InputError(fmt::format("--scenarios {}: unknown scenario (expected {})", item, fmt::join(all, ", ")));
+      }
+      scenarios.push_back(s);
+    }
   }
   const int threads = ResolveThreads(o.threads, spec.compare.threads);
   ReportFolder out(o.out.empty() ? DefaultOutDir(spec, "compare") : std::filesystem::path(o.out));

@@ -152,18 +152,16 @@ void Run(const TuneCmdOptions& c) {
     // A metric that has no value (a joint that never settles, a sine's
     // settling time) prints as a word, never as inf or nan.
     auto value = [](double v) { return std::isfinite(v) ? fmt::format("{:>12.6f}", v) : fmt::format("{:>12}", "n/a"); };
-    auto row = [&](const char* name, double x, double y) {
+    auto row = [&](std::string_view name, double x, double y) {
       const std::string change = std::isfinite(x) && std::isfinite(y)
                                      ? fmt::format("{:+7.1f}%", x != 0 ? 100 * (y - x) / x : 0.0)
                                      : std::string("    n/a");
       std::cout << fmt::format("  {:<16} {} {}   tuned {}   {}\n", name, reference_label, value(x), value(y), change);
     };
     if (res.best.ok) {
-      row("ise", a.ise, b.ise);
-      row("settling_time", MetricValue(a, MetricKey::kSettlingTime), MetricValue(b, MetricKey::kSettlingTime));
-      row("overshoot_pct", a.overshoot_pct, b.overshoot_pct);
-      row("peak_torque", a.peak_torque, b.peak_torque);
-      row("chattering_tv", a.chattering_tv, b.chattering_tv);
+      for (MetricKey k : {MetricKey::kIse, MetricKey::kSettlingTime, MetricKey::kOvershoot, MetricKey::kPeakTorque,
+                          MetricKey::kChatteringTv})
+        row(ToString(k), MetricValue(a, k), MetricValue(b, k));
     }
     std::cout << "  tuned gains: " << DumpJson(GainsToJson(res.gains)) << "\n";
     if (robust) {

@@ -32,12 +32,15 @@ RunOutcome RunOne(const GainSet& row, const RunCase& c, GridObserver* obs) {
 
 
 std::vector<Scenario> MakeScenarios(const RunCase& base, const CompareSpec& cs, const UncertaintySpec& uncertainty,
-                                    const std::vector<std::string>& names, const JVec& paper_peak) {
+                                    const std::vector<CompareScenario>& names, const JVec& paper_peak) {
   std::vector<Scenario> out;
-  for (const std::string& name : names) {
-    if (name == "nominal") {
+  for (const CompareScenario name : names) {
+    switch (name) {
+    case CompareScenario::kNominal: {
       out.push_back({"nominal", "the problem as written", {}, 0, [base](long) { return base; }});
-    } else if (name == "sampled") {
+      break;
+    }
+    case CompareScenario::kSampled: {
       for (double hz : cs.sample_rates_hz) {
         RunCase c = base;
         c.sim.mode = SimMode::kSampled;
@@ -46,18 +49,22 @@ std::vector<Scenario> MakeScenarios(const RunCase& base, const CompareSpec& cs, 
                        fmt::format("sampled-data control at {:g} Hz with zero-order hold", hz),
                        {{"sample_time", c.sim.sample_time_s}}, 0, [c](long) { return c; }});
       }
-    } else if (name == "paper-printed") {
+      break;
+    }
+    case CompareScenario::kPaperPrinted: {
       RunCase c = base;
       try {
         c.plant = base.plant.WithDynamicsModel(DynamicsModel::kPaperPrinted, "--scenarios paper-printed");
       } catch (const InputError& e) {
         // Eq. 16's misprint belongs to the built-in arm's equations; a URDF arm has none.
-        if (names == CompareScenarioNames()) continue;  // dropped from the default list
+        if (names == AllCompareScenarios()) continue;  // dropped from the default list
         throw InputError(fmt::format("{} (choose from nominal, sampled, torque-limit, mismatch, noise)", e.what()));
       }
       out.push_back({"paper-printed", "the plant follows eq. 16 as printed (misprinted C2)", {}, 0,
                      [c](long) { return c; }});
-    } else if (name == "torque-limit") {
+      break;
+    }
+    case CompareScenario::kTorqueLimit: {
       RunCase c = base;
       c.limits.max_abs = cs.torque_limit ? *cs.torque_limit : JVec(cs.torque_limit_ratio * paper_peak);
       std::vector<double> lim(c.limits.max_abs.begin(), c.limits.max_abs.end());
@@ -67,7 +74,9 @@ std::vector<Scenario> MakeScenarios(const RunCase& base, const CompareSpec& cs, 
                      tiny ? fmt::format("actuators saturate at +-{:.3g} N m", fmt::join(lim, " / +-"))
                           : fmt::format("actuators saturate at +-{:.2f} N m", fmt::join(lim, " / +-")),
                      {{"torque_limit", lim}}, 0, [c](long) { return c; }});
-    } else if (name == "mismatch") {
+      break;
+    }
+    case CompareScenario::kMismatch: {
       const double payload = base.plant.PayloadMax(uncertainty);
       const double tm = uncertainty.mass_tolerance, tl = base.plant.LengthTolerance(uncertainty);
       const std::uint64_t seed = cs.seed;
@@ -79,7 +88,9 @@ std::vector<Scenario> MakeScenarios(const RunCase& base, const CompareSpec& cs, 
                      cs.draws, [base, uncertainty, seed](long d) {
                        return DrawCase(base, uncertainty, seed, d, PlantStream::kValidation);
                      }});
-    } else if (name == "noise") {
+      break;
+    }
+    case CompareScenario::kNoise: {
       RunCase c = base;
       c.sim.mode = SimMode::kSampled;
       c.sim.sample_time_s = 1.0 / cs.noise_rate_hz;
@@ -92,9 +103,8 @@ std::vector<Scenario> MakeScenarios(const RunCase& base, const CompareSpec& cs, 
                      {{"sample_time", c.sim.sample_time_s}, {"noise_q", cs.noise_q_rad}, {"noise_dq", cs.noise_dq_rad_s},
                       {"seed", cs.seed}},
                      0, [c](long) { return c; }});
-    } else {
-      throw InputError(fmt::format("--scenarios {}: unknown scenario (expected {})", name,
-                                   fmt::join(CompareScenarioNames(), ", ")));
+      break;
+    }
     }
   }
   return out;
@@ -115,7 +125,7 @@ double Percentile(std::vector<double>& v, double p) {
 
 CompareResult RunCompare(const RunCase& base, const CompareSpec& spec, const UncertaintySpec& uncertainty,
                          const std::vector<GainSet>& rows,
-                         const std::vector<std::string>& names, int threads, bool record_nominal,
+                         const std::vector<CompareScenario>& names, int threads, bool record_nominal,
                          const std::atomic<bool>* stop) {
   CompareResult res;
   res.rows = rows;

@@ -80,14 +80,14 @@ struct CompareResult {
   bool interrupted = false;  // `stop` was set: the results are incomplete
 };
 
-// Runs every scenario of `scenarios` (names as in CompareSpec) on every row,
+// Runs every scenario of `scenarios` on every row,
 // each scenario a variation of `base` with the settings of `spec`. The rows
 // whose source is "paper" set the default torque limit. Throws InputError
 // for an unknown scenario name. When *stop becomes true, the tasks not yet
 // started are skipped and the result is marked interrupted.
 CompareResult RunCompare(const RunCase& base, const CompareSpec& spec, const UncertaintySpec& uncertainty,
                          const std::vector<GainSet>& rows,
-                         const std::vector<std::string>& scenarios, int threads, bool record_nominal,
+                         const std::vector<CompareScenario>& scenarios, int threads, bool record_nominal,
                          const std::atomic<bool>* stop = nullptr);
 
 // Linear-interpolation percentile of v (0 <= p <= 100); v is sorted in place.

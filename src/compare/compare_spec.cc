@@ -9,17 +9,23 @@
 
 namespace armtune {
 
-const std::vector<std::string>& CompareScenarioNames() {
-  static const std::vector<std::string> names{"nominal", "sampled", "paper-printed", "torque-limit", "mismatch", "noise"};
-  return names;
+std::span<const EnumName<CompareScenario>> EnumNames(CompareScenario) {
+  static constexpr EnumName<CompareScenario> kNames[] = {
+      {CompareScenario::kNominal, "nominal"},          {CompareScenario::kSampled, "sampled"},
+      {CompareScenario::kPaperPrinted, "paper-printed"}, {CompareScenario::kTorqueLimit, "torque-limit"},
+      {CompareScenario::kMismatch, "mismatch"},         {CompareScenario::kNoise, "noise"}};
+  return kNames;
+}
+std::string_view ToString(CompareScenario s) { return EnumToString(s); }
+
+std::vector<CompareScenario> AllCompareScenarios() {
+  std::vector<CompareScenario> v;
+  for (const auto& e : EnumNames(CompareScenario{})) v.push_back(e.value);
+  return v;
 }
 
 std::string CompareSpec::Validate() const {
   if (scenarios.empty()) return "scenarios = [] must name at least one scenario";
-  for (const std::string& s : scenarios)
-    if (std::find(CompareScenarioNames().begin(), CompareScenarioNames().end(), s) == CompareScenarioNames().end())
-      return fmt::format("scenarios: \"{}\" is not a scenario (expected names from {})", s,
-                         fmt::join(CompareScenarioNames(), ", "));
   if (sample_rates_hz.empty()) return "sample_rates_hz = [] must hold at least one rate";
   for (double hz : sample_rates_hz)
     if (!(hz > 0) || !std::isfinite(hz) || hz > 1e6) return fmt::format("sample_rates_hz: {} must lie in (0, 1e6] Hz", hz);

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -12,11 +13,15 @@
 
 namespace armtune {
 
-// Every scenario name, in the order compare runs them by default.
-const std::vector<std::string>& CompareScenarioNames();
+// The scenarios of `armtune compare` (compare/compare.h says what each does).
+enum class CompareScenario { kNominal, kSampled, kPaperPrinted, kTorqueLimit, kMismatch, kNoise };
+std::span<const EnumName<CompareScenario>> EnumNames(CompareScenario);
+std::string_view ToString(CompareScenario s);
+// Every scenario, in the order compare runs them by default.
+std::vector<CompareScenario> AllCompareScenarios();
 
 struct CompareSpec {
-  std::vector<std::string> scenarios = CompareScenarioNames();
+  std::vector<CompareScenario> scenarios = AllCompareScenarios();
   std::vector<double> sample_rates_hz{1000.0, 200.0};  // [Hz], > 0
   std::optional<JVec> torque_limit;  // [N m] per joint; unset = torque_limit_ratio x the paper gains' smallest peak
   double torque_limit_ratio = 0.8;   // > 0

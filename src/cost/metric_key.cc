@@ -1,24 +1,36 @@
 #include "cost/metric_key.h"
 
+#include <array>
 #include <limits>
 
 namespace armtune {
 
-std::span<const EnumName<MetricKey>> EnumNames(MetricKey) {
-  static constexpr EnumName<MetricKey> kNames[] = {
-      {MetricKey::kIse, "ise"},
-      {MetricKey::kIae, "iae"},
-      {MetricKey::kItae, "itae"},
-      {MetricKey::kSettlingTime, "settling_time"},
-      {MetricKey::kOvershoot, "overshoot_pct"},
-      {MetricKey::kPeakTorque, "peak_torque"},
-      {MetricKey::kChatteringTv, "chattering_tv"},
-      {MetricKey::kControlEnergy, "control_energy"},
-      {MetricKey::kMaxError, "max_error"},
-      {MetricKey::kRmsError, "rms_error"},
-  };
-  return kNames;
-}
+namespace {
+// Name and unit of each metric, once.
+struct MetricInfo {
+  MetricKey key;
+  std::string_view name, unit;
+};
+constexpr MetricInfo kInfo[] = {
+    {MetricKey::kIse, "ise", "rad^2 s"},
+    {MetricKey::kIae, "iae", "rad s"},
+    {MetricKey::kItae, "itae", "rad s^2"},
+    {MetricKey::kSettlingTime, "settling_time", "s"},
+    {MetricKey::kOvershoot, "overshoot_pct", "%"},
+    {MetricKey::kPeakTorque, "peak_torque", "N m"},
+    {MetricKey::kChatteringTv, "chattering_tv", "N m"},
+    {MetricKey::kControlEnergy, "control_energy", "N^2 m^2 s"},
+    {MetricKey::kMaxError, "max_error", "rad"},
+    {MetricKey::kRmsError, "rms_error", "rad"},
+};
+constexpr auto kNames = [] {
+  std::array<EnumName<MetricKey>, std::size(kInfo)> a{};
+  for (size_t i = 0; i < a.size(); ++i) a[i] = {kInfo[i].key, kInfo[i].name};
+  return a;
+}();
+}  // namespace
+
+std::span<const EnumName<MetricKey>> EnumNames(MetricKey) { return kNames; }
 
 std::string_view ToString(MetricKey key) { return EnumToString(key); }
 bool ParseMetricKey(std::string_view text, MetricKey* out) { return EnumFromString(text, out); }
@@ -30,18 +42,8 @@ std::vector<MetricKey> AllMetricKeys() {
 }
 
 std::string_view UnitOf(MetricKey key) {
-  switch (key) {
-    case MetricKey::kIse: return "rad^2 s";
-    case MetricKey::kIae: return "rad s";
-    case MetricKey::kItae: return "rad s^2";
-    case MetricKey::kSettlingTime: return "s";
-    case MetricKey::kOvershoot: return "%";
-    case MetricKey::kPeakTorque: return "N m";
-    case MetricKey::kChatteringTv: return "N m";
-    case MetricKey::kControlEnergy: return "N^2 m^2 s";
-    case MetricKey::kMaxError: return "rad";
-    case MetricKey::kRmsError: return "rad";
-  }
+  for (const MetricInfo& m : kInfo)
+    if (m.key == key) return m.unit;
   return "";
 }
 
@@ -49,20 +51,11 @@ bool NeedsFinalValue(MetricKey key) { return key == MetricKey::kSettlingTime || 
 
 double MetricValue(const Metrics& m, MetricKey key) {
   if (!m.has_final_value && NeedsFinalValue(key)) return std::numeric_limits<double>::infinity();
-  switch (key) {
-    case MetricKey::kIse: return m.ise;
-    case MetricKey::kIae: return m.iae;
-    case MetricKey::kItae: return m.itae;
-    case MetricKey::kSettlingTime:
-      return m.settling_time ? *m.settling_time : std::numeric_limits<double>::infinity();
-    case MetricKey::kOvershoot: return m.overshoot_pct;
-    case MetricKey::kPeakTorque: return m.peak_torque;
-    case MetricKey::kChatteringTv: return m.chattering_tv;
-    case MetricKey::kControlEnergy: return m.control_energy;
-    case MetricKey::kMaxError: return m.max_error;
-    case MetricKey::kRmsError: return m.rms_error;
-  }
-  return 0;
+  double v = 0;
+  VisitMetricMembers([&](MetricKey k, auto scalar, auto...) {
+    if (k == key) v = MetricNumber(m.*scalar);
+  });
+  return v;
 }
 
 }  // namespace armtune

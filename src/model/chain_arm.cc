@@ -9,7 +9,12 @@
 
 #include <console_bridge/console.h>
 #include <fmt/format.h>
+#include <kdl/chain.hpp>
+#include <kdl/chaindynparam.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainidsolver_recursive_newton_euler.hpp>
+#include <kdl/jntarray.hpp>
+#include <kdl/jntspaceinertiamatrix.hpp>
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Cholesky>
@@ -19,6 +24,43 @@
 #include "io/json_file.h"
 
 namespace armtune {
+
+struct ChainArm::Kdl {
+  KDL::Chain chain;
+  KDL::Frame tip_in_last;  // the tip link's frame in the last segment's
+};
+
+// One run's KDL objects: its own copy of the chain (see chain_arm.h), the
+// solvers on it, and their argument arrays.
+struct ChainDynamics::Workspace {
+  explicit Workspace(const ChainArm::Kdl& k, double g)
+      : chain(k.chain),
+        dyn(chain, KDL::Vector(0, 0, -g)),
+        rne(chain, KDL::Vector(0, 0, -g)),
+        rne_free(chain, KDL::Vector::Zero()),
+        q(chain.getNrOfJoints()),
+        dq(chain.getNrOfJoints()),
+        ddq(chain.getNrOfJoints()),
+        out(chain.getNrOfJoints()),
+        zero(chain.getNrOfJoints()),
+        h(chain.getNrOfJoints()),
+        f_ext(chain.getNrOfSegments(), KDL::Wrench::Zero()) {}
+  KDL::Chain chain;
+  KDL::ChainDynParam dyn;
+  KDL::ChainIdSolver_RNE rne;       // with gravity: C + G
+  KDL::ChainIdSolver_RNE rne_free;  // without gravity: B v and C
+  KDL::JntArray q, dq, ddq, out, zero;
+  KDL::JntSpaceInertiaMatrix h;
+  KDL::Wrenches f_ext;
+};
+
+namespace {
+// KDL's solvers return a negative code only when misused (arrays of the
+// wrong size): a defect here, never the user's input.
+void CheckKdl(int rc, const char* what) {
+  if (rc < 0) throw std::logic_error(fmt::format("KDL {} failed with error {}", what, rc));
+}
+}  // namespace
 namespace {
 
 // urdfdom reports parse errors through console_bridge; collect them for the
@@ -316,12 +358,14 @@ ChainArm ChainArm::FromText(std::string_view xml, const std::string& source, con
       bodies.back().has_inertial = bodies.back().has_inertial || has_inertial;
     }
   }
-  arm.tip_in_last_ = since;
+  auto kdl = std::make_shared<ChainArm::Kdl>();
+  kdl->tip_in_last = since;
   for (const Body& b : bodies) {
     const KDL::Joint kj(b.joint, b.origin.p, b.origin.M * b.axis, KDL::Joint::RotAxis);
-    arm.chain_.addSegment(KDL::Segment(b.name, kj, b.origin, b.inertia));
+    kdl->chain.addSegment(KDL::Segment(b.name, kj, b.origin, b.inertia));
     arm.joint_names_.push_back(b.joint);
   }
+  arm.kdl_ = std::move(kdl);
   std::vector<bool> body_has_inertial;
   std::vector<std::string> body_first_link;
   for (const Body& b : bodies) body_has_inertial.push_back(b.has_inertial), body_first_link.push_back(b.first_link);
@@ -346,54 +390,48 @@ ChainArm ChainArm::FromText(std::string_view xml, const std::string& source, con
   return arm;
 }
 
-double ChainArm::body_mass(int k) const { return chain_.getSegment(static_cast<unsigned>(k)).getInertia().getMass(); }
+double ChainArm::body_mass(int k) const { return kdl_->chain.getSegment(static_cast<unsigned>(k)).getInertia().getMass(); }
 
 ChainArm ChainArm::Perturbed(std::span<const double> scale, double payload_kg) const {
   if (static_cast<int>(scale.size()) != joints()) throw std::logic_error("ChainArm::Perturbed: one scale per joint");
   ChainArm out;
   out.g_ = g_;
   out.joint_names_ = joint_names_;
-  out.tip_in_last_ = tip_in_last_;
-  const unsigned n = chain_.getNrOfSegments();
+  auto kdl = std::make_shared<ChainArm::Kdl>();
+  kdl->tip_in_last = kdl_->tip_in_last;
+  const unsigned n = kdl_->chain.getNrOfSegments();
   for (unsigned s = 0; s < n; ++s) {
-    const KDL::Segment& seg = chain_.getSegment(s);
+    const KDL::Segment& seg = kdl_->chain.getSegment(s);
     KDL::RigidBodyInertia inertia = scale[s] * seg.getInertia();
-    if (s + 1 == n && payload_kg > 0) inertia = inertia + KDL::RigidBodyInertia(payload_kg, tip_in_last_.p);
-    out.chain_.addSegment(KDL::Segment(seg.getName(), seg.getJoint(), seg.getFrameToTip(), inertia));
+    if (s + 1 == n && payload_kg > 0) inertia = inertia + KDL::RigidBodyInertia(payload_kg, kdl_->tip_in_last.p);
+    kdl->chain.addSegment(KDL::Segment(seg.getName(), seg.getJoint(), seg.getFrameToTip(), inertia));
   }
+  out.kdl_ = std::move(kdl);
   return out;
 }
 
 ChainDynamics::ChainDynamics(const ChainArm& arm)
-    : arm_(arm),
-      n_(arm.joints()),
-      chain_(arm.chain()),
-      dyn_(chain_, KDL::Vector(0, 0, -arm.g())),
-      rne_(chain_, KDL::Vector(0, 0, -arm.g())),
-      rne_free_(chain_, KDL::Vector::Zero()),
-      q_(arm.chain().getNrOfJoints()),
-      dq_(arm.chain().getNrOfJoints()),
-      ddq_(arm.chain().getNrOfJoints()),
-      out_(arm.chain().getNrOfJoints()),
-      zero_(arm.chain().getNrOfJoints()),
-      h_(arm.chain().getNrOfJoints()),
-      f_ext_(arm.chain().getNrOfSegments(), KDL::Wrench::Zero()),
-      b_(n_, n_) {}
+    : arm_(arm), n_(arm.joints()), w_(std::make_unique<Workspace>(*arm.kdl_, arm.g())), b_(n_, n_) {}
 
-void ChainDynamics::Load(const JVec& v, KDL::JntArray* a) const {
-  for (int i = 0; i < n_; ++i) (*a)(static_cast<unsigned>(i)) = v[i];
+ChainDynamics::~ChainDynamics() = default;
+
+namespace {
+void Load(const JVec& v, int n, KDL::JntArray* a) {
+  for (int i = 0; i < n; ++i) (*a)(static_cast<unsigned>(i)) = v[i];
 }
-void ChainDynamics::Store(const KDL::JntArray& a, JVec* v) const {
-  v->resize(n_);
-  for (int i = 0; i < n_; ++i) (*v)[i] = a(static_cast<unsigned>(i));
+void Store(const KDL::JntArray& a, int n, JVec* v) {
+  v->resize(n);
+  for (int i = 0; i < n; ++i) (*v)[i] = a(static_cast<unsigned>(i));
 }
+}  // namespace
 
 void ChainDynamics::MassMatrix(const JVec& q, JMat* b) {
-  Load(q, &q_);
-  dyn_.JntToMass(q_, h_);
+  Workspace& w = *w_;
+  Load(q, n_, &w.q);
+  CheckKdl(w.dyn.JntToMass(w.q, w.h), "JntToMass");
   b->resize(n_, n_);
   for (int i = 0; i < n_; ++i)
-    for (int j = 0; j < n_; ++j) (*b)(i, j) = h_(static_cast<unsigned>(i), static_cast<unsigned>(j));
+    for (int j = 0; j < n_; ++j) (*b)(i, j) = w.h(static_cast<unsigned>(i), static_cast<unsigned>(j));
 }
 
 void ChainDynamics::Bias(const JVec& q, const JVec& dq, JVec* c_plus_g) {
@@ -403,10 +441,11 @@ void ChainDynamics::Bias(const JVec& q, const JVec& dq, JVec* c_plus_g) {
     *c_plus_g = bias_;
     return;
   }
-  Load(q, &q_);
-  Load(dq, &dq_);
-  rne_.CartToJnt(q_, dq_, zero_, f_ext_, out_);
-  Store(out_, c_plus_g);
+  Workspace& w = *w_;
+  Load(q, n_, &w.q);
+  Load(dq, n_, &w.dq);
+  CheckKdl(w.rne.CartToJnt(w.q, w.dq, w.zero, w.f_ext, w.out), "RNE");
+  Store(w.out, n_, c_plus_g);
   if (share_mass_) {
     bias_ = *c_plus_g;
     bias_q_ = q;
@@ -416,16 +455,18 @@ void ChainDynamics::Bias(const JVec& q, const JVec& dq, JVec* c_plus_g) {
 }
 
 void ChainDynamics::Coriolis(const JVec& q, const JVec& dq, JVec* c) {
-  Load(q, &q_);
-  Load(dq, &dq_);
-  rne_free_.CartToJnt(q_, dq_, zero_, f_ext_, out_);
-  Store(out_, c);
+  Workspace& w = *w_;
+  Load(q, n_, &w.q);
+  Load(dq, n_, &w.dq);
+  CheckKdl(w.rne_free.CartToJnt(w.q, w.dq, w.zero, w.f_ext, w.out), "RNE");
+  Store(w.out, n_, c);
 }
 
 void ChainDynamics::Gravity(const JVec& q, JVec* g) {
-  Load(q, &q_);
-  rne_.CartToJnt(q_, zero_, zero_, f_ext_, out_);
-  Store(out_, g);
+  Workspace& w = *w_;
+  Load(q, n_, &w.q);
+  CheckKdl(w.rne.CartToJnt(w.q, w.zero, w.zero, w.f_ext, w.out), "RNE");
+  Store(w.out, n_, g);
 }
 
 void ChainDynamics::EnsureMass(const JVec& q) {
@@ -441,10 +482,11 @@ void ChainDynamics::MassTimes(const JVec& q, const JVec& v, JVec* out) {
     *out = b_ * v;
     return;
   }
-  Load(q, &q_);
-  Load(v, &ddq_);
-  rne_free_.CartToJnt(q_, zero_, ddq_, f_ext_, out_);
-  Store(out_, out);
+  Workspace& w = *w_;
+  Load(q, n_, &w.q);
+  Load(v, n_, &w.ddq);
+  CheckKdl(w.rne_free.CartToJnt(w.q, w.zero, w.ddq, w.f_ext, w.out), "RNE");
+  Store(w.out, n_, out);
 }
 
 void ChainDynamics::ForwardDynamics(const JVec& q, const JVec& dq, const JVec& tau, JVec* ddq) {
@@ -462,13 +504,14 @@ double ChainDynamics::KineticEnergy(const JVec& q, const JVec& dq) {
 
 double ChainDynamics::PotentialEnergy(const JVec& q) {
   // Forward kinematics of every segment; this is not on a hot path.
-  KDL::ChainFkSolverPos_recursive fk(chain_);
-  Load(q, &q_);
+  Workspace& w = *w_;
+  KDL::ChainFkSolverPos_recursive fk(w.chain);
+  Load(q, n_, &w.q);
   double pe = 0;
-  for (unsigned s = 0; s < chain_.getNrOfSegments(); ++s) {
+  for (unsigned s = 0; s < w.chain.getNrOfSegments(); ++s) {
     KDL::Frame f;
-    fk.JntToCart(q_, f, static_cast<int>(s) + 1);
-    const KDL::RigidBodyInertia& in = chain_.getSegment(s).getInertia();
+    CheckKdl(fk.JntToCart(w.q, f, static_cast<int>(s) + 1), "JntToCart");
+    const KDL::RigidBodyInertia& in = w.chain.getSegment(s).getInertia();
     pe += in.getMass() * arm_.g() * (f * in.getCOG()).z();
   }
   return pe;

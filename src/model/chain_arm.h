@@ -21,8 +21,10 @@
 // solvers keep scratch state, and even KDL::Joint::pose caches the last
 // angle in mutable members, so two threads evaluating one KDL::Chain race.
 // Each ChainDynamics therefore owns a copy of the chain and its solvers
-// (allocated once, when a run starts; its calls allocate nothing), and
-// nothing else touches ChainArm::chain() on a hot path.
+// (allocated once, when a run starts; its calls allocate nothing).
+//
+// KDL stays private to chain_arm.cc: this header declares the KDL parts
+// only by name, so no layer above model/ compiles against KDL.
 #pragma once
 
 #include <memory>
@@ -30,12 +32,6 @@
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <kdl/chain.hpp>
-#include <kdl/chaindynparam.hpp>
-#include <kdl/chainidsolver_recursive_newton_euler.hpp>
-#include <kdl/jntarray.hpp>
-#include <kdl/jntspaceinertiamatrix.hpp>
 
 #include "common/vec.h"
 
@@ -60,7 +56,6 @@ class ChainArm {
   int joints() const { return static_cast<int>(joint_names_.size()); }
   const std::vector<std::string>& joint_names() const { return joint_names_; }
   double g() const { return g_; }
-  const KDL::Chain& chain() const { return chain_; }
   // The mass [kg] moved by joint k alone: the links between joint k and the
   // next joint (k = 0..N-1).
   double body_mass(int k) const;
@@ -71,10 +66,11 @@ class ChainArm {
   ChainArm Perturbed(std::span<const double> scale, double payload_kg) const;
 
  private:
+  friend class ChainDynamics;
+  struct Kdl;  // the KDL chain and the tip link's frame in the last segment's (chain_arm.cc)
   ChainArm() = default;
-  KDL::Chain chain_;
+  std::shared_ptr<const Kdl> kdl_;
   std::vector<std::string> joint_names_;
-  KDL::Frame tip_in_last_;  // the tip link's frame in the last segment's
   double g_ = 9.81;
 };
 
@@ -82,6 +78,7 @@ class ChainArm {
 class ChainDynamics {
  public:
   explicit ChainDynamics(const ChainArm& arm);
+  ~ChainDynamics();
   ChainDynamics(const ChainDynamics&) = delete;
   ChainDynamics& operator=(const ChainDynamics&) = delete;
 
@@ -110,20 +107,13 @@ class ChainDynamics {
   double PotentialEnergy(const JVec& q);
 
  private:
-  void Load(const JVec& v, KDL::JntArray* a) const;
   // b_ = B(q), unless it already holds B at this q.
   void EnsureMass(const JVec& q);
-  void Store(const KDL::JntArray& a, JVec* v) const;
 
+  struct Workspace;  // this run's copy of the KDL chain, its solvers and arrays (chain_arm.cc)
   const ChainArm& arm_;
   int n_;
-  KDL::Chain chain_;  // this workspace's own copy (see the top of the file)
-  KDL::ChainDynParam dyn_;
-  KDL::ChainIdSolver_RNE rne_;       // with gravity: C + G
-  KDL::ChainIdSolver_RNE rne_free_;  // without gravity: B v and C
-  KDL::JntArray q_, dq_, ddq_, out_, zero_;
-  KDL::JntSpaceInertiaMatrix h_;
-  KDL::Wrenches f_ext_;
+  std::unique_ptr<Workspace> w_;
   JMat b_;
   JVec b_at_;              // the q that b_ belongs to
   bool b_valid_ = false;

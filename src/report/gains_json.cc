@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "common/error.h"
+#include "cost/metric_key.h"
 #include "io/json_file.h"
 
 namespace armtune {
@@ -19,6 +20,7 @@ nlohmann::json V(const JVec& v, int n = -1) {
 nlohmann::json Opt(const std::optional<double>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
+nlohmann::json Opt(double v) { return nlohmann::json(v); }
 
 // One entry per joint (1..kMaxJoints; the caller checks the count against
 // the arm's N), or a number (scalar_ok) that stands for every joint.
@@ -99,28 +101,17 @@ nlohmann::json FiniteOrNull(double v) { return std::isfinite(v) ? nlohmann::json
 
 nlohmann::json MetricsToJson(const Metrics& m) {
   nlohmann::json j;
-  j["ise"] = m.ise;
   const int n = m.joints;
-  j["ise_per_joint"] = V(m.ise_per_joint, n);
-  j["iae"] = m.iae;
-  j["itae"] = m.itae;
-  j["settling_time"] = Opt(m.settling_time);
-  j["settling_time_per_joint"] = nlohmann::json::array();
-  for (int i = 0; i < n; ++i) j["settling_time_per_joint"].push_back(Opt(m.settling_time_per_joint[static_cast<size_t>(i)]));
-  if (m.has_final_value) {
-    j["overshoot_pct"] = m.overshoot_pct;
-    j["overshoot_pct_per_joint"] = V(m.overshoot_pct_per_joint, n);
-  } else {  // sine reference: no final value to overshoot
-    j["overshoot_pct"] = nullptr;
-    j["overshoot_pct_per_joint"] = nlohmann::json::array();
-    for (int i = 0; i < n; ++i) j["overshoot_pct_per_joint"].push_back(nullptr);
-  }
-  j["peak_torque"] = m.peak_torque;
-  j["peak_torque_per_joint"] = V(m.peak_torque_per_joint, n);
-  j["chattering_tv"] = m.chattering_tv;
-  j["control_energy"] = m.control_energy;
-  j["max_error"] = m.max_error;
-  j["rms_error"] = m.rms_error;
+  VisitMetricMembers([&](MetricKey key, auto scalar, auto... per_joint) {
+    const std::string name(ToString(key));
+    const bool undefined = !m.has_final_value && NeedsFinalValue(key);  // a sine has no final value
+    j[name] = undefined ? nlohmann::json(nullptr) : Opt(m.*scalar);
+    ([&](auto p) {
+      nlohmann::json a = nlohmann::json::array();
+      for (int i = 0; i < n; ++i) a.push_back(undefined ? nlohmann::json(nullptr) : Opt(JointValue(m.*p, i)));
+      j[name + "_per_joint"] = a;
+    }(per_joint), ...);
+  });
   return j;
 }
 

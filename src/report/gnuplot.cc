@@ -5,11 +5,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 
 #include <fmt/format.h>
 
+#include "cost/metric_key.h"
 #include "sim/trajectory_recorder.h"
 
 namespace armtune {
@@ -121,15 +124,31 @@ GnuplotScript BoxPlotFigure(const std::string& png, const std::string& csv, cons
   return s;
 }
 
+namespace {
+// The box plot's four panels; a sine has no settling time, so rms error stands in.
+std::array<MetricKey, 4> BoxPlotKeys(bool has_final) {
+  return {MetricKey::kIse, has_final ? MetricKey::kSettlingTime : MetricKey::kRmsError, MetricKey::kPeakTorque,
+          MetricKey::kChatteringTv};
+}
+}  // namespace
+
 std::string BoxPlotHeader(bool has_final) {
-  return has_final ? "gain_set,ise,settling_time,peak_torque,chattering_tv\n" : "gain_set,ise,rms_error,peak_torque,chattering_tv\n";
+  std::string h = "gain_set";
+  for (MetricKey k : BoxPlotKeys(has_final)) {
+    h += ',';
+    h += ToString(k);
+  }
+  h += '\n';
+  return h;
 }
 
 std::string BoxPlotRow(size_t group, const Metrics& m) {
-  const std::string second = !m.has_final_value ? fmt::format("{:.10g}", m.rms_error)
-                             : m.settling_time  ? fmt::format("{:.10g}", *m.settling_time)
-                                                : std::string("NaN");
-  return fmt::format("{},{:.10g},{},{:.10g},{:.10g}\n", group, m.ise, second, m.peak_torque, m.chattering_tv);
+  std::string row = fmt::format("{}", group);
+  for (MetricKey k : BoxPlotKeys(m.has_final_value)) {
+    const double v = MetricValue(m, k);  // +inf: not settled
+    row += std::isfinite(v) ? fmt::format(",{:.10g}", v) : std::string(",NaN");
+  }
+  return row + "\n";
 }
 
 bool RunGnuplot(const std::filesystem::path& dir, const std::string& script, const std::string& png,

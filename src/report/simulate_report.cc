@@ -1,7 +1,10 @@
 #include "report/simulate_report.h"
 
+#include <type_traits>
+
 #include <fmt/format.h>
 
+#include "cost/metric_key.h"
 #include "io/json_file.h"
 
 #include "report/gains_json.h"
@@ -55,26 +58,23 @@ std::string MetricsTable(const std::vector<const SimulateRun*>& runs) {
                                                           r->result.status.t));
     rows.emplace_back(std::move(name), std::move(cells));
   };
-  add("ise [rad^2 s]", [](const Metrics& m) { return Num(m.ise); });
-  add(per_joint, [&](const Metrics& m) { return joined(m.joints, [&](int i) { return Num(m.ise_per_joint[i]); }); });
-  add("iae [rad s]", [](const Metrics& m) { return Num(m.iae); });
-  add("itae [rad s^2]", [](const Metrics& m) { return Num(m.itae); });
   // A reference without a final value (sine) has no settling time or overshoot.
   const std::string na = "n/a (no final value)";
-  add("settling_time [s]", [&](const Metrics& m) { return m.has_final_value ? Opt(m.settling_time) : na; });
-  add(per_joint, [&](const Metrics& m) {
-    return m.has_final_value ? joined(m.joints, [&](int i) { return Opt(m.settling_time_per_joint[static_cast<size_t>(i)]); }) : na;
+  VisitMetricMembers([&](MetricKey key, auto scalar, auto... joint_member) {
+    const int digits = key == MetricKey::kOvershoot || key == MetricKey::kControlEnergy ? 4 : 6;
+    auto cell = [&](const auto& v) {
+      if constexpr (std::is_same_v<std::remove_cvref_t<decltype(v)>, double>) return Num(v, digits);
+      else return Opt(v);
+    };
+    auto undefined = [&](const Metrics& m) { return !m.has_final_value && NeedsFinalValue(key); };
+    add(fmt::format("{} [{}]", ToString(key), UnitOf(key)),
+        [&](const Metrics& m) { return undefined(m) ? na : cell(m.*scalar); });
+    ([&](auto p) {
+      add(per_joint, [&](const Metrics& m) {
+        return undefined(m) ? na : joined(m.joints, [&](int i) { return cell(JointValue(m.*p, i)); });
+      });
+    }(joint_member), ...);
   });
-  add("overshoot [%]", [&](const Metrics& m) { return m.has_final_value ? Num(m.overshoot_pct, 4) : na; });
-  add(per_joint, [&](const Metrics& m) {
-    return m.has_final_value ? joined(m.joints, [&](int i) { return Num(m.overshoot_pct_per_joint[i], 4); }) : na;
-  });
-  add("peak_torque [N m]", [](const Metrics& m) { return Num(m.peak_torque); });
-  add(per_joint, [&](const Metrics& m) { return joined(m.joints, [&](int i) { return Num(m.peak_torque_per_joint[i]); }); });
-  add("chattering_tv [N m]", [](const Metrics& m) { return Num(m.chattering_tv); });
-  add("control_energy [N^2 m^2 s]", [](const Metrics& m) { return Num(m.control_energy, 4); });
-  add("max_error [rad]", [](const Metrics& m) { return Num(m.max_error); });
-  add("rms_error [rad]", [](const Metrics& m) { return Num(m.rms_error); });
   std::vector<std::string> evals;
   for (const SimulateRun* r : runs) evals.push_back(fmt::format("{}", r->result.rhs_evals));
   rows.emplace_back("rhs_evals", evals);

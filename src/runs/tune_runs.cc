@@ -87,7 +87,7 @@ RobustCheck CheckRobust(const ProblemSpec& spec, const Objective& obj, const Con
   const ControllerKind kind = obj.kind();
   const std::vector<GainSet> rows{{fmt::format("{} ({})", ToString(kind), spec.reference_label()), "paper", kind, obj.paper_gains()},
                                   {fmt::format("{} (robust)", ToString(kind)), "tuned", kind, tuned}};
-  c.validation = RunCompare(spec.Case(), cs, spec.uncertainty, rows, {"mismatch"}, threads, false, stop);
+  c.validation = RunCompare(spec.Case(), cs, spec.uncertainty, rows, {CompareScenario::kMismatch}, threads, false, stop);
   return c;
 }
 

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include <fmt/format.h>
 
 #include "common/error.h"
+#include "cost/metric_key.h"
 #include "sim/run_case.h"
 
 namespace armtune {
@@ -60,41 +62,37 @@ PlantSet TrainingPlantSet(const RunCase& run, const UncertaintySpec& uncertainty
 }
 
 namespace {
-// The per-metric aggregate of runs that all completed. One run: a copy.
+// The per-metric aggregate of runs that all completed. One run: a copy. A
+// value that may be unset (settling time) is aggregated only if every run has it.
 Metrics AggregateMetrics(const std::vector<SimResult>& runs, Aggregate a, double alpha) {
   if (runs.size() == 1) return runs[0].metrics;
   Metrics out;
+  const int n = runs[0].metrics.joints;
+  out.joints = n;
+  out.has_final_value = runs[0].metrics.has_final_value;  // one reference for the whole set
   std::vector<double> v(runs.size());
   auto agg = [&](auto get) {
     for (size_t k = 0; k < runs.size(); ++k) v[k] = get(runs[k].metrics);
     return AggregateOf(v, a, alpha);
   };
-  out.ise = agg([](const Metrics& m) { return m.ise; });
-  out.iae = agg([](const Metrics& m) { return m.iae; });
-  out.itae = agg([](const Metrics& m) { return m.itae; });
-  out.overshoot_pct = agg([](const Metrics& m) { return m.overshoot_pct; });
-  out.peak_torque = agg([](const Metrics& m) { return m.peak_torque; });
-  out.chattering_tv = agg([](const Metrics& m) { return m.chattering_tv; });
-  out.control_energy = agg([](const Metrics& m) { return m.control_energy; });
-  out.max_error = agg([](const Metrics& m) { return m.max_error; });
-  out.rms_error = agg([](const Metrics& m) { return m.rms_error; });
-  out.has_final_value = runs[0].metrics.has_final_value;  // one reference for the whole set
-  const int n = runs[0].metrics.joints;
-  out.joints = n;
-  out.ise_per_joint.setZero(n);
-  out.overshoot_pct_per_joint.setZero(n);
-  out.peak_torque_per_joint.setZero(n);
-  for (int i = 0; i < n; ++i) {
-    out.ise_per_joint[i] = agg([i](const Metrics& m) { return m.ise_per_joint[i]; });
-    out.overshoot_pct_per_joint[i] = agg([i](const Metrics& m) { return m.overshoot_pct_per_joint[i]; });
-    out.peak_torque_per_joint[i] = agg([i](const Metrics& m) { return m.peak_torque_per_joint[i]; });
-    const bool all = std::all_of(runs.begin(), runs.end(), [i](const SimResult& r) {
-      return r.metrics.settling_time_per_joint[static_cast<size_t>(i)].has_value();
-    });
-    if (all) out.settling_time_per_joint[static_cast<size_t>(i)] = agg([i](const Metrics& m) { return *m.settling_time_per_joint[static_cast<size_t>(i)]; });
-  }
-  if (std::all_of(runs.begin(), runs.end(), [](const SimResult& r) { return r.metrics.settling_time.has_value(); }))
-    out.settling_time = agg([](const Metrics& m) { return *m.settling_time; });
+  auto all = [&](auto has) { return std::all_of(runs.begin(), runs.end(), [&](const SimResult& r) { return has(r.metrics); }); };
+  VisitMetricMembers([&](MetricKey, auto scalar, auto... per_joint) {
+    if constexpr (std::is_same_v<std::remove_cvref_t<decltype(out.*scalar)>, double>) {
+      out.*scalar = agg([&](const Metrics& m) { return m.*scalar; });
+    } else if (all([&](const Metrics& m) { return (m.*scalar).has_value(); })) {
+      out.*scalar = agg([&](const Metrics& m) { return *(m.*scalar); });
+    }
+    ([&](auto p) {
+      if constexpr (std::is_same_v<std::remove_cvref_t<decltype(out.*p)>, JVec>) {
+        (out.*p).setZero(n);
+        for (int i = 0; i < n; ++i) (out.*p)[i] = agg([&](const Metrics& m) { return (m.*p)[i]; });
+      } else {
+        for (size_t i = 0; i < static_cast<size_t>(n); ++i)
+          if (all([&](const Metrics& m) { return JointValue(m.*p, static_cast<int>(i)).has_value(); }))
+            (out.*p)[i] = agg([&](const Metrics& m) { return *JointValue(m.*p, static_cast<int>(i)); });
+      }
+    }(per_joint), ...);
+  });
   return out;
 }
 }  // namespace

@@ -27,7 +27,7 @@ TEST(Compare, PercentileInterpolatesBetweenOrderStatistics) {
 TEST(Compare, NominalScenarioEqualsAPlainSimulation) {
   const ProblemSpec spec = Load(1);
   const auto rows = PaperGainSets(spec);
-  const CompareResult r = RunCompare(spec.Case(), spec.compare, spec.uncertainty, rows, {"nominal"}, 2, false);
+  const CompareResult r = RunCompare(spec.Case(), spec.compare, spec.uncertainty, rows, {CompareScenario::kNominal}, 2, false);
   for (size_t k = 0; k < rows.size(); ++k) {
     const TwoLinkArm plant(spec.robot);
     const auto ctrl = MakeController(plant, Reference::Step(spec.task.qf), {}, spec.Case().limits, rows[k].gains);
@@ -41,8 +41,8 @@ TEST(Compare, MonteCarloIsReproducibleAndIndependentOfThreads) {
   ProblemSpec spec = Load(2);
   spec.compare.draws = 24;
   const auto rows = PaperGainSets(spec);
-  const CompareResult a = RunCompare(spec.Case(), spec.compare, spec.uncertainty, rows, {"mismatch", "noise"}, 1, false);
-  const CompareResult b = RunCompare(spec.Case(), spec.compare, spec.uncertainty, rows, {"mismatch", "noise"}, 2, false);
+  const CompareResult a = RunCompare(spec.Case(), spec.compare, spec.uncertainty, rows, {CompareScenario::kMismatch, CompareScenario::kNoise}, 1, false);
+  const CompareResult b = RunCompare(spec.Case(), spec.compare, spec.uncertainty, rows, {CompareScenario::kMismatch, CompareScenario::kNoise}, 2, false);
   ASSERT_EQ(a.scenarios[0].samples.size(), 2u);
   for (size_t k = 0; k < 2; ++k)
     for (size_t d = 0; d < 24; ++d) {
@@ -53,7 +53,7 @@ TEST(Compare, MonteCarloIsReproducibleAndIndependentOfThreads) {
   // The draws really differ from one another, and a new seed gives new ones.
   EXPECT_NE(a.scenarios[0].samples[0][0].metrics.ise, a.scenarios[0].samples[0][1].metrics.ise);
   spec.compare.seed = 2;
-  const CompareResult c = RunCompare(spec.Case(), spec.compare, spec.uncertainty, rows, {"mismatch"}, 2, false);
+  const CompareResult c = RunCompare(spec.Case(), spec.compare, spec.uncertainty, rows, {CompareScenario::kMismatch}, 2, false);
   EXPECT_NE(a.scenarios[0].samples[0][0].metrics.ise, c.scenarios[0].samples[0][0].metrics.ise);
   EXPECT_EQ(a.scenarios[0].summary[0].draws, 24);
 }
@@ -61,7 +61,7 @@ TEST(Compare, MonteCarloIsReproducibleAndIndependentOfThreads) {
 TEST(Compare, OffNominalScenariosChangeWhatTheyShould) {
   const ProblemSpec spec = Load(2);
   const auto rows = PaperGainSets(spec);
-  const CompareResult r = RunCompare(spec.Case(), spec.compare, spec.uncertainty, rows, {"nominal", "torque-limit", "noise"}, 2, false);
+  const CompareResult r = RunCompare(spec.Case(), spec.compare, spec.uncertainty, rows, {CompareScenario::kNominal, CompareScenario::kTorqueLimit, CompareScenario::kNoise}, 2, false);
   const Metrics& nom = r.scenarios[0].runs[1].metrics;
   const Metrics& sat = r.scenarios[1].runs[1].metrics;
   const Metrics& noisy = r.scenarios[2].runs[1].metrics;
@@ -74,7 +74,11 @@ TEST(Compare, OffNominalScenariosChangeWhatTheyShould) {
 
 TEST(Compare, UnknownScenarioIsAnInputError) {
   const ProblemSpec spec = Load(2);
-  EXPECT_THROW(RunCompare(spec.Case(), spec.compare, spec.uncertainty, PaperGainSets(spec), {"earthquake"}, 1, false), InputError);
+  EXPECT_THROW(ParseProblem(spec.text + "\n[compare]\nscenarios = [\"earthquake\"]\n", "bad.toml"), InputError);
+  CompareScenario s;
+  EXPECT_FALSE(EnumFromString("earthquake", &s));
+  EXPECT_TRUE(EnumFromString("paper-printed", &s));
+  EXPECT_EQ(s, CompareScenario::kPaperPrinted);
 }
 
 }  // namespace

@@ -128,7 +128,7 @@ TEST(RobustValidation, EqualsComparesMismatchScenarioForTheSameSeedAndGains) {
   s.compare.draws = 40;
   s.compare.seed = 7;
   const CompareResult cmp = RunCompare(s.Case(), s.compare, s.uncertainty,
-                                       {{"tuned", "x", ControllerKind::kPid, tuned}}, {"mismatch"}, 1, false);
+                                       {{"tuned", "x", ControllerKind::kPid, tuned}}, {CompareScenario::kMismatch}, 1, false);
   const auto& a = check.validation.scenarios[0].samples[1];
   const auto& b = cmp.scenarios[0].samples[0];
   ASSERT_EQ(a.size(), b.size());
