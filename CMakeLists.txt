@@ -28,6 +28,26 @@ find_package(urdfdom REQUIRED)
 option(ARMTUNE_WITH_NLOPT "Build the NLopt adapter (the default tuning pipeline and the epsilon-constraint sweep)" ON)
 option(ARMTUNE_WITH_CERES "Build the Ceres adapter (--optimizer ceres)" ON)
 option(ARMTUNE_WITH_PAGMO "Build armtune pareto (pagmo2)" ON)
+option(ARMTUNE_WITH_PYTHON "Build the Python module armtune (pybind11), when pybind11 is found" ON)
+if(ARMTUNE_WITH_PYTHON)
+  # Debian's python3 (the one its python3-numpy and python3-pytest serve),
+  # unless the user names another interpreter.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG)
+  if(NOT pybind11_FOUND OR NOT Python3_FOUND)
+    message(STATUS "pybind11 or Python 3 not found: the Python module is not built")
+    set(ARMTUNE_WITH_PYTHON OFF)
+  else()
+    # The module is a shared object that links the static layers: compile
+    # them position-independent; -fno-semantic-interposition keeps calls
+    # between armtune's own functions direct, as in a non-PIC build.
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    add_compile_options(-fno-semantic-interposition)
+  endif()
+endif()
 
 # Layers, each a target named after its folder(s); a layer includes only the
 # ones before it (tests/layering_test.cc checks the #includes):
@@ -166,6 +186,9 @@ armtune_set_warnings(armtune)
 if(ARMTUNE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(ARMTUNE_WITH_PYTHON)
+  add_subdirectory(python)
 endif()
 if(ARMTUNE_FUZZ)
   add_subdirectory(tests/fuzz)

@@ -25,31 +25,8 @@ struct CompareOptions {
   bool json = false;
 };
 
-// A tuning report's tuned gains, checked to belong to this problem.
-GainSet FromReport(const ProblemSpec& spec, const std::string& path) {
-  const nlohmann::json r = ReadJsonFile(path, "--tuned");
-  ControllerKind kind;
-  if (!r.is_object() || !r.contains("command") || r["command"] != "tune" || !r.contains("gains") ||
-      !r["gains"].is_object() || !r["gains"].contains("tuned") ||
-      !r.contains("controller") || !r["controller"].is_string() || !ParseControllerKind(r["controller"].get<std::string>(), &kind) ||
-      !r.contains("problem") || !r["problem"].is_object() || !r["problem"].contains("sha256") ||
-      !r["problem"]["sha256"].is_string())
-    throw InputError(fmt::format("--tuned {}: not a tuning report written by armtune tune", path));
-  const std::string sha = spec.IdentityHash();
-  if (r["problem"]["sha256"] != sha)
-    throw InputError(fmt::format("--tuned {}: tuned for another problem ({}, sha256 {}...), not {} (sha256 {}...)", path,
-                                 (r["problem"].contains("source") && r["problem"]["source"].is_string() ? r["problem"]["source"].get<std::string>() : std::string("?")), r["problem"]["sha256"].get<std::string>().substr(0, 12),
-                                 spec.source, sha.substr(0, 12)));
-  const bool interrupted = r.contains("interrupted") && r["interrupted"] == true;
-  return {fmt::format("{} ({}{})", ToString(kind), r.contains("robust") ? "robust" : "tuned",
-                      interrupted ? ", interrupted: best so far" : ""),
-          path, kind,
-          GainsFromJson(r["gains"]["tuned"], kind, "--tuned " + path + " (gains.tuned)", spec.joints())};
-}
-
 void Run(const CompareOptions& o) {
   const ProblemSpec spec = LoadProblem(o.problem);
-  std::vector<GainSet> rows = PaperGainSets(spec);
   std::vector<std::string> reports = o.tuned;
   if (reports.empty()) {
     for (const bool robust : {false, true})
@@ -58,13 +35,7 @@ void Run(const CompareOptions& o) {
         if (std::filesystem::exists(p)) reports.push_back(p.string());
       }
   }
-  for (const std::string& p : reports) {
-    rows.push_back(FromReport(spec, p));
-    // Two reports of one controller: tell their rows apart.
-    int same = 0;
-    for (const GainSet& g : rows) same += g.label.rfind(rows.back().label, 0) == 0;
-    if (same > 1) rows.back().label += fmt::format(" #{}", same);
-  }
+  const std::vector<GainSet> rows = CompareRows(spec, reports);
   std::vector<CompareScenario> scenarios = spec.compare.scenarios;
   if (!o.scenarios.empty()) {
     scenarios.clear();

@@ -32,107 +32,35 @@ struct TuneCmdOptions {
   bool robust = false;
 };
 
-// What relaxing each binding constraint by 10% buys: a COBYLA polish from the
-// tuned point under the looser limit.
-std::vector<Sensitivity> Sensitivities(const RunCase& run, const Objective& obj, const TuneResult& res,
-                                       const TuneOptions& base, long* evaluations) {
-  std::vector<Sensitivity> out;
-  const auto names = obj.ConstraintNames();
-  auto is_binding = [&](size_t j) { return res.best.ok && res.best.g[j] >= -1e-3; };
-  long binding = 0;
-  for (size_t j = 0; j < obj.limits().size(); ++j) binding += is_binding(j);
-  if (binding > 0 && !(base.stop && base.stop->load()))
-    std::cerr << fmt::format("armtune: sensitivity: a 300-evaluation polish under each of the {} binding limit{} x 1.1\n",
-                             binding, binding == 1 ? "" : "s");
-  for (size_t j = 0; j < obj.limits().size(); ++j) {
-    Sensitivity s;
-    s.constraint = names[j];
-    s.binding = is_binding(j);
-    s.relaxed_cost = res.best.feasible ? res.best.cost : std::nan("");
-    if (s.binding && !(base.stop && base.stop->load())) {
-      TuningSpec relaxed = obj.tuning();
-      relaxed.constraints[j].value *= 1.1;
-      const Objective o2(run, obj.paper_gains(), relaxed);
-      TuneOptions o = base;
-      o.optimizer = "nlopt:LN_COBYLA";
-      o.restarts = 1;
-      o.threads = 1;
-      o.max_evals = 300;
-      o.start = res.x;
-      o.progress = nullptr;
-      const TuneResult r2 = Tune(o2, o);
-      // The tuned point stays feasible under the looser limit, so the cost
-      // there is at most the tuned cost, whatever the short polish finds.
-      s.relaxed_cost = r2.found_feasible ? r2.best.cost : std::nan("");
-      if (res.best.feasible && !(s.relaxed_cost <= res.best.cost)) s.relaxed_cost = res.best.cost;
-      *evaluations += r2.evaluations;
-    }
-    out.push_back(s);
-  }
-  return out;
-}
-
 void Run(const TuneCmdOptions& c) {
   const ProblemSpec spec = LoadProblem(c.problem);
   ControllerKind kind;
   ParseControllerKind(c.controller, &kind);
-  const RunCase run = spec.Case();
-  const std::string optimizer = c.optimizer.empty() ? spec.tuning.optimizer : c.optimizer;
-  if (c.robust && optimizer == "ceres")
-    throw InputError("--robust: the ceres optimizer tunes the nominal plant only (use default or nlopt:<ALGORITHM>)");
-  const PlantSet plants = c.robust ? TrainingPlantSet(run, spec.uncertainty, spec.tuning.robust) : NominalPlantSet(run);
-  if (c.robust)
-    std::cerr << fmt::format("armtune: robust tuning on {} training runs ({} aggregate)\n", plants.cases.size(),
-                             ToString(plants.aggregate));
-  const Objective obj(plants, spec.PaperGains(kind), spec.tuning);
   const std::filesystem::path dir =
       c.out.empty() ? DefaultOutDir(spec, TuneFolder(kind, c.robust)) : std::filesystem::path(c.out);
   auto out = std::make_unique<ReportFolder>(dir);  // a bad --out fails now, not after the search
 
-  TuneOptions o;
-  o.optimizer = optimizer;
-  o.max_evals = c.max_evals >= 0 ? c.max_evals : spec.tuning.max_evals;
-  o.seed = c.seed >= 0 ? static_cast<std::uint64_t>(c.seed) : spec.tuning.seed;
-  o.threads = ResolveThreads(c.threads, spec.tuning.threads);
-  o.restarts = spec.tuning.restarts;
-  if (!IsKnownOptimizer(o.optimizer))
-    throw InputError(fmt::format("--optimizer {}: expected {}", o.optimizer, KnownOptimizersText()));
-  o.stop = CatchInterrupt();
-  const long budget = PlannedBudget(o);
-  TuneProgressPrinter progress(budget, fmt::format("tune {} {}", spec.stem, ToString(kind)));
-  o.progress = &progress;
-
-  const auto t0 = std::chrono::steady_clock::now();
-  TuneResult res = Tune(obj, o);
-  // The sensitivity study re-tunes per binding limit: nominal tuning only
-  // (on the training set it would cost as much as the search itself), and
-  // not under --max-evals, which caps every evaluation of the command.
-  std::string sensitivity_skipped;
-  if (!c.robust && c.max_evals >= 0)
-    sensitivity_skipped = fmt::format("--max-evals {} caps every evaluation of the command", c.max_evals);
-  long sensitivity_evals = 0;
-  std::vector<Sensitivity> sens = c.robust || !sensitivity_skipped.empty()
-                                      ? std::vector<Sensitivity>{}
-                                      : Sensitivities(run, obj, res, o, &sensitivity_evals);
-  std::optional<RobustCheck> robust;
-  if (c.robust && !Interrupted()) {
-    std::cerr << fmt::format("armtune: validating on {} unseen plants (Ctrl-C stops)\n", spec.tuning.robust.validate_draws);
-    robust = CheckRobust(spec, obj, res.gains, o.threads, o.stop);
-    if (robust->validation.interrupted) {
-      std::cerr << "armtune: validation interrupted; the report keeps the tuned gains without it\n";
-      robust.reset();
-    }
-  }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  progress.Finish();
+  TuneRequest rq;
+  rq.kind = kind;
+  rq.robust = c.robust;
+  rq.optimizer = c.optimizer;
+  rq.max_evals = c.max_evals;
+  rq.seed = c.seed;
+  rq.threads = c.threads;
+  rq.stop = CatchInterrupt();
+  rq.log = &std::cerr;
+  std::unique_ptr<TuneProgressPrinter> progress;
+  TuneRun tr = RunTune(spec, rq, [&](const TuneOptions& o) {
+    progress = std::make_unique<TuneProgressPrinter>(PlannedBudget(o), fmt::format("tune {} {}", spec.stem, ToString(kind)));
+    return progress.get();
+  });
+  if (progress) progress->Finish();
+  TuneResult& res = tr.result;
   res.interrupted = res.interrupted || Interrupted();
-
-  const nlohmann::json timing{{"wall_seconds", seconds}, {"threads", o.threads},
-                              {"evaluations", res.evaluations}, {"sensitivity_evaluations", sensitivity_evals},
-                              {"evaluations_per_second", static_cast<double>(res.evaluations) / std::max(seconds, 1e-9)}};
-  const PairedRuns nominal = SimulatePair(spec, obj.paper_gains(), res.gains);
-  const TuneReportInput in{&spec, &obj, &res, &nominal, o.seed, sens, LibraryVersions(), robust ? &*robust : nullptr,
-                           sensitivity_skipped};
+  const Objective& obj = *tr.objective;
+  const std::optional<RobustCheck>& robust = tr.robust;
+  const nlohmann::json timing = tr.Timing();
+  const TuneReportInput in = tr.ReportInput(spec, LibraryVersions());
   // An interrupted run's best-so-far report goes beside a complete one, never over it.
   if (res.interrupted) out = std::make_unique<ReportFolder>(dir.string() + ".interrupted");
   WriteTuneReport(*out, in, timing);
@@ -145,7 +73,7 @@ void Run(const TuneCmdOptions& c) {
     const std::string reference_label = spec.reference_label();
     const Metrics& b = res.best.metrics;
     std::cout << fmt::format("{} ({}), {}: {} evaluations in {:.1f} s, {}\n", spec.name, spec.source, ToString(kind),
-                             res.evaluations, seconds, res.found_feasible ? "feasible" : "NO FEASIBLE POINT");
+                             res.evaluations, tr.seconds, res.found_feasible ? "feasible" : "NO FEASIBLE POINT");
     if (obj.robust())
       std::cout << fmt::format("  (the {} over the {} training runs)\n", ToString(obj.plant_set().aggregate),
                                obj.plant_set().cases.size());

@@ -1,13 +1,17 @@
 // What `armtune pareto` writes.
 //
 // Output folder (default results/<problem>/pareto-<controller>[-<objectives>]/):
-//   front.csv        final population: gains, objectives, every metric, rank, feasible, on_front
-//   eps.csv          the epsilon-constraint points (same columns)
+//   front.csv        THE front (the non-dominated union of every method's):
+//                    gains, objective_<key> per objective, every metric, rank,
+//                    feasible, on_front, method
+//   front-<algorithm>.csv, front-eps.csv   each method's own front (same columns)
+//   population.csv   the final population (same columns)
 //   front.json       the front with full metrics, settings, seed, hypervolume and its history,
 //                    reference point, the epsilon-front, knee, dominance, library versions
 //   pareto.md        the same for people
 //   hypervolume.csv  per generation
-//   front.gp/.png, hypervolume.gp/.png, response.gp/.png (knee vs paper), trajectory-*.csv
+//   front.gp/.png, hypervolume.gp/.png, response.gp/.png (knee vs the problem's gains),
+//   trajectory-paper.csv, trajectory-knee.csv
 //   timing.json      wall time and threads (kept apart: not reproducible)
 #pragma once
 

@@ -1,8 +1,8 @@
 // What `armtune simulate` prints and writes.
 //
 // Output folder (default results/<problem>/simulate/):
-//   trajectory-<controller>.csv   grid samples: t, x1 x2 q1 q2 dq1 dq2 (SPEC state
-//                                 order), tau1 tau2, e1 e2
+//   trajectory-<controller>.csv   grid samples: t, x1..xN, q1..qN, dq1..dqN (SPEC
+//                                 state order), tau1..tauN, e1..eN, qd1..qdN
 //   metrics.json                  every run: controller, gains, metrics, status
 //   problem.resolved.toml         the problem as run, defaults filled in
 //   response.gp, response.png     errors and torques of all runs overlaid
