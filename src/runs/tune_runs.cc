@@ -172,7 +172,7 @@ TuneRun RunTune(const ProblemSpec& spec, const TuneRequest& rq,
   TuneRun t;
   const RunCase run = spec.Case();
   const std::string optimizer = rq.optimizer.empty() ? spec.tuning.optimizer : rq.optimizer;
-  if (rq.robust && optimizer == "ceres")
+  if (const auto parsed = ParseOptimizer(optimizer); rq.robust && parsed && parsed->kind == OptimizerKind::kCeres)
     throw InputError("--robust: the ceres optimizer tunes the nominal plant only (use default or nlopt:<ALGORITHM>)");
   TuneOptions& o = t.options;
   o.optimizer = optimizer;

@@ -100,27 +100,26 @@ struct Plan {
 // of the best point.
 Plan MakePlan(const TuneOptions& o) {
   const std::string& name = o.optimizer;
-  if (name == "default") {
+  const std::optional<OptimizerName> parsed = ParseOptimizer(name);
+  if (!parsed) throw InputError(fmt::format("--optimizer {}: expected default, ceres or nlopt:<ALGORITHM>", name));
+  if (parsed->kind == OptimizerKind::kDefault) {
     const long budget = o.max_evals > 0 ? o.max_evals : 3000;
     const int restarts = o.restarts > 0 ? o.restarts : 8;
     const long polish = budget >= 100 ? budget / 4 : 0;  // a tiny budget is all search
     return {Plan::kNlopt, "LN_COBYLA", budget, static_cast<int>(std::min<long>(restarts, budget - polish)), polish,
             "AUGLAG"};
   }
-  if (name == "ceres") {
+  if (parsed->kind == OptimizerKind::kCeres) {
     const long budget = o.max_evals > 0 ? o.max_evals : 600;
     return {Plan::kCeres, "", budget, static_cast<int>(std::min<long>(std::max(1, o.restarts), budget)), 0, ""};
   }
-  if (name.rfind("nlopt:", 0) == 0) {
-    const std::string algo = name.substr(6);
-    const auto all = NloptAlgorithms();
-    if (std::find(all.begin(), all.end(), algo) == all.end())
-      throw InputError(fmt::format("--optimizer {}: unknown NLopt algorithm (expected nlopt: followed by one of {})",
-                                   name, fmt::join(all, ", ")));
-    const long budget = o.max_evals > 0 ? o.max_evals : 3000;
-    return {Plan::kNlopt, algo, budget, static_cast<int>(std::min<long>(std::max(1, o.restarts), budget)), 0, ""};
-  }
-  throw InputError(fmt::format("--optimizer {}: expected default, ceres or nlopt:<ALGORITHM>", name));
+  const std::string& algo = parsed->nlopt_algorithm;
+  const auto all = NloptAlgorithms();
+  if (std::find(all.begin(), all.end(), algo) == all.end())
+    throw InputError(fmt::format("--optimizer {}: unknown NLopt algorithm (expected nlopt: followed by one of {})",
+                                 name, fmt::join(all, ", ")));
+  const long budget = o.max_evals > 0 ? o.max_evals : 3000;
+  return {Plan::kNlopt, algo, budget, static_cast<int>(std::min<long>(std::max(1, o.restarts), budget)), 0, ""};
 }
 
 }  // namespace

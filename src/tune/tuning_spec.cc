@@ -76,11 +76,28 @@ std::string ValidateLimits(std::string_view key, const std::vector<MetricLimit>&
 
 std::vector<std::string> NloptAlgorithmNames() { return {std::begin(kNloptAlgorithms), std::end(kNloptAlgorithms)}; }
 
+std::span<const EnumName<OptimizerKind>> EnumNames(OptimizerKind) {
+  static constexpr EnumName<OptimizerKind> kNames[] = {
+      {OptimizerKind::kDefault, "default"}, {OptimizerKind::kCeres, "ceres"}, {OptimizerKind::kNlopt, "nlopt"}};
+  return kNames;
+}
+
+std::optional<OptimizerName> ParseOptimizer(std::string_view name) {
+  const size_t colon = name.find(':');
+  OptimizerName o;
+  if (!EnumFromString(name.substr(0, colon), &o.kind)) return std::nullopt;
+  if (o.kind != OptimizerKind::kNlopt) return colon == std::string_view::npos ? std::optional(o) : std::nullopt;
+  if (colon == std::string_view::npos) return std::nullopt;  // "nlopt" needs its algorithm
+  o.nlopt_algorithm = std::string(name.substr(colon + 1));
+  return o;
+}
+
 bool IsKnownOptimizer(std::string_view name) {
-  if (name == "default" || name == "ceres") return true;
-  if (name.starts_with("nlopt:"))
-    for (std::string_view a : kNloptAlgorithms)
-      if (name.substr(6) == a) return true;
+  const auto o = ParseOptimizer(name);
+  if (!o) return false;
+  if (o->kind != OptimizerKind::kNlopt) return true;
+  for (std::string_view a : kNloptAlgorithms)
+    if (o->nlopt_algorithm == a) return true;
   return false;
 }
 

@@ -142,8 +142,18 @@ struct TuningSpec {
   std::string Validate() const;
 };
 
-// Optimizer names a problem file or --optimizer may give (whether this build
-// has the library behind each is checked when tuning starts).
+// Optimizer names a problem file or --optimizer may give: "default",
+// "ceres" or "nlopt:<ALGORITHM>" (whether this build has the library behind
+// each is checked when tuning starts). The kind is an enum read through its
+// EnumNames table; an NLopt algorithm must be one of NloptAlgorithmNames().
+enum class OptimizerKind { kDefault, kCeres, kNlopt };
+std::span<const EnumName<OptimizerKind>> EnumNames(OptimizerKind);
+struct OptimizerName {
+  OptimizerKind kind = OptimizerKind::kDefault;
+  std::string nlopt_algorithm;  // kNlopt only
+};
+// The parsed name, or nullopt for a name that is none of the above.
+std::optional<OptimizerName> ParseOptimizer(std::string_view name);
 bool IsKnownOptimizer(std::string_view name);
 std::vector<std::string> NloptAlgorithmNames();
 std::string KnownOptimizersText();
