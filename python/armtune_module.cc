@@ -7,6 +7,7 @@
 // within one evaluation.
 #include <dlfcn.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
@@ -216,8 +217,7 @@ class Problem {
 
   py::dict Evaluate(const py::array_t<double, py::array::c_style | py::array::forcecast>& x, const std::string& controller,
                     int threads) const {
-    const ControllerKind kind = Kind(controller);
-    const Objective obj(spec_->Case(), spec_->PaperGains(kind), spec_->tuning);
+    const Objective& obj = ObjectiveOf(Kind(controller));
     if (x.ndim() != 2 || x.shape(1) != obj.num_params())
       throw InputError(fmt::format("evaluate: expected a matrix of shape (rows, {}) with columns {}, got shape ({})",
                                    obj.num_params(), fmt::join(obj.codec().names(), ", "),
@@ -357,7 +357,16 @@ class Problem {
 #endif
 
  private:
+  // The objective of a controller, built once (it evaluates the reference
+  // gains) and shared by every evaluate call; Evaluate is const and thread-safe.
+  const Objective& ObjectiveOf(ControllerKind kind) const {
+    auto& slot = objectives_[kind == ControllerKind::kPid ? 0 : 1];
+    if (!slot) slot = std::make_shared<const Objective>(spec_->Case(), spec_->PaperGains(kind), spec_->tuning);
+    return *slot;
+  }
+
   std::shared_ptr<const ProblemSpec> spec_;
+  mutable std::array<std::shared_ptr<const Objective>, 2> objectives_;
 };
 
 }  // namespace
