@@ -256,13 +256,16 @@ TEST_F(Hostile, AUrdfArmsStartGainsAreReferenceGainsEverywhere) {
 
 TEST_F(Hostile, MaxEvalsCapsTheWholeTuneCommand) {
   armtune::testing::CliResult r;
-  const double secs = FastestOf(3, 1.0, [&] {
+  const double secs = FastestOf(3, 3.0, [&] {
     const auto t0 = Clock::now();
     r = RunArmtune("tune --set 2 --max-evals 10 --out t", dir_);
     return Since(t0);
   });
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_LT(secs, 1.0);
+  // The counts below are the budget's real check; the wall time only guards
+  // against a runaway, with room for a sanitizer build on a busy machine
+  // (10 evaluations take ~0.1 s in a release build, ~1 s under ASan).
+  EXPECT_LT(secs, 3.0);
   const auto report = nlohmann::json::parse(Slurp(dir_ / "t/report.json"));
   const auto timing = nlohmann::json::parse(Slurp(dir_ / "t/timing.json"));
   EXPECT_LE(report["evaluations"].get<long>(), 10);
