@@ -120,19 +120,17 @@ auto Interruptible(std::atomic<bool>& stop, F&& f) -> decltype(f()) {
   return fut.get();
 }
 
-// The folders where Problem.paper_set looks for problems/setN.toml: the
-// working folder, $ARMTUNE_DATA_DIR, and a share/armtune found above this
-// module (a build tree's <build>/share/armtune, or <prefix>/share/armtune
-// for a module installed under <prefix>/lib/python3/dist-packages).
-std::vector<std::filesystem::path> DataFolders() {
-  std::vector<std::filesystem::path> dirs{"."};
-  if (const char* env = std::getenv("ARMTUNE_DATA_DIR"); env && *env) dirs.emplace_back(env);
+// Where this module lives, and the folders above it: Problem.paper_set looks
+// for <root>/share/armtune in each (a build tree's <build>/python/armtune.so,
+// or <prefix>/lib/python3/dist-packages/armtune.so once installed).
+std::vector<std::filesystem::path> ModuleRoots() {
+  std::vector<std::filesystem::path> roots;
   Dl_info info;
-  if (dladdr(reinterpret_cast<void*>(&DataFolders), &info) && info.dli_fname) {
+  if (dladdr(reinterpret_cast<void*>(&ModuleRoots), &info) && info.dli_fname) {
     std::filesystem::path p = std::filesystem::absolute(info.dli_fname).parent_path();
-    for (int up = 0; up < 5 && !p.empty(); ++up, p = p.parent_path()) dirs.push_back(p / "share" / "armtune");
+    for (int up = 0; up < 5 && !p.empty(); ++up, p = p.parent_path()) roots.push_back(p);
   }
-  return dirs;
+  return roots;
 }
 
 py::dict SimulateDict(const ProblemSpec& spec, ControllerKind kind, const ControllerGains& gains) {
@@ -179,17 +177,7 @@ class Problem {
     if (!std::filesystem::exists(path, ec)) throw InputError(fmt::format("{}: no such file", path));
     return Problem(LoadProblemFile(path));
   }
-  static Problem PaperSet(int n) {
-    const std::string rel = fmt::format("problems/set{}.toml", n);
-    std::vector<std::string> looked;
-    for (const auto& dir : DataFolders()) {
-      const std::filesystem::path p = dir == "." ? std::filesystem::path(rel) : dir / rel;
-      std::error_code ec;
-      if (std::filesystem::exists(p, ec)) return Problem(LoadProblemFile(p));
-      looked.push_back((dir / "problems").string());
-    }
-    throw InputError(fmt::format("paper_set({}): no problem file {} (looked in {})", n, rel, fmt::join(looked, ", ")));
-  }
+  static Problem PaperSet(int n) { return Problem(LoadPaperSet(n, ModuleRoots(), fmt::format("paper_set({})", n))); }
 
   const ProblemSpec& spec() const { return *spec_; }
 
@@ -227,7 +215,7 @@ class Problem {
     std::vector<Evaluation> ev(static_cast<size_t>(rows));
     std::vector<double> data(x.data(), x.data() + rows * d);
     std::atomic<bool> stop{false};
-    const int nt = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const int nt = ResolveThreads(threads, 0);
     Interruptible(stop, [&] {
       ParallelFor(rows, nt, [&](long i) {
         if (stop.load()) return;
@@ -295,9 +283,7 @@ class Problem {
     }
     std::optional<ReportFolder> folder;
     if (!out.empty()) folder.emplace(out);
-    const int nt = threads > 0 ? threads
-                   : spec_->compare.threads > 0 ? spec_->compare.threads
-                                                 : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const int nt = ResolveThreads(threads, spec_->compare.threads);
     std::atomic<bool> stop{false};
     const CompareResult res = Interruptible(stop, [&] {
       return RunCompare(spec_->Case(), spec_->compare, spec_->uncertainty, rows, list, nt, folder.has_value(), &stop);
@@ -329,9 +315,7 @@ class Problem {
     if (seed >= 0) ps.seed = static_cast<std::uint64_t>(seed);
     if (!cross_check) ps.cross_check = false;
     ParetoOptions o;
-    o.threads = threads > 0 ? threads
-                : ps.threads > 0 ? ps.threads
-                                 : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    o.threads = ResolveThreads(threads, ps.threads);
     std::optional<ReportFolder> folder;
     if (!out.empty()) folder.emplace(out);
     std::atomic<bool> stop{false};

@@ -48,29 +48,12 @@ ProblemSpec LoadProblem(const ProblemArgs& args) {
                                    ec ? " (" + ec.message() + ")" : std::string()));
     return LoadProblemFile(args.problem);
   }
-  const std::string rel = fmt::format("problems/set{}.toml", args.set);
-  std::vector<std::filesystem::path> looked;
-  for (const std::filesystem::path& dir : DataFolders()) {
-    const std::filesystem::path p = dir == "." ? std::filesystem::path(rel) : dir / rel;  // reports name it as given
-    std::error_code ec;
-    if (std::filesystem::exists(p, ec)) return LoadProblemFile(p);
-    looked.push_back(dir / "problems");
-  }
-  std::vector<std::string> names;
-  for (const auto& p : looked) names.push_back(p.string());
-  throw InputError(fmt::format("--set {}: no problem file {} (looked in {})", args.set, rel, fmt::join(names, ", ")));
-}
-
-std::vector<std::filesystem::path> DataFolders() {
-  std::vector<std::filesystem::path> dirs{"."};
-  if (const char* env = std::getenv("ARMTUNE_DATA_DIR"); env && *env) dirs.emplace_back(env);
+  // Beside the binary: <prefix>/bin/armtune once installed, <build>/armtune in a build tree.
+  std::vector<std::filesystem::path> roots;
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    dirs.push_back(exe.parent_path().parent_path() / "share" / "armtune");  // installed: <prefix>/bin/armtune
-    dirs.push_back(exe.parent_path() / "share" / "armtune");                // a build tree
-  }
-  return dirs;
+  if (!ec) roots = {exe.parent_path().parent_path(), exe.parent_path()};
+  return LoadPaperSet(args.set, roots, fmt::format("--set {}", args.set));
 }
 
 std::filesystem::path DefaultOutDir(const ProblemSpec& spec, std::string_view command) {
@@ -79,12 +62,6 @@ std::filesystem::path DefaultOutDir(const ProblemSpec& spec, std::string_view co
 
 std::string TuneFolder(ControllerKind kind, bool robust) {
   return fmt::format("tune-{}{}", ToString(kind), robust ? "-robust" : "");
-}
-
-int ResolveThreads(int flag, int from_file) {
-  if (flag > 0) return flag;
-  if (from_file > 0) return from_file;
-  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 void PrintWarnings(const ReportFolder& out) {

@@ -31,10 +31,6 @@ CLI::Validator InRange(double lo, double hi);
 // --set N looks for problems/setN.toml in the working directory first, then
 // in the source tree armtune was built from. Throws InputError naming the flag.
 ProblemSpec LoadProblem(const ProblemArgs& args);
-// Where `--set N` looks for problems/setN.toml, in order: the working
-// folder, $ARMTUNE_DATA_DIR, the installed data folder (<prefix>/share/armtune)
-// and a build tree's (<build>/share/armtune).
-std::vector<std::filesystem::path> DataFolders();
 
 // results/<problem stem>/<command>, relative to the working directory.
 std::filesystem::path DefaultOutDir(const ProblemSpec& spec, std::string_view command);
@@ -42,9 +38,6 @@ std::filesystem::path DefaultOutDir(const ProblemSpec& spec, std::string_view co
 // The default folder name of `tune`: tune-<controller>[-robust].
 std::string TuneFolder(ControllerKind kind, bool robust);
 
-// The thread count: the flag if given (> 0), else the problem file's (> 0),
-// else every core.
-int ResolveThreads(int flag, int from_file);
 
 
 // "armtune: warning: ..." on stderr for each warning of the folder (e.g. no gnuplot).

@@ -17,6 +17,14 @@ namespace armtune {
 // The most threads any command starts (--threads, [tuning|compare|pareto] threads).
 inline constexpr int kMaxThreads = 1024;
 
+// The thread count a run uses: the flag (or argument) if > 0, else the
+// problem file's key if > 0, else every core.
+inline int ResolveThreads(int flag, int from_file) {
+  if (flag > 0) return flag;
+  if (from_file > 0) return from_file;
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 template <class Fn>
 void ParallelFor(long n, int threads, Fn fn) {
   std::atomic<long> next{0};

@@ -1,6 +1,7 @@
 #include "problem/problem_file.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <fstream>
 #include <memory>
@@ -8,6 +9,7 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "common/error.h"
 #include "io/json_file.h"
@@ -395,6 +397,21 @@ ProblemSpec ParseProblem(std::string_view text, std::string_view source, const P
   if (spec.task.reference == ReferenceKind::kCsv)
     LoadCsvReference(&spec, table.at_path("task.qf").node() != nullptr, files.reference_csv);
   return spec;
+}
+
+ProblemSpec LoadPaperSet(int n, const std::vector<std::filesystem::path>& roots, std::string_view who) {
+  std::vector<std::filesystem::path> dirs{"."};
+  if (const char* env = std::getenv("ARMTUNE_DATA_DIR"); env && *env) dirs.emplace_back(env);
+  for (const auto& r : roots) dirs.push_back(r / "share" / "armtune");
+  const std::string rel = fmt::format("problems/set{}.toml", n);
+  std::vector<std::string> looked;
+  for (const auto& dir : dirs) {
+    const std::filesystem::path p = dir == "." ? std::filesystem::path(rel) : dir / rel;  // reports name it as given
+    std::error_code ec;
+    if (std::filesystem::exists(p, ec)) return LoadProblemFile(p);
+    looked.push_back((dir / "problems").string());
+  }
+  throw InputError(fmt::format("{}: no problem file {} (looked in {})", who, rel, fmt::join(looked, ", ")));
 }
 
 ProblemSpec LoadProblemFile(const std::filesystem::path& path) {

@@ -205,6 +205,12 @@ struct ProblemSpec : ProblemConfig {
 
 // Reads and parses a file. Throws InputError (unreadable file, syntax, keys).
 ProblemSpec LoadProblemFile(const std::filesystem::path& path);
+// The paper's parameter set n, problems/setN.toml, from the first folder of:
+// the working folder, $ARMTUNE_DATA_DIR, and <root>/share/armtune for each
+// of `roots` (where the caller's binary or module lives: <prefix> once
+// installed, the build folder in a build tree). `who` ("--set 3") begins the
+// InputError that names every folder looked in.
+ProblemSpec LoadPaperSet(int n, const std::vector<std::filesystem::path>& roots, std::string_view who);
 // Files a problem refers to, as embedded in a report (so that verify reads
 // no file): unset ones are read from disk relative to `source`.
 struct ProblemAttachments {

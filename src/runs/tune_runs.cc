@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "common/error.h"
+#include "common/parallel.h"
 #include "io/json_file.h"
 #include "report/gains_json.h"
 #include "tune/tuning_spec.h"
@@ -178,9 +179,7 @@ TuneRun RunTune(const ProblemSpec& spec, const TuneRequest& rq,
   o.optimizer = optimizer;
   o.max_evals = rq.max_evals >= 0 ? rq.max_evals : spec.tuning.max_evals;
   o.seed = rq.seed >= 0 ? static_cast<std::uint64_t>(rq.seed) : spec.tuning.seed;
-  o.threads = rq.threads > 0 ? rq.threads
-              : spec.tuning.threads > 0 ? spec.tuning.threads
-                                        : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  o.threads = ResolveThreads(rq.threads, spec.tuning.threads);
   o.restarts = spec.tuning.restarts;
   if (!IsKnownOptimizer(o.optimizer))
     throw InputError(fmt::format("--optimizer {}: expected {}", o.optimizer, KnownOptimizersText()));
@@ -272,7 +271,7 @@ std::vector<std::string> VerifyTuneReport(const nlohmann::json& r, const std::st
   if (r.contains("robust")) {
     // Rebuild the training set from the embedded problem and re-run training and validation.
     const Objective obj(TrainingPlantSet(spec.Case(), spec.uncertainty, spec.tuning.robust), ref, spec.tuning);
-    const RobustCheck check = CheckRobust(spec, obj, tuned, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+    const RobustCheck check = CheckRobust(spec, obj, tuned, ResolveThreads(0, 0));
     Compare(r["robust"], RobustJson(spec, obj, check), "robust", &fails);
   }
   return fails;
