@@ -61,6 +61,7 @@ endif()
 #   armtune          cli
 add_library(armtune_core STATIC
   src/common/batch_kernels.cc
+  src/common/cluster.cc
   src/io/angle_expr.cc
   src/io/toml_archive.cc
   src/io/sha256.cc
@@ -91,6 +92,20 @@ armtune_set_warnings(armtune_core)
 # and vectorize the metric-grid loops. armtune never enables floating-point
 # traps; unlike -ffast-math this keeps NaN/inf semantics and isfinite() intact.
 target_compile_options(armtune_core PRIVATE -fno-trapping-math)
+# MPI (SPEC section 12): one binary that runs alone or under mpirun; only
+# common/cluster.cc includes mpi.h.
+option(ARMTUNE_WITH_MPI "Run batches across the ranks of an MPI job (Open MPI), when MPI is found" ON)
+if(ARMTUNE_WITH_MPI)
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C API only: no libmpi_cxx
+  find_package(MPI COMPONENTS CXX)
+  if(NOT MPI_CXX_FOUND)
+    message(STATUS "MPI not found: armtune runs on one machine only")
+    set(ARMTUNE_WITH_MPI OFF)
+  else()
+    target_link_libraries(armtune_core PRIVATE MPI::MPI_CXX)
+    set_source_files_properties(src/common/cluster.cc PROPERTIES COMPILE_DEFINITIONS ARMTUNE_HAVE_MPI)
+  endif()
+endif()
 if(ARMTUNE_NATIVE)
   target_compile_options(armtune_core PUBLIC -march=native)
   target_compile_definitions(armtune_core PRIVATE ARMTUNE_NO_CLONES)  # one build for this CPU: no clones

@@ -77,6 +77,18 @@ if(ARMTUNE_WITH_NLOPT AND ARMTUNE_WITH_CERES AND ARMTUNE_WITH_PAGMO)
   add_dependencies(armtune_tests armtune)
   gtest_discover_tests(armtune_tests DISCOVERY_TIMEOUT 60)
 
+  # armtune under mpirun: its own binary, registered only when MPI is built in.
+  if(ARMTUNE_WITH_MPI AND MPIEXEC_EXECUTABLE)
+    add_executable(armtune_mpi_tests cli/mpi_cli_test.cc)
+    target_link_libraries(armtune_mpi_tests PRIVATE GTest::gtest_main)
+    target_include_directories(armtune_mpi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(armtune_mpi_tests PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                         ARMTUNE_BIN="$<TARGET_FILE:armtune>"
+                                                         ARMTUNE_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+    add_dependencies(armtune_mpi_tests armtune)
+    gtest_discover_tests(armtune_mpi_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS mpi)
+  endif()
+
   if(benchmark_FOUND)
     add_executable(armtune_bench bench/bench_main.cc)
     target_link_libraries(armtune_bench PRIVATE armtune_testsupport armtune_problem benchmark::benchmark)

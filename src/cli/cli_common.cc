@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "common/cluster.h"
 #include "common/error.h"
 
 namespace armtune::cli {
@@ -42,10 +43,13 @@ ProblemSpec LoadProblem(const ProblemArgs& args) {
   if (args.set == 0 && args.problem.empty())
     throw InputError("give the problem: --set N (problems/setN.toml) or --problem FILE");
   if (!args.problem.empty()) {
-    std::error_code ec;
-    if (!std::filesystem::exists(args.problem, ec))
-      throw InputError(fmt::format("--problem {}: no such file{}", Shorten(args.problem),
-                                   ec ? " (" + ec.message() + ")" : std::string()));
+    // Read on rank 0 under MPI (common/cluster.h): the other ranks need no file system of their own.
+    const std::string missing = cluster::OnRoot([&] {
+      std::error_code ec;
+      if (std::filesystem::exists(args.problem, ec)) return std::string();
+      return fmt::format("--problem {}: no such file{}", Shorten(args.problem), ec ? " (" + ec.message() + ")" : std::string());
+    });
+    if (!missing.empty()) throw InputError(missing);
     return LoadProblemFile(args.problem);
   }
   // Beside the binary: <prefix>/bin/armtune once installed, <build>/armtune in a build tree.

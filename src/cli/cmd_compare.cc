@@ -5,6 +5,7 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "common/cluster.h"
 #include "common/error.h"
 #include "common/parallel.h"
 #include "compare/compare.h"
@@ -32,7 +33,7 @@ void Run(const CompareOptions& o) {
     for (const bool robust : {false, true})
       for (const ControllerKind kind : {ControllerKind::kPid, ControllerKind::kPidSmc}) {
         const auto p = DefaultOutDir(spec, TuneFolder(kind, robust)) / "report.json";
-        if (std::filesystem::exists(p)) reports.push_back(p.string());
+        if (cluster::OnRoot([&] { return std::filesystem::exists(p); })) reports.push_back(p.string());
       }
   }
   const std::vector<GainSet> rows = CompareRows(spec, reports);
@@ -51,15 +52,20 @@ void Run(const CompareOptions& o) {
     }
   }
   const int threads = ResolveThreads(o.threads, spec.compare.threads);
-  ReportFolder out(o.out.empty() ? DefaultOutDir(spec, "compare") : std::filesystem::path(o.out));
+  std::unique_ptr<ReportFolder> folder;  // rank 0 writes (common/cluster.h)
+  cluster::OnRootDo([&] {
+    folder = std::make_unique<ReportFolder>(o.out.empty() ? DefaultOutDir(spec, "compare") : std::filesystem::path(o.out));
+  });
   const auto t0 = std::chrono::steady_clock::now();
   std::cerr << fmt::format("armtune: compare {}: {} gain sets x {} scenarios on {} threads\n", spec.stem, rows.size(),
                            scenarios.size(), threads);
   const CompareResult res = RunCompare(spec.Case(), spec.compare, spec.uncertainty, rows, scenarios, threads, true, CatchInterrupt());
+  if (!cluster::Root()) return;
   if (res.interrupted) {
     std::cerr << "armtune: compare interrupted: nothing written\n";
     throw ExitFailure();
   }
+  ReportFolder& out = *folder;
   WriteCompareReport(out, spec, res);
   out.Commit();
   PrintWarnings(out);

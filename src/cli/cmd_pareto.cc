@@ -10,6 +10,7 @@
 #include "cli/commands.h"
 #include "cli/progress.h"
 #include "common/error.h"
+#include "common/cluster.h"
 #include "common/parallel.h"
 #include "pareto/pareto.h"
 #include "report/pareto_report.h"
@@ -54,6 +55,12 @@ void Run(const ParetoCmdOptions& c) {
   if (c.gens > 0) ps.gens = c.gens;
   if (c.seed >= 0) ps.seed = static_cast<std::uint64_t>(c.seed);
   if (c.no_check) ps.cross_check = false;
+  // A wall-clock stop would end the ranks of an MPI job at different
+  // points of the search, and the ranks must agree on every batch.
+  if (c.time_budget > 0 && cluster::Size() > 1)
+    throw InputError(fmt::format("--time-budget {:g}: not available under mpirun with {} ranks (the ranks would stop at "
+                                 "different points); bound the search with --gens instead",
+                                 c.time_budget, cluster::Size()));
   ParetoOptions o;
   o.threads = ResolveThreads(c.threads, ps.threads);
   const auto t0 = std::chrono::steady_clock::now();
@@ -97,8 +104,10 @@ void Run(const ParetoCmdOptions& c) {
   if (ps.objectives != std::vector<MetricKey>{MetricKey::kIse, MetricKey::kPeakTorque})
     for (MetricKey k : ps.objectives) suffix += "-" + std::string(ToString(k));
   const std::filesystem::path dir = c.out.empty() ? DefaultOutDir(spec, "pareto-" + suffix) : std::filesystem::path(c.out);
-  auto out = std::make_unique<ReportFolder>(dir);  // a bad --out fails now, not after the search
+  std::unique_ptr<ReportFolder> out;  // rank 0 writes (common/cluster.h); a bad --out fails now, not after the search
+  cluster::OnRootDo([&] { out = std::make_unique<ReportFolder>(dir); });
   ParetoResult r = RunPareto(spec.Case(), spec.PaperGains(kind), spec.tuning, ps, o);
+  if (!cluster::Root()) return;
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const bool by_ctrl_c = r.interrupted && Interrupted();
   if (r.interrupted) r.stopped_by = by_ctrl_c ? "Ctrl-C" : fmt::format("the time budget ({:g} s)", c.time_budget);
@@ -107,7 +116,7 @@ void Run(const ParetoCmdOptions& c) {
   std::optional<PairedRuns> knee;
   if (r.knee >= 0) knee = SimulatePair(spec, spec.PaperGains(kind), r.front[static_cast<size_t>(r.knee)].gains);
   const std::string md = WriteParetoReport(*out, spec, kind, r, knee ? &*knee : nullptr, LibraryVersions(),
-                                           nlohmann::json{{"wall_seconds", secs}, {"threads", o.threads}});
+                                           nlohmann::json{{"wall_seconds", secs}, {"threads", o.threads}, {"ranks", cluster::Size()}});
   out->Commit();
   PrintWarnings(*out);
   std::cout << md;

@@ -8,6 +8,7 @@
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "cli/progress.h"
+#include "common/cluster.h"
 #include "common/error.h"
 #include "common/parallel.h"
 #include "io/json_file.h"
@@ -38,7 +39,8 @@ void Run(const TuneCmdOptions& c) {
   ParseControllerKind(c.controller, &kind);
   const std::filesystem::path dir =
       c.out.empty() ? DefaultOutDir(spec, TuneFolder(kind, c.robust)) : std::filesystem::path(c.out);
-  auto out = std::make_unique<ReportFolder>(dir);  // a bad --out fails now, not after the search
+  std::unique_ptr<ReportFolder> out;  // rank 0 writes (common/cluster.h); a bad --out fails now, not after the search
+  cluster::OnRootDo([&] { out = std::make_unique<ReportFolder>(dir); });
 
   TuneRequest rq;
   rq.kind = kind;
@@ -55,6 +57,7 @@ void Run(const TuneCmdOptions& c) {
     return progress.get();
   });
   if (progress) progress->Finish();
+  if (!cluster::Root()) return;
   TuneResult& res = tr.result;
   res.interrupted = res.interrupted || Interrupted();
   const Objective& obj = *tr.objective;

@@ -1,14 +1,32 @@
 // armtune: tune PID and PID-SMC gains for the paper's 2-DOF planar arm or any serial arm from URDF.
 // Exit status: 0 ok, 2 bad input (flags, problem or gains files), 1 anything else.
+// Under mpirun every rank runs this; rank 0 prints and writes (common/cluster.h).
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <iostream>
+#include <string_view>
 
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.h"
+#include "common/cluster.h"
 #include "common/error.h"
-#include "report/report_folder.h"
 
-int main(int argc, char** argv) {
+namespace {
+// Where a rank other than 0 reports an error only it has (its own stderr is
+// silenced so that a message is printed once, by rank 0).
+int g_rank_stderr = 2;
+
+void RankError(const std::string& text) {
+  const std::string line = armtune::cluster::Size() > 1
+                               ? "armtune: rank " + std::to_string(armtune::cluster::Rank()) + ": " + text + "\n"
+                               : "armtune: " + text + "\n";
+  if (write(g_rank_stderr, line.data(), line.size()) < 0) {
+  }
+}
+
+int Main(int argc, char** argv) {
   CLI::App app{"armtune: measured, reproducible gain tuning for PID and PID-SMC control of robot arms"};
   app.set_version_flag("--version", ARMTUNE_VERSION);
   app.require_subcommand(1);
@@ -32,6 +50,11 @@ int main(int argc, char** argv) {
     std::cerr << "armtune: unknown command '" << argv[1] << "' (expected: simulate, tune, verify, compare, pareto, export)\nRun 'armtune --help' for usage.\n";
     return 2;
   }
+  // Commands that run one simulation or write one file run on rank 0 alone.
+  if (!armtune::cluster::Root() && argc > 1) {
+    const std::string_view cmd = argv[1];
+    if (cmd != "tune" && cmd != "compare" && cmd != "pareto") return 0;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -47,8 +70,25 @@ int main(int argc, char** argv) {
     std::cerr << "armtune: error: " << e.what() << "\n";
     return 1;
   } catch (const std::exception& e) {
-    std::cerr << "armtune: internal error: " << e.what() << "\n";
+    // Not the same error on every rank, or a defect: end the whole job now
+    // rather than leave the other ranks waiting for this one.
+    RankError(std::string("internal error: ") + e.what());
+    if (armtune::cluster::Size() > 1) armtune::cluster::Abort(1);
     return 1;
   }
   return 0;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  armtune::cluster::Init(&argc, &argv);
+  if (!armtune::cluster::Root()) {
+    g_rank_stderr = dup(2);
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    dup2(null, 2);
+  }
+  const int code = Main(argc, argv);
+  armtune::cluster::Finalize();
+  return code;
 }

@@ -51,6 +51,10 @@ struct RunOutcome {
   bool ok = false;
   std::string reason;  // why not ok
   Metrics metrics;
+  template <class Ar>
+  friend void Wire(Ar& ar, RunOutcome& o) {
+    ar(o.ok, o.reason, o.metrics);
+  }
 };
 
 struct MetricSummary {

@@ -33,6 +33,10 @@ struct PidGains {
     a->Visit(Field("ki", &ki).Required());
   }
   bool operator==(const PidGains&) const = default;
+  template <class Ar>
+  friend void Wire(Ar& ar, PidGains& g) {
+    ar(g.kp, g.kd, g.ki);
+  }
   // Empty if valid, else a sentence that begins with the gain's key.
   std::string Validate() const;
   int joints() const { return static_cast<int>(kp.size()); }
@@ -59,6 +63,10 @@ struct PidSmcGains {
     if constexpr (Archive::kReading) per_joint = !(k_sal_scalar && sigma_scalar);
   }
   bool operator==(const PidSmcGains&) const = default;
+  template <class Ar>
+  friend void Wire(Ar& ar, PidSmcGains& g) {
+    ar(g.pid, g.k_sal, g.sigma, g.per_joint);
+  }
   std::string Validate() const;
   int joints() const { return pid.joints(); }
   std::string CheckJoints(int n) const;
@@ -67,6 +75,17 @@ struct PidSmcGains {
 };
 
 using ControllerGains = std::variant<PidGains, PidSmcGains>;
+// Between the ranks of an MPI job (common/wire.h).
+template <class Ar>
+void Wire(Ar& ar, ControllerGains& g) {
+  int which = static_cast<int>(g.index());
+  ar(which);
+  if constexpr (Ar::kReading) {
+    if (which == 0) g = PidGains{};
+    else g = PidSmcGains{};
+  }
+  std::visit([&](auto& v) { ar(v); }, g);
+}
 
 // Repeats scalar k_sal and sigma to n joints, then checks every array has n
 // entries: empty, or a sentence naming the key and n.

@@ -54,6 +54,14 @@ struct Metrics {
   double max_error = 0;
   double rms_error = 0;
   bool has_final_value = true;  // false: settling time and overshoot are undefined (sine reference)
+
+  // Between the ranks of an MPI job (common/wire.h): every member.
+  template <class Ar>
+  friend void Wire(Ar& ar, Metrics& m) {
+    ar(m.joints, m.ise, m.ise_per_joint, m.iae, m.itae, m.settling_time, m.settling_time_per_joint, m.overshoot_pct,
+       m.overshoot_pct_per_joint, m.peak_torque, m.peak_torque_per_joint, m.chattering_tv, m.control_energy,
+       m.max_error, m.rms_error, m.has_final_value);
+  }
 };
 
 // The fixed facts a metric pass needs: the move and the grid.

@@ -21,6 +21,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
+#include "common/cluster.h"
 #include "common/error.h"
 #include "io/json_file.h"
 
@@ -247,11 +248,14 @@ std::string_view JointTypeName(int type) {
 }  // namespace
 
 ChainArm ChainArm::FromFile(const std::string& path, const std::string& base, const std::string& tip, double g) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot read the URDF file", path));
-  std::ostringstream text;
-  text << in.rdbuf();
-  return FromText(text.str(), path, base, tip, g);
+  const std::string text = cluster::OnRoot([&] {  // read on rank 0 under MPI
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(fmt::format("{}: cannot read the URDF file", path));
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  });
+  return FromText(text, path, base, tip, g);
 }
 
 int ChainArm::CountJoints(std::string_view xml, const std::string& base, const std::string& tip) {

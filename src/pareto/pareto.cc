@@ -22,7 +22,7 @@
 #include <pagmo/utils/multi_objective.hpp>
 
 #include "common/error.h"
-#include "common/parallel.h"
+#include "common/cluster.h"
 #include "tune/optimizer.h"
 
 namespace armtune {
@@ -84,11 +84,15 @@ struct ArmUdp {
   std::shared_ptr<UdpState> state;
   pagmo::vector_double fitness(const pagmo::vector_double& x) const {
     if (state->stop && state->stop->load()) return pagmo::vector_double(objs.size(), std::nan(""));
-    const Evaluation ev = obj->Evaluate(x.data());
-    state->cache.Put(x, ev);
+    return Record(x, obj->Evaluate(x.data()));
+  }
+  // An evaluation made (cached, counted, its objectives); nullopt: skipped by a stop.
+  pagmo::vector_double Record(const pagmo::vector_double& x, const std::optional<Evaluation>& ev) const {
+    if (!ev) return pagmo::vector_double(objs.size(), std::nan(""));
+    state->cache.Put(x, *ev);
     const long n = state->evals.fetch_add(1) + 1;
     if (state->on_evaluation) state->on_evaluation(n);
-    return ObjectivesOf(ev, objs, paper);
+    return ObjectivesOf(*ev, objs, paper);
   }
   std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
     return {obj->codec().lower(), obj->codec().upper()};
@@ -100,12 +104,30 @@ struct ArmUdp {
 
 
 // Batch fitness evaluation on our own threads; each fitness lands at its
-// index, so the thread count cannot change a result.
+// index, so the thread count cannot change a result. Under MPI the batch is
+// spread over the ranks (common/cluster.h): each evaluates its share, every
+// rank receives every Evaluation in index order and caches it, and pagmo on
+// every rank continues from the same fitness vector.
 struct PoolBfe {
   int threads = 1;
   pagmo::vector_double operator()(const pagmo::problem& p, const pagmo::vector_double& dvs) const {
     const size_t nx = p.get_nx(), nf = p.get_nf(), n = dvs.size() / nx;
     pagmo::vector_double out(n * nf);
+    if (cluster::Distributed()) {
+      const ArmUdp& udp = *p.extract<ArmUdp>();
+      const std::vector<std::optional<Evaluation>> evs =
+          cluster::DistributedMap<std::optional<Evaluation>>(static_cast<long>(n), threads, [&](long i) {
+            if (udp.state->stop && udp.state->stop->load()) return std::optional<Evaluation>();
+            const pagmo::vector_double x(dvs.begin() + static_cast<long>(i * nx), dvs.begin() + static_cast<long>((i + 1) * nx));
+            return std::optional<Evaluation>(udp.obj->Evaluate(x.data()));
+          });
+      for (size_t i = 0; i < n; ++i) {
+        const pagmo::vector_double x(dvs.begin() + static_cast<long>(i * nx), dvs.begin() + static_cast<long>((i + 1) * nx));
+        const pagmo::vector_double f = udp.Record(x, evs[i]);
+        std::copy(f.begin(), f.end(), out.begin() + static_cast<long>(i * nf));
+      }
+      return out;
+    }
     ParallelFor(static_cast<long>(n), threads, [&](long i) {
       const pagmo::vector_double x(dvs.begin() + static_cast<long>(i * nx), dvs.begin() + static_cast<long>((i + 1) * nx));
       const pagmo::vector_double f = p.fitness(x);
@@ -300,10 +322,8 @@ void Evolve(Run& run) {
   res.evaluations = state->evals.load();
   // Final population with full metrics (from the cache: the fitness keeps only objectives).
   const std::vector<FrontPoint> pop_points = evaluated(pop);
-  res.population.resize(pop_points.size());
-  ParallelFor(static_cast<long>(pop_points.size()), o.threads, [&](long i) {
-    res.population[static_cast<size_t>(i)] =
-        MakePoint(obj, pop_points[static_cast<size_t>(i)].x, run.ps.objectives, res.paper, &state->cache);
+  res.population = cluster::DistributedMap<FrontPoint>(static_cast<long>(pop_points.size()), o.threads, [&](long i) {
+    return MakePoint(obj, pop_points[static_cast<size_t>(i)].x, run.ps.objectives, res.paper, &state->cache);
   });
   std::vector<pagmo::vector_double> fs;
   for (const auto& p : res.population) fs.push_back(p.f);
@@ -313,10 +333,8 @@ void Evolve(Run& run) {
     return a.rank != b.rank ? a.rank < b.rank : a.f < b.f;
   });
   // The evolutionary front is the archive, re-evaluated for its full metrics.
-  res.evolution_front.resize(archive.size());
-  ParallelFor(static_cast<long>(archive.size()), o.threads, [&](long i) {
-    res.evolution_front[static_cast<size_t>(i)] =
-        MakePoint(obj, archive[static_cast<size_t>(i)].x, run.ps.objectives, res.paper, &state->cache);
+  res.evolution_front = cluster::DistributedMap<FrontPoint>(static_cast<long>(archive.size()), o.threads, [&](long i) {
+    return MakePoint(obj, archive[static_cast<size_t>(i)].x, run.ps.objectives, res.paper, &state->cache);
   });
   res.evolution_front = NonDominated(res.evolution_front);
   const std::string method(ToString(ps.algorithm));
@@ -380,30 +398,26 @@ void EpsilonSweep(Run& run, const RunCase& rc, const ControllerGains& paper, con
   std::vector<FrontPoint> eps_pts;
   long used = 0;
   if (polish) {
-    std::vector<FrontPoint> pts(static_cast<size_t>(n));
-    std::vector<long> evals(static_cast<size_t>(n), 0);
-    std::vector<char> done(static_cast<size_t>(n), 0);
     int finished = 0;
     std::mutex progress;  // the callback prints; one thread at a time
-    ParallelFor(n, o.threads, [&](long k) {
-      if (run.Stopped()) return;
+    // One point per bound: on threads, and under MPI across ranks.
+    const auto solved = cluster::DistributedMap<std::optional<std::pair<FrontPoint, long>>>(n, o.threads, [&](long k) {
+      if (run.Stopped()) return std::optional<std::pair<FrontPoint, long>>();
       // The evolutionary point that is best in objective 1 within this bound (feasible from the start).
       const FrontPoint* from = nullptr;
       for (const FrontPoint& p : res.evolution_front)
         if (p.f[1] <= bound(static_cast<int>(k)) && (!from || p.f[0] < from->f[0])) from = &p;
-      auto [p, e] = solve(static_cast<int>(k), from ? from->x : run.obj->start(), 1, 1);
-      pts[static_cast<size_t>(k)] = p;
-      evals[static_cast<size_t>(k)] = e;
-      done[static_cast<size_t>(k)] = 1;
+      auto point = solve(static_cast<int>(k), from ? from->x : run.obj->start(), 1, 1);
       if (o.on_eps_point) {
         const std::lock_guard<std::mutex> lock(progress);
         o.on_eps_point(++finished, n);
       }
+      return std::optional<std::pair<FrontPoint, long>>(std::move(point));
     });
-    for (int k = 0; k < n; ++k)
-      if (done[static_cast<size_t>(k)]) {
-        eps_pts.push_back(pts[static_cast<size_t>(k)]);
-        used += evals[static_cast<size_t>(k)];
+    for (const auto& s : solved)
+      if (s) {
+        eps_pts.push_back(s->first);
+        used += s->second;
       }
   } else {
     std::vector<double> warm = run.obj->start();

@@ -37,6 +37,10 @@ struct FrontPoint {
   int rank = 0;              // non-domination rank in the final population (0 = front)
   bool feasible = false;
   std::string method;        // what found it: the evolutionary algorithm's name or "eps-constraint"
+  template <class Ar>
+  friend void Wire(Ar& ar, FrontPoint& p) {
+    ar(p.x, p.gains, p.f, p.metrics, p.rank, p.feasible, p.method);
+  }
 };
 
 // How one run is carried out; what it searches is the ParetoSpec.

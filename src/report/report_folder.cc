@@ -21,6 +21,17 @@ namespace fs = std::filesystem;
 namespace {
 // Removes "<parent>/.<name>.staging-<pid>" and ".<name>.old-<pid>" folders
 // whose process is gone.
+// A process that has ended: gone, or a zombie nobody reaped yet (under
+// mpirun a killed job's ranks are re-parented, and a container's init may
+// never reap them). A zombie holds no file and no lock.
+bool Ended(long pid) {
+  if (kill(static_cast<pid_t>(pid), 0) != 0) return errno == ESRCH;
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat((std::istreambuf_iterator<char>(in)), {});
+  const size_t close = stat.rfind(')');
+  return close != std::string::npos && close + 2 < stat.size() && stat[close + 2] == 'Z';
+}
+
 void RemoveStale(const fs::path& parent, const std::string& name) {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(parent, ec)) {
@@ -31,7 +42,7 @@ void RemoveStale(const fs::path& parent, const std::string& name) {
       char* end = nullptr;
       const long pid = std::strtol(pid_text.c_str(), &end, 10);
       if (pid_text.empty() || *end != '\0') continue;
-      if (pid == static_cast<long>(getpid()) || (kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH))
+      if (pid == static_cast<long>(getpid()) || Ended(pid))
         fs::remove_all(e.path(), ec);
     }
   }

@@ -33,15 +33,10 @@
 #include <string_view>
 #include <vector>
 
+#include "common/error.h"
 #include "report/gnuplot.h"
 
 namespace armtune {
-
-// The output cannot be written (exit status 1, the message names the path).
-class OutputError : public std::runtime_error {
- public:
-  explicit OutputError(const std::string& what) : std::runtime_error(what) {}
-};
 
 class ReportFolder {
  public:

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "common/cluster.h"
 #include "common/error.h"
 #include "common/parallel.h"
 #include "io/json_file.h"
@@ -223,7 +224,7 @@ TuneReportInput TuneRun::ReportInput(const ProblemSpec& spec, const nlohmann::js
 }
 
 nlohmann::json TuneRun::Timing() const {
-  return {{"wall_seconds", seconds}, {"threads", options.threads}, {"evaluations", result.evaluations},
+  return {{"wall_seconds", seconds}, {"threads", options.threads}, {"ranks", cluster::Size()}, {"evaluations", result.evaluations},
           {"sensitivity_evaluations", sensitivity_evaluations},
           {"evaluations_per_second", static_cast<double>(result.evaluations) / std::max(seconds, 1e-9)}};
 }

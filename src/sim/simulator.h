@@ -76,6 +76,10 @@ struct SimStatus {
   double t = 0.0;      // time reached [s]
   std::string reason;  // empty when completed
   bool ok() const { return code == SimStatusCode::kCompleted; }
+  template <class Ar>
+  friend void Wire(Ar& ar, SimStatus& s) {
+    ar(s.code, s.t, s.reason);
+  }
 };
 
 struct SimResult {

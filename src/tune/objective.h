@@ -46,6 +46,10 @@ struct Evaluation {
   // the last entry is the settling requirement (0 settled, 1 not settled).
   std::vector<double> g;
   double MaxViolation() const;  // max(0, max_j g_j)
+  template <class Ar>
+  friend void Wire(Ar& ar, Evaluation& e) {
+    ar(e.ok, e.feasible, e.reason, e.status, e.metrics, e.rhs_evals, e.cost, e.g);
+  }
 };
 
 // The plants every candidate meets.

@@ -56,6 +56,10 @@ struct HistoryPoint {
   double max_violation = 0;
   bool feasible = false;
   double best_feasible = 0;  // best feasible cost so far (inf if none yet)
+  template <class Ar>
+  friend void Wire(Ar& ar, HistoryPoint& h) {
+    ar(h.eval, h.restart, h.cost, h.max_violation, h.feasible, h.best_feasible);
+  }
 };
 
 struct TuneResult {

@@ -10,7 +10,7 @@
 #include <fmt/format.h>
 
 #include "common/error.h"
-#include "common/parallel.h"
+#include "common/cluster.h"
 #include "tune/optimizer.h"
 
 namespace armtune {
@@ -24,8 +24,24 @@ bool Better(const Evaluation& a, const Evaluation& b) {
   return a.cost < b.cost;
 }
 
+// What one restart found: every evaluation and the best. It travels between
+// the ranks of an MPI job, so it holds values only.
+struct RestartRecord {
+  bool have_ = false;
+  Evaluation best_;
+  std::vector<double> best_x_;
+  std::vector<HistoryPoint> history_;
+  double best_feasible_ = std::numeric_limits<double>::infinity();
+  std::string stop_reason_;
+  nlohmann::json settings_;
+  template <class Ar>
+  friend void Wire(Ar& ar, RestartRecord& r) {
+    ar(r.have_, r.best_, r.best_x_, r.history_, r.best_feasible_, r.stop_reason_, r.settings_);
+  }
+};
+
 // Records every evaluation of one restart and keeps its best.
-class Tracker {
+class Tracker : public RestartRecord {
  public:
   Tracker(const Objective& obj, int restart, const TuneOptions& o) : obj_(obj), restart_(restart), o_(o) {}
 
@@ -71,13 +87,6 @@ class Tracker {
     return p;
   }
 
-  bool have_ = false;
-  Evaluation best_;
-  std::vector<double> best_x_;
-  std::vector<HistoryPoint> history_;
-  double best_feasible_ = std::numeric_limits<double>::infinity();
-  std::string stop_reason_;
-  nlohmann::json settings_;
 
  private:
   const Objective& obj_;
@@ -142,8 +151,6 @@ TuneResult Tune(const Objective& obj, const TuneOptions& o) {
   // evaluation each (so a tiny budget means fewer restarts), and the
   // adapters stop every run at its share.
   const long per_restart = std::max(1L, (plan.budget - plan.polish) / plan.restarts);
-  std::vector<std::unique_ptr<Tracker>> trackers;
-  for (int r = 0; r < plan.restarts; ++r) trackers.push_back(std::make_unique<Tracker>(obj, r, o));
 
   auto run_one = [&](Tracker& t, const std::vector<double>& start, long budget, std::uint64_t seed,
                      const std::string& algorithm) {
@@ -152,9 +159,19 @@ TuneResult Tune(const Objective& obj, const TuneOptions& o) {
                                                    : RunNlopt(box, algorithm, budget, seed, o.stop, &t.settings_);
     t.stop_reason_ = out.stop_reason;
   };
-  ParallelFor(plan.restarts, o.threads, [&](long r) {
-    run_one(*trackers[r], starts[r], per_restart, o.seed + static_cast<std::uint64_t>(r), plan.algorithm);
-  });
+  // The restarts: on threads, and under MPI across ranks (restart r on rank
+  // r mod ranks); every rank then holds every restart's record, in order.
+  const std::vector<RestartRecord> records =
+      cluster::DistributedMap<RestartRecord>(plan.restarts, o.threads, [&](long r) {
+        Tracker t(obj, static_cast<int>(r), o);
+        run_one(t, starts[static_cast<size_t>(r)], per_restart, o.seed + static_cast<std::uint64_t>(r), plan.algorithm);
+        return static_cast<RestartRecord>(t);
+      });
+  std::vector<std::unique_ptr<Tracker>> trackers;
+  for (int r = 0; r < plan.restarts; ++r) {
+    trackers.push_back(std::make_unique<Tracker>(obj, r, o));
+    static_cast<RestartRecord&>(*trackers.back()) = records[static_cast<size_t>(r)];
+  }
 
   // Best over restarts, ties to the lower restart index.
   int best = 0;

@@ -1,0 +1,160 @@
+// The one place armtune runs across processes (MPI, SPEC section 12).
+//
+// A command runs the same code on every rank. Three things differ:
+//   - inputs: a file is read on rank 0 and its bytes (or the error reading it
+//     raised) are broadcast, so every rank parses the same text and fails, if
+//     it fails, at the same point with the same message (OnRoot);
+//   - batches: DistributedMap(n, threads, fn) gives index i to rank
+//     i mod ranks, runs that rank's share on `threads` threads, and gathers
+//     every result to every rank in index order, so what follows (the best
+//     restart, the next generation, a summary) is computed from the same
+//     vector everywhere, and no result depends on the rank or thread count;
+//   - output: only rank 0 writes files and prints (Root()).
+// Under one process (no mpirun, or a build without MPI) every call here is
+// the plain local code: DistributedMap is ParallelFor, OnRoot calls fn.
+//
+// A batch inside a batch (an epsilon-constraint point's own restarts) runs
+// locally on the rank that owns the outer item. Only the main thread calls
+// into MPI.
+#pragma once
+
+#include <exception>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/error.h"
+#include "common/parallel.h"
+#include "common/wire.h"
+
+namespace armtune::cluster {
+
+// Joins the MPI job when started by mpirun (Open MPI's or any PMI launcher's
+// environment), else stays a single process and never touches MPI. Call once,
+// first thing in main; Finalize before returning.
+void Init(int* argc, char*** argv);
+void Finalize();
+// Ends every rank of the job at once (an error that is not the same on every
+// rank: a defect, or a failure of one machine), with `code`.
+[[noreturn]] void Abort(int code);
+
+int Rank();
+int Size();
+inline bool Root() { return Rank() == 0; }
+bool Distributed();  // Size() > 1 and not already inside a batch
+
+// Bytes on the root, the same bytes on every rank (a collective).
+std::string BroadcastBytes(const std::string& on_root);
+// Every rank's bytes to every rank, in rank order (a collective).
+std::vector<std::string> AllGatherBytes(const std::string& mine);
+
+// Message traffic of this process since Init (for the scaling model).
+struct Traffic {
+  long messages = 0;  // collectives entered
+  long bytes = 0;     // bytes this rank sent and received
+};
+Traffic Counted();
+
+namespace detail {
+// How an error crosses ranks: its kind and its message.
+struct Failure {
+  int kind = 0;  // 0 none, 1 InputError, 2 anything else, 3 OutputError
+  std::string what;
+  template <class Ar>
+  friend void Wire(Ar& ar, Failure& f) {
+    ar(f.kind, f.what);
+  }
+};
+Failure Capture(std::exception_ptr e);
+[[noreturn]] void Raise(const Failure& f);
+
+// Marks the calling rank as inside a batch, for the batch's lifetime.
+class InBatch {
+ public:
+  InBatch();
+  ~InBatch();
+  InBatch(const InBatch&) = delete;
+  InBatch& operator=(const InBatch&) = delete;
+};
+}  // namespace detail
+
+// fn() on the root; its value, or the error it raised, on every rank.
+template <class Fn>
+auto OnRoot(Fn fn) -> decltype(fn()) {
+  using T = decltype(fn());
+  if (!Distributed()) return fn();
+  std::string msg;
+  if (Root()) {
+    detail::Failure f;
+    std::optional<T> value;
+    try {
+      value.emplace(fn());
+    } catch (...) {
+      f = detail::Capture(std::current_exception());
+    }
+    msg = wire::ToBytes(f);
+    if (!f.kind) msg += wire::ToBytes(*value);
+  }
+  msg = BroadcastBytes(msg);
+  wire::Reader r(msg.data(), msg.size());
+  detail::Failure f;
+  r(f);
+  if (f.kind) detail::Raise(f);
+  T value{};
+  r(value);
+  return value;
+}
+
+// fn() on the root only; the error it raised on every rank.
+void OnRootDo(const std::function<void()>& fn);
+
+// out[i] = fn(i) for i in [0, n), every rank's share gathered to every rank.
+// If items throw, the error of the lowest index is raised on every rank
+// (ParallelFor's rule), so even a failure does not depend on the rank count.
+template <class T, class Fn>
+std::vector<T> DistributedMap(long n, int threads, Fn fn) {
+  std::vector<T> out(static_cast<size_t>(std::max(0L, n)));
+  if (!Distributed()) {
+    ParallelFor(n, threads, [&](long i) { out[static_cast<size_t>(i)] = fn(i); });
+    return out;
+  }
+  const int rank = Rank(), size = Size();
+  std::vector<long> mine;
+  for (long i = rank; i < n; i += size) mine.push_back(i);
+  std::vector<detail::Failure> failed(mine.size());
+  {
+    const detail::InBatch batch;
+    ParallelFor(static_cast<long>(mine.size()), threads, [&](long k) {
+      try {
+        out[static_cast<size_t>(mine[static_cast<size_t>(k)])] = fn(mine[static_cast<size_t>(k)]);
+      } catch (...) {
+        failed[static_cast<size_t>(k)] = detail::Capture(std::current_exception());
+      }
+    });
+  }
+  wire::Writer w;
+  for (size_t k = 0; k < mine.size(); ++k) {
+    w(failed[k]);
+    if (!failed[k].kind) w(out[static_cast<size_t>(mine[k])]);
+  }
+  const std::vector<std::string> all = AllGatherBytes(w.bytes());
+  detail::Failure first;
+  long first_at = n;
+  for (int r = 0; r < size; ++r) {
+    wire::Reader rd(all[static_cast<size_t>(r)].data(), all[static_cast<size_t>(r)].size());
+    for (long i = r; i < n; i += size) {
+      detail::Failure f;
+      rd(f);
+      if (f.kind) {
+        if (i < first_at) first_at = i, first = f;
+        continue;
+      }
+      rd(out[static_cast<size_t>(i)]);
+    }
+  }
+  if (first.kind) detail::Raise(first);
+  return out;
+}
+
+}  // namespace armtune::cluster

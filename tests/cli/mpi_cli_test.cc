@@ -1,0 +1,196 @@
+// armtune under mpirun (SPEC section 12), on this machine's loopback:
+//   - tune --robust, compare and pareto write byte-identical files (timing.json
+//     aside) for 1, 2 and 3 ranks and 1 and 2 threads per rank, and the same
+//     files as the binary run without mpirun, which never initializes MPI and
+//     runs the code a build with ARMTUNE_WITH_MPI=OFF runs;
+//   - a rank killed mid-run ends the job with a non-zero exit within 30 s,
+//     the earlier output folder stays as it was, and the next run leaves no
+//     staging folder;
+//   - a bad problem file under 3 ranks is one message and exit 2.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "support/run_cli.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using armtune::testing::CliResult;
+using armtune::testing::RunArmtune;
+using armtune::testing::Slurp;
+
+// Open MPI refuses to start as root unless told twice.
+const std::string kMpiEnv = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1";
+
+CliResult RunMpi(int ranks, const std::string& args, const fs::path& cwd) {
+  const fs::path err_file = cwd / "stderr.txt";
+  const std::string cmd = "cd '" + cwd.string() + "' && " + kMpiEnv + " '" ARMTUNE_MPIEXEC "' -np " +
+                          std::to_string(ranks) + " --oversubscribe '" ARMTUNE_BIN "' " + args + " 2>'" +
+                          err_file.string() + "'";
+  CliResult r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, n);
+  const int raw = pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
+  r.err = Slurp(err_file);
+  return r;
+}
+
+class MpiCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("armtune_mpi_" + std::to_string(getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    std::string text = Slurp(std::string(ARMTUNE_SOURCE_DIR) + "/problems/set2.toml");
+    // Small enough for a test, large enough that every rank gets work.
+    text += "\n[tuning.robust]\ndraws = 4\nvalidate_draws = 30\nseed = 5\n"
+            "[compare]\ndraws = 20\nseed = 5\n"
+            "[pareto]\npop = 16\ngens = 4\neps_points = 3\neps_evals = 50\n";
+    std::ofstream(dir_ / "p.toml") << text;
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  static fs::path dir_;
+};
+fs::path MpiCli::dir_;
+
+// Every file of folder a equals its namesake in b (wall times aside), and
+// b has no file a lacks.
+void ExpectSameFiles(const fs::path& a, const fs::path& b, const std::string& what) {
+  size_t files = 0;
+  for (const auto& e : fs::directory_iterator(a)) {
+    const std::string name = e.path().filename().string();
+    if (name == "timing.json") continue;
+    ++files;
+    ASSERT_TRUE(fs::exists(b / name)) << what << ": " << name << " missing";
+    EXPECT_TRUE(Slurp(e.path()) == Slurp(b / name)) << what << ": " << name << " differs";
+  }
+  size_t other = 0;
+  for (const auto& e : fs::directory_iterator(b)) other += e.path().filename() != "timing.json";
+  EXPECT_EQ(files, other) << what;
+  EXPECT_GT(files, 3u) << what;
+}
+
+void CheckCommand(const fs::path& dir, const std::string& name, const std::string& args) {
+  const std::string ref = name + "-alone";
+  const CliResult r0 = RunArmtune(args + " --threads 1 --out " + ref, dir);
+  ASSERT_EQ(r0.status, 0) << r0.err;
+  for (const int ranks : {1, 2, 3})
+    for (const int threads : {1, 2}) {
+      const std::string out = name + "-" + std::to_string(ranks) + "x" + std::to_string(threads);
+      const CliResult r = RunMpi(ranks, args + " --threads " + std::to_string(threads) + " --out " + out, dir);
+      ASSERT_EQ(r.status, 0) << out << ": " << r.err;
+      ExpectSameFiles(dir / ref, dir / out, out);
+      const std::string timing = Slurp(dir / out / "timing.json");
+      if (!timing.empty()) EXPECT_NE(timing.find("\"ranks\": " + std::to_string(ranks)), std::string::npos) << timing;
+    }
+}
+
+TEST_F(MpiCli, RobustTuneIsByteIdenticalForAnyRanksAndThreads) {
+  CheckCommand(dir_, "tune", "tune --problem p.toml --robust --max-evals 150");
+}
+
+TEST_F(MpiCli, CompareIsByteIdenticalForAnyRanksAndThreads) {
+  CheckCommand(dir_, "compare", "compare --problem p.toml");
+}
+
+TEST_F(MpiCli, ParetoIsByteIdenticalForAnyRanksAndThreads) {
+  CheckCommand(dir_, "pareto", "pareto --problem p.toml");
+}
+
+TEST_F(MpiCli, ABadProblemFileIsOneMessageAndExitTwo) {
+  std::ofstream(dir_ / "bad.toml") << Slurp(dir_ / "p.toml") << "\n[simulation]\nduration = -1\n";
+  const CliResult r = RunMpi(3, "tune --problem bad.toml --robust --out never", dir_);
+  EXPECT_EQ(r.status, 2) << r.err;
+  size_t count = 0;
+  for (size_t at = 0; (at = r.err.find("armtune: error:", at)) != std::string::npos; ++at) ++count;
+  EXPECT_EQ(count, 1u) << r.err;
+  EXPECT_NE(r.err.find("bad.toml"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "never"));
+}
+
+TEST_F(MpiCli, OnlyRankZeroRunsASimulation) {
+  const CliResult r = RunMpi(3, "simulate --problem p.toml --out sim", dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  size_t wrote = 0;
+  for (size_t at = 0; (at = r.err.find("armtune: wrote", at)) != std::string::npos; ++at) ++wrote;
+  EXPECT_EQ(wrote, 1u) << r.err;
+}
+
+TEST_F(MpiCli, AKilledRankEndsTheJobAndLeavesTheEarlierFolder) {
+  const fs::path dir = dir_ / "kill";
+  fs::create_directories(dir);
+  fs::copy_file(dir_ / "p.toml", dir / "p.toml");
+  ASSERT_EQ(RunMpi(2, "tune --problem p.toml --robust --max-evals 150 --threads 1 --out k", dir).status, 0);
+  const std::string before = Slurp(dir / "k" / "report.json");
+  ASSERT_FALSE(before.empty());
+  // A run long enough to be killed in the middle of its search.
+  const fs::path err = dir / "long.err";
+  const pid_t mpirun = fork();
+  if (mpirun == 0) {
+    const std::string cmd = "cd '" + dir.string() + "' && exec env " + kMpiEnv + " '" ARMTUNE_MPIEXEC
+                            "' -np 2 --oversubscribe '" ARMTUNE_BIN
+                            "' tune --problem p.toml --robust --max-evals 100000 --threads 1 --out k >/dev/null 2>'" +
+                            err.string() + "'";
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Wait until the search reports progress, then find rank 1 among mpirun's children.
+  pid_t rank1 = -1;
+  for (int i = 0; i < 600 && rank1 < 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (Slurp(err).find("evals/s") == std::string::npos) continue;
+    for (const auto& e : fs::directory_iterator("/proc")) {
+      const std::string pid = e.path().filename().string();
+      if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+      const std::string stat = Slurp(e.path() / "stat");
+      const size_t close = stat.rfind(')');
+      if (close == std::string::npos) continue;
+      int ppid = 0;
+      if (sscanf(stat.c_str() + close + 2, "%*c %d", &ppid) != 1 || ppid != mpirun) continue;
+      const std::string env = Slurp(e.path() / "environ");
+      if (env.find(std::string("OMPI_COMM_WORLD_RANK=1") + '\0') != std::string::npos) rank1 = std::stoi(pid);
+    }
+  }
+  ASSERT_GT(rank1, 0) << "rank 1 not found; stderr: " << Slurp(err);
+  const auto t0 = std::chrono::steady_clock::now();
+  kill(rank1, SIGKILL);
+  int status = 0;
+  pid_t done = 0;
+  while ((done = waitpid(mpirun, &status, WNOHANG)) == 0 &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (done == 0) {
+    kill(mpirun, SIGKILL);
+    waitpid(mpirun, &status, 0);
+  }
+  ASSERT_EQ(done, mpirun) << "mpirun still running " << secs << " s after the kill";
+  EXPECT_LE(secs, 30.0);
+  EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "a killed rank must fail the job";
+  EXPECT_EQ(Slurp(dir / "k" / "report.json"), before) << "the earlier report must stay";
+  // The next run completes and removes the staging folder the killed one left.
+  ASSERT_EQ(RunMpi(2, "tune --problem p.toml --robust --max-evals 150 --threads 1 --seed 9 --out k", dir).status, 0);
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_EQ(e.path().filename().string().find(".k.staging-"), std::string::npos) << e.path();
+}
+
+TEST_F(MpiCli, AWallClockBudgetIsRefusedAcrossRanks) {
+  const CliResult r = RunMpi(2, "pareto --problem p.toml --time-budget 5 --out tb", dir_);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("--time-budget"), std::string::npos) << r.err;
+}
+
+}  // namespace
