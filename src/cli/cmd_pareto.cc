@@ -116,7 +116,7 @@ void Run(const ParetoCmdOptions& c) {
   std::optional<PairedRuns> knee;
   if (r.knee >= 0) knee = SimulatePair(spec, spec.PaperGains(kind), r.front[static_cast<size_t>(r.knee)].gains);
   const std::string md = WriteParetoReport(*out, spec, kind, r, knee ? &*knee : nullptr, LibraryVersions(),
-                                           nlohmann::json{{"wall_seconds", secs}, {"threads", o.threads}, {"ranks", cluster::Size()}});
+                                           nlohmann::json{{"wall_seconds", secs}, {"threads", o.threads}, {"ranks", cluster::Size()}, {"mpi_collectives", cluster::Counted().messages}, {"mpi_bytes", cluster::Counted().bytes}});
   out->Commit();
   PrintWarnings(*out);
   std::cout << md;

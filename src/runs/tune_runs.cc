@@ -224,7 +224,7 @@ TuneReportInput TuneRun::ReportInput(const ProblemSpec& spec, const nlohmann::js
 }
 
 nlohmann::json TuneRun::Timing() const {
-  return {{"wall_seconds", seconds}, {"threads", options.threads}, {"ranks", cluster::Size()}, {"evaluations", result.evaluations},
+  return {{"wall_seconds", seconds}, {"threads", options.threads}, {"ranks", cluster::Size()}, {"mpi_collectives", cluster::Counted().messages}, {"mpi_bytes", cluster::Counted().bytes}, {"evaluations", result.evaluations},
           {"sensitivity_evaluations", sensitivity_evaluations},
           {"evaluations_per_second", static_cast<double>(result.evaluations) / std::max(seconds, 1e-9)}};
 }

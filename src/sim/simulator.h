@@ -88,6 +88,10 @@ struct SimResult {
   long rhs_evals = 0;  // plant right-hand-side evaluations
   long steps = 0;      // accepted integrator steps
   long rejected = 0;   // rejected integrator steps
+  template <class Ar>
+  friend void Wire(Ar& ar, SimResult& r) {
+    ar(r.status, r.metrics, r.rhs_evals, r.steps, r.rejected);
+  }
 };
 
 // Receives every grid point, in order, in batches (t, x, q, dq, e, tau set).

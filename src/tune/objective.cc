@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "common/cluster.h"
 #include "common/error.h"
 #include "cost/metric_key.h"
 #include "sim/run_case.h"
@@ -189,6 +190,20 @@ Evaluation Objective::Finish(std::vector<SimResult>&& runs) const {
 }
 
 Evaluation Objective::EvaluateGains(const ControllerGains& gains) const {
+  // Every rank evaluating the same candidate at once (an MPI job's polish
+  // stage, which every rank runs in step): the plants are the batch. The
+  // runs after the first failure are cut, so Finish sees what the loop
+  // below would give it.
+  if (set_.cases.size() > 1 && cluster::Distributed()) {
+    std::vector<SimResult> runs = cluster::DistributedMap<SimResult>(
+        static_cast<long>(set_.cases.size()), 1, [&](long k) { return SimulateCase(set_.cases[static_cast<size_t>(k)], gains); });
+    for (size_t k = 0; k < runs.size(); ++k)
+      if (!runs[k].status.ok()) {
+        runs.resize(k + 1);
+        break;
+      }
+    return Finish(std::move(runs));
+  }
   std::vector<SimResult> runs;
   runs.reserve(set_.cases.size());
   for (const RunCase& c : set_.cases) {

@@ -33,7 +33,14 @@
 #include "support/boost_reference.h"
 #include "tune/objective.h"
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+#include <nlohmann/json.hpp>
 #include <Eigen/Geometry>
 #include <optional>
 #include <random>
@@ -259,6 +266,50 @@ void BM_RobustPlantsAsSingleRunsSet2(benchmark::State& state) {
     for (const RunCase& c : set.cases) benchmark::DoNotOptimize(SimulateCase(c, gains).metrics.ise);
 }
 BENCHMARK(BM_RobustPlantsAsSingleRunsSet2)->Unit(benchmark::kMillisecond);
+
+#ifdef ARMTUNE_MPIEXEC
+// The MPI layer's overhead: a robust set-2 tune (33 training plants, 1000
+// validation plants, --max-evals 600) as 2 ranks x 1 thread against
+// 1 rank x 2 threads, the two alternating within each iteration so that
+// both see the same machine. Target: ratio <= 1.15 (median of the
+// iterations). The whole command runs, output folder and all; bytes_per_item
+// is rank 0's MPI traffic over the work items it took part in (restart
+// evaluations x plants + validation runs).
+double RunSeconds(const std::string& cmd) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (std::system(cmd.c_str()) != 0) throw std::runtime_error("failed: " + cmd);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+void BM_RobustTuneSet2RanksVsThreads(benchmark::State& state) {
+  const std::string dir = std::filesystem::temp_directory_path() / ("armtune_bench_mpi_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string tune = "'" ARMTUNE_BIN "' tune --set 2 --robust --max-evals 600 ";
+  const std::string env = "cd '" + dir + "' && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ";
+  const std::string quiet = " >/dev/null 2>&1";
+  const std::string source = "ARMTUNE_DATA_DIR='" ARMTUNE_SOURCE_DIR "' ";
+  std::vector<double> threads_s, ranks_s, ratio;
+  for (auto _ : state) {
+    threads_s.push_back(RunSeconds(env + source + tune + "--threads 2 --out t" + quiet));
+    ranks_s.push_back(RunSeconds(env + "'" ARMTUNE_MPIEXEC "' -x ARMTUNE_DATA_DIR='" ARMTUNE_SOURCE_DIR "' -np 2 " + tune +
+                                 "--threads 1 --out r" + quiet));
+    ratio.push_back(ranks_s.back() / threads_s.back());
+    state.SetIterationTime(threads_s.back() + ranks_s.back());
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2];
+  };
+  state.counters["one_rank_two_threads_s"] = median(threads_s);
+  state.counters["two_ranks_one_thread_s"] = median(ranks_s);
+  state.counters["ratio"] = median(ratio);
+  std::ifstream in(dir + "/r/timing.json");
+  const nlohmann::json timing = nlohmann::json::parse(in);
+  state.counters["mpi_bytes"] = timing["mpi_bytes"].get<double>();
+  state.counters["mpi_collectives"] = timing["mpi_collectives"].get<double>();
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_RobustTuneSet2RanksVsThreads)->Iterations(3)->UseManualTime()->Unit(benchmark::kSecond);
+#endif
 
 }  // namespace
 
