@@ -18,6 +18,7 @@ target_link_libraries(armtune_testsupport PUBLIC armtune_core Boost::headers)
 add_executable(armtune_core_tests
   layering_test.cc
   common/fast_math_test.cc
+  common/cluster_test.cc
   model/two_link_arm_test.cc
   model/chain_arm_test.cc
   model/rigid_chain_test.cc
@@ -96,6 +97,9 @@ if(ARMTUNE_WITH_NLOPT AND ARMTUNE_WITH_CERES AND ARMTUNE_WITH_PAGMO)
     if(ARMTUNE_WITH_MPI AND MPIEXEC_EXECUTABLE)
       target_compile_definitions(armtune_bench PRIVATE ARMTUNE_BIN="$<TARGET_FILE:armtune>"
                                                        ARMTUNE_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+      # The layer's collectives alone, run under mpirun (docs/cluster.md).
+      add_executable(armtune_bench_collectives bench/bench_collectives.cc)
+      target_link_libraries(armtune_bench_collectives PRIVATE armtune_core)
     endif()
   else()
     message(STATUS "Google Benchmark not found: tests/bench is not built")

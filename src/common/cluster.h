@@ -22,6 +22,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "common/error.h"
@@ -46,8 +47,9 @@ bool Distributed();  // Size() > 1 and not already inside a batch
 
 // Bytes on the root, the same bytes on every rank (a collective).
 std::string BroadcastBytes(const std::string& on_root);
-// Every rank's bytes to every rank, in rank order (a collective).
-std::vector<std::string> AllGatherBytes(const std::string& mine);
+// Every rank's bytes to every rank, in rank order (a collective). The views
+// stay valid until the next call (one process: as long as `mine`).
+std::vector<std::string_view> AllGatherBytes(const std::string& mine);
 
 // Message traffic of this process since Init (for the scaling model).
 struct Traffic {
@@ -138,7 +140,7 @@ std::vector<T> DistributedMap(long n, int threads, Fn fn) {
     w(failed[k]);
     if (!failed[k].kind) w(out[static_cast<size_t>(mine[k])]);
   }
-  const std::vector<std::string> all = AllGatherBytes(w.bytes());
+  const std::vector<std::string_view> all = AllGatherBytes(w.bytes());
   detail::Failure first;
   long first_at = n;
   for (int r = 0; r < size; ++r) {

@@ -147,11 +147,18 @@ TEST_F(MpiCli, AKilledRankEndsTheJobAndLeavesTheEarlierFolder) {
     execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  // Wait until the search reports progress, then find rank 1 among mpirun's children.
+  // Wait until the search has begun (the tune announces its training runs
+  // once the problem is read and the output folder staged), then find rank 1
+  // among mpirun's children.
   pid_t rank1 = -1;
-  for (int i = 0; i < 600 && rank1 < 0; ++i) {
+  bool begun = false;
+  for (int i = 0; i < 1200 && rank1 < 0; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    if (Slurp(err).find("evals/s") == std::string::npos) continue;
+    if (!begun && Slurp(err).find("robust tuning on") != std::string::npos) {
+      begun = true;
+      std::this_thread::sleep_for(std::chrono::seconds(1));  // into the search
+    }
+    if (!begun) continue;
     for (const auto& e : fs::directory_iterator("/proc")) {
       const std::string pid = e.path().filename().string();
       if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
