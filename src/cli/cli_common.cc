@@ -73,17 +73,22 @@ void PrintWarnings(const ReportFolder& out) {
 }
 
 namespace {
-std::atomic<bool> g_stop{false};
+std::atomic<bool> g_seen{false};
 extern "C" void OnSigint(int) {
-  if (g_stop.exchange(true)) _exit(130);
+  if (g_seen.exchange(true)) _exit(130);  // the second Ctrl-C ends the process now
+  cluster::SignalStop();
 }
 }  // namespace
 
+// Under mpirun, Open MPI's mpirun does not pass Ctrl-C on to the ranks (it
+// ends the job); it does forward SIGUSR1, which stops the run as Ctrl-C
+// does alone. Slurm's srun passes SIGINT to every task.
 const std::atomic<bool>* CatchInterrupt() {
   std::signal(SIGINT, OnSigint);
-  return &g_stop;
+  if (cluster::Size() > 1) std::signal(SIGUSR1, OnSigint);
+  return cluster::StopFlag();
 }
 
-bool Interrupted() { return g_stop.load(); }
+bool Interrupted() { return cluster::StopFlag()->load(); }
 
 }  // namespace armtune::cli

@@ -92,7 +92,9 @@ void Run(const ParetoCmdOptions& c) {
                }
              }),
              &done};
-  o.stop = &halt;
+  // Across ranks the stop must be the ranks' common verdict (common/cluster.h),
+  // which the watchdog's copy would not be; no time budget runs there.
+  o.stop = cluster::Size() > 1 ? sigint : &halt;
   o.on_initial = [&](long k, long n) {
     PrintStepProgress(static_cast<int>(k), static_cast<int>(n),
                       fmt::format("pareto: initial population {}/{} evaluated, {:.1f} s", k, n, elapsed()));

@@ -19,6 +19,8 @@ int g_size = 1;
 std::atomic<int> g_batch{0};    // > 0 while this rank runs its share of a batch
 std::thread::id g_main;         // the thread that called Init: the only one that calls MPI
 Traffic g_traffic;
+std::atomic<bool> g_stop_signalled{false};  // a signal arrived here
+std::atomic<bool> g_stop{false};            // what the run reads
 
 // Started by a launcher: Open MPI's mpirun, or a PMI/PMIx one (Slurm's srun).
 bool Launched() {
@@ -86,6 +88,12 @@ bool Distributed() {
   return true;
 }
 Traffic Counted() { return g_traffic; }
+
+std::atomic<bool>* StopFlag() { return &g_stop; }
+void SignalStop() noexcept {
+  g_stop_signalled.store(true);
+  if (g_size == 1 || g_batch.load() > 0) g_stop.store(true);
+}
 
 std::string BroadcastBytes(const std::string& on_root) {
 #ifdef ARMTUNE_HAVE_MPI
@@ -159,6 +167,11 @@ void Raise(const Failure& f) {
   if (f.kind == 1) throw InputError(f.what);
   if (f.kind == 3) throw OutputError(f.what);
   throw std::runtime_error(f.what);
+}
+
+bool StopSignalled() { return g_stop_signalled.load(); }
+void AgreeStop(bool any_rank) {
+  if (any_rank) g_stop.store(true);
 }
 
 InBatch::InBatch() { ++g_batch; }

@@ -18,6 +18,7 @@
 // into MPI.
 #pragma once
 
+#include <atomic>
 #include <exception>
 #include <functional>
 #include <optional>
@@ -51,6 +52,15 @@ std::string BroadcastBytes(const std::string& on_root);
 // stay valid until the next call (one process: as long as `mine`).
 std::vector<std::string_view> AllGatherBytes(const std::string& mine);
 
+// Stopping early (Ctrl-C, or SIGUSR1 under mpirun, which forwards it to
+// every rank). The flag a run reads is StopFlag(). In one process a signal
+// sets it at once. Across ranks every decision must be the same, so a
+// signal sets it at once only inside a batch (where each rank stops its own
+// share); otherwise it waits for the next batch's gather, where the ranks
+// exchange what they received and all set the flag together.
+std::atomic<bool>* StopFlag();
+void SignalStop() noexcept;  // async-signal-safe
+
 // Message traffic of this process since Init (for the scaling model).
 struct Traffic {
   long messages = 0;  // collectives entered
@@ -69,6 +79,8 @@ struct Failure {
   }
 };
 Failure Capture(std::exception_ptr e);
+bool StopSignalled();           // a stop signal arrived at this rank
+void AgreeStop(bool any_rank);  // after a gather: the ranks' verdict
 [[noreturn]] void Raise(const Failure& f);
 
 // Marks the calling rank as inside a batch, for the batch's lifetime.
@@ -136,6 +148,7 @@ std::vector<T> DistributedMap(long n, int threads, Fn fn) {
     });
   }
   wire::Writer w;
+  w(detail::StopSignalled());
   for (size_t k = 0; k < mine.size(); ++k) {
     w(failed[k]);
     if (!failed[k].kind) w(out[static_cast<size_t>(mine[k])]);
@@ -143,8 +156,12 @@ std::vector<T> DistributedMap(long n, int threads, Fn fn) {
   const std::vector<std::string_view> all = AllGatherBytes(w.bytes());
   detail::Failure first;
   long first_at = n;
+  bool stop = false;
   for (int r = 0; r < size; ++r) {
     wire::Reader rd(all[static_cast<size_t>(r)].data(), all[static_cast<size_t>(r)].size());
+    bool stopped = false;
+    rd(stopped);
+    stop = stop || stopped;
     for (long i = r; i < n; i += size) {
       detail::Failure f;
       rd(f);
@@ -155,6 +172,7 @@ std::vector<T> DistributedMap(long n, int threads, Fn fn) {
       rd(out[static_cast<size_t>(i)]);
     }
   }
+  detail::AgreeStop(stop);
   if (first.kind) detail::Raise(first);
   return out;
 }

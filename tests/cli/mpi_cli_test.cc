@@ -129,15 +129,13 @@ TEST_F(MpiCli, OnlyRankZeroRunsASimulation) {
   EXPECT_EQ(wrote, 1u) << r.err;
 }
 
-TEST_F(MpiCli, AKilledRankEndsTheJobAndLeavesTheEarlierFolder) {
-  const fs::path dir = dir_ / "kill";
-  fs::create_directories(dir);
-  fs::copy_file(dir_ / "p.toml", dir / "p.toml");
-  ASSERT_EQ(RunMpi(2, "tune --problem p.toml --robust --max-evals 150 --threads 1 --out k", dir).status, 0);
-  const std::string before = Slurp(dir / "k" / "report.json");
-  ASSERT_FALSE(before.empty());
-  // A run long enough to be killed in the middle of its search.
+// Starts a robust tune under 2 ranks long enough to be stopped in the middle
+// of its search, and returns mpirun's pid once the search has begun (the
+// tune announces its training runs once the problem is read and the output
+// folder staged); *rank1 is rank 1's pid.
+pid_t StartLongTune(const fs::path& dir, pid_t* rank1) {
   const fs::path err = dir / "long.err";
+  fs::remove(err);
   const pid_t mpirun = fork();
   if (mpirun == 0) {
     const std::string cmd = "cd '" + dir.string() + "' && exec env " + kMpiEnv + " '" ARMTUNE_MPIEXEC
@@ -147,12 +145,9 @@ TEST_F(MpiCli, AKilledRankEndsTheJobAndLeavesTheEarlierFolder) {
     execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  // Wait until the search has begun (the tune announces its training runs
-  // once the problem is read and the output folder staged), then find rank 1
-  // among mpirun's children.
-  pid_t rank1 = -1;
+  *rank1 = -1;
   bool begun = false;
-  for (int i = 0; i < 1200 && rank1 < 0; ++i) {
+  for (int i = 0; i < 1200 && *rank1 < 0; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     if (!begun && Slurp(err).find("robust tuning on") != std::string::npos) {
       begun = true;
@@ -168,23 +163,41 @@ TEST_F(MpiCli, AKilledRankEndsTheJobAndLeavesTheEarlierFolder) {
       int ppid = 0;
       if (sscanf(stat.c_str() + close + 2, "%*c %d", &ppid) != 1 || ppid != mpirun) continue;
       const std::string env = Slurp(e.path() / "environ");
-      if (env.find(std::string("OMPI_COMM_WORLD_RANK=1") + '\0') != std::string::npos) rank1 = std::stoi(pid);
+      if (env.find(std::string("OMPI_COMM_WORLD_RANK=1") + '\0') != std::string::npos) *rank1 = std::stoi(pid);
     }
   }
-  ASSERT_GT(rank1, 0) << "rank 1 not found; stderr: " << Slurp(err);
+  return mpirun;
+}
+
+// Waits up to 60 s for pid; returns the seconds it took (-1: still running, killed now).
+double WaitFor(pid_t pid, int* status) {
   const auto t0 = std::chrono::steady_clock::now();
+  pid_t done = 0;
+  while ((done = waitpid(pid, status, WNOHANG)) == 0 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  if (done == 0) {
+    kill(pid, SIGKILL);
+    waitpid(pid, status, 0);
+    return -1;
+  }
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+TEST_F(MpiCli, AKilledRankEndsTheJobAndLeavesTheEarlierFolder) {
+  const fs::path dir = dir_ / "kill";
+  fs::create_directories(dir);
+  fs::copy_file(dir_ / "p.toml", dir / "p.toml");
+  ASSERT_EQ(RunMpi(2, "tune --problem p.toml --robust --max-evals 150 --threads 1 --out k", dir).status, 0);
+  const std::string before = Slurp(dir / "k" / "report.json");
+  ASSERT_FALSE(before.empty());
+  pid_t rank1 = -1;
+  const pid_t mpirun = StartLongTune(dir, &rank1);
+  if (rank1 <= 0) kill(mpirun, SIGKILL);
+  ASSERT_GT(rank1, 0) << "rank 1 not found; stderr: " << Slurp(dir / "long.err");
   kill(rank1, SIGKILL);
   int status = 0;
-  pid_t done = 0;
-  while ((done = waitpid(mpirun, &status, WNOHANG)) == 0 &&
-         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (done == 0) {
-    kill(mpirun, SIGKILL);
-    waitpid(mpirun, &status, 0);
-  }
-  ASSERT_EQ(done, mpirun) << "mpirun still running " << secs << " s after the kill";
+  const double secs = WaitFor(mpirun, &status);
+  ASSERT_GE(secs, 0) << "mpirun still running 60 s after the kill";
   EXPECT_LE(secs, 30.0);
   EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "a killed rank must fail the job";
   EXPECT_EQ(Slurp(dir / "k" / "report.json"), before) << "the earlier report must stay";
@@ -192,6 +205,28 @@ TEST_F(MpiCli, AKilledRankEndsTheJobAndLeavesTheEarlierFolder) {
   ASSERT_EQ(RunMpi(2, "tune --problem p.toml --robust --max-evals 150 --threads 1 --seed 9 --out k", dir).status, 0);
   for (const auto& e : fs::directory_iterator(dir))
     EXPECT_EQ(e.path().filename().string().find(".k.staging-"), std::string::npos) << e.path();
+}
+
+// Open MPI's mpirun ends the job on Ctrl-C and forwards SIGUSR1: every rank
+// stops, and rank 0 writes the best so far beside the complete report, as
+// Ctrl-C does without MPI.
+TEST_F(MpiCli, SigusrToMpirunStopsLikeCtrlC) {
+  const fs::path dir = dir_ / "stop";
+  fs::create_directories(dir);
+  fs::copy_file(dir_ / "p.toml", dir / "p.toml");
+  ASSERT_EQ(RunMpi(2, "tune --problem p.toml --robust --max-evals 150 --threads 1 --out k", dir).status, 0);
+  const std::string before = Slurp(dir / "k" / "report.json");
+  pid_t rank1 = -1;
+  const pid_t mpirun = StartLongTune(dir, &rank1);
+  kill(mpirun, SIGUSR1);
+  int status = 0;
+  const double secs = WaitFor(mpirun, &status);
+  ASSERT_GE(secs, 0) << "mpirun still running 60 s after SIGUSR1";
+  EXPECT_LE(secs, 30.0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << Slurp(dir / "long.err");
+  EXPECT_EQ(Slurp(dir / "k" / "report.json"), before) << "the complete report must stay";
+  const std::string stopped = Slurp(dir / "k.interrupted" / "report.json");
+  EXPECT_NE(stopped.find("\"interrupted\": true"), std::string::npos) << Slurp(dir / "long.err");
 }
 
 TEST_F(MpiCli, AWallClockBudgetIsRefusedAcrossRanks) {
