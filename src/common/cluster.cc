@@ -57,7 +57,8 @@ void Init(int* argc, char*** argv) {
   (void)argv;
   if (Launched() && std::getenv("OMPI_COMM_WORLD_RANK") && std::string(std::getenv("OMPI_COMM_WORLD_SIZE")) != "1") {
     // Every rank would run the whole job alone and write the same files.
-    std::fprintf(stderr, "armtune: this armtune was built without MPI (rebuild with -DARMTUNE_WITH_MPI=ON) and "
+    if (std::string(std::getenv("OMPI_COMM_WORLD_RANK")) == "0")
+      std::fprintf(stderr, "armtune: this armtune was built without MPI (rebuild with -DARMTUNE_WITH_MPI=ON) and "
                          "cannot run under mpirun with more than one process\n");
     std::exit(2);
   }

@@ -110,6 +110,35 @@ TEST_F(MpiCli, ParetoIsByteIdenticalForAnyRanksAndThreads) {
   CheckCommand(dir_, "pareto", "pareto --problem p.toml");
 }
 
+// Ranks on other machines need no copy of the inputs: here every rank but 0
+// starts in an empty folder, where the relative paths of the problem file,
+// its URDF and a tuning report lead nowhere, and the output is still that
+// of the binary run alone.
+TEST_F(MpiCli, OtherRanksReadNoInputFile) {
+  const fs::path dir = dir_ / "inputs";
+  fs::create_directories(dir / "arms");
+  fs::create_directories(dir_ / "empty");
+  fs::copy_file(std::string(ARMTUNE_SOURCE_DIR) + "/problems/arms/planar-3link.urdf", dir / "arms" / "planar-3link.urdf");
+  std::ofstream(dir / "planar3.toml") << Slurp(std::string(ARMTUNE_SOURCE_DIR) + "/problems/planar3.toml")
+                                      << "\n[compare]\ndraws = 6\nscenarios = [\"nominal\", \"mismatch\"]\n";
+  std::ofstream(dir / "rank.sh") << "#!/bin/sh\n[ \"$OMPI_COMM_WORLD_RANK\" = 0 ] || cd '" << (dir_ / "empty").string()
+                                 << "'\nexec '" ARMTUNE_BIN "' \"$@\"\n";
+  fs::permissions(dir / "rank.sh", fs::perms::owner_all);
+  ASSERT_EQ(RunArmtune("tune --problem planar3.toml --max-evals 30 --threads 1 --out t-alone", dir).status, 0);
+  ASSERT_EQ(RunArmtune("compare --problem planar3.toml --tuned t-alone/report.json --threads 1 --out c-alone", dir).status, 0);
+  auto run = [&](const std::string& args) {
+    const std::string cmd = "cd '" + dir.string() + "' && " + kMpiEnv + " '" ARMTUNE_MPIEXEC
+                            "' -np 3 --oversubscribe ./rank.sh " + args + " >/dev/null 2>'" + (dir / "err.txt").string() + "'";
+    return std::system(cmd.c_str());
+  };
+  ASSERT_EQ(run("tune --problem planar3.toml --max-evals 30 --threads 1 --out t-mpi"), 0) << Slurp(dir / "err.txt");
+  ExpectSameFiles(dir / "t-alone", dir / "t-mpi", "tune");
+  ASSERT_EQ(run("compare --problem planar3.toml --tuned t-alone/report.json --threads 1 --out c-mpi"), 0)
+      << Slurp(dir / "err.txt");
+  ExpectSameFiles(dir / "c-alone", dir / "c-mpi", "compare");
+  EXPECT_TRUE(fs::is_empty(dir_ / "empty")) << "a rank other than 0 wrote a file";
+}
+
 TEST_F(MpiCli, ABadProblemFileIsOneMessageAndExitTwo) {
   std::ofstream(dir_ / "bad.toml") << Slurp(dir_ / "p.toml") << "\n[simulation]\nduration = -1\n";
   const CliResult r = RunMpi(3, "tune --problem bad.toml --robust --out never", dir_);
