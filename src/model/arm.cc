@@ -73,6 +73,19 @@ std::string Arm::Label() const {
 
 const std::string* Arm::urdf_file() const { return chain() ? &source_ : nullptr; }
 
+nlohmann::json Arm::IdentityKeys(ReportKeys style) const {
+  const ChainArm* c = chain();
+  if (!c) return nlohmann::json::object();
+  switch (style) {
+    case ReportKeys::kFile: return {{"urdf", source_}};
+    case ReportKeys::kFileAndJoints: return {{"urdf", source_}, {"joints", joints()}};
+    case ReportKeys::kChain:
+      return {{"urdf", {{"file", source_}, {"base", c->base_link()}, {"tip", c->tip_link()}, {"joints", joints()},
+                        {"joint_names", joint_names()}}}};
+  }
+  return nlohmann::json::object();
+}
+
 std::string Arm::reference_label() const { return chain() ? "reference" : "paper"; }
 
 Arm Arm::WithDynamicsModel(DynamicsModel model, const std::string& who) const {

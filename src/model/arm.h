@@ -18,6 +18,8 @@
 #include <variant>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "model/arm_params.h"
 #include "model/drives.h"
 #include "model/two_link_arm.h"
@@ -47,6 +49,12 @@ class Arm {
   std::string Label() const;
   // A URDF arm's file as the problem names it; null for the built-in arm.
   const std::string* urdf_file() const;
+  // The keys a report adds beside "model" to name the arm: none for the
+  // built-in arm; for a URDF arm "urdf" (its file) and, as each report has
+  // them, "joints" (kFileAndJoints: simulate --json) or "urdf" as an object
+  // of file, base, tip, joints and joint_names (kChain: a tune report).
+  enum class ReportKeys { kFile, kFileAndJoints, kChain };
+  nlohmann::json IdentityKeys(ReportKeys style) const;
   // What a problem's own gains are called: "paper" for the built-in arm (the
   // paper's Table I), "reference" for a URDF arm.
   std::string reference_label() const;

@@ -311,6 +311,8 @@ ChainArm ChainArm::FromText(std::string_view xml, const std::string& source, con
 
   ChainArm arm;
   arm.g_ = g;
+  arm.base_ = base;
+  arm.tip_ = tip;
   // One KDL segment per moving joint (SPEC: fixed joints fold into their
   // links). Segment k's frame is the frame of the link joint k moves; links
   // fixed to it further along the path fold their inertia into it, and the

@@ -60,6 +60,8 @@ class ChainArm {
 
   int joints() const { return static_cast<int>(joint_names_.size()); }
   const std::vector<std::string>& joint_names() const { return joint_names_; }
+  const std::string& base_link() const { return base_; }
+  const std::string& tip_link() const { return tip_; }
   double g() const { return g_; }
   // The mass [kg] moved by joint k alone: the links between joint k and the
   // next joint (k = 0..N-1).
@@ -98,6 +100,7 @@ class ChainArm {
   JointDrives drives_;
   JVec effort_limits_;
   std::vector<std::string> joint_names_;
+  std::string base_, tip_;  // the links the chain runs between
   double g_ = 9.81;
 };
 

@@ -62,7 +62,7 @@ nlohmann::json CompareJson(const ProblemSpec& spec, const CompareResult& r) {
   j["problem"] = {{"source", spec.source}, {"name", spec.name}, {"sha256", spec.IdentityHash()}};
   const Arm plant = spec.Plant();
   j["model"] = plant.dynamics_name();
-  if (const std::string* urdf = plant.urdf_file()) j["urdf"] = *urdf;
+  j.update(plant.IdentityKeys(Arm::ReportKeys::kFile));
   j["rows"] = nlohmann::json::array();
   for (const GainSet& g : r.rows)
     j["rows"].push_back({{"label", g.label}, {"source", g.source}, {"controller", ToString(g.kind)}, {"gains", GainsToJson(g.gains)}});

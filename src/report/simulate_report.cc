@@ -18,10 +18,7 @@ nlohmann::json SimulateJson(const ProblemSpec& spec, const SimulateRun& run) {
   j["controller"] = std::string(ToString(run.kind));
   j["model"] = run.model;
   const Arm arm = spec.Plant();
-  if (const std::string* urdf = arm.urdf_file()) {
-    j["urdf"] = *urdf;
-    j["joints"] = arm.joints();
-  }
+  j.update(arm.IdentityKeys(Arm::ReportKeys::kFileAndJoints));
   j["mode"] = std::string(ToString(run.config.mode));
   j["gains"] = GainsToJson(run.gains);
   j["metrics"] = run.result.status.ok() ? MetricsToJson(run.result.metrics) : nlohmann::json(nullptr);

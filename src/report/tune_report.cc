@@ -80,9 +80,7 @@ nlohmann::json TuneReportJson(const TuneReportInput& in) {
   j["controller"] = std::string(ToString(obj.kind()));
   const Arm plant = s.Plant();
   j["model"] = plant.dynamics_name();
-  if (const std::string* urdf = plant.urdf_file())
-    j["urdf"] = {{"file", *urdf}, {"base", *s.robot.base}, {"tip", *s.robot.tip}, {"joints", plant.joints()},
-                 {"joint_names", plant.joint_names()}};
+  j.update(plant.IdentityKeys(Arm::ReportKeys::kChain));
   j["mode"] = std::string(ToString(s.sim.mode));
   j["simulation"] = {{"duration", s.sim.duration_s}, {"rtol", s.sim.rtol}, {"atol", s.sim.atol},
                      {"metric_step", s.sim.metric_step_s}, {"sample_time", s.sim.sample_time_s},
