@@ -27,9 +27,17 @@ const std::string kSrc = ARMTUNE_SOURCE_DIR;
 
 nlohmann::json Report(const std::string& rel) { return ReadJsonFile(kSrc + "/" + rel, "test"); }
 
+// Where the commands of these tests run: not the source tree, which must
+// stay as it is (RunArmtune leaves its stderr.txt in the folder it runs in).
+fs::path RunDir() {
+  const fs::path d = fs::temp_directory_path() / ("armtune_export_" + std::to_string(getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
 TEST(Export, Ros2ControlParametersParseAndCarryTheTunedGains) {
   const std::string rel = "results/puma560-drives/tune-pid/report.json";
-  const auto r = RunArmtune("export " + rel + " --format ros2_control", kSrc);
+  const auto r = RunArmtune("export '" + kSrc + "/" + rel + "' --format ros2_control", RunDir());
   ASSERT_EQ(r.status, 0) << r.err;
   const YAML::Node doc = YAML::Load(r.out);
   const nlohmann::json report = Report(rel);
@@ -62,7 +70,7 @@ TEST(Export, Ros2ControlParametersParseAndCarryTheTunedGains) {
 
 TEST(Export, ArmtuneYamlCarriesAnyTunedGains) {
   const std::string rel = "results/set2/tune-pid-smc/report.json";
-  const auto r = RunArmtune("export " + rel + " --format yaml", kSrc);
+  const auto r = RunArmtune("export '" + kSrc + "/" + rel + "' --format yaml", RunDir());
   ASSERT_EQ(r.status, 0) << r.err;
   const YAML::Node g = YAML::Load(r.out)["armtune_gains"];
   EXPECT_EQ(g["format"].as<int>(), 1);
@@ -80,14 +88,14 @@ TEST(Export, ArmtuneYamlCarriesAnyTunedGains) {
 }
 
 TEST(Export, AReportRos2ControlCannotReproduceIsAnInputErrorThatSaysWhy) {
-  auto r = RunArmtune("export results/set2/tune-pid-smc/report.json --format ros2_control", kSrc);
+  auto r = RunArmtune("export '" + kSrc + "/results/set2/tune-pid-smc/report.json' --format ros2_control", RunDir());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("its controller is pid-smc"), std::string::npos) << r.err;
   EXPECT_TRUE(r.out.empty());
-  r = RunArmtune("export results/set2/tune-pid/report.json --format ros2_control", kSrc);
+  r = RunArmtune("export '" + kSrc + "/results/set2/tune-pid/report.json' --format ros2_control", RunDir());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("the paper's law"), std::string::npos) << r.err;
-  r = RunArmtune("export results/set2/tune-pid/report.json --format csv", kSrc);
+  r = RunArmtune("export '" + kSrc + "/results/set2/tune-pid/report.json' --format csv", RunDir());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("expected ros2_control or yaml"), std::string::npos) << r.err;
 
