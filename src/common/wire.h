@@ -36,7 +36,9 @@ class Writer {
   }
   std::string& bytes() { return buf_; }
 
-  void Raw(const void* p, size_t n) { buf_.append(static_cast<const char*>(p), n); }
+  void Raw(const void* p, size_t n) {
+    if (n > 0) buf_.append(static_cast<const char*>(p), n);  // an empty vector's data() may be null
+  }
 
  private:
   template <class T>
@@ -56,6 +58,7 @@ class Reader {
 
   void Raw(void* out, size_t n) {
     if (static_cast<size_t>(end_ - p_) < n) throw std::logic_error("wire: a message ended early");
+    if (n == 0) return;  // an empty vector's data() may be null
     std::memcpy(out, p_, n);
     p_ += n;
   }

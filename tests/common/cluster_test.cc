@@ -76,6 +76,10 @@ TEST(Wire, SimResultAndContainers) {
   EXPECT_EQ(w[0]->status.reason, "rhs budget exceeded");
   EXPECT_EQ(w[0]->rhs_evals, 123456789012L);
   EXPECT_EQ(wire::ToBytes(v), wire::ToBytes(w));
+  // Empty containers (an empty vector's data() may be null).
+  const std::vector<double> none;
+  EXPECT_TRUE(wire::FromBytes<std::vector<double>>(wire::ToBytes(none)).empty());
+  EXPECT_TRUE(wire::FromBytes<std::string>(wire::ToBytes(std::string())).empty());
 }
 
 TEST(Wire, JsonAndMapsAndTruncatedMessages) {
