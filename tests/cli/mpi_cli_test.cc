@@ -212,12 +212,18 @@ double WaitFor(pid_t pid, int* status) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// A folder `dir` (under the suite's folder) holding the problem and a complete earlier report in k/;
+// returns that report.
+std::string EarlierReport(const fs::path& dir) {
+  fs::create_directories(dir);
+  fs::copy_file(dir.parent_path() / "p.toml", dir / "p.toml");
+  if (RunMpi(2, "tune --problem p.toml --robust --max-evals 150 --threads 1 --out k", dir).status != 0) return {};
+  return Slurp(dir / "k" / "report.json");
+}
+
 TEST_F(MpiCli, AKilledRankEndsTheJobAndLeavesTheEarlierFolder) {
   const fs::path dir = dir_ / "kill";
-  fs::create_directories(dir);
-  fs::copy_file(dir_ / "p.toml", dir / "p.toml");
-  ASSERT_EQ(RunMpi(2, "tune --problem p.toml --robust --max-evals 150 --threads 1 --out k", dir).status, 0);
-  const std::string before = Slurp(dir / "k" / "report.json");
+  const std::string before = EarlierReport(dir);
   ASSERT_FALSE(before.empty());
   pid_t rank1 = -1;
   const pid_t mpirun = StartLongTune(dir, &rank1);
@@ -241,10 +247,8 @@ TEST_F(MpiCli, AKilledRankEndsTheJobAndLeavesTheEarlierFolder) {
 // Ctrl-C does without MPI.
 TEST_F(MpiCli, SigusrToMpirunStopsLikeCtrlC) {
   const fs::path dir = dir_ / "stop";
-  fs::create_directories(dir);
-  fs::copy_file(dir_ / "p.toml", dir / "p.toml");
-  ASSERT_EQ(RunMpi(2, "tune --problem p.toml --robust --max-evals 150 --threads 1 --out k", dir).status, 0);
-  const std::string before = Slurp(dir / "k" / "report.json");
+  const std::string before = EarlierReport(dir);
+  ASSERT_FALSE(before.empty());
   pid_t rank1 = -1;
   const pid_t mpirun = StartLongTune(dir, &rank1);
   kill(mpirun, SIGUSR1);
