@@ -87,7 +87,6 @@ class Tracker : public RestartRecord {
     return p;
   }
 
-
  private:
   const Objective& obj_;
   int restart_;
@@ -161,16 +160,16 @@ TuneResult Tune(const Objective& obj, const TuneOptions& o) {
   };
   // The restarts: on threads, and under MPI across ranks (restart r on rank
   // r mod ranks); every rank then holds every restart's record, in order.
-  const std::vector<RestartRecord> records =
+  std::vector<RestartRecord> records =
       cluster::DistributedMap<RestartRecord>(plan.restarts, o.threads, [&](long r) {
         Tracker t(obj, static_cast<int>(r), o);
         run_one(t, starts[static_cast<size_t>(r)], per_restart, o.seed + static_cast<std::uint64_t>(r), plan.algorithm);
-        return static_cast<RestartRecord>(t);
+        return RestartRecord(std::move(t));  // the record, without the tracker
       });
   std::vector<std::unique_ptr<Tracker>> trackers;
   for (int r = 0; r < plan.restarts; ++r) {
     trackers.push_back(std::make_unique<Tracker>(obj, r, o));
-    static_cast<RestartRecord&>(*trackers.back()) = records[static_cast<size_t>(r)];
+    static_cast<RestartRecord&>(*trackers.back()) = std::move(records[static_cast<size_t>(r)]);
   }
 
   // Best over restarts, ties to the lower restart index.
