@@ -547,8 +547,25 @@ void ChainDynamics::MassMatrix(const JVec& q, JMat* b) {
     for (int j = 0; j < n_; ++j) (*b)(i, j) = w.h(static_cast<unsigned>(i), static_cast<unsigned>(j));
 }
 
+void ChainDynamics::EnsureShared(const JVec& q, const JVec& dq) {
+  if (s_valid_) {
+    bool same = true;
+    for (int i = 0; i < n_; ++i) same = same && sq_[i] == q[i] && sdq_[i] == dq[i];
+    if (same) return;
+  }
+  for (int i = 0; i < n_; ++i) sq_[i] = q[i], sdq_[i] = dq[i];
+  rigid::MassMatrixAndBias(rigid_, sq_, sdq_, sb_, sbias_);
+  rigid::CholeskyFactor(n_, sb_, sl_, sinv_);
+  s_valid_ = true;
+}
+
 void ChainDynamics::Bias(const JVec& q, const JVec& dq, JVec* c_plus_g) {
   if (!kdl_ && !share_mass_) return rigid::InverseDynamics(rigid_, q, &dq, nullptr, true, c_plus_g);
+  if (!kdl_) {
+    EnsureShared(q, dq);
+    *c_plus_g = Eigen::Map<const JVec>(sbias_, n_);
+    return;
+  }
   // Shared with the controller's model (full compensation), the right-hand
   // side asks for C + G at the same state twice: compute it once.
   if (share_mass_ && bias_valid_ && bias_q_ == q && bias_dq_ == dq) {
@@ -596,23 +613,6 @@ void ChainDynamics::EnsureMass(const JVec& q) {
   b_valid_ = true;
 }
 
-void ChainDynamics::EnsureMassAndBias(const JVec& q, const JVec& dq) {
-  const bool mass = b_valid_ && b_at_ == q, bias = bias_valid_ && bias_q_ == q && bias_dq_ == dq;
-  if (mass && bias) return;
-  if (kdl_ || mass || bias) {  // KDL has no joint pass; or only one of the two is missing
-    EnsureMass(q);
-    JVec unused;
-    Bias(q, dq, &unused);
-    return;
-  }
-  rigid::MassMatrixAndBias(rigid_, q, dq, &b_, &bias_);
-  b_at_ = q;
-  b_valid_ = true;
-  bias_q_ = q;
-  bias_dq_ = dq;
-  bias_valid_ = true;
-}
-
 void ChainDynamics::MassTimes(const JVec& q, const JVec& v, JVec* out) {
   if (share_mass_) {
     EnsureMass(q);
@@ -630,9 +630,23 @@ void ChainDynamics::MassTimes(const JVec& q, const JVec& v, JVec* out) {
 void ChainDynamics::ModelTorque(const JVec& q, const JVec& dq, const JVec& f, Terms terms, JVec* tau) {
   if (!kdl_ && !share_mass_)
     return rigid::InverseDynamics(rigid_, q, terms == Terms::kMassBias ? &dq : nullptr, &f, terms != Terms::kMass, tau);
-  // Shared: the forward dynamics at this state will want B and C + G, so
-  // both are formed now, in one pass over the joints' orientations.
-  if (!kdl_) EnsureMassAndBias(q, dq);
+  if (!kdl_) {
+    // Shared: the forward dynamics at this state will want B and C + G, so
+    // both are formed now, in one pass over the joints' orientations.
+    EnsureShared(q, dq);
+    tau->resize(n_);
+    for (int i = 0; i < n_; ++i) {
+      double s = terms == Terms::kMassBias ? sbias_[i] : 0.0;
+      for (int j = 0; j < n_; ++j) s += sb_[i + n_ * j] * f[j];
+      (*tau)[i] = s;
+    }
+    if (terms == Terms::kMassGravity) {
+      JVec g;
+      Gravity(q, &g);
+      *tau += g;
+    }
+    return;
+  }
   MassTimes(q, f, tau);
   if (terms == Terms::kMass) return;
   JVec bias;
@@ -664,7 +678,13 @@ void ChainDynamics::ForwardDynamics(const JVec& q, const JVec& dq, const JVec& t
   if (friction_) net = tau_in - arm_.drives().FrictionTorque(dq);
   const JVec& tau = friction_ ? net : tau_in;
   if (!kdl_ && !share_mass_) return rigid::ForwardDynamics(rigid_, q, dq, tau, ddq);
-  if (!kdl_) EnsureMassAndBias(q, dq);
+  if (!kdl_) {
+    EnsureShared(q, dq);
+    ddq->resize(n_);
+    for (int i = 0; i < n_; ++i) (*ddq)[i] = tau[i] - sbias_[i];
+    rigid::CholeskySolve(n_, sl_, sinv_, ddq->data(), ddq->data());
+    return;
+  }
   JVec bias;
   Bias(q, dq, &bias);
   EnsureMass(q);

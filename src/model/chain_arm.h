@@ -151,9 +151,16 @@ class ChainDynamics {
  private:
   // b_ = B(q), unless it already holds B at this q.
   void EnsureMass(const JVec& q);
-  // b_ = B(q) and bias_ = C(q, dq) + G(q) (shared workspaces only), in one
-  // pass where both are missing.
-  void EnsureMassAndBias(const JVec& q, const JVec& dq);
+
+  // A shared workspace on the fixed-size recursions: B(q), its Cholesky
+  // factor and C(q, dq) + G(q) at the state (sq_, sdq_), formed in one pass
+  // over the joints' orientations the first time the right-hand side asks
+  // for any of them at that state (the controller's B^ f, then the plant's
+  // forward dynamics).
+  void EnsureShared(const JVec& q, const JVec& dq);
+  double sb_[kMaxJoints * kMaxJoints], sl_[kMaxJoints * kMaxJoints];  // B and L, column-major, n_ x n_
+  double sinv_[kMaxJoints], sbias_[kMaxJoints], sq_[kMaxJoints], sdq_[kMaxJoints];
+  bool s_valid_ = false;
 
   struct Workspace;  // this run's copy of the KDL chain, its solvers and arrays (chain_arm.cc)
   Workspace& KdlWork();  // made on first use: always with KDL's solvers, else for PotentialEnergy only

@@ -91,13 +91,28 @@ inline M3 Load(const Eigen::Matrix3d& e) {
 inline V3 Load(const Eigen::Vector3d& e) { return {e.x(), e.y(), e.z()}; }
 
 using Body = PackedBody;
-// A body's orientation in its parent's frame at angle q: R0 Rot(axis, q).
+// Every packed body's joint turns about its own z axis (RigidChain::Prepare
+// re-expresses each body in such a frame), so the motion subspace is e_z:
+// S dq = (0, 0, dq), S^T f = f.z, and what multiplies by S costs a copy.
+// a x (0, 0, s)
+inline V3 CrossZ(const V3& a, double s) { return {a.y * s, -a.x * s, 0.0}; }
+// a += a' x (0, 0, s), the z entry unchanged
+inline void AddCrossZ(V3& a, const V3& b, double s) {
+  a.x += b.y * s;
+  a.y -= b.x * s;
+}
+
+// A body's orientation in its parent's frame at angle q: R0 Rz(q), 12 flops.
 inline M3 Rotation(const Body& b, double q) {
   double s, c;
   FastSinCos(q, &s, &c);
-  const double t = 1.0 - c;
   M3 r;
-  for (int k = 0; k < 9; ++k) r.m[k] = b.r0.m[k] + s * b.r0k.m[k] + t * b.r0k2.m[k];
+  for (int i = 0; i < 3; ++i) {
+    const double r0 = b.r0.m[3 * i], r1 = b.r0.m[3 * i + 1];
+    r.m[3 * i] = c * r0 + s * r1;
+    r.m[3 * i + 1] = c * r1 - s * r0;
+    r.m[3 * i + 2] = b.r0.m[3 * i + 2];
+  }
   return r;
 }
 
@@ -184,14 +199,15 @@ inline void RneaAt(const RigidChain& c, const std::array<M3, N>& r, const double
     const double qdd = ddq ? ddq[i] : 0.0;
     // v_i = X v_{i-1} + s dq; a_i = X a_{i-1} + s ddq + v_i x s dq.
     const V3 avn = TMul(r[i], av + Cross(aw, b.p0));
-    aw = TMul(r[i], aw) + qdd * b.axis;
+    aw = TMul(r[i], aw);
+    aw.z += qdd;
     av = avn;
     if constexpr (kVel) {
-      const V3 sdq = dq[i] * b.axis;
       v = TMul(r[i], v + Cross(w, b.p0));
-      w = TMul(r[i], w) + sdq;
-      aw += Cross(w, sdq);
-      av += Cross(v, sdq);
+      w = TMul(r[i], w);
+      w.z += dq[i];
+      AddCrossZ(aw, w, dq[i]);
+      AddCrossZ(av, v, dq[i]);
     }
     // f_i = I a_i + v_i x* I v_i.
     n[i] = b.i_o * aw + Cross(b.h, av);
@@ -203,7 +219,7 @@ inline void RneaAt(const RigidChain& c, const std::array<M3, N>& r, const double
     }
   }
   for (int i = N - 1; i >= 0; --i) {
-    tau[i] = Dot(bd[i].axis, n[i]);
+    tau[i] = n[i].z;
     if (i > 0) {
       const V3 fp = r[i] * f[i];
       n[i - 1] += r[i] * n[i] + Cross(bd[i].p0, fp);
@@ -250,11 +266,11 @@ __attribute__((flatten)) void ForwardDynamicsLocal(const RigidChain& c, const do
   for (int i = 0; i < N; ++i) {
     const Body& b = bd[i];
     r[i] = Rotation(b, q[i]);
-    const V3 sdq = dq[i] * b.axis;
     v = TMul(r[i], v + Cross(w, b.p0));
-    w = TMul(r[i], w) + sdq;
-    cw[i] = Cross(w, sdq);
-    cv[i] = Cross(v, sdq);
+    w = TMul(r[i], w);
+    w.z += dq[i];
+    cw[i] = CrossZ(w, dq[i]);
+    cv[i] = CrossZ(v, dq[i]);
     ia[i] = Inertia6::Of(b);
     const V3 ln = b.i_o * w + Cross(b.h, v), lf = b.m * v - Cross(b.h, w);
     pn[i] = Cross(w, ln) + Cross(v, lf);
@@ -263,10 +279,10 @@ __attribute__((flatten)) void ForwardDynamicsLocal(const RigidChain& c, const do
   for (int i = N - 1; i >= 0; --i) {
     const Body& b = bd[i];
     const Inertia6& I = ia[i];
-    un[i] = I.a * b.axis;
-    uf[i] = TMul(I.b, b.axis);
-    d[i] = Dot(b.axis, un[i]) + b.armature;  // the rotor spins with the joint alone
-    u[i] = tau[i] - Dot(b.axis, pn[i]);
+    un[i] = {I.a(0, 2), I.a(1, 2), I.a(2, 2)};  // U = I_A S
+    uf[i] = {I.b(2, 0), I.b(2, 1), I.b(2, 2)};
+    d[i] = un[i].z + b.armature;  // the rotor spins with the joint alone
+    u[i] = tau[i] - pn[i].z;
     if (i > 0) {
       const double inv = 1.0 / d[i];
       const double nv[3] = {un[i].x, un[i].y, un[i].z}, fv[3] = {uf[i].x, uf[i].y, uf[i].z};
@@ -294,7 +310,7 @@ __attribute__((flatten)) void ForwardDynamicsLocal(const RigidChain& c, const do
     aw = TMul(r[i], aw) + cw[i];
     av = avn;
     ddq[i] = (u[i] - Dot(un[i], aw) - Dot(uf[i], av)) / d[i];
-    aw += ddq[i] * b.axis;
+    aw.z += ddq[i];
   }
 }
 
@@ -311,15 +327,15 @@ inline void MassMatrixAt(const RigidChain& c, const std::array<M3, N>& r, double
     ic[i - 1].i += up.i;
   }
   for (int i = 0; i < N; ++i) {
-    const V3& s = bd[i].axis;
-    // F = Ic s, a force in body i: (I s; s x h).
-    V3 fn = ic[i].i * s, ff = Cross(s, ic[i].h);
-    bm[i + N * i] = Dot(s, fn) + bd[i].armature;
+    // F = Ic S, a force in body i: (I e_z; e_z x h).
+    const M3& ii = ic[i].i;
+    V3 fn{ii(0, 2), ii(1, 2), ii(2, 2)}, ff{-ic[i].h.y, ic[i].h.x, 0.0};
+    bm[i + N * i] = fn.z + bd[i].armature;
     for (int j = i; j > 0; --j) {
       const V3 fp = r[j] * ff;
       fn = r[j] * fn + Cross(bd[j].p0, fp);
       ff = fp;
-      const double hij = Dot(bd[j - 1].axis, fn);
+      const double hij = fn.z;
       bm[i + N * (j - 1)] = hij;
       bm[(j - 1) + N * i] = hij;
     }
@@ -353,13 +369,11 @@ void ForwardDynamics(const RigidChain& c, const double* q, const double* dq, con
 
 template <int N>
 void ForwardDynamicsCrba(const RigidChain& c, const double* q, const double* dq, const double* tau, double* ddq) {
-  Eigen::Matrix<double, N, N> b;
-  MassMatrix<N>(c, q, b.data());
-  Eigen::Matrix<double, N, 1> bias, t;
-  InverseDynamics<N>(c, q, dq, nullptr, true, bias.data());
+  double b[N * N], bias[N], t[N], l[N * N], inv[N];
+  MassMatrixAndBias<N>(c, q, dq, b, bias);
   for (int i = 0; i < N; ++i) t[i] = tau[i] - bias[i];
-  const Eigen::Matrix<double, N, 1> x = Eigen::LLT<Eigen::Matrix<double, N, N>>(b).solve(t);
-  for (int i = 0; i < N; ++i) ddq[i] = x[i];
+  CholeskyFactor<N>(b, l, inv);
+  CholeskySolve<N>(l, inv, t, ddq);
 }
 
 // --- the same Newton-Euler pass over a block of points ---------------------
@@ -419,9 +433,14 @@ inline void RneaLanes(const RigidChain& c, const double (&q)[N][kLanes], const d
     for (int k = 0; k < kLanes; ++k) {
       double sn, cs;
       FastSinCos(q[i][k], &sn, &cs);
-      const double t = 1.0 - cs;
-      double rr[9];
-      for (int e = 0; e < 9; ++e) r[i][e][k] = rr[e] = b.r0.m[e] + sn * b.r0k.m[e] + t * b.r0k2.m[e];
+      double rr[9];  // R0 Rz(q), as Rotation()
+      for (int e = 0; e < 3; ++e) {
+        const double r0 = b.r0.m[3 * e], r1 = b.r0.m[3 * e + 1];
+        rr[3 * e] = cs * r0 + sn * r1;
+        rr[3 * e + 1] = cs * r1 - sn * r0;
+        rr[3 * e + 2] = b.r0.m[3 * e + 2];
+      }
+      for (int e = 0; e < 9; ++e) r[i][e][k] = rr[e];
       // R^T x, row-major R: (R^T x)_j = sum_i R(i, j) x_i.
       auto tmul = [&](double x0, double x1, double x2, double* o) {
         o[0] = rr[0] * x0 + rr[3] * x1 + rr[6] * x2;
@@ -429,14 +448,13 @@ inline void RneaLanes(const RigidChain& c, const double (&q)[N][kLanes], const d
         o[2] = rr[2] * x0 + rr[5] * x1 + rr[8] * x2;
       };
       const double p[3] = {b.p0.x, b.p0.y, b.p0.z};
-      const double ax[3] = {b.axis.x, b.axis.y, b.axis.z};
       double awo[3] = {aw[0][k], aw[1][k], aw[2][k]};
       double t1[3] = {av[0][k] + awo[1] * p[2] - awo[2] * p[1], av[1][k] + awo[2] * p[0] - awo[0] * p[2],
                       av[2][k] + awo[0] * p[1] - awo[1] * p[0]};
       double avn[3], awn[3];
       tmul(t1[0], t1[1], t1[2], avn);
       tmul(awo[0], awo[1], awo[2], awn);
-      for (int j = 0; j < 3; ++j) awn[j] += ddq[i][k] * ax[j];
+      awn[2] += ddq[i][k];
       double wn[3] = {0, 0, 0}, vn[3] = {0, 0, 0};
       if constexpr (kVel) {
         const double wo[3] = {w[0][k], w[1][k], w[2][k]};
@@ -444,10 +462,12 @@ inline void RneaLanes(const RigidChain& c, const double (&q)[N][kLanes], const d
                               v[2][k] + wo[0] * p[1] - wo[1] * p[0]};
         tmul(t2[0], t2[1], t2[2], vn);
         tmul(wo[0], wo[1], wo[2], wn);
-        const double sd[3] = {dq[i][k] * ax[0], dq[i][k] * ax[1], dq[i][k] * ax[2]};
-        for (int j = 0; j < 3; ++j) wn[j] += sd[j];
-        CrossAdd(wn, sd, awn);
-        CrossAdd(vn, sd, avn);
+        const double sd = dq[i][k];
+        wn[2] += sd;
+        awn[0] += wn[1] * sd;  // += w x (0, 0, dq)
+        awn[1] -= wn[0] * sd;
+        avn[0] += vn[1] * sd;
+        avn[1] -= vn[0] * sd;
       }
       double nn[3], ff[3];
       ApplyInertia(b, awn, avn, nn, ff);  // I a
@@ -465,10 +485,9 @@ inline void RneaLanes(const RigidChain& c, const double (&q)[N][kLanes], const d
   }
   for (int i = N - 1; i >= 0; --i) {
     const Body& b = bd[i];
-    const double ax[3] = {b.axis.x, b.axis.y, b.axis.z};
     const double p[3] = {b.p0.x, b.p0.y, b.p0.z};
     for (int k = 0; k < kLanes; ++k) {
-      tau[i][k] = ax[0] * n[i][0][k] + ax[1] * n[i][1][k] + ax[2] * n[i][2][k];
+      tau[i][k] = n[i][2][k];
       if (i > 0) {
         double fp[3], rn[3];
         for (int j = 0; j < 3; ++j) {
@@ -541,12 +560,47 @@ void InverseDynamicsBatch(const RigidChain& c, const double* const q[], const do
   throw std::logic_error("rigid: unsupported joint count");
 }
 
+template <int N>
+void CholeskyFactor(const double* b, double* l, double* inv_diag) {
+  for (int j = 0; j < N; ++j) {
+    double d = b[j + N * j];
+    for (int k = 0; k < j; ++k) d -= l[j + N * k] * l[j + N * k];
+    const double ljj = std::sqrt(d);  // NaN unless positive definite
+    const double inv = 1.0 / ljj;
+    l[j + N * j] = ljj;
+    inv_diag[j] = inv;
+    for (int i = j + 1; i < N; ++i) {
+      double s = b[i + N * j];
+      for (int k = 0; k < j; ++k) s -= l[i + N * k] * l[j + N * k];
+      l[i + N * j] = s * inv;
+    }
+  }
+}
+
+template <int N>
+void CholeskySolve(const double* l, const double* inv_diag, const double* rhs, double* x) {
+  double y[N];
+  for (int i = 0; i < N; ++i) {  // L y = rhs
+    double s = rhs[i];
+    for (int k = 0; k < i; ++k) s -= l[i + N * k] * y[k];
+    y[i] = s * inv_diag[i];
+  }
+  for (int i = N - 1; i >= 0; --i) {  // L^T x = y
+    double s = y[i];
+    for (int k = i + 1; k < N; ++k) s -= l[k + N * i] * y[k];
+    y[i] = s * inv_diag[i];
+  }
+  for (int i = 0; i < N; ++i) x[i] = y[i];
+}
+
 #define ARMTUNE_RIGID_INSTANTIATE(N)                                                                              \
   template void InverseDynamics<N>(const RigidChain&, const double*, const double*, const double*, bool, double*); \
   template void ForwardDynamics<N>(const RigidChain&, const double*, const double*, const double*, double*);       \
   template void MassMatrix<N>(const RigidChain&, const double*, double*);                                         \
   template void MassMatrixAndBias<N>(const RigidChain&, const double*, const double*, double*, double*);          \
-  template void ForwardDynamicsCrba<N>(const RigidChain&, const double*, const double*, const double*, double*);
+  template void ForwardDynamicsCrba<N>(const RigidChain&, const double*, const double*, const double*, double*); \
+  template void CholeskyFactor<N>(const double*, double*, double*);                                               \
+  template void CholeskySolve<N>(const double*, const double*, const double*, double*);
 ARMTUNE_RIGID_INSTANTIATE(1)
 ARMTUNE_RIGID_INSTANTIATE(2)
 ARMTUNE_RIGID_INSTANTIATE(3)
@@ -608,10 +662,15 @@ void SolveSpd(const JMat& b, const JVec& rhs, JVec* x) {
   });
 }
 
-void MassMatrixAndBias(const RigidChain& c, const JVec& q, const JVec& dq, JMat* b, JVec* bias) {
-  b->resize(c.n, c.n);
-  bias->resize(c.n);
-  Dispatch(c.n, [&](auto n) { MassMatrixAndBias<n()>(c, q.data(), dq.data(), b->data(), bias->data()); });
+void CholeskyFactor(int n, const double* b, double* l, double* inv_diag) {
+  Dispatch(n, [&](auto nc) { CholeskyFactor<decltype(nc)::value>(b, l, inv_diag); });
+}
+void CholeskySolve(int n, const double* l, const double* inv_diag, const double* rhs, double* x) {
+  Dispatch(n, [&](auto nc) { CholeskySolve<decltype(nc)::value>(l, inv_diag, rhs, x); });
+}
+
+void MassMatrixAndBias(const RigidChain& c, const double* q, const double* dq, double* b, double* bias) {
+  Dispatch(c.n, [&](auto n) { MassMatrixAndBias<n()>(c, q, dq, b, bias); });
 }
 
 void MassMatrix(const RigidChain& c, const JVec& q, JMat* b) {
@@ -622,19 +681,43 @@ void MassMatrix(const RigidChain& c, const JVec& q, JMat* b) {
 }  // namespace armtune::rigid
 
 namespace armtune {
+namespace {
+// A rotation A with A e_z = a (a unit): exact signed permutations for the
+// coordinate axes, so re-expressing such a body costs no rounding; else the
+// shortest rotation from e_z to a.
+Eigen::Matrix3d AxisFrame(const Eigen::Vector3d& a) {
+  for (int k = 0; k < 3; ++k)
+    for (double sign : {1.0, -1.0}) {
+      if (a != sign * Eigen::Vector3d::Unit(k)) continue;
+      // Columns A e_x, A e_y, A e_z: a right-handed triple ending in a.
+      Eigen::Matrix3d m;
+      const Eigen::Vector3d z = sign * Eigen::Vector3d::Unit(k);
+      const Eigen::Vector3d x = Eigen::Vector3d::Unit((k + 1) % 3);
+      m << x, z.cross(x), z;
+      return m;
+    }
+  return Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), a).toRotationMatrix();
+}
+}  // namespace
+
 void RigidChain::Prepare() {
   has_armature = false;
+  // Body i is re-expressed in a frame i' whose z axis is its joint's axis:
+  // x_i = A_i x_i', A_i e_z = axis_i. Then R'_i(q) = A_{i-1}^T R0_i A_i Rz(q),
+  // p'_i = A_{i-1}^T p0_i, h' = A_i^T h, I' = A_i^T I_o A_i (the base frame,
+  // and with it gravity, unchanged). Joint torques and rates are the same
+  // numbers, so nothing outside the recursions sees the change.
+  Eigen::Matrix3d prev = Eigen::Matrix3d::Identity();
   for (int i = 0; i < n; ++i) {
     RigidBody& b = body[static_cast<size_t>(i)];
     b.axis.normalize();
-    Eigen::Matrix3d k;
-    k << 0, -b.axis.z(), b.axis.y(), b.axis.z(), 0, -b.axis.x(), -b.axis.y(), b.axis.x(), 0;
-    b.r0k = b.r0 * k;
-    b.r0k2 = b.r0 * k * k;
+    const Eigen::Matrix3d a = AxisFrame(b.axis);
+    const Eigen::Matrix3d r0 = prev.transpose() * b.r0 * a, io = a.transpose() * b.i_o * a;
+    const Eigen::Vector3d p0 = prev.transpose() * b.p0, h = a.transpose() * b.h;
     rigid::PackedBody& p = packed[static_cast<size_t>(i)];
-    p = {rigid::Load(b.r0), rigid::Load(b.r0k), rigid::Load(b.r0k2), rigid::Load(b.i_o),
-         rigid::Load(b.p0), rigid::Load(b.axis), rigid::Load(b.h), b.m, b.armature};
+    p = {rigid::Load(r0), rigid::Load(io), rigid::Load(p0), rigid::Load(h), b.m, b.armature};
     has_armature = has_armature || b.armature != 0;
+    prev = a;
   }
 }
 }  // namespace armtune

@@ -50,14 +50,12 @@ struct RigidBody {
   // The joint's armature J (reflected rotor inertia) [kg m^2]: it adds J to
   // B's diagonal entry i, so J ddq_i to tau_i (SPEC section 11).
   double armature = 0;
-  // Set by RigidChain::Prepare: R0 K and R0 K^2, K = [axis]x, so that
-  // R(q) = R0 + sin q R0 K + (1 - cos q) R0 K^2 (Rodrigues) costs 18 flops.
-  Eigen::Matrix3d r0k = Eigen::Matrix3d::Zero(), r0k2 = Eigen::Matrix3d::Zero();
 };
 
 namespace rigid {
 // The recursions' own copy of a body, in plain doubles (rigid_chain.cc says
-// why): row-major 3 x 3 matrices and 3-vectors.
+// why): row-major 3 x 3 matrices and 3-vectors, in a frame whose z axis is
+// the joint's axis (RigidChain::Prepare), so there is no axis to store.
 struct M3 {
   double m[9];
   double operator()(int i, int j) const { return m[3 * i + j]; }
@@ -66,8 +64,8 @@ struct V3 {
   double x, y, z;
 };
 struct PackedBody {
-  M3 r0, r0k, r0k2, i_o;
-  V3 p0, axis, h;
+  M3 r0, i_o;
+  V3 p0, h;
   double m;
   double armature;  // J of the joint's drive [kg m^2] (SPEC section 11)
 };
@@ -120,11 +118,30 @@ void ForwardDynamicsCrba(const RigidChain& c, const JVec& q, const JVec& dq, con
 // four joints on; the benchmark's and the tests' other method).
 void ForwardDynamicsAba(const RigidChain& c, const JVec& q, const JVec& dq, const JVec& tau, JVec* ddq);
 void MassMatrix(const RigidChain& c, const JVec& q, JMat* b);
-void MassMatrixAndBias(const RigidChain& c, const JVec& q, const JVec& dq, JMat* b, JVec* bias);
+// b column-major c.n x c.n.
+void MassMatrixAndBias(const RigidChain& c, const double* q, const double* dq, double* b, double* bias);
 // x = b^-1 rhs by a Cholesky factorisation of the symmetric positive definite
-// b, on the fixed-size type of its size (a third of the dynamic-size one's
-// instructions).
+// b, on Eigen's fixed-size LLT of its size (a third of the dynamic-size one's
+// instructions). The KDL path's solve, and the oracle of the one below.
 void SolveSpd(const JMat& b, const JVec& rhs, JVec* x);
+
+// B = L L^T of a symmetric positive definite N x N matrix b (column-major;
+// only its lower triangle is read), written as armtune's own fixed-size loops:
+// l receives L column-major (lower triangle), inv_diag 1 / L_ii. A matrix that
+// is not positive definite gives NaN (the integrator then stops the run as
+// diverged). Why not Eigen's LLT: measured with callgrind on one PUMA 560
+// evaluation, Eigen's fixed-size 6 x 6 factorisation and its two triangular
+// solves took 1 300 instructions per right-hand side, these loops (fully
+// unrolled, multiplying by the stored inverse diagonal) about 300; the tests
+// keep Eigen's LLT as the oracle.
+template <int N>
+void CholeskyFactor(const double* b, double* l, double* inv_diag);
+// x = (L L^T)^-1 rhs from CholeskyFactor's output (x may alias rhs).
+template <int N>
+void CholeskySolve(const double* l, const double* inv_diag, const double* rhs, double* x);
+// The same, dispatched on n (1..kMaxJoints).
+void CholeskyFactor(int n, const double* b, double* l, double* inv_diag);
+void CholeskySolve(int n, const double* l, const double* inv_diag, const double* rhs, double* x);
 
 }  // namespace rigid
 }  // namespace armtune
