@@ -10,6 +10,26 @@
 #include <Eigen/Geometry>
 
 namespace armtune::rigid {
+
+// Every kernel below runs in variants compiled for AVX-512, AVX2 + FMA and
+// the x86-64 baseline, the one this CPU supports picked when the program
+// loads (as the metric kernels of common/batch_kernels.cc). Measured on one
+// PUMA 560 evaluation, the AVX2 + FMA variant of the single-state kernels
+// took 10% less time than the baseline's (11.7 ms against 13.0 ms); the
+// batch pass over the grid's points needs the vector width itself.
+#if defined(__x86_64__) && defined(__ELF__) && defined(__GLIBC__) && !defined(ARMTUNE_NO_CLONES)
+#define ARMTUNE_RIGID_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define ARMTUNE_RIGID_CLONES
+#endif
+// GCC inlines the whole lane recursion into each clone on request; clang
+// refuses flatten next to target_clones and inlines the templates by itself.
+#if defined(__clang__)
+#define ARMTUNE_RIGID_FLATTEN
+#else
+#define ARMTUNE_RIGID_FLATTEN __attribute__((flatten))
+#endif
+
 namespace {
 
 // Plain 3-vectors and row-major 3 x 3 matrices of doubles (declared in the
@@ -176,14 +196,13 @@ struct Rigid {
   }
 };
 
-}  // namespace
-
 // kVel: dq is nonzero (else every velocity term vanishes: the controller's
 // B^ f and G^, and the metric grid's torques, take that cheaper pass).
 // The bodies' orientations R_i(q_i) in their parents' frames.
 template <int N>
 inline std::array<M3, N> Rotations(const RigidChain& c, const double* q) {
   std::array<M3, N> r;
+  #pragma GCC unroll 7
   for (int i = 0; i < N; ++i) r[i] = Rotation(c.packed[static_cast<size_t>(i)], q[i]);
   return r;
 }
@@ -194,6 +213,7 @@ inline void RneaAt(const RigidChain& c, const std::array<M3, N>& r, const double
   const Body* bd = c.packed.data();
   std::array<V3, N> n, f;
   V3 w{0, 0, 0}, v{0, 0, 0}, aw{0, 0, 0}, av{0, 0, gravity ? c.g : 0.0};
+  #pragma GCC unroll 7
   for (int i = 0; i < N; ++i) {
     const Body& b = bd[i];
     const double qdd = ddq ? ddq[i] : 0.0;
@@ -218,6 +238,7 @@ inline void RneaAt(const RigidChain& c, const std::array<M3, N>& r, const double
       f[i] += Cross(w, lf);
     }
   }
+  #pragma GCC unroll 7
   for (int i = N - 1; i >= 0; --i) {
     tau[i] = n[i].z;
     if (i > 0) {
@@ -227,42 +248,42 @@ inline void RneaAt(const RigidChain& c, const std::array<M3, N>& r, const double
     }
   }
   if (c.has_armature && ddq)
+    #pragma GCC unroll 7
     for (int i = 0; i < N; ++i) tau[i] += bd[i].armature * ddq[i];
 }
 
-template <int N, bool kVel>
-__attribute__((flatten)) void Rnea(const RigidChain& c, const double* q, const double* dq, const double* ddq,
-                                   bool gravity, double* tau) {
-  RneaAt<N, kVel>(c, Rotations<N>(c, q), dq, ddq, gravity, tau);
-}
-
 template <int N>
-void InverseDynamics(const RigidChain& c, const double* q, const double* dq, const double* ddq, bool gravity,
-                     double* tau) {
+inline void InverseDynamicsImpl(const RigidChain& c, const double* q, const double* dq, const double* ddq,
+                                bool gravity, double* tau) {
   if (dq)
-    Rnea<N, true>(c, q, dq, ddq, gravity, tau);
+    RneaAt<N, true>(c, Rotations<N>(c, q), dq, ddq, gravity, tau);
   else
-    Rnea<N, false>(c, q, dq, ddq, gravity, tau);
+    RneaAt<N, false>(c, Rotations<N>(c, q), dq, ddq, gravity, tau);
 }
 
 // Forward dynamics by the articulated-body algorithm (Featherstone, table
 // 7.1), in body coordinates. Measured against CRBA + Newton-Euler +
 // Cholesky (ForwardDynamicsCrba) in BM_ChainForwardDynamics*, medians of 5
-// side by side, ABA against CRBA: N = 2: 169 ns against 149; N = 3: 297
-// against 286; N = 6: 681 against 695; N = 7: 789 against 829. So
-// ForwardDynamics<N> below runs CRBA for N <= 3 and ABA from N = 4 on.
+// side by side: first (on the Rodrigues rotations and the generic axis),
+// ABA against CRBA: N = 2: 169 ns against 149; N = 3: 297 against 286;
+// N = 6: 681 against 695; N = 7: 789 against 829, so CRBA ran up to three
+// joints and ABA from four on. With the joint axes made z, armtune's own
+// Cholesky and the AVX2 + FMA variants, medians of 3: N = 2: 108 against
+// 69; N = 3: 220 against 149; N = 6: 500 against 452; N = 7: 598 against
+// 559. CRBA + Cholesky is now the faster at every N, and ForwardDynamics<N>
+// runs it; ABA stays callable (the tests' second method).
 // (An ABA in base coordinates, which sums articulated inertias without the
 // 6 x 6 congruence, was measured too: 8 % fewer instructions at N = 6 and
 // twice the rounding error against KDL; dropped.)
 template <int N>
-__attribute__((flatten)) void ForwardDynamicsLocal(const RigidChain& c, const double* q, const double* dq,
-                                                   const double* tau, double* ddq) {
+inline void AbaImpl(const RigidChain& c, const double* q, const double* dq, const double* tau, double* ddq) {
   const Body* bd = c.packed.data();
   std::array<M3, N> r;
   std::array<V3, N> cw, cv, pn, pf, un, uf;
   std::array<Inertia6, N> ia;
   std::array<double, N> d, u;
   V3 w{0, 0, 0}, v{0, 0, 0};
+  #pragma GCC unroll 7
   for (int i = 0; i < N; ++i) {
     const Body& b = bd[i];
     r[i] = Rotation(b, q[i]);
@@ -276,6 +297,7 @@ __attribute__((flatten)) void ForwardDynamicsLocal(const RigidChain& c, const do
     pn[i] = Cross(w, ln) + Cross(v, lf);
     pf[i] = Cross(w, lf);
   }
+  #pragma GCC unroll 7
   for (int i = N - 1; i >= 0; --i) {
     const Body& b = bd[i];
     const Inertia6& I = ia[i];
@@ -304,6 +326,7 @@ __attribute__((flatten)) void ForwardDynamicsLocal(const RigidChain& c, const do
     }
   }
   V3 aw{0, 0, 0}, av{0, 0, c.g};
+  #pragma GCC unroll 7
   for (int i = 0; i < N; ++i) {
     const Body& b = bd[i];
     const V3 avn = TMul(r[i], av + Cross(aw, b.p0)) + cv[i];
@@ -319,18 +342,22 @@ template <int N>
 inline void MassMatrixAt(const RigidChain& c, const std::array<M3, N>& r, double* bm) {
   const Body* bd = c.packed.data();
   std::array<Rigid, N> ic;
+  #pragma GCC unroll 7
   for (int i = 0; i < N; ++i) ic[i] = {bd[i].m, bd[i].h, bd[i].i_o};
+  #pragma GCC unroll 7
   for (int i = N - 1; i > 0; --i) {
     const Rigid up = ic[i].ToParent(r[i], bd[i].p0);
     ic[i - 1].m += up.m;
     ic[i - 1].h += up.h;
     ic[i - 1].i += up.i;
   }
+  #pragma GCC unroll 7
   for (int i = 0; i < N; ++i) {
     // F = Ic S, a force in body i: (I e_z; e_z x h).
     const M3& ii = ic[i].i;
     V3 fn{ii(0, 2), ii(1, 2), ii(2, 2)}, ff{-ic[i].h.y, ic[i].h.x, 0.0};
     bm[i + N * i] = fn.z + bd[i].armature;
+    #pragma GCC unroll 7
     for (int j = i; j > 0; --j) {
       const V3 fp = r[j] * ff;
       fn = r[j] * fn + Cross(bd[j].p0, fp);
@@ -343,38 +370,151 @@ inline void MassMatrixAt(const RigidChain& c, const std::array<M3, N>& r, double
 }
 
 template <int N>
-__attribute__((flatten)) void MassMatrix(const RigidChain& c, const double* q, double* bm) {
+inline void MassMatrixImpl(const RigidChain& c, const double* q, double* bm) {
   MassMatrixAt<N>(c, Rotations<N>(c, q), bm);
 }
 
 // B(q) and C(q, dq) + G(q) at one state, the orientations computed once.
 template <int N>
-__attribute__((flatten)) void MassMatrixAndBias(const RigidChain& c, const double* q, const double* dq, double* bm,
-                                                double* bias) {
+inline void MassMatrixAndBiasImpl(const RigidChain& c, const double* q, const double* dq, double* bm, double* bias) {
   const std::array<M3, N> r = Rotations<N>(c, q);
   MassMatrixAt<N>(c, r, bm);
   RneaAt<N, true>(c, r, dq, nullptr, true, bias);
 }
 
 template <int N>
-void ForwardDynamicsCrba(const RigidChain& c, const double* q, const double* dq, const double* tau, double* ddq);
+inline void CholeskyFactorImpl(const double* b, double* l, double* inv_diag) {
+  #pragma GCC unroll 7
+  for (int j = 0; j < N; ++j) {
+    double d = b[j + N * j];
+    #pragma GCC unroll 7
+    for (int k = 0; k < j; ++k) d -= l[j + N * k] * l[j + N * k];
+    const double ljj = std::sqrt(d);  // NaN unless positive definite
+    const double inv = 1.0 / ljj;
+    l[j + N * j] = ljj;
+    inv_diag[j] = inv;
+    #pragma GCC unroll 7
+    for (int i = j + 1; i < N; ++i) {
+      double s = b[i + N * j];
+      #pragma GCC unroll 7
+      for (int k = 0; k < j; ++k) s -= l[i + N * k] * l[j + N * k];
+      l[i + N * j] = s * inv;
+    }
+  }
+}
 
+template <int N>
+inline void CholeskySolveImpl(const double* l, const double* inv_diag, const double* rhs, double* x) {
+  double y[N];
+  #pragma GCC unroll 7
+  for (int i = 0; i < N; ++i) {  // L y = rhs
+    double s = rhs[i];
+    #pragma GCC unroll 7
+    for (int k = 0; k < i; ++k) s -= l[i + N * k] * y[k];
+    y[i] = s * inv_diag[i];
+  }
+  #pragma GCC unroll 7
+  for (int i = N - 1; i >= 0; --i) {  // L^T x = y
+    double s = y[i];
+    #pragma GCC unroll 7
+    for (int k = i + 1; k < N; ++k) s -= l[k + N * i] * y[k];
+    y[i] = s * inv_diag[i];
+  }
+  #pragma GCC unroll 7
+  for (int i = 0; i < N; ++i) x[i] = y[i];
+}
+
+template <int N>
+inline void CrbaImpl(const RigidChain& c, const double* q, const double* dq, const double* tau, double* ddq) {
+  double b[N * N], bias[N], t[N], l[N * N], inv[N];
+  MassMatrixAndBiasImpl<N>(c, q, dq, b, bias);
+  for (int i = 0; i < N; ++i) t[i] = tau[i] - bias[i];
+  CholeskyFactorImpl<N>(b, l, inv);
+  CholeskySolveImpl<N>(l, inv, t, ddq);
+}
+
+// One cloned, flattened entry point per kernel and joint count (Clang
+// accepts target_clones on plain functions only, not on templates).
+#define ARMTUNE_RIGID_ENTRIES(N)                                                                                 \
+  ARMTUNE_RIGID_CLONES ARMTUNE_RIGID_FLATTEN void Id##N(const RigidChain& c, const double* q, const double* dq,  \
+                                                        const double* ddq, bool gravity, double* tau) {          \
+    InverseDynamicsImpl<N>(c, q, dq, ddq, gravity, tau);                                                         \
+  }                                                                                                              \
+  ARMTUNE_RIGID_CLONES ARMTUNE_RIGID_FLATTEN void Aba##N(const RigidChain& c, const double* q, const double* dq, \
+                                                         const double* tau, double* ddq) {                      \
+    AbaImpl<N>(c, q, dq, tau, ddq);                                                                              \
+  }                                                                                                              \
+  ARMTUNE_RIGID_CLONES ARMTUNE_RIGID_FLATTEN void Crba##N(const RigidChain& c, const double* q, const double* dq, \
+                                                          const double* tau, double* ddq) {                      \
+    CrbaImpl<N>(c, q, dq, tau, ddq);                                                                             \
+  }                                                                                                              \
+  ARMTUNE_RIGID_CLONES ARMTUNE_RIGID_FLATTEN void Mm##N(const RigidChain& c, const double* q, double* b) {       \
+    MassMatrixImpl<N>(c, q, b);                                                                                  \
+  }                                                                                                              \
+  ARMTUNE_RIGID_CLONES ARMTUNE_RIGID_FLATTEN void Mmb##N(const RigidChain& c, const double* q, const double* dq, \
+                                                         double* b, double* bias) {                              \
+    MassMatrixAndBiasImpl<N>(c, q, dq, b, bias);                                                                 \
+  }                                                                                                              \
+  ARMTUNE_RIGID_CLONES ARMTUNE_RIGID_FLATTEN void CholF##N(const double* b, double* l, double* inv) {            \
+    CholeskyFactorImpl<N>(b, l, inv);                                                                            \
+  }                                                                                                              \
+  ARMTUNE_RIGID_CLONES ARMTUNE_RIGID_FLATTEN void CholS##N(const double* l, const double* inv, const double* rhs, \
+                                                           double* x) {                                          \
+    CholeskySolveImpl<N>(l, inv, rhs, x);                                                                        \
+  }
+ARMTUNE_RIGID_ENTRIES(1)
+ARMTUNE_RIGID_ENTRIES(2)
+ARMTUNE_RIGID_ENTRIES(3)
+ARMTUNE_RIGID_ENTRIES(4)
+ARMTUNE_RIGID_ENTRIES(5)
+ARMTUNE_RIGID_ENTRIES(6)
+ARMTUNE_RIGID_ENTRIES(7)
+#undef ARMTUNE_RIGID_ENTRIES
+// F##N(args) for the template argument N.
+#define ARMTUNE_RIGID_PICK(F, ...)         \
+  if constexpr (N == 1) F##1(__VA_ARGS__); \
+  else if constexpr (N == 2) F##2(__VA_ARGS__); \
+  else if constexpr (N == 3) F##3(__VA_ARGS__); \
+  else if constexpr (N == 4) F##4(__VA_ARGS__); \
+  else if constexpr (N == 5) F##5(__VA_ARGS__); \
+  else if constexpr (N == 6) F##6(__VA_ARGS__); \
+  else F##7(__VA_ARGS__)
+}  // namespace
+
+template <int N>
+void InverseDynamics(const RigidChain& c, const double* q, const double* dq, const double* ddq, bool gravity,
+                     double* tau) {
+  ARMTUNE_RIGID_PICK(Id, c, q, dq, ddq, gravity, tau);
+}
 template <int N>
 void ForwardDynamics(const RigidChain& c, const double* q, const double* dq, const double* tau, double* ddq) {
-  if constexpr (N <= 3)
-    ForwardDynamicsCrba<N>(c, q, dq, tau, ddq);
-  else
-    ForwardDynamicsLocal<N>(c, q, dq, tau, ddq);
+  ARMTUNE_RIGID_PICK(Crba, c, q, dq, tau, ddq);
 }
-
 template <int N>
 void ForwardDynamicsCrba(const RigidChain& c, const double* q, const double* dq, const double* tau, double* ddq) {
-  double b[N * N], bias[N], t[N], l[N * N], inv[N];
-  MassMatrixAndBias<N>(c, q, dq, b, bias);
-  for (int i = 0; i < N; ++i) t[i] = tau[i] - bias[i];
-  CholeskyFactor<N>(b, l, inv);
-  CholeskySolve<N>(l, inv, t, ddq);
+  ARMTUNE_RIGID_PICK(Crba, c, q, dq, tau, ddq);
 }
+template <int N>
+void ForwardDynamicsAba(const RigidChain& c, const double* q, const double* dq, const double* tau, double* ddq) {
+  ARMTUNE_RIGID_PICK(Aba, c, q, dq, tau, ddq);
+}
+template <int N>
+void MassMatrix(const RigidChain& c, const double* q, double* b) {
+  ARMTUNE_RIGID_PICK(Mm, c, q, b);
+}
+template <int N>
+void MassMatrixAndBias(const RigidChain& c, const double* q, const double* dq, double* b, double* bias) {
+  ARMTUNE_RIGID_PICK(Mmb, c, q, dq, b, bias);
+}
+template <int N>
+void CholeskyFactor(const double* b, double* l, double* inv_diag) {
+  ARMTUNE_RIGID_PICK(CholF, b, l, inv_diag);
+}
+template <int N>
+void CholeskySolve(const double* l, const double* inv_diag, const double* rhs, double* x) {
+  ARMTUNE_RIGID_PICK(CholS, l, inv_diag, rhs, x);
+}
+#undef ARMTUNE_RIGID_PICK
 
 // --- the same Newton-Euler pass over a block of points ---------------------
 //
@@ -385,18 +525,6 @@ void ForwardDynamicsCrba(const RigidChain& c, const double* q, const double* dq,
 // with AVX-512; the cloned variants below are picked when the program loads,
 // like the metric kernels of common/batch_kernels.cc). FastSinCos is
 // branch-free for this reason.
-#if defined(__x86_64__) && defined(__ELF__) && defined(__GLIBC__) && !defined(ARMTUNE_NO_CLONES)
-#define ARMTUNE_RIGID_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define ARMTUNE_RIGID_CLONES
-#endif
-// GCC inlines the whole lane recursion into each clone on request; clang
-// refuses flatten next to target_clones and inlines the templates by itself.
-#if defined(__clang__)
-#define ARMTUNE_RIGID_FLATTEN
-#else
-#define ARMTUNE_RIGID_FLATTEN __attribute__((flatten))
-#endif
 
 namespace {
 constexpr int kLanes = 8;
@@ -560,45 +688,13 @@ void InverseDynamicsBatch(const RigidChain& c, const double* const q[], const do
   throw std::logic_error("rigid: unsupported joint count");
 }
 
-template <int N>
-void CholeskyFactor(const double* b, double* l, double* inv_diag) {
-  for (int j = 0; j < N; ++j) {
-    double d = b[j + N * j];
-    for (int k = 0; k < j; ++k) d -= l[j + N * k] * l[j + N * k];
-    const double ljj = std::sqrt(d);  // NaN unless positive definite
-    const double inv = 1.0 / ljj;
-    l[j + N * j] = ljj;
-    inv_diag[j] = inv;
-    for (int i = j + 1; i < N; ++i) {
-      double s = b[i + N * j];
-      for (int k = 0; k < j; ++k) s -= l[i + N * k] * l[j + N * k];
-      l[i + N * j] = s * inv;
-    }
-  }
-}
-
-template <int N>
-void CholeskySolve(const double* l, const double* inv_diag, const double* rhs, double* x) {
-  double y[N];
-  for (int i = 0; i < N; ++i) {  // L y = rhs
-    double s = rhs[i];
-    for (int k = 0; k < i; ++k) s -= l[i + N * k] * y[k];
-    y[i] = s * inv_diag[i];
-  }
-  for (int i = N - 1; i >= 0; --i) {  // L^T x = y
-    double s = y[i];
-    for (int k = i + 1; k < N; ++k) s -= l[k + N * i] * y[k];
-    y[i] = s * inv_diag[i];
-  }
-  for (int i = 0; i < N; ++i) x[i] = y[i];
-}
-
 #define ARMTUNE_RIGID_INSTANTIATE(N)                                                                              \
   template void InverseDynamics<N>(const RigidChain&, const double*, const double*, const double*, bool, double*); \
   template void ForwardDynamics<N>(const RigidChain&, const double*, const double*, const double*, double*);       \
   template void MassMatrix<N>(const RigidChain&, const double*, double*);                                         \
   template void MassMatrixAndBias<N>(const RigidChain&, const double*, const double*, double*, double*);          \
   template void ForwardDynamicsCrba<N>(const RigidChain&, const double*, const double*, const double*, double*); \
+  template void ForwardDynamicsAba<N>(const RigidChain&, const double*, const double*, const double*, double*);  \
   template void CholeskyFactor<N>(const double*, double*, double*);                                               \
   template void CholeskySolve<N>(const double*, const double*, const double*, double*);
 ARMTUNE_RIGID_INSTANTIATE(1)
@@ -640,7 +736,7 @@ void ForwardDynamics(const RigidChain& c, const JVec& q, const JVec& dq, const J
 
 void ForwardDynamicsAba(const RigidChain& c, const JVec& q, const JVec& dq, const JVec& tau, JVec* ddq) {
   ddq->resize(c.n);
-  Dispatch(c.n, [&](auto n) { ForwardDynamicsLocal<n()>(c, q.data(), dq.data(), tau.data(), ddq->data()); });
+  Dispatch(c.n, [&](auto n) { ForwardDynamicsAba<n()>(c, q.data(), dq.data(), tau.data(), ddq->data()); });
 }
 
 void ForwardDynamicsCrba(const RigidChain& c, const JVec& q, const JVec& dq, const JVec& tau, JVec* ddq) {

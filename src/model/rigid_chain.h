@@ -102,6 +102,9 @@ void MassMatrixAndBias(const RigidChain& c, const double* q, const double* dq, d
 // three joints; the benchmark's and the tests' second method).
 template <int N>
 void ForwardDynamicsCrba(const RigidChain& c, const double* q, const double* dq, const double* tau, double* ddq);
+// The articulated-body algorithm (the tests' and the benchmark's other method).
+template <int N>
+void ForwardDynamicsAba(const RigidChain& c, const double* q, const double* dq, const double* tau, double* ddq);
 
 // InverseDynamics at npts points at once, structure of arrays: q[j][k] is
 // joint j at point k (dq may be null, ddq may be null). Vectorized over the
