@@ -6,9 +6,13 @@
 //     shares nothing with either (its own URDF walk, Jacobians, complex-step
 //     derivatives).
 // B, C + G, G, B f and B f + C + G agree to 1e-12 relative; forward dynamics
-// (the articulated-body algorithm) agrees with B^-1 (tau - C - G) solved
-// from the Euler-Lagrange model's B and terms, and with CRBA + Cholesky.
+// (CRBA + armtune's Cholesky, and the articulated-body algorithm) agrees with
+// B^-1 (tau - C - G) solved from the Euler-Lagrange model's B and terms. An
+// arm with tilted axes, a workspace shared by plant and controller, and the
+// fixed-size Cholesky (against Eigen's LLT) are checked too.
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <string>
 #include <vector>
@@ -56,15 +60,16 @@ struct Worst {
   }
 };
 
-TEST(RigidChain, EveryShippedArmAgreesWithKdlAndWithTheEulerLagrangeModel) {
-  const std::vector<std::string> arms = ShippedArms();
-  ASSERT_GE(arms.size(), 4u);
-  for (const std::string& path : arms) {
+// Checks one URDF arm against both oracles at 100 random states; returns
+// the worst errors as text.
+std::string CheckAgainstOracles(const std::string& path, const std::string& name) {
+  {
     const ChainArm arm = ChainArm::FromFile(path, "base", "tool", 9.81);
     const ChainArm kdl_arm = arm.WithKdlSolvers();
     const testing::LagrangeModel el(path, "base", "tool", 9.81);
     const int n = arm.joints();
-    ASSERT_EQ(el.n(), n) << path;
+    EXPECT_EQ(el.n(), n) << path;
+    if (el.n() != n) return "joint counts differ";
     ChainDynamics fast(arm), kdl(kdl_arm);
     std::mt19937_64 rng(static_cast<unsigned long>(n) * 101);
     std::uniform_real_distribution<double> u(-3.0, 3.0);
@@ -112,11 +117,138 @@ TEST(RigidChain, EveryShippedArmAgreesWithKdlAndWithTheEulerLagrangeModel) {
       vs_el.full = std::max(vs_el.full, RelErr(full, b_el * fx + bias_el));
       vs_el.fd = std::max({vs_el.fd, RelErr(ddq, ddq_el), RelErr(ddq_aba, ddq_el), RelErr(ddq_crba, ddq_el)});
     }
-    const std::string name = std::filesystem::path(path).filename().string();
     vs_kdl.Check(name + " against KDL", 1e-12);
     vs_el.Check(name + " against Euler-Lagrange", 1e-12);
-    RecordProperty(name, fmt::format("KDL: {} | EL: {}", vs_kdl.Text(), vs_el.Text()));
+    return fmt::format("KDL: {} | EL: {}", vs_kdl.Text(), vs_el.Text());
   }
+}
+
+TEST(RigidChain, EveryShippedArmAgreesWithKdlAndWithTheEulerLagrangeModel) {
+  const std::vector<std::string> arms = ShippedArms();
+  ASSERT_GE(arms.size(), 4u);
+  for (const std::string& path : arms) {
+    const std::string name = std::filesystem::path(path).filename().string();
+    RecordProperty(name, CheckAgainstOracles(path, name));
+  }
+}
+
+// The recursions re-express every body in a frame whose z axis is its joint
+// axis (exactly, by a signed permutation, for the coordinate axes the
+// shipped arms use). An arm with tilted axes, rotated joint origins, -x, -z
+// and oblique axes, and full inertia tensors takes the general rotation.
+TEST(RigidChain, AnArmWithTiltedAxesAgreesWithKdlAndWithTheEulerLagrangeModel) {
+  struct J {
+    const char* xyz;
+    const char* rpy;
+    const char* axis;
+  };
+  const J joints[] = {{"0 0 0.1", "0 0 0", "0.3 -0.5 0.81"},  {"0.05 0 0.4", "0.4 -0.2 0.7", "-1 0 0"},
+                      {"0 0.1 0.3", "-1.1 0.3 0", "0 0 -1"},  {"0.02 0.03 0.25", "0 1.2 0.5", "0.6 0.8 0"},
+                      {"0 0 0.2", "0.3 0.3 0.3", "-0.2 0.7 -0.4"}};
+  std::string xml = "<?xml version=\"1.0\"?>\n<robot name=\"tilted\">\n  <link name=\"base\"/>\n";
+  std::string parent = "base";
+  int k = 0;
+  for (const J& j : joints) {
+    const std::string link = fmt::format("link{}", ++k);
+    xml += fmt::format(
+        "  <joint name=\"j{0}\" type=\"revolute\"><parent link=\"{1}\"/><child link=\"{2}\"/>"
+        "<origin xyz=\"{3}\" rpy=\"{4}\"/><axis xyz=\"{5}\"/>"
+        "<limit lower=\"-3\" upper=\"3\" effort=\"0\" velocity=\"1\"/></joint>\n"
+        "  <link name=\"{2}\"><inertial><origin xyz=\"0.01 -0.02 {6}\" rpy=\"0.1 0.2 0.3\"/><mass value=\"{7}\"/>"
+        "<inertia ixx=\"0.03\" ixy=\"0.002\" ixz=\"-0.001\" iyy=\"0.025\" iyz=\"0.003\" izz=\"0.01\"/></inertial></link>\n",
+        k, parent, link, j.xyz, j.rpy, j.axis, 0.05 * k, 3.0 - 0.4 * k);
+    parent = link;
+  }
+  xml += "  <link name=\"tool\"/>\n  <joint name=\"flange\" type=\"fixed\"><parent link=\"" + parent +
+         "\"/><child link=\"tool\"/><origin xyz=\"0 0 0.1\" rpy=\"0 0 0\"/></joint>\n</robot>\n";
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / "armtune_tilted_arm.urdf";
+  {
+    std::ofstream out(path);
+    out << xml;
+  }
+  RecordProperty("tilted", CheckAgainstOracles(path.string(), "tilted"));
+  std::filesystem::remove(path);
+}
+
+// A workspace shared by the plant and the controller's model (what the
+// simulator uses when they are the same arm) forms B, its Cholesky factor
+// and C + G once per state: the controller's torques and the forward
+// dynamics through it agree with KDL's, as the right-hand side asks for
+// them (the model torque, then the forward dynamics at the same state, then
+// a new state), and the forward dynamics with B^-1 (tau - C - G) from Eigen.
+TEST(RigidChain, ASharedWorkspaceAgreesWithKdlAtEveryStateItIsAskedFor) {
+  for (const std::string& path : ShippedArms()) {
+    const ChainArm arm = ChainArm::FromFile(path, "base", "tool", 9.81);
+    ChainDynamics shared(arm), kdl(arm.WithKdlSolvers()), plain(arm);
+    shared.share_mass(true);
+    const int n = arm.joints();
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-3.0, 3.0);
+    double worst = 0;
+    for (int k = 0; k < 100; ++k) {
+      JVec q(n), dq(n), f(n), tau(n);
+      for (int i = 0; i < n; ++i) q[i] = u(rng), dq[i] = u(rng), f[i] = u(rng), tau[i] = 10 * u(rng);
+      for (auto terms : {ChainDynamics::Terms::kMass, ChainDynamics::Terms::kMassGravity, ChainDynamics::Terms::kMassBias}) {
+        JVec t, tk, a, ak;
+        shared.ModelTorque(q, dq, f, terms, &t);
+        kdl.ModelTorque(q, dq, f, terms, &tk);
+        shared.ForwardDynamics(q, dq, tau, &a);
+        kdl.ForwardDynamics(q, dq, tau, &ak);
+        worst = std::max({worst, RelErr(t, Eigen::VectorXd(tk)), RelErr(a, Eigen::VectorXd(ak))});
+      }
+      JMat b;
+      JVec bias;
+      plain.MassMatrix(q, &b);
+      plain.Bias(q, dq, &bias);
+      const Eigen::VectorXd want = Eigen::MatrixXd(b).llt().solve(Eigen::VectorXd(tau - bias));
+      JVec a;
+      shared.ForwardDynamics(q, dq, tau, &a);
+      worst = std::max(worst, RelErr(a, want));
+    }
+    EXPECT_LT(worst, 1e-12) << path;
+  }
+}
+
+// armtune's fixed-size Cholesky against Eigen's LLT on random symmetric
+// positive definite matrices of every size, well and badly conditioned; a
+// matrix that is not positive definite gives NaN, never a number.
+TEST(RigidChain, TheFixedSizeCholeskyAgreesWithEigensLlt) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int n = 1; n <= kMaxJoints; ++n)
+    for (double spread : {1.0, 1e3, 1e6}) {
+      for (int trial = 0; trial < 50; ++trial) {
+        Eigen::MatrixXd m(n, n);
+        for (int i = 0; i < n; ++i)
+          for (int j = 0; j < n; ++j) m(i, j) = u(rng);
+        Eigen::VectorXd d(n);
+        for (int i = 0; i < n; ++i) d[i] = std::pow(spread, (i + 1.0) / n);
+        const Eigen::MatrixXd a = m * m.transpose() + d.asDiagonal().toDenseMatrix();
+        const Eigen::VectorXd rhs = Eigen::VectorXd::NullaryExpr(n, [&] { return u(rng); });
+        double l[kMaxJoints * kMaxJoints], inv[kMaxJoints], x[kMaxJoints];
+        rigid::CholeskyFactor(n, a.data(), l, inv);
+        rigid::CholeskySolve(n, l, inv, rhs.data(), x);
+        const Eigen::LLT<Eigen::MatrixXd> llt(a);
+        const Eigen::MatrixXd lref = llt.matrixL();
+        for (int i = 0; i < n; ++i) {
+          EXPECT_NEAR(inv[i], 1.0 / lref(i, i), 1e-13 * std::abs(1.0 / lref(i, i)));
+          for (int j = 0; j <= i; ++j) EXPECT_NEAR(l[i + n * j], lref(i, j), 1e-13 * lref.cwiseAbs().maxCoeff());
+        }
+        const Eigen::VectorXd xref = llt.solve(rhs);
+        const double cond = spread;  // the solve's error grows with the conditioning
+        for (int i = 0; i < n; ++i)
+          EXPECT_NEAR(x[i], xref[i], 1e-14 * cond * xref.cwiseAbs().maxCoeff()) << "n " << n << " spread " << spread;
+      }
+      if (n >= 2) {  // indefinite: diag(1, -1, 1, ...)
+        Eigen::MatrixXd a = Eigen::MatrixXd::Identity(n, n);
+        a(1, 1) = -1;
+        double l[kMaxJoints * kMaxJoints], inv[kMaxJoints], x[kMaxJoints];
+        const Eigen::VectorXd rhs = Eigen::VectorXd::Ones(n);
+        rigid::CholeskyFactor(n, a.data(), l, inv);
+        rigid::CholeskySolve(n, l, inv, rhs.data(), x);
+        EXPECT_TRUE(std::isnan(x[0]) && std::isnan(x[1])) << n;
+      }
+    }
 }
 
 // A perturbed arm (scaled bodies, a payload at the tip) goes through the
