@@ -16,6 +16,23 @@
 
 namespace armtune::kernels {
 
+namespace {
+// Four doubles as one vector (GCC's and Clang's vector extension: one AVX
+// register in the AVX2 and AVX-512 clones, two SSE2 registers in the
+// baseline's). Used inside single functions only: as a parameter it would
+// change the calling convention between the clones.
+typedef double V4 __attribute__((vector_size(32)));
+typedef long long M4 __attribute__((vector_size(32)));
+}  // namespace
+// v = the four doubles at p
+#define ARMTUNE_LOAD4(v, p) __builtin_memcpy(&(v), (p), sizeof(V4))
+// m = lane by lane, a > m ? a : m (the scalar form's choice, NaN and signed zeros included)
+#define ARMTUNE_MAX4(m, a)                                                                          \
+  do {                                                                                              \
+    const M4 gt_ = (a) > (m);                                                                       \
+    (m) = reinterpret_cast<V4>((gt_ & reinterpret_cast<M4>(a)) | (~gt_ & reinterpret_cast<M4>(m))); \
+  } while (0)
+
 ARMTUNE_CLONES void Quartic(const double* __restrict theta, int n, double a0, double a1, double a2,
                             double a3, double a4, double* __restrict out) {
   for (int k = 0; k < n; ++k) {
@@ -65,20 +82,32 @@ ARMTUNE_CLONES void JointBlockSums(const double* __restrict e, const double* __r
     ov[k] = (q[k] - qf) * dir;
     at[k] = std::abs(tau[k]);
   }
-  double s2[4] = {0, 0, 0, 0}, sa[4] = {0, 0, 0, 0}, st[4] = {0, 0, 0, 0};
-  double mo[4] = {out->max_over, out->max_over, out->max_over, out->max_over};
-  double mp[4] = {out->peak, out->peak, out->peak, out->peak};
-  double me[4] = {out->max_ae, out->max_ae, out->max_ae, out->max_ae};
+  // The four accumulators of a kind are the lanes of one 4-wide vector (GCC
+  // left the scalar form unvectorized: measured, 10% of an evaluation of set
+  // 2 sat in this loop's scalar adds and maxima). Lane j still sums the
+  // points k + j in order, so the sums are the scalar form's to the bit.
+  V4 s2v = {0, 0, 0, 0}, sav = s2v, stv = s2v;
+  V4 mov = {out->max_over, out->max_over, out->max_over, out->max_over};
+  V4 mpv = {out->peak, out->peak, out->peak, out->peak};
+  V4 mev = {out->max_ae, out->max_ae, out->max_ae, out->max_ae};
   int k = 0;
-  for (; k + 4 <= n; k += 4)
-    for (int j = 0; j < 4; ++j) {
-      s2[j] += e2[k + j];
-      sa[j] += ae[k + j];
-      st[j] += tae[k + j];
-      mo[j] = ov[k + j] > mo[j] ? ov[k + j] : mo[j];
-      mp[j] = at[k + j] > mp[j] ? at[k + j] : mp[j];
-      me[j] = ae[k + j] > me[j] ? ae[k + j] : me[j];
-    }
+  for (; k + 4 <= n; k += 4) {
+    V4 a, x2, xt, xo, xp;
+    ARMTUNE_LOAD4(a, ae + k);
+    ARMTUNE_LOAD4(x2, e2 + k);
+    ARMTUNE_LOAD4(xt, tae + k);
+    ARMTUNE_LOAD4(xo, ov + k);
+    ARMTUNE_LOAD4(xp, at + k);
+    s2v += x2;
+    sav += a;
+    stv += xt;
+    ARMTUNE_MAX4(mov, xo);
+    ARMTUNE_MAX4(mpv, xp);
+    ARMTUNE_MAX4(mev, a);
+  }
+  double s2[4], sa[4], st[4], mo[4], mp[4], me[4];
+  for (int j = 0; j < 4; ++j)
+    s2[j] = s2v[j], sa[j] = sav[j], st[j] = stv[j], mo[j] = mov[j], mp[j] = mpv[j], me[j] = mev[j];
   for (int j = 0; k < n; ++k, ++j) {
     s2[j] += e2[k];
     sa[j] += ae[k];
