@@ -4,8 +4,8 @@
 //   B(q) ddq + C(q, dq) + G(q) = tau
 //
 // by armtune's fixed-size recursive algorithms (model/rigid_chain.h):
-// Newton-Euler for C + G and B v, the articulated-body algorithm for forward
-// dynamics, CRBA for B. Orocos KDL builds the chain; its general-purpose
+// Newton-Euler for C + G and B v, CRBA + Cholesky for forward dynamics and
+// for B. Orocos KDL builds the chain; its general-purpose
 // solvers (ChainDynParam, ChainIdSolver_RNE) stay callable, on an arm made
 // by WithKdlSolvers(), as the tests' oracle and the benchmark's baseline.
 //
@@ -137,10 +137,10 @@ class ChainDynamics {
   // dq is read only for kMassBias).
   void ModelTorqueBatch(const double* const q[], const double* const dq[], const double* const f[], Terms terms,
                         double* const tau[], int npts);
-  // With KDL's solvers, for a workspace that serves both the plant and the
-  // controller's model (the same arm): the right-hand side then forms B(q)
-  // once, for B^ f and for the forward dynamics, and C + G once with full
-  // compensation. (The fixed-size recursions need no such sharing.)
+  // For a workspace that serves both the plant and the controller's model
+  // (the same arm): the right-hand side then forms B(q), its Cholesky factor
+  // and C + G once per state, for B^ f and for the forward dynamics (with
+  // KDL's solvers, B once and C + G once with full compensation).
   void share_mass(bool on) { share_mass_ = on; }
 
   // 0.5 dq^T B dq [J] and the potential energy sum_i m_i g z_i of the

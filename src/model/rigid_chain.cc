@@ -13,10 +13,11 @@ namespace armtune::rigid {
 
 // Every kernel below runs in variants compiled for AVX-512, AVX2 + FMA and
 // the x86-64 baseline, the one this CPU supports picked when the program
-// loads (as the metric kernels of common/batch_kernels.cc). Measured on one
-// PUMA 560 evaluation, the AVX2 + FMA variant of the single-state kernels
-// took 10% less time than the baseline's (11.7 ms against 13.0 ms); the
-// batch pass over the grid's points needs the vector width itself.
+// loads (as the metric kernels of common/batch_kernels.cc), its loops over
+// the joints fully unrolled. Measured on one PUMA 560 evaluation (medians
+// of 3): 13.0 ms with the baseline's code, 11.7 ms with AVX2 + FMA, 10.6 ms
+// unrolled as well (callgrind: 184 M instructions, then 113 M); the batch
+// pass over the grid's points needs the vector width itself.
 #if defined(__x86_64__) && defined(__ELF__) && defined(__GLIBC__) && !defined(ARMTUNE_NO_CLONES)
 #define ARMTUNE_RIGID_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
@@ -268,10 +269,10 @@ inline void InverseDynamicsImpl(const RigidChain& c, const double* q, const doub
 // ABA against CRBA: N = 2: 169 ns against 149; N = 3: 297 against 286;
 // N = 6: 681 against 695; N = 7: 789 against 829, so CRBA ran up to three
 // joints and ABA from four on. With the joint axes made z, armtune's own
-// Cholesky and the AVX2 + FMA variants, medians of 3: N = 2: 108 against
-// 69; N = 3: 220 against 149; N = 6: 500 against 452; N = 7: 598 against
-// 559. CRBA + Cholesky is now the faster at every N, and ForwardDynamics<N>
-// runs it; ABA stays callable (the tests' second method).
+// Cholesky, the AVX-512 / AVX2 variants and fully unrolled loops, medians of
+// 5: N = 2: 85 against 56; N = 3: 174 against 113; N = 6: 441 against 330;
+// N = 7: 636 against 454. CRBA + Cholesky is now the faster at every N, and
+// ForwardDynamics<N> runs it; ABA stays callable (the tests' second method).
 // (An ABA in base coordinates, which sums articulated inertias without the
 // 6 x 6 congruence, was measured too: 8 % fewer instructions at N = 6 and
 // twice the rounding error against KDL; dropped.)

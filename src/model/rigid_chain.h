@@ -5,28 +5,31 @@
 //   InverseDynamics   recursive Newton-Euler: tau = B(q) ddq + C(q, dq) + G(q)
 //                     with any of dq, ddq, gravity zero, so one pass gives
 //                     C + G, G, B v, or B f + C + G for the controller
-//   ForwardDynamics   ddq = B^-1 (tau - C - G): CRBA + Cholesky up to three
-//                     joints, the articulated-body algorithm from four on
-//                     (measured, rigid_chain.cc); a workspace shared by plant
-//                     and controller always uses CRBA (see ChainDynamics)
+//   ForwardDynamics   ddq = B^-1 (tau - C - G): CRBA + Newton-Euler + armtune's
+//                     Cholesky, the faster than the articulated-body
+//                     algorithm at every N measured (rigid_chain.cc), which
+//                     stays callable (ForwardDynamicsAba)
 //   MassMatrix        B(q) by the composite-rigid-body algorithm
 //
 // Every function is a template on the joint count N (1..kMaxJoints),
-// explicitly instantiated in rigid_chain.cc, works on stack arrays of
-// fixed size, and allocates nothing.
+// explicitly instantiated in rigid_chain.cc (each in AVX-512, AVX2 + FMA and
+// baseline variants picked at load time), works on stack arrays of fixed
+// size, and allocates nothing.
 //
 // Why written by hand: Orocos KDL reads the chain for us, and its solvers
 // remain the tests' oracle and the benchmark's baseline, but they work on
 // dynamically sized arrays through general frames: measured side by side
 // (BM_EvaluateUrdf*, BM_EvaluateUrdfKdl*, medians of 5), one PUMA 560
-// evaluation takes 65.9 ms on KDL's solvers and 17.6 ms here, the Panda
-// 63.2 ms and 16.4 ms. Pinocchio, the library that does this best, is not
+// evaluation takes 58.4 ms on KDL's solvers and 10.7 ms here, the Panda
+// 56.8 ms and 10.2 ms. Pinocchio, the library that does this best, is not
 // packaged for Debian 12.
 //
 // Conventions (Featherstone's): body i's frame is at the axis of joint i.
 // Its pose in body i-1's frame (the base's for i = 0) is
 //   R_i(q_i) = R0_i Rot(axis_i, q_i),  p_i = p0_i,
-// axis_i a unit vector in body i's frame. Spatial motion vectors are
+// axis_i a unit vector in body i's frame (Prepare re-expresses each body
+// in a frame whose z axis is axis_i; the algorithms work in those frames).
+// Spatial motion vectors are
 // (angular; linear), forces (moment; force). Gravity is g along -z of the
 // base. The body's inertia is held about its frame's origin: mass m,
 // first moment h = m c, rotational inertia I_o.
@@ -98,8 +101,7 @@ void MassMatrix(const RigidChain& c, const double* q, double* b);
 // B(q) and C(q, dq) + G(q) together (the orientations computed once).
 template <int N>
 void MassMatrixAndBias(const RigidChain& c, const double* q, const double* dq, double* b, double* bias);
-// ForwardDynamics by CRBA + RNEA + Cholesky (ForwardDynamics' choice up to
-// three joints; the benchmark's and the tests' second method).
+// ForwardDynamics by CRBA + RNEA + Cholesky (what ForwardDynamics runs).
 template <int N>
 void ForwardDynamicsCrba(const RigidChain& c, const double* q, const double* dq, const double* tau, double* ddq);
 // The articulated-body algorithm (the tests' and the benchmark's other method).
@@ -117,8 +119,8 @@ void InverseDynamicsBatch(const RigidChain& c, const double* const q[], const do
 void InverseDynamics(const RigidChain& c, const JVec& q, const JVec* dq, const JVec* ddq, bool gravity, JVec* tau);
 void ForwardDynamics(const RigidChain& c, const JVec& q, const JVec& dq, const JVec& tau, JVec* ddq);
 void ForwardDynamicsCrba(const RigidChain& c, const JVec& q, const JVec& dq, const JVec& tau, JVec* ddq);
-// The articulated-body algorithm for any N (ForwardDynamics' choice from
-// four joints on; the benchmark's and the tests' other method).
+// The articulated-body algorithm for any N (the benchmark's and the tests'
+// other method).
 void ForwardDynamicsAba(const RigidChain& c, const JVec& q, const JVec& dq, const JVec& tau, JVec* ddq);
 void MassMatrix(const RigidChain& c, const JVec& q, JMat* b);
 // b column-major c.n x c.n.

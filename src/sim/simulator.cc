@@ -221,10 +221,10 @@ struct ChainPlant {
   using V = JVec;
   static constexpr int kJoints = NJ;
   // When the controller's model is the plant itself (no [nominal], no
-  // mismatch), one workspace serves both and B(q) is formed once per
-  // right-hand side (CRBA), for B^ f and for the Cholesky solve of the
-  // forward dynamics; otherwise the controller's model takes one
-  // Newton-Euler pass and the plant the articulated-body algorithm.
+  // mismatch), one workspace serves both and B(q), its Cholesky factor and
+  // C + G are formed once per right-hand side (CRBA + Newton-Euler in one
+  // pass), for B^ f and for the forward dynamics; otherwise the controller's
+  // model takes one Newton-Euler pass and the plant CRBA + Cholesky.
   ChainPlant(const Arm& plant, const Controller& c)
       : dyn(*plant.chain()), ctrl(c), nominal{Workspace(plant, c)} {}
   ChainDynamics dyn;
