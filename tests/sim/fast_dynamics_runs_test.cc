@@ -95,6 +95,35 @@ TEST_P(FastDynamicsRuns, AgreeWithTheKdlPath) {
   RecordProperty("worst_relative_difference", record);
 }
 
+// Why chattering PID-SMC runs are held to 1e-6 rather than 1e-9: their own
+// conditioning. On one dynamics path, moving the start angle of joint 1 by
+// 7 units in the last place (1.6e-15 rad) moves the three-link arm's
+// PID-SMC chattering_tv by about 4e-7 relative (measured 3.6e-7), as much
+// as the change of dynamics path does; so no rewrite of the arithmetic can
+// keep such a run within 1e-9. The PID run stays within 1e-9 under the same
+// nudge.
+TEST(ChatteringRuns, AreAsSensitiveToTheLastBitOfTheirStartAsToTheDynamicsPath) {
+  const ProblemSpec spec = LoadProblemFile(std::string(ARMTUNE_SOURCE_DIR) + "/problems/planar3.toml");
+  for (ControllerKind kind : {ControllerKind::kPid, ControllerKind::kPidSmc}) {
+    RunCase a = spec.Case();
+    RunCase b = a;
+    for (int k = 0; k < 7; ++k) b.q0[0] = std::nextafter(b.q0[0], 10.0);
+    const SimResult ra = SimulateCase(a, spec.PaperGains(kind));
+    const SimResult rb = SimulateCase(b, spec.PaperGains(kind));
+    ASSERT_TRUE(ra.status.ok() && rb.status.ok());
+    Worst smooth, tv;
+    CompareMetrics(ra.metrics, rb.metrics, spec.Plant().joints(), &smooth, &tv);
+    if (kind == ControllerKind::kPid) {
+      EXPECT_LE(std::max(smooth.rel, tv.rel), 1e-9);
+    } else {
+      EXPECT_GT(tv.rel, 1e-8) << "the PID-SMC run no longer chatters: the 1e-6 tolerance above can tighten";
+      EXPECT_LE(tv.rel, 1e-5);
+    }
+    RecordProperty(std::string(ToString(kind)), fmt::format("{:.1e} ({}), chattering_tv {:.1e}", smooth.rel,
+                                                            smooth.where, tv.rel));
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Shipped, FastDynamicsRuns, ::testing::Values("set2-urdf", "planar3", "puma560"),
                          [](const auto& info) {
                            std::string s = info.param;
