@@ -101,7 +101,7 @@ BENCHMARK_CAPTURE(BM_EvaluateUrdfKdl, panda, "panda")->Unit(benchmark::kMillisec
 
 // The dynamics kernels alone, on a synthetic chain of N bodies (random
 // offsets, tilted axes, full inertias): the measurement behind the choice of
-// the articulated-body algorithm over CRBA + Cholesky for forward dynamics.
+// CRBA + Cholesky over the articulated-body algorithm for forward dynamics.
 RigidChain SyntheticChain(int n) {
   RigidChain c;
   c.n = n;
