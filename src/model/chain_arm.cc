@@ -566,21 +566,18 @@ void ChainDynamics::Bias(const JVec& q, const JVec& dq, JVec* c_plus_g) {
     *c_plus_g = Eigen::Map<const JVec>(sbias_, n_);
     return;
   }
-  // Shared with the controller's model (full compensation), the right-hand
-  // side asks for C + G at the same state twice: compute it once.
+  // KDL's solvers from here. Shared with the controller's model (full
+  // compensation), the right-hand side asks for C + G at the same state
+  // twice: compute it once.
   if (share_mass_ && bias_valid_ && bias_q_ == q && bias_dq_ == dq) {
     *c_plus_g = bias_;
     return;
   }
-  if (kdl_) {
-    Workspace& w = *w_;
-    Load(q, n_, &w.q);
-    Load(dq, n_, &w.dq);
-    CheckKdl(w.rne.CartToJnt(w.q, w.dq, w.zero, w.f_ext, w.out), "RNE");
-    Store(w.out, n_, c_plus_g);
-  } else {
-    rigid::InverseDynamics(rigid_, q, &dq, nullptr, true, c_plus_g);
-  }
+  Workspace& w = *w_;
+  Load(q, n_, &w.q);
+  Load(dq, n_, &w.dq);
+  CheckKdl(w.rne.CartToJnt(w.q, w.dq, w.zero, w.f_ext, w.out), "RNE");
+  Store(w.out, n_, c_plus_g);
   if (share_mass_) {
     bias_ = *c_plus_g;
     bias_q_ = q;

@@ -173,7 +173,7 @@ class ChainDynamics {
   JMat b_;
   JVec b_at_;              // the q that b_ belongs to
   bool b_valid_ = false;
-  JVec bias_, bias_q_, bias_dq_;  // the last C + G and its state (shared workspaces only)
+  JVec bias_, bias_q_, bias_dq_;  // the last C + G and its state (shared workspaces on KDL's solvers)
   bool bias_valid_ = false;
   bool share_mass_ = false;
 };
