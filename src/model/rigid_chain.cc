@@ -493,7 +493,7 @@ void ForwardDynamics(const RigidChain& c, const double* q, const double* dq, con
 }
 template <int N>
 void ForwardDynamicsCrba(const RigidChain& c, const double* q, const double* dq, const double* tau, double* ddq) {
-  ARMTUNE_RIGID_PICK(Crba, c, q, dq, tau, ddq);
+  ForwardDynamics<N>(c, q, dq, tau, ddq);  // the method ForwardDynamics runs, under its own name
 }
 template <int N>
 void ForwardDynamicsAba(const RigidChain& c, const double* q, const double* dq, const double* tau, double* ddq) {
@@ -741,8 +741,7 @@ void ForwardDynamicsAba(const RigidChain& c, const JVec& q, const JVec& dq, cons
 }
 
 void ForwardDynamicsCrba(const RigidChain& c, const JVec& q, const JVec& dq, const JVec& tau, JVec* ddq) {
-  ddq->resize(c.n);
-  Dispatch(c.n, [&](auto n) { ForwardDynamicsCrba<n()>(c, q.data(), dq.data(), tau.data(), ddq->data()); });
+  ForwardDynamics(c, q, dq, tau, ddq);
 }
 
 void SolveSpd(const JMat& b, const JVec& rhs, JVec* x) {
