@@ -15,6 +15,17 @@ option(ARMTUNE_FUZZ "Build the libFuzzer harnesses in tests/fuzz (clang; the \"f
 
 include(cmake/ArmtuneWarnings.cmake)
 
+# The same bits on every CPU (docs/design.md, "Reproducible bits"): no
+# contraction of a * b + c into a fused multiply-add, which rounds once where
+# the written expression rounds twice. GCC contracts by default in C++ and
+# clang within an expression, and both would do so in the AVX2 and AVX-512
+# target_clones variants only, so a result would depend on the CPU that ran
+# it. With contraction off every variant computes exactly the baseline's
+# operations (GCC reassociates nothing without -ffast-math, so vectorized
+# loops keep the scalar order). Every target of this tree gets it: the
+# library, the tests, the Python module and the fuzzers.
+add_compile_options(-ffp-contract=off)
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -22,7 +22,7 @@ if(ARMTUNE_BUILD_TESTS)
              COMMAND ${ARMTUNE_PYTEST} -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     set_tests_properties(Python.Pytest PROPERTIES
-                         ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ARMTUNE_BIN=$<TARGET_FILE:armtune>;MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1"
+                         ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ARMTUNE_BIN=$<TARGET_FILE:armtune>;MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1;GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA,-FMA4"
                          TIMEOUT 900)
   else()
     message(STATUS "pytest not found: the Python module's tests are not registered")

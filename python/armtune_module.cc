@@ -99,6 +99,35 @@ ControllerKind Kind(const std::string& name) {
   return k;
 }
 
+// The command line's ranges (its CLI11 validators): threads 1 .. kMaxThreads,
+// max_evals 0 .. 1e8, seed 0 .. 2^53; -1 (and 0 for threads) = the
+// problem's value, as the flag left out.
+int CheckThreads(int threads) {
+  if (threads < -1 || threads > kMaxThreads)
+    throw InputError(fmt::format("threads = {}: expected 1 to {} (0 or -1: the problem's [..] threads, else all cores)",
+                                 threads, kMaxThreads));
+  return threads;
+}
+long CheckMaxEvals(long max_evals) {
+  if (max_evals < -1 || max_evals > 100000000)
+    throw InputError(fmt::format("max_evals = {}: expected 0 to 1e8 (0: the optimizer's default; -1: the problem's)", max_evals));
+  return max_evals;
+}
+long long CheckSeed(long long seed) {
+  if (seed < -1 || seed > 9007199254740992LL)
+    throw InputError(fmt::format("seed = {}: expected 0 to 2^53 (-1: the problem's)", seed));
+  return seed;
+}
+// A decision vector or matrix: real numbers only (booleans and integers are
+// taken as doubles; complex, strings and objects are refused, rather than
+// cast with their imaginary part dropped).
+void CheckReal(const py::array& x, const char* what) {
+  const char kind = x.dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u' && kind != 'b')
+    throw InputError(fmt::format("{}: expected an array of real numbers, got dtype {}", what,
+                                 py::str(x.dtype()).cast<std::string>()));
+}
+
 // Runs f on a worker thread with the GIL released; the calling thread polls
 // for signals every 50 ms. On Ctrl-C `stop` is set, the worker finishes its
 // current evaluation, and KeyboardInterrupt is raised.
@@ -195,16 +224,23 @@ class Problem {
     return GainCodec(spec_->PaperGains(Kind(controller)), spec_->tuning).names();
   }
 
-  py::object Decode(const py::array_t<double, py::array::c_style | py::array::forcecast>& x,
-                    const std::string& controller) const {
+  py::object Decode(const py::array& raw, const std::string& controller) const {
+    CheckReal(raw, "decode");
+    const auto x = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(raw);
     const GainCodec codec(spec_->PaperGains(Kind(controller)), spec_->tuning);
     if (x.ndim() != 1 || x.shape(0) != codec.size())
       throw InputError(fmt::format("decode: expected a vector of {} entries ({})", codec.size(), fmt::join(codec.names(), ", ")));
+    for (py::ssize_t i = 0; i < x.shape(0); ++i)
+      if (!std::isfinite(x.data()[i]))
+        throw InputError(fmt::format("decode: x[{}] ({}) = {} is not a finite number", i, codec.names()[static_cast<size_t>(i)],
+                                     x.data()[i]));
     return ToPy(GainsToJson(codec.Decode(x.data())));
   }
 
-  py::dict Evaluate(const py::array_t<double, py::array::c_style | py::array::forcecast>& x, const std::string& controller,
-                    int threads) const {
+  py::dict Evaluate(const py::array& raw, const std::string& controller, int threads) const {
+    CheckReal(raw, "evaluate");
+    CheckThreads(threads);
+    const auto x = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(raw);
     const Objective& obj = ObjectiveOf(Kind(controller));
     if (x.ndim() != 2 || x.shape(1) != obj.num_params())
       throw InputError(fmt::format("evaluate: expected a matrix of shape (rows, {}) with columns {}, got shape ({})",
@@ -253,9 +289,9 @@ class Problem {
     rq.kind = Kind(controller);
     rq.robust = robust;
     rq.optimizer = optimizer;
-    rq.max_evals = max_evals;
-    rq.seed = seed;
-    rq.threads = threads;
+    rq.max_evals = CheckMaxEvals(max_evals);
+    rq.seed = CheckSeed(seed);
+    rq.threads = CheckThreads(threads);
     std::optional<ReportFolder> folder;
     if (!out.empty()) folder.emplace(out);  // a bad folder fails now, not after the search
     std::atomic<bool> stop{false};
@@ -283,7 +319,7 @@ class Problem {
     }
     std::optional<ReportFolder> folder;
     if (!out.empty()) folder.emplace(out);
-    const int nt = ResolveThreads(threads, spec_->compare.threads);
+    const int nt = ResolveThreads(CheckThreads(threads), spec_->compare.threads);
     std::atomic<bool> stop{false};
     const CompareResult res = Interruptible(stop, [&] {
       return RunCompare(spec_->Case(), spec_->compare, spec_->uncertainty, rows, list, nt, folder.has_value(), &stop);
@@ -310,18 +346,21 @@ class Problem {
       }
       if (std::string e = ps.Validate(); !e.empty()) throw InputError("pareto: " + e);
     }
+    if (pop != 0 && (pop < 8 || pop > 100000)) throw InputError(fmt::format("pop = {}: expected 8 to 100000 (0: the problem's)", pop));
+    if (gens != 0 && (gens < 1 || gens > 1000000))
+      throw InputError(fmt::format("gens = {}: expected 1 to 1e6 (0: the problem's)", gens));
     if (pop > 0) ps.pop = pop;
     if (gens > 0) ps.gens = gens;
-    if (seed >= 0) ps.seed = static_cast<std::uint64_t>(seed);
+    if (CheckSeed(seed) >= 0) ps.seed = static_cast<std::uint64_t>(seed);
     if (!cross_check) ps.cross_check = false;
     ParetoOptions o;
-    o.threads = ResolveThreads(threads, ps.threads);
+    o.threads = ResolveThreads(CheckThreads(threads), ps.threads);
     std::optional<ReportFolder> folder;
     if (!out.empty()) folder.emplace(out);
     std::atomic<bool> stop{false};
     o.stop = &stop;
     ParetoResult r = Interruptible(stop, [&] { return RunPareto(spec.Case(), spec.PaperGains(kind), spec.tuning, ps, o); });
-    nlohmann::json j = ParetoJson(spec, kind, r);
+    const nlohmann::json j = ParetoFrontJson(spec, kind, r, LibraryVersions());
     if (folder) {
       std::optional<PairedRuns> knee;
       if (r.knee >= 0) knee = SimulatePair(spec, spec.PaperGains(kind), r.front[static_cast<size_t>(r.knee)].gains);

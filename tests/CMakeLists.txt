@@ -69,6 +69,7 @@ if(ARMTUNE_WITH_NLOPT AND ARMTUNE_WITH_CERES AND ARMTUNE_WITH_PAGMO)
     cli/tracking_cli_test.cc
     cli/urdf_cli_test.cc
     cli/hostile_input_test.cc
+    cli/tour_test.cc
     compare/compare_test.cc
     pareto/pareto_test.cc
   )
@@ -106,3 +107,32 @@ if(ARMTUNE_WITH_NLOPT AND ARMTUNE_WITH_CERES AND ARMTUNE_WITH_PAGMO)
     message(STATUS "Google Benchmark not found: tests/bench is not built")
   endif()
 endif()
+
+# The same bits on other CPU levels: simulate --json of every shipped problem
+# and verify of every committed tuning report, natively against qemu-user
+# emulating the x86-64 baseline (qemu64, no FMA) and Haswell (AVX2 + FMA).
+# Skipped (exit 77) without qemu-x86_64 (Debian's qemu-user).
+file(GLOB_RECURSE armtune_committed_reports RELATIVE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/results/*/report.json)
+list(SORT armtune_committed_reports)
+foreach(cpu qemu64 Haswell)
+  add_test(NAME CpuLevels.SimulateJson.${cpu}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cpu_levels/check.sh $<TARGET_FILE:armtune> ${PROJECT_SOURCE_DIR} ${cpu} simulate)
+  set(nominal_reports "")
+  foreach(report ${armtune_committed_reports})
+    if(report MATCHES "robust")
+      # A robust report re-runs its training and validation plants: a test of its own.
+      string(REGEX REPLACE "^results/([^/]+)/([^/]+)/report.json$" "\\1.\\2" name ${report})
+      add_test(NAME CpuLevels.Verify.${cpu}.${name}
+               COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cpu_levels/check.sh $<TARGET_FILE:armtune> ${PROJECT_SOURCE_DIR} ${cpu}
+                       verify ${PROJECT_SOURCE_DIR}/${report})
+      set_tests_properties(CpuLevels.Verify.${cpu}.${name} PROPERTIES SKIP_RETURN_CODE 77 LABELS cpu-levels)
+    else()
+      list(APPEND nominal_reports ${PROJECT_SOURCE_DIR}/${report})
+    endif()
+  endforeach()
+  add_test(NAME CpuLevels.Verify.${cpu}.NominalReports
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cpu_levels/check.sh $<TARGET_FILE:armtune> ${PROJECT_SOURCE_DIR} ${cpu}
+                   verify ${nominal_reports})
+  set_tests_properties(CpuLevels.SimulateJson.${cpu} CpuLevels.Verify.${cpu}.NominalReports
+                       PROPERTIES SKIP_RETURN_CODE 77 LABELS cpu-levels)
+endforeach()

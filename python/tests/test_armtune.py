@@ -143,3 +143,38 @@ def test_the_example_runs_and_draws_both_figures(tmp_path):
                    capture_output=True, timeout=600)
     assert (tmp_path / "response.png").stat().st_size > 1000
     assert (tmp_path / "front.png").stat().st_size > 1000
+
+
+def test_the_command_line_ranges_apply_to_the_module():
+    p = armtune.Problem.paper_set(2)
+    for kwargs in ({"max_evals": -5}, {"max_evals": 10**9}, {"threads": -3}, {"threads": 5000}, {"seed": -2}):
+        with pytest.raises(armtune.InputError):
+            p.tune(**kwargs)
+    with pytest.raises(armtune.InputError):
+        p.compare(threads=5000)
+    with pytest.raises(armtune.InputError):
+        p.evaluate(np.zeros((1, len(p.decision_names()))), threads=-7)
+    with pytest.raises(armtune.InputError):
+        p.pareto(pop=4)
+
+
+def test_decode_refuses_nan_and_no_matrix_may_be_complex():
+    p = armtune.Problem.paper_set(2)
+    n = len(p.decision_names())
+    x = np.full(n, 1.0)
+    x[1] = np.nan
+    with pytest.raises(armtune.InputError, match="not a finite number"):
+        p.decode(x)
+    with pytest.raises(armtune.InputError, match="real numbers"):
+        p.decode(np.full(n, 1.0 + 2.0j))
+    with pytest.raises(armtune.InputError, match="real numbers"):
+        p.evaluate(np.full((2, n), 1.0 + 0.5j))
+    assert p.decode(np.full(n, 1.0))  # a real vector still decodes
+
+
+def test_a_pareto_result_holds_every_key_of_front_json(tmp_path):
+    p = armtune.Problem.paper_set(2)
+    rep = p.pareto(pop=16, gens=2, cross_check=False, threads=2, out=str(tmp_path / "p"))
+    with open(tmp_path / "p" / "front.json") as f:
+        front = json.load(f)
+    assert set(front) <= set(rep)

@@ -68,6 +68,11 @@ std::string TuneFolder(ControllerKind kind, bool robust) {
   return fmt::format("tune-{}{}", ToString(kind), robust ? "-robust" : "");
 }
 
+void AddFigureOption(CLI::App* cmd) {
+  cmd->add_flag_callback("--no-figures", [] { ReportFolder::SetDrawFigures(false); },
+                         "Write the figures' gnuplot scripts and data but do not draw them");
+}
+
 void PrintWarnings(const ReportFolder& out) {
   for (const std::string& w : out.warnings()) std::cerr << "armtune: warning: " << w << "\n";
 }

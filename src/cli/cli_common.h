@@ -24,6 +24,10 @@ struct ProblemArgs {
 
 void AddProblemOptions(CLI::App* cmd, ProblemArgs* args);
 
+// --no-figures: write each figure's gnuplot script and data but do not draw it
+// (scripted runs; the report notes the figures it does not show).
+void AddFigureOption(CLI::App* cmd);
+
 // A flag's value must be a finite number in [lo, hi]; the message prints
 // both bounds readably (never DBL_MAX) and refuses nan and inf.
 CLI::Validator InRange(double lo, double hi);

@@ -84,6 +84,7 @@ void SetupCompare(CLI::App& app) {
   auto o = std::make_shared<CompareOptions>();
   CLI::App* cmd = app.add_subcommand("compare", "Paper and tuned gains side by side under nominal and off-nominal conditions");
   AddProblemOptions(cmd, &o->problem);
+  AddFigureOption(cmd);
   cmd->add_option("--tuned", o->tuned,
                   "Tuning report(s) whose tuned gains join the comparison (default: results/<problem>/tune-*/report.json)");
   cmd->add_option("--scenarios", o->scenarios,

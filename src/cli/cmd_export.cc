@@ -1,4 +1,11 @@
 // armtune export REPORT.json --format ros2_control|yaml [--out FILE]
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -37,15 +44,29 @@ void WriteExport(const std::string& path, const std::string& text) {
                                    "as it is (name a new file, or remove it yourself)",
                                    path));
   }
-  const std::string tmp = path + ".armtune-tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.close();
-    if (!out) {
-      fs::remove(tmp, ec);
-      throw OutputError(fmt::format("export --out {}: cannot write the file", path));
-    }
+  // A temporary file of this run's own beside the target: a fresh name that
+  // mkostemp creates with O_EXCL (so it never opens an existing file, nor
+  // follows a symlink planted under that name), renamed over the target.
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::string tmp = (dir / ("." + target.filename().string() + ".armtune-XXXXXX")).string();
+  const int fd = mkostemp(tmp.data(), O_CLOEXEC);
+  if (fd < 0)
+    throw OutputError(fmt::format("export --out {}: cannot create a file in {} ({})", path, dir.string(), std::strerror(errno)));
+  const mode_t mask = umask(0);
+  umask(mask);
+  bool ok = fchmod(fd, 0666 & ~mask) == 0;
+  for (size_t done = 0; ok && done < text.size();) {
+    const ssize_t n = write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    ok = n > 0;
+    if (ok) done += static_cast<size_t>(n);
+  }
+  ok = (fsync(fd) == 0 || errno == EINVAL) && ok;
+  ok = close(fd) == 0 && ok;
+  if (!ok) {
+    fs::remove(tmp, ec);
+    throw OutputError(fmt::format("export --out {}: cannot write the file", path));
   }
   fs::rename(tmp, path, ec);
   if (ec) {
@@ -74,9 +95,16 @@ void SetupExport(CLI::App& app) {
       throw InputError(fmt::format("export --format {}: expected ros2_control or yaml", o->format.substr(0, 200)));
     const nlohmann::json r = ReadJsonFile(o->report, "export");
     const ParsedTuneReport parsed = ParseTuneReport(r, "export " + o->report);
+    // A report changed after armtune wrote it: its gains need not belong to
+    // the problem it carries.
+    if (!r["problem"]["sha256"].is_string() || parsed.spec.IdentityHash() != r["problem"]["sha256"].get<std::string>())
+      throw InputError(fmt::format("export {}: problem.sha256 does not match the report's embedded problem (the report "
+                                   "was changed after armtune wrote it; `armtune verify` says what differs)",
+                                   o->report));
     const std::string text = ExportGains(parsed, format, o->report);
     if (o->out.empty()) {
-      std::cout << text;
+      std::cout << text << std::flush;
+      if (!std::cout) throw OutputError("export: cannot write to standard output");
       return;
     }
     WriteExport(o->out, text);

@@ -133,6 +133,7 @@ void SetupPareto(CLI::App& app) {
   auto o = std::make_shared<ParetoCmdOptions>();
   CLI::App* cmd = app.add_subcommand("pareto", "Multi-objective Pareto front of 2 to 4 metrics");
   AddProblemOptions(cmd, &o->problem);
+  AddFigureOption(cmd);
   cmd->add_option("--controller", o->controller, "pid-smc | pid (default pid-smc)")->check(CLI::IsMember({"pid", "pid-smc"}));
   // Defaults in the help are the problem's [pareto] keys, shown as a problem
   // without them has them (a test compares this text with ParetoSpec{}).

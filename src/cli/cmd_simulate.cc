@@ -107,6 +107,7 @@ void SetupSimulate(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
   CLI::App* cmd = app.add_subcommand("simulate", "Simulate one controller and report its metrics");
   AddProblemOptions(cmd, &o->problem);
+  AddFigureOption(cmd);
   cmd->add_option("--controller", o->controller, "pid | pid-smc (default pid-smc)")
       ->check(CLI::IsMember({"pid", "pid-smc"}));
   cmd->add_option("--gains", o->gains_file,

@@ -118,6 +118,7 @@ void SetupTune(CLI::App& app) {
   auto o = std::make_shared<TuneCmdOptions>();
   CLI::App* cmd = app.add_subcommand("tune", "Tune the gains of one controller");
   AddProblemOptions(cmd, &o->problem);
+  AddFigureOption(cmd);
   cmd->add_option("--controller", o->controller, "pid-smc | pid (default pid-smc)")
       ->check(CLI::IsMember({"pid", "pid-smc"}));
   cmd->add_option("--optimizer", o->optimizer, "default | ceres | nlopt:<ALGORITHM> (default: the problem's [tuning])");

@@ -4,7 +4,9 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <iostream>
+#include <string>
 #include <string_view>
 
 #include <CLI/CLI.hpp>
@@ -26,35 +28,52 @@ void RankError(const std::string& text) {
   }
 }
 
+// Every subcommand: its name, the function that binds its flags, and its
+// role under mpirun. A distributed command runs on every rank (its batches
+// spread over them); a root-only one runs on rank 0 alone, as a single
+// process that enters no collective, and the other ranks end at once.
+struct Command {
+  const char* name;
+  void (*setup)(CLI::App&);
+  bool distributed;
+};
+constexpr Command kCommands[] = {
+    {"simulate", armtune::cli::SetupSimulate, false}, {"tune", armtune::cli::SetupTune, true},
+    {"verify", armtune::cli::SetupVerify, false},     {"compare", armtune::cli::SetupCompare, true},
+#ifdef ARMTUNE_HAVE_PAGMO
+    {"pareto", armtune::cli::SetupPareto, true},
+#endif
+    {"export", armtune::cli::SetupExport, false},
+};
+
 int Main(int argc, char** argv) {
   CLI::App app{"armtune: measured, reproducible gain tuning for PID and PID-SMC control of robot arms"};
   app.set_version_flag("--version", ARMTUNE_VERSION);
   app.require_subcommand(1);
-  armtune::cli::SetupSimulate(app);
-  armtune::cli::SetupTune(app);
-  armtune::cli::SetupVerify(app);
-  armtune::cli::SetupCompare(app);
-  armtune::cli::SetupExport(app);
-#ifdef ARMTUNE_HAVE_PAGMO
-  armtune::cli::SetupPareto(app);
-#else
+  for (const Command& c : kCommands) c.setup(app);
+#ifndef ARMTUNE_HAVE_PAGMO
   if (argc > 1 && std::string_view(argv[1]) == "pareto") {
     std::cerr << "armtune: pareto: this armtune was built without pagmo (rebuild with -DARMTUNE_WITH_PAGMO=ON)\n";
     return 2;
   }
 #endif
-  bool known = false;
-  for (const CLI::App* sub : app.get_subcommands({}))
-    known = known || (argc > 1 && sub->get_name() == argv[1]);
-  if (argc > 1 && argv[1][0] != '-' && !known) {
-    std::cerr << "armtune: unknown command '" << argv[1] << "' (expected: simulate, tune, verify, compare, pareto, export)\nRun 'armtune --help' for usage.\n";
+  const Command* command = nullptr;
+  for (const Command& c : kCommands)
+    if (argc > 1 && std::string_view(argv[1]) == c.name) command = &c;
+  if (argc > 1 && argv[1][0] != '-' && !command) {
+    std::string names;
+    for (const Command& c : kCommands) names += std::string(names.empty() ? "" : ", ") + c.name;
+    std::cerr << "armtune: unknown command '" << argv[1] << "' (expected: " << names
+              << ")\nRun 'armtune --help' for usage.\n";
     return 2;
   }
-  // Commands that run one simulation or write one file run on rank 0 alone.
-  if (!armtune::cluster::Root() && argc > 1) {
-    const std::string_view cmd = argv[1];
-    if (cmd != "tune" && cmd != "compare" && cmd != "pareto") return 0;
+  // A root-only command: rank 0 runs it alone, the other ranks end here.
+  if (command && !command->distributed) {
+    if (!armtune::cluster::Root()) return 0;
+    armtune::cluster::Detach();
   }
+  // --help and --version print once, from rank 0.
+  if (!command && !armtune::cluster::Root()) return 0;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -80,7 +99,37 @@ int Main(int argc, char** argv) {
 }
 }  // namespace
 
+// The same bits on every x86-64 CPU, inside the libraries too (docs/design.md,
+// "Reproducible bits"). armtune's own arithmetic calls no libm function that
+// rounds differently across CPUs (common/fast_math.h), but glibc's libm picks
+// its exp, log, pow, sin, cos and expm1 at load time among SSE2, FMA and FMA4
+// builds that round differently, and NLopt, pagmo and urdfdom call them (pagmo's
+// crossover draws through pow, urdfdom turns a URDF origin's rpy into a
+// quaternion through sin and cos). glibc's hwcaps tunable masks the FMA
+// builds, so every CPU runs the SSE2 ones; it is read only when a program
+// starts, so armtune starts itself once more with it set (the first thing it
+// does, before MPI or any thread, keeping the process id and every argument).
+// Set ARMTUNE_NATIVE_LIBM=1 to skip this (the numbers may then differ in the
+// last bits from a run on another CPU). If the exec fails, armtune goes on as
+// it is.
+void PinLibmVariants(char** argv) {
+#if defined(__GLIBC__) && defined(__x86_64__)
+  static constexpr char kMask[] = "glibc.cpu.hwcaps=-AVX2,-FMA,-FMA4";
+  if (std::getenv("ARMTUNE_NATIVE_LIBM")) return;
+  const char* now = std::getenv("GLIBC_TUNABLES");
+  if (now && std::string_view(now).find(kMask) != std::string_view::npos) return;  // already pinned
+  const std::string value = now && *now ? std::string(now) + ":" + kMask : std::string(kMask);
+  if (setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0) return;
+  execv("/proc/self/exe", argv);
+  // Still here: the exec failed (no /proc); run with the libm we have.
+  if (now) setenv("GLIBC_TUNABLES", now, 1); else unsetenv("GLIBC_TUNABLES");
+#else
+  (void)argv;
+#endif
+}
+
 int main(int argc, char** argv) {
+  PinLibmVariants(argv);
   armtune::cluster::Init(&argc, &argv);
   if (!armtune::cluster::Root()) {
     g_rank_stderr = dup(2);

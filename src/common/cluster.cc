@@ -79,6 +79,8 @@ void Abort(int code) {
   std::exit(code);
 }
 
+void Detach() { g_size = 1; }
+
 int Rank() { return g_rank; }
 int Size() { return g_size; }
 bool Distributed() {
@@ -175,7 +177,14 @@ void AgreeStop(bool any_rank) {
   if (any_rank) g_stop.store(true);
 }
 
-InBatch::InBatch() { ++g_batch; }
+// A signal that came between two batches acts as soon as this rank enters
+// the next one, as one that comes inside a batch does: else a batch that
+// starts right after it (a robust validation's 1000 plants) would run to its
+// end before the ranks exchange the stop at its gather.
+InBatch::InBatch() {
+  ++g_batch;
+  if (g_stop_signalled.load()) g_stop.store(true);
+}
 InBatch::~InBatch() { --g_batch; }
 }  // namespace detail
 

@@ -41,6 +41,11 @@ void Finalize();
 // rank: a defect, or a failure of one machine), with `code`.
 [[noreturn]] void Abort(int code);
 
+// This rank goes on as a single process: no collective from here on (a
+// command that runs on rank 0 alone, whose other ranks have ended). Size()
+// is 1 afterwards, Rank() unchanged.
+void Detach();
+
 int Rank();
 int Size();
 inline bool Root() { return Rank() == 0; }

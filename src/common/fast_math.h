@@ -1,17 +1,29 @@
-// Branch-free pow and sin/cos for the simulation hot path.
+// Branch-free pow, exp, log, tanh and sin/cos for the simulation hot path,
+// and the only transcendental functions on any path that makes a number a
+// report shows.
 //
-// Why hand-written: the metric pass evaluates |s|^sigma twice and cos(q2) once
-// at each of 10 001 grid points, and the ODE right-hand side needs pow, sin
-// and cos at every evaluation. glibc's pow/cos are scalar calls, and Eigen
-// 3.4's vectorized log/exp for double (SSE2) measured no faster than scalar
-// pow here. These inline versions are plain arithmetic and integer bit
-// operations, so GCC vectorizes loops over them; tests/common/fast_math_test
-// checks them against std::pow and std::cos (relative error <= 4e-15 and
-// absolute error <= 1e-15 respectively), and tests/bench measures the gain.
+// Why hand-written, twice over:
+// - Speed: the metric pass evaluates |s|^sigma twice and cos(q2) once at each
+//   of 10 001 grid points, and the ODE right-hand side needs pow, sin and cos
+//   at every evaluation. glibc's pow/cos are scalar calls, and Eigen 3.4's
+//   vectorized log/exp for double (SSE2) measured no faster than scalar pow
+//   here. These inline versions are plain arithmetic and integer bit
+//   operations, so GCC vectorizes loops over them.
+// - The same bits on every CPU: glibc picks its exp, log, pow, sin, cos,
+//   expm1 (and so tanh) at load time among an SSE2, an FMA and an FMA4
+//   build, and those round differently: measured on 200 000 arguments each,
+//   about 1 result in 1 600 differs in the last bit between an AVX2 machine
+//   and a baseline x86-64 one (qemu -cpu qemu64). These functions are
+//   compiled with -ffp-contract=off like all of armtune, so every CPU (and
+//   every target_clones variant) computes exactly the same operations.
+// tests/common/fast_math_test checks them against libm (relative error
+// <= 4e-15 for pow, exp, log, tanh; absolute <= 5e-16 for sin and cos), and
+// tests/bench measures the gain.
 //
 // Domain: FastPowNonNeg(x, a) for x >= 0 finite and a in (0, 1] (the
-// switching term); FastSinCos(x) for |x| <= 1e5 rad (the simulator stops a
-// run whose angles leave +-1e3 rad).
+// switching term, the step-size rule); FastSinCos(x) for |x| <= 1e5 rad (the
+// simulator stops a run whose angles leave +-1e3 rad); FastLog for finite
+// normal x > 0; FastExp and FastExpm1 for y <= 709; FastTanh for all finite x.
 #pragma once
 
 #include <bit>
@@ -112,5 +124,31 @@ inline double FastCos(double x) {
   FastSinCos(x, &s, &c);
   return c;
 }
+
+// e^y - 1 without the cancellation of FastExp(y) - 1 near 0.
+inline double FastExpm1(double y) {
+  if (std::abs(y) >= 0.34657359027997264) return FastExp(y) - 1.0;  // |y| >= ln2 / 2: no cancellation
+  // Taylor series r + r^2/2! + ... + r^15/15! (next term < 1e-19 |y|).
+  const double r = y, r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
+  const double p = (((1.0 / 2) + r * (1.0 / 6)) + r2 * ((1.0 / 24) + r * (1.0 / 120))) +
+                   r4 * (((1.0 / 720) + r * (1.0 / 5040)) + r2 * ((1.0 / 40320) + r * (1.0 / 362880))) +
+                   r8 * (((1.0 / 3628800) + r * (1.0 / 39916800)) +
+                         r2 * ((1.0 / 479001600) + r * (1.0 / 6227020800.0)) + r4 * (1.0 / 87178291200.0) +
+                         r4 * r * (1.0 / 1307674368000.0));
+  return r + r2 * p;
+}
+
+// tanh x = -expm1(-2|x|) / (2 + expm1(-2|x|)) with the sign of x; 1 past
+// |x| = 19.1, where tanh rounds to 1.
+inline double FastTanh(double x) {
+  const double a = std::abs(x);
+  if (!(a < 19.1)) return std::isnan(x) ? x : std::copysign(1.0, x);
+  const double t = FastExpm1(-2.0 * a);
+  return std::copysign(-t / (2.0 + t), x);
+}
+
+// log10 x and 10^y through FastLog and FastExp.
+inline double FastLog10(double x) { return FastLog(x) * 0.43429448190325182765; }
+inline double FastExp10(double y) { return FastExp(y * 2.30258509299404568402); }
 
 }  // namespace armtune

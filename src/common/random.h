@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "common/fast_math.h"
+
 namespace armtune {
 
 inline std::uint64_t SplitMix64(std::uint64_t x) {
@@ -25,7 +27,7 @@ inline double Uniform01(std::uint64_t seed, long index, int channel, std::uint64
 inline double Gaussian(std::uint64_t seed, long index, int channel) {
   const double u1 = Uniform01(seed, index, channel, 0x6e6f697365ULL);
   const double u2 = Uniform01(seed, index, channel, 0x626f786d75ULL);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * 3.14159265358979323846 * u2);
+  return std::sqrt(-2.0 * FastLog(u1)) * FastCos(2.0 * 3.14159265358979323846 * u2);
 }
 
 }  // namespace armtune

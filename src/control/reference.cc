@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "common/fast_math.h"
+
 namespace armtune {
 
 std::span<const EnumName<ReferenceKind>> EnumNames(ReferenceKind) {
@@ -165,7 +167,9 @@ void Reference::Eval(double t, V* qd, V* dqd, V* ddqd) const {
     case ReferenceKind::kSine:
       if constexpr (V::SizeAtCompileTime == Eigen::Dynamic) qd->resize(final_.size()), dqd->resize(final_.size()), ddqd->resize(final_.size());
       for (int i = 0; i < static_cast<int>(qd->size()); ++i) {
-        const double w = omega_[i], s = std::sin(w * t), c = std::cos(w * t);
+        const double w = omega_[i];
+        double s, c;
+        FastSinCos(w * t, &s, &c);
         (*qd)[i] = final_[i] + amp_[i] * s;
         (*dqd)[i] = amp_[i] * w * c;
         (*ddqd)[i] = -amp_[i] * w * w * s;

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <string>
 
+#include "common/fast_math.h"
 #include "common/vec.h"
 
 namespace armtune {
@@ -36,7 +37,7 @@ struct JointDrives {
   double friction_at(int i) const { return friction.size() > i ? friction[i] : 0.0; }
   // The friction torque of joint i at rate dq: b dq + fc tanh(dq / v_f).
   double FrictionTorque(int i, double dq) const {
-    return damping_at(i) * dq + friction_at(i) * std::tanh(dq / friction_velocity);
+    return damping_at(i) * dq + friction_at(i) * FastTanh(dq / friction_velocity);
   }
   // The same values (an empty array equals zeros).
   bool SameArmature(const JointDrives& o) const {

@@ -65,9 +65,11 @@ std::string TaskSpec::Validate() const {
 
 std::string NominalArm::Validate() const {
   if (std::string e = drives.ValidateDrives(); !e.empty()) return e;
-  if (urdf) return urdf->empty() ? "urdf = \"\" must name a URDF file" : std::string();
-  if (std::string e = CheckPositive("m", m, "kg"); !e.empty()) return e;
-  return CheckPositive("l", l, "m");
+  if (urdf && urdf->empty()) return "urdf = \"\" must name a URDF file";
+  if (urdf && (m || l)) return fmt::format("{}: is not read with urdf (the URDF file gives the arm's masses and geometry)", m ? "m" : "l");
+  if (m)
+    if (std::string e = CheckPositive("m", *m, "kg"); !e.empty()) return e;
+  return l ? CheckPositive("l", *l, "m") : std::string();
 }
 
 std::string ActuatorSpec::Validate() const {
@@ -75,12 +77,23 @@ std::string ActuatorSpec::Validate() const {
 }
 
 std::string ProblemConfig::Validate() const {
-  if (nominal && robot.urdf.has_value() != nominal->urdf.has_value())
-    return robot.urdf ? "nominal.m: the robot is a URDF arm, so its nominal model is one too: [nominal] urdf = \"FILE\""
-                      : "nominal.urdf: the robot is the built-in two-link arm; its nominal model takes m and l";
+  if (nominal && robot.urdf && (nominal->m || nominal->l))
+    return fmt::format("nominal.{}: the robot is a URDF arm, so its nominal model is one too: [nominal] urdf = \"FILE\" "
+                       "(default: the robot's)", nominal->m ? "m" : "l");
+  if (nominal && !robot.urdf && nominal->urdf)
+    return "nominal.urdf: the robot is the built-in two-link arm; its nominal model takes m and l";
   // [simulation]'s rules involve the horizon of [task]; they were checked with
   // the section if the file has one, and are checked here for the defaults.
   if (std::string e = sim.Validate(); !e.empty()) return "simulation." + e;
+  // The rates robust training and compare sample at: their own keys' rule
+  // (a sample time within the horizon, at most 1e8 samples), blamed on them.
+  for (const auto& [key, rates] : {std::pair{"tuning.robust.sample_rates_hz", &tuning.robust.sample_rates_hz},
+                                   std::pair{"compare.sample_rates_hz", &compare.sample_rates_hz}})
+    for (double hz : *rates)
+      if (!(1.0 / hz <= task.duration_s) || task.duration_s * hz > 1e8)
+        return fmt::format("{}: {} Hz samples every {} s over duration = {} s; expected a sample time in (0, duration] "
+                           "and at most 1e8 samples",
+                           key, hz, 1.0 / hz, task.duration_s);
   if (task.reference == ReferenceKind::kSine) {
     // SPEC section 9: a sine has no final value, so these metrics are null.
     const char* why = "has no meaning with reference = \"sine\" (no final value to settle to or overshoot)";
@@ -111,8 +124,8 @@ Arm ProblemSpec::Nominal() const {
   if (nominal_arm) return Arm(nominal_arm, *nominal->urdf).WithDrives(d);
   if (arm) return Plant().WithDrives(d);
   ArmParams p = robot;  // [nominal] changes the masses and lengths; g and the model stay the plant's
-  p.m = nominal->m;
-  p.l = nominal->l;
+  p.m = nominal->m.value_or(robot.m);
+  p.l = nominal->l.value_or(robot.l);
   return Arm(p).WithDrives(d);
 }
 
@@ -188,7 +201,8 @@ std::filesystem::path ReferredPath(const std::string& source, const std::string&
 }
 
 // A file the problem refers to (a reference CSV, a URDF), read whole.
-std::string ReadReferredFile(const std::filesystem::path& path, const std::string& where) {
+std::string ReadReferredFile(const std::filesystem::path& path, const std::string& where, bool sealed = false) {
+  if (sealed) throw InputError(fmt::format("{}: the file is not embedded in the report (a report carries every file its problem refers to)", where));
   // Read on rank 0 under MPI (common/cluster.h), checked the same way on every rank.
   return cluster::OnRoot([&] {
     std::error_code ec;
@@ -215,14 +229,14 @@ std::string ReadReferredFile(const std::filesystem::path& path, const std::strin
 // rows "t, q1, q2" (commas and/or blanks), '#' comments and blank lines
 // skipped, one optional header line of names first. Every error names the
 // file and, where there is one, the line.
-void LoadCsvReference(ProblemSpec* spec, bool qf_given, const std::optional<std::string>& embedded) {
+void LoadCsvReference(ProblemSpec* spec, bool qf_given, const std::optional<std::string>& embedded, bool sealed) {
   const int nj = spec->joints();
   const size_t cols = static_cast<size_t>(nj) + 1;
   const std::string names = nj == 2 ? "t, q1, q2" : fmt::format("t, q1, ..., q{}", nj);
   const std::filesystem::path rel(*spec->task.file);
   const std::filesystem::path path = ReferredPath(spec->source, *spec->task.file);
   const std::string where = fmt::format("{}: [task] file = \"{}\"", spec->source, rel.string().substr(0, 200));
-  const std::string bytes = embedded ? *embedded : ReadReferredFile(path, where);
+  const std::string bytes = embedded ? *embedded : ReadReferredFile(path, where, sealed);
   std::vector<double> t;
   std::vector<JVec> q;
   std::istringstream lines(bytes);
@@ -316,7 +330,7 @@ void LoadUrdfArms(ProblemSpec* spec, const ProblemAttachments& files) {
                   std::string* text) {
     const std::filesystem::path path = ReferredPath(spec->source, file);
     const std::string where = fmt::format("{}: [{}] urdf = \"{}\"", spec->source, section, file.substr(0, 200));
-    *text = embedded ? *embedded : ReadReferredFile(path, where);
+    *text = embedded ? *embedded : ReadReferredFile(path, where, files.sealed);
     try {
       return std::make_shared<const ChainArm>(
           ChainArm::FromText(*text, path.lexically_normal().string(), *spec->robot.base, *spec->robot.tip, spec->robot.g));
@@ -343,7 +357,7 @@ void BlameJointLimit(const toml::table& table, const std::string& source, const 
   if (!urdf || !base || !tip || urdf->empty()) return;
   std::string text;
   try {
-    text = files.robot_urdf ? *files.robot_urdf : ReadReferredFile(ReferredPath(source, *urdf), source);
+    text = files.robot_urdf ? *files.robot_urdf : ReadReferredFile(ReferredPath(source, *urdf), source, files.sealed);
   } catch (const InputError&) {
     return;
   }
@@ -420,7 +434,7 @@ ProblemSpec ParseProblem(std::string_view text, std::string_view source, const P
   if (spec.arm && (r.armature || r.damping || r.friction || r.friction_velocity))
     spec.arm = std::make_shared<const ChainArm>(spec.arm->WithDrives(r.Drives(spec.arm->drives())));
   if (spec.task.reference == ReferenceKind::kCsv)
-    LoadCsvReference(&spec, table.at_path("task.qf").node() != nullptr, files.reference_csv);
+    LoadCsvReference(&spec, table.at_path("task.qf").node() != nullptr, files.reference_csv, files.sealed);
   return spec;
 }
 

@@ -90,9 +90,9 @@ struct GainsSpec {
 // [nominal]: the controller's model of the arm; g and model are the plant's.
 // A URDF arm's nominal model is another URDF file (same base and tip).
 struct NominalArm {
-  Vec2 m{1, 1};  // [kg], > 0
-  Vec2 l{1, 1};  // [m], > 0
-  std::optional<std::string> urdf;
+  std::optional<Vec2> m;  // [kg], > 0; unset = [robot] m
+  std::optional<Vec2> l;  // [m], > 0; unset = [robot] l
+  std::optional<std::string> urdf;  // unset = [robot] urdf (then only the drives differ)
   // The controller's own drive values (SPEC section 11), the [robot] keys
   // of the same names; each unset one is the plant's.
   ArmParams drives;
@@ -100,10 +100,8 @@ struct NominalArm {
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit(Field("urdf", &urdf));
-    if (Archive::kReading || kListsKeys<Archive> || !urdf) {
-      a->Visit(Field("m", &m).Required(!urdf));
-      a->Visit(Field("l", &l).Required(!urdf));
-    }
+    a->Visit(Field("m", &m));
+    a->Visit(Field("l", &l));
     drives.VisitDrives(a);
   }
   bool operator==(const NominalArm&) const = default;
@@ -219,6 +217,9 @@ ProblemSpec LoadPaperSet(int n, const std::vector<std::filesystem::path>& roots,
 // no file): unset ones are read from disk relative to `source`.
 struct ProblemAttachments {
   std::optional<std::string> reference_csv, robot_urdf, nominal_urdf;
+  // A report's embedded problem: every file it refers to must be attached;
+  // nothing is read from disk (a missing one is an InputError).
+  bool sealed = false;
 };
 // Parses TOML text; `source` names it in messages, and the files it refers
 // to (a csv reference, URDF arms) are read relative to it unless given.

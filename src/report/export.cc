@@ -19,15 +19,20 @@ bool ParseExportFormat(std::string_view text, ExportFormat* out) {
 
 namespace {
 
-// A YAML 1.2 float that reads back to the same double: the shortest
-// round-trip digits, always with a decimal point or exponent (so that a
-// ROS 2 double parameter never sees an integer), and .inf for infinity.
+// A float that reads back to the same double in YAML 1.1 (PyYAML, whose
+// float needs a '.' and a signed exponent) and YAML 1.2 (yaml-cpp, ROS 2's
+// rcl parser): the shortest round-trip digits, with a decimal point always
+// (so that a ROS 2 double parameter never sees an integer) and the
+// exponent's sign always (1e-05 is a string to YAML 1.1); .inf for infinity.
 std::string YamlNumber(double v) {
   if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
   if (std::isnan(v)) return ".nan";
   std::string s = fmt::format("{}", v);
-  if (s.find_first_of(".e") == std::string::npos) s += ".0";
-  return s;
+  const size_t e = s.find('e');
+  std::string mantissa = s.substr(0, e), exponent = e == std::string::npos ? "" : s.substr(e + 1);
+  if (mantissa.find('.') == std::string::npos) mantissa += ".0";
+  if (!exponent.empty() && exponent[0] != '-' && exponent[0] != '+') exponent = "+" + exponent;
+  return exponent.empty() ? mantissa : mantissa + "e" + exponent;
 }
 
 std::string YamlList(const JVec& v) {
@@ -36,32 +41,91 @@ std::string YamlList(const JVec& v) {
   return fmt::format("[{}]", fmt::join(items, ", "));
 }
 
-// Any text as a double-quoted YAML scalar.
-std::string YamlQuoted(const std::string& text) {
+// The code point at s[i] and its length in bytes, or 0 for a byte that does
+// not start a well-formed UTF-8 sequence (overlong forms and surrogates too).
+int Utf8At(std::string_view s, size_t i, char32_t* cp) {
+  const auto b = [&](size_t k) { return static_cast<unsigned char>(s[k]); };
+  const unsigned char c = b(i);
+  if (c < 0x80) return *cp = c, 1;
+  const int n = c >= 0xf0 && c <= 0xf4 ? 4 : c >= 0xe0 ? (c < 0xf0 ? 3 : 0) : c >= 0xc2 ? 2 : 0;
+  if (n == 0 || i + static_cast<size_t>(n) > s.size()) return 0;
+  char32_t v = c & (0xff >> (n + 1));
+  for (int k = 1; k < n; ++k) {
+    if ((b(i + static_cast<size_t>(k)) & 0xc0) != 0x80) return 0;
+    v = (v << 6) | (b(i + static_cast<size_t>(k)) & 0x3f);
+  }
+  if ((n == 3 && v < 0x800) || (n == 4 && (v < 0x10000 || v > 0x10ffff)) || (v >= 0xd800 && v <= 0xdfff)) return 0;
+  return *cp = v, n;
+}
+
+// Any text as a double-quoted YAML scalar that YAML 1.1 and 1.2 readers read
+// back as exactly this text: quotes and backslashes escaped, and every
+// character YAML does not allow raw (controls, DEL, the C1 range, NEL, the
+// line and paragraph separators, the byte-order mark, U+FFFE/U+FFFF) as an
+// escape. Text that no YAML can carry is refused: bytes that are not UTF-8
+// (YAML is Unicode), and NUL (ROS 2 reads parameters as C strings).
+std::string YamlQuoted(std::string_view text, std::string_view what) {
   std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (c == '\n') {
-      out += "\\n";
-      continue;
-    }
-    out += c;
+  for (size_t i = 0; i < text.size();) {
+    char32_t cp = 0;
+    const int n = Utf8At(text, i, &cp);
+    if (n == 0)
+      throw InputError(fmt::format("{} is not UTF-8 text (byte {} of it); YAML cannot carry it", what, i + 1));
+    if (cp == 0) throw InputError(fmt::format("{} holds a NUL character; no ROS 2 YAML reader can carry it", what));
+    if (cp == '"' || cp == '\\') out += '\\', out += static_cast<char>(cp);
+    else if (cp == '\n') out += "\\n";
+    else if (cp == '\r') out += "\\r";
+    else if (cp == '\t') out += "\\t";
+    else if (cp < 0x20 || cp == 0x7f) out += fmt::format("\\x{:02X}", static_cast<unsigned>(cp));
+    // The C1 range (NEL among it) as \u: yaml-cpp turns \xNN and \N into one byte, not the
+    // character's UTF-8, so only \u reads back alike in every reader.
+    else if (cp >= 0x80 && cp <= 0x9f) out += fmt::format("\\u{:04X}", static_cast<unsigned>(cp));
+    else if (cp == 0x2028 || cp == 0x2029 || cp == 0xfeff || cp == 0xfffe || cp == 0xffff) out += fmt::format("\\u{:04X}", static_cast<unsigned>(cp));
+    else out.append(text.substr(i, static_cast<size_t>(n)));
+    i += static_cast<size_t>(n);
   }
   return out + "\"";
 }
 
-// A joint name as a YAML plain scalar when it is one, else double-quoted.
-std::string YamlKey(const std::string& name) {
+// A name (joint, problem) as a YAML plain scalar where that is certainly a
+// string to every reader, else double-quoted. Plain: a letter or '_', then
+// letters, digits, '_', '-', '.'; never a word that YAML 1.1, yaml-cpp or
+// ROS 2's rcl parser takes for a boolean, a null or a number (y, n, yes, no,
+// on, off, true, false, null, inf, nan in any case, and ~).
+std::string YamlKey(const std::string& name, std::string_view what) {
   bool plain = !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_');
   for (char c : name) plain = plain && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.');
-  if (plain && name != "true" && name != "false" && name != "null" && name != "yes" && name != "no") return name;
-  return YamlQuoted(name);
+  std::string lower = name;
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (const char* word : {"y", "n", "yes", "no", "on", "off", "true", "false", "null", "nil", "inf", "infinity", "nan"})
+    plain = plain && lower != word;
+  return plain ? name : YamlQuoted(name, what);
 }
 
-std::string Header(const ParsedTuneReport& r, std::string source, std::string_view what) {
-  std::replace(source.begin(), source.end(), '\n', ' ');  // a comment line stays one line
-  return fmt::format("# Written by armtune export from {}: {}.\n# Problem {} (sha256 {}), controller {}.\n", source,
-                     what, r.spec.source, r.spec.IdentityHash().substr(0, 16), ToString(r.kind));
+// Text for a comment line: printable ASCII kept, every other byte (line
+// breaks, CR, NEL, U+2028 and any non-ASCII byte) written as \xNN, so that
+// the comment stays one comment line for every reader.
+std::string CommentText(std::string_view text) {
+  std::string out;
+  for (char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u < 0x7f && c != '\\') out += c;
+    else out += fmt::format("\\x{:02X}", static_cast<unsigned>(u));
+  }
+  return out;
+}
+
+std::string Header(const ParsedTuneReport& r, const std::string& source, std::string_view what) {
+  return fmt::format("# Written by armtune export from {}: {}.\n# Problem {} (sha256 {}), controller {}.\n",
+                     CommentText(source), what, CommentText(r.spec.source), r.spec.IdentityHash().substr(0, 16),
+                     ToString(r.kind));
+}
+
+std::vector<std::string> JointKeys(const ParsedTuneReport& r, const std::string& source) {
+  std::vector<std::string> keys;
+  for (const auto& name : r.spec.joint_names())
+    keys.push_back(YamlKey(name, fmt::format("export {}: joint name \"{}\"", CommentText(source), CommentText(name))));
+  return keys;
 }
 
 // Why ros2_control's PID cannot reproduce this report, or "".
@@ -105,8 +169,7 @@ std::string Ros2Control(const ParsedTuneReport& r, const std::string& source) {
   s += fmt::format("    update_rate: {}  # Hz = 1 / sample_time\n", rate);
   s += "    pid_controller:\n      type: pid_controller/PidController\n\n";
   s += "pid_controller:\n  ros__parameters:\n";
-  std::vector<std::string> keys;
-  for (const auto& name : names) keys.push_back(YamlKey(name));
+  const std::vector<std::string> keys = JointKeys(r, source);
   s += fmt::format("    dof_names: [{}]\n", fmt::join(keys, ", "));
   s += "    command_interface: effort\n";
   s += "    reference_and_state_interfaces: [position, velocity]\n";
@@ -139,7 +202,7 @@ std::string ArmtuneYaml(const ParsedTuneReport& r, const std::string& source) {
   const int n = r.spec.joints();
   std::string s = Header(r, source, "armtune's own YAML of the tuned gains (docs/usage.md, export)");
   s += "armtune_gains:\n  format: 1\n";
-  s += fmt::format("  problem: {}\n", YamlQuoted(r.spec.source));
+  s += fmt::format("  problem: {}\n", YamlQuoted(r.spec.source, fmt::format("export {}: the problem's path", CommentText(source))));
   s += fmt::format("  problem_sha256: {}\n", r.spec.IdentityHash());
   s += fmt::format("  controller: {}\n", ToString(r.kind));
   s += fmt::format("  law: {}\n", ToString(opt.control_law()));
@@ -151,8 +214,7 @@ std::string ArmtuneYaml(const ParsedTuneReport& r, const std::string& source) {
   if (opt.tracking_time_constant_s) s += fmt::format("  tracking_time_constant: {}\n", YamlNumber(*opt.tracking_time_constant_s));
   if (opt.integral_limit) s += fmt::format("  integral_limit: {}\n", YamlList(*opt.integral_limit));
   if (c.limits.active()) s += fmt::format("  torque_limit: {}\n", YamlList(c.limits.max_abs));
-  std::vector<std::string> keys;
-  for (const auto& name : r.spec.joint_names()) keys.push_back(YamlKey(name));
+  const std::vector<std::string> keys = JointKeys(r, source);
   s += fmt::format("  joints: [{}]\n", fmt::join(keys, ", "));
   s += "  gains:\n";
   const PidGains& pid = r.kind == ControllerKind::kPid ? std::get<PidGains>(r.tuned) : std::get<PidSmcGains>(r.tuned).pid;

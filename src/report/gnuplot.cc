@@ -151,8 +151,8 @@ std::string BoxPlotRow(size_t group, const Metrics& m) {
   return row + "\n";
 }
 
-bool RunGnuplot(const std::filesystem::path& dir, const std::string& script, const std::string& png,
-                std::string* warning) {
+bool StartGnuplot(const std::filesystem::path& dir, const std::string& script, const std::string& png,
+                  GnuplotRun* run, std::string* warning) {
   // gnuplot runs with no shell in between (posix_spawnp, in `dir`, reading
   // the script by name), so no file or folder name is ever parsed as a command.
   posix_spawn_file_actions_t actions;
@@ -166,29 +166,44 @@ bool RunGnuplot(const std::filesystem::path& dir, const std::string& script, con
   pid_t pid = -1;
   const int err = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, environ);
   posix_spawn_file_actions_destroy(&actions);
+  run->script = script;
+  run->png = png;
+  run->pid = -1;
   if (err == ENOENT) {
     *warning = fmt::format("gnuplot not found: wrote {} but no {} (install gnuplot-nox)", script, png);
     return false;
   }
-  int status = 0;
-  bool ok = err == 0;
-  if (ok) {
-    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-    }
-    ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-  }
-  std::error_code ec;
-  if (!ok || !std::filesystem::exists(dir / (png + ".tmp"))) {
+  if (err != 0) {
     *warning = fmt::format("gnuplot failed on {}", script);
-    std::filesystem::remove(dir / (png + ".tmp"), ec);
     return false;
   }
-  std::filesystem::rename(dir / (png + ".tmp"), dir / png, ec);
+  run->pid = pid;
+  return true;
+}
+
+bool FinishGnuplot(const std::filesystem::path& dir, const GnuplotRun& run, std::string* warning) {
+  int status = 0;
+  while (waitpid(run.pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  std::error_code ec;
+  if (!ok || !std::filesystem::exists(dir / (run.png + ".tmp"))) {
+    *warning = fmt::format("gnuplot failed on {}", run.script);
+    std::filesystem::remove(dir / (run.png + ".tmp"), ec);
+    return false;
+  }
+  std::filesystem::rename(dir / (run.png + ".tmp"), dir / run.png, ec);
   if (ec) {
-    *warning = fmt::format("cannot rename {}.tmp", png);
+    *warning = fmt::format("cannot rename {}.tmp", run.png);
     return false;
   }
   return true;
+}
+
+bool RunGnuplot(const std::filesystem::path& dir, const std::string& script, const std::string& png,
+                std::string* warning) {
+  GnuplotRun run;
+  return StartGnuplot(dir, script, png, &run, warning) && FinishGnuplot(dir, run, warning);
 }
 
 }  // namespace armtune

@@ -67,9 +67,19 @@ GnuplotScript BoxPlotFigure(const std::string& png, const std::string& csv, cons
 std::string BoxPlotHeader(bool has_final = true);
 std::string BoxPlotRow(size_t group, const Metrics& m);
 
-// Runs `gnuplot <script>` inside dir; the script must write "<png>.tmp",
-// which is renamed to <png> on success. Returns false (and sets *warning)
-// if gnuplot is missing or fails.
+// `gnuplot <script>` inside dir, started by StartGnuplot and finished by
+// FinishGnuplot, so that a command's figures draw while it goes on (and
+// side by side with each other). The script must write "<png>.tmp", which
+// FinishGnuplot renames to <png> on success. Both return false (and set
+// *warning) if gnuplot is missing or fails.
+struct GnuplotRun {
+  std::string script, png;
+  int pid = -1;
+};
+bool StartGnuplot(const std::filesystem::path& dir, const std::string& script, const std::string& png,
+                  GnuplotRun* run, std::string* warning);
+bool FinishGnuplot(const std::filesystem::path& dir, const GnuplotRun& run, std::string* warning);
+// Both in one (the caller waits).
 bool RunGnuplot(const std::filesystem::path& dir, const std::string& script, const std::string& png,
                 std::string* warning);
 

@@ -115,6 +115,14 @@ nlohmann::json ParetoJson(const ProblemSpec& spec, ControllerKind kind, const Pa
 }
 
 
+nlohmann::json ParetoFrontJson(const ProblemSpec& spec, ControllerKind kind, const ParetoResult& r,
+                               const nlohmann::json& libraries) {
+  nlohmann::json j = ParetoJson(spec, kind, r);
+  j["libraries"] = libraries;
+  j["threads_do_not_change_results"] = true;
+  return j;
+}
+
 std::string WriteParetoReport(ReportFolder& out, const ProblemSpec& spec, ControllerKind kind, const ParetoResult& r,
                               const PairedRuns* knee, const nlohmann::json& libraries, const nlohmann::json& timing) {
   const ParetoSpec& ps = spec.pareto;
@@ -132,9 +140,7 @@ std::string WriteParetoReport(ReportFolder& out, const ProblemSpec& spec, Contro
     for (const auto& p : pts) csv += Row(p, codec, on_front(p));
     return csv;
   };
-  nlohmann::json j = ParetoJson(spec, kind, r);
-  j["libraries"] = libraries;
-  j["threads_do_not_change_results"] = true;
+  const nlohmann::json j = ParetoFrontJson(spec, kind, r, libraries);
   out.Write("front.csv", file(r.front));
   out.Write("population.csv", file(r.population));
   if (!r.evolution_front.empty()) out.Write(EvolutionCsv(r), file(r.evolution_front));

@@ -27,6 +27,9 @@
 namespace armtune {
 
 nlohmann::json ParetoJson(const ProblemSpec& spec, ControllerKind kind, const ParetoResult& r);
+// front.json's whole object: ParetoJson plus the libraries that computed it.
+nlohmann::json ParetoFrontJson(const ProblemSpec& spec, ControllerKind kind, const ParetoResult& r,
+                               const nlohmann::json& libraries);
 
 // Writes the files above into `out`; returns pareto.md's text. `knee`: the
 // problem's gains and the knee point on the nominal run (null: no knee).

@@ -3,10 +3,12 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/file.h>
+#include <sys/wait.h>
 #include <stdio.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -139,6 +141,13 @@ ReportFolder::ReportFolder(fs::path target) : target_(std::move(target)) {
 }
 
 ReportFolder::~ReportFolder() {
+  // An error or Ctrl-C before Commit: the figures being drawn are not wanted.
+  for (const GnuplotRun& run : drawing_) {
+    kill(static_cast<pid_t>(run.pid), SIGTERM);
+    int status = 0;
+    while (waitpid(static_cast<pid_t>(run.pid), &status, 0) < 0 && errno == EINTR) {
+    }
+  }
   std::error_code ec;
   if (!committed_) fs::remove_all(staging_, ec);
   if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the lock; the file stays (see the header)
@@ -153,20 +162,45 @@ void ReportFolder::Write(std::string_view name, std::string_view content) {
   written_.emplace(name);
 }
 
+namespace {
+std::atomic<bool> g_draw_figures{true};
+}  // namespace
+
+void ReportFolder::SetDrawFigures(bool draw) { g_draw_figures.store(draw); }
+
 void ReportFolder::Figure(const GnuplotScript& script) {
   const std::string& png = script.png();
   const std::string gp = png.substr(0, png.rfind('.')) + ".gp";
   Write(gp, script.Text());
+  if (!g_draw_figures.load()) {
+    missing_figures_.emplace_back(png, "figures were turned off (--no-figures)");
+    return;
+  }
   std::string w;
-  if (RunGnuplot(staging_, gp, png, &w)) {
-    written_.insert(png);
+  GnuplotRun run;
+  if (StartGnuplot(staging_, gp, png, &run, &w)) {
+    drawing_.push_back(run);
   } else {
     warnings_.push_back(w);
     missing_figures_.emplace_back(png, w);
   }
 }
 
-std::string ReportFolder::WithFigureNotes(std::string md) const {
+void ReportFolder::FinishFigures() {
+  for (const GnuplotRun& run : drawing_) {
+    std::string w;
+    if (FinishGnuplot(staging_, run, &w)) {
+      written_.insert(run.png);
+    } else {
+      warnings_.push_back(w);
+      missing_figures_.emplace_back(run.png, w);
+    }
+  }
+  drawing_.clear();
+}
+
+std::string ReportFolder::WithFigureNotes(std::string md) {
+  FinishFigures();
   for (const auto& [png, why] : missing_figures_) {
     const std::string tail = "](" + png + ")";
     for (size_t at = md.find(tail); at != std::string::npos; at = md.find(tail)) {
@@ -182,6 +216,7 @@ std::string ReportFolder::WithFigureNotes(std::string md) const {
 }
 
 void ReportFolder::Commit() {
+  FinishFigures();
   std::error_code ec;
   {
     std::string manifest =

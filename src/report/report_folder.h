@@ -56,13 +56,19 @@ class ReportFolder {
 
   // Writes one file of the set (a plain name, no folders).
   void Write(std::string_view name, std::string_view content);
-  // Writes the script as <png stem>.gp and runs gnuplot on it; a missing or
-  // failing gnuplot is a warning.
+  // Writes the script as <png stem>.gp and starts gnuplot on it, which
+  // draws while the command goes on; WithFigureNotes and Commit wait for
+  // every figure started. A missing or failing gnuplot is a warning. With
+  // figures off (SetDrawFigures(false), the commands' --no-figures) only the
+  // script and its data are written, and the report says so.
   void Figure(const GnuplotScript& script);
+  static void SetDrawFigures(bool draw);
+  // Complete once Commit or WithFigureNotes has run.
   const std::vector<std::string>& warnings() const { return warnings_; }
   // Markdown of a report that links its figures as ![alt](name.png): each
-  // link to a figure that was not drawn becomes a note saying why.
-  std::string WithFigureNotes(std::string markdown) const;
+  // link to a figure that was not drawn becomes a note saying why. Waits for
+  // the figures started so far.
+  std::string WithFigureNotes(std::string markdown);
 
   // Swaps the staged set in. Throws OutputError on failure.
   void Commit();
@@ -73,6 +79,8 @@ class ReportFolder {
   int lock_fd_ = -1;
   std::vector<std::string> warnings_;
   std::vector<std::pair<std::string, std::string>> missing_figures_;  // png, why
+  std::vector<GnuplotRun> drawing_;                                   // started, not yet finished
+  void FinishFigures();
   bool committed_ = false;
 };
 

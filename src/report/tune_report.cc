@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "common/error.h"
+#include "common/fast_math.h"
 #include "cost/metric_key.h"
 #include "report/compare_report.h"
 #include "report/gains_json.h"
@@ -96,7 +97,7 @@ nlohmann::json TuneReportJson(const TuneReportInput& in) {
   const std::vector<double> start = obj.start();
   for (int i = 0; i < obj.num_params(); ++i) {
     const bool lg = obj.codec().log_scaled(i);
-    auto unit = [&](double v) { return lg ? std::pow(10.0, v) : v; };
+    auto unit = [&](double v) { return lg ? FastExp10(v) : v; };
     vars.push_back({{"name", obj.codec().names()[i]}, {"scale", lg ? "log10" : "linear"},
                     {"lower", unit(obj.codec().lower()[i])}, {"upper", unit(obj.codec().upper()[i])},
                     {"start", unit(start[i])}});
@@ -195,7 +196,8 @@ std::string TuneReportMarkdown(const TuneReportInput& in, const nlohmann::json& 
                       rb["training"]["runs"].get<long>(), st["include_nominal"].get<bool>() ? "" : " excluded", st["draws"].get<int>(),
                       st["aggregate"].get<std::string>(), st["alpha"].get<double>(), st["validate_draws"].get<int>(),
                       st["seed"].get<std::uint64_t>(), in.problem->Plant().DrawBounds(in.problem->uncertainty));
-    md += "| | training: paper | training: tuned | validation: paper | validation: tuned |\n|---|---|---|---|---|\n";
+    md += fmt::format("| | training: {0} | training: tuned | validation: {0} | validation: tuned |\n|---|---|---|---|---|\n",
+                      ref_label);
     auto share = [&](const nlohmann::json& x) {
       return x["settled_share"].is_null() ? std::string("n/a") : fmt::format("{:.1f}%", 100.0 * x["settled_share"].get<double>());
     };
@@ -286,7 +288,20 @@ ParsedTuneReport ParseTuneReport(const nlohmann::json& r, const std::string& whe
     need(r["problem"][key].is_string(), fmt::format("problem.{}: expected {}", key, what).c_str());
     *slot = r["problem"][key].get<std::string>();
   }
-  ProblemSpec spec = ParseProblem(text, r["problem"]["source"].get<std::string>(), files);
+  // Nothing outside the report is read, and an error in the embedded problem
+  // names the report (the file it was once read from may be gone, or another).
+  files.sealed = true;
+  const std::string source = r["problem"]["source"].get<std::string>();
+  ProblemSpec spec = [&] {
+    try {
+      return ParseProblem(text, source, files);
+    } catch (const InputError& e) {
+      std::string msg = e.what();
+      if (msg.rfind(source, 0) == 0) msg = msg.substr(source.size());
+      if (msg.rfind(": ", 0) == 0) msg = msg.substr(2);
+      throw InputError(fmt::format("{}: its embedded problem (problem.text, once read from {}): {}", where, source, msg));
+    }
+  }();
   const ControllerGains paper = GainsFromJson(r["gains"]["paper"], kind, where + " gains.paper", spec.joints());
   const ControllerGains tuned = GainsFromJson(r["gains"]["tuned"], kind, where + " gains.tuned", spec.joints());
   return {std::move(spec), kind, paper, tuned};

@@ -23,6 +23,8 @@
 #include <cmath>
 #include <limits>
 
+#include "common/fast_math.h"
+
 namespace armtune {
 
 struct Dopri5Options {
@@ -120,7 +122,7 @@ Dopri5Result IntegrateDopri5(Rhs&& rhs, std::array<double, N>& y, double t0, dou
   } else {
     double rh = 0.0;
     for (int i = 0; i < N; ++i) rh = std::max(rh, std::abs(k1[i]) / std::max(std::abs(y[i]), threshold));
-    rh /= 0.8 * std::pow(opt.rtol, kPow);
+    rh /= 0.8 * FastPowNonNeg(opt.rtol, kPow);
     if (absh * rh > 1.0) absh = 1.0 / rh;
   }
   absh = std::max(absh, 16.0 * Eps(t));
@@ -183,7 +185,7 @@ Dopri5Result IntegrateDopri5(Rhs&& rhs, std::array<double, N>& y, double t0, dou
       }
       if (no_failed && finite) {
         no_failed = false;
-        absh = std::max(h_min, absh * std::max(0.1, 0.8 * std::pow(opt.rtol / err, kPow)));
+        absh = std::max(h_min, absh * std::max(0.1, 0.8 * FastPowNonNeg(opt.rtol / err, kPow)));
       } else {
         no_failed = false;
         absh = std::max(h_min, (finite ? 0.5 : 0.1) * absh);
@@ -202,7 +204,7 @@ Dopri5Result IntegrateDopri5(Rhs&& rhs, std::array<double, N>& y, double t0, dou
                              bi[4][m] * k5[i] + bi[5][m] * k6[i] + bi[6][m] * k7[i]);
 
     if (no_failed) {
-      const double temp = 1.25 * std::pow(err / opt.rtol, kPow);
+      const double temp = 1.25 * FastPowNonNeg(err / opt.rtol, kPow);
       absh = temp > 0.2 ? absh / temp : 5.0 * absh;
     }
     t = tnew;

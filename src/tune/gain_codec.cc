@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "common/error.h"
+#include "common/fast_math.h"
 
 namespace armtune {
 namespace {
@@ -65,8 +66,8 @@ GainCodec::GainCodec(const ControllerGains& reference, const TuningSpec& spec)
       throw InputError(fmt::format("[tuning.bounds] {} = [{}, {}]: expected 0 {} lo < hi{}", names_[i], lo, hi,
                                    log ? "<" : "<=", is_sigma ? " <= 1" : ""));
     log_.push_back(log);
-    lo_.push_back(log ? std::log10(lo) : lo);
-    hi_.push_back(log ? std::log10(hi) : hi);
+    lo_.push_back(log ? FastLog10(lo) : lo);
+    hi_.push_back(log ? FastLog10(hi) : hi);
   }
 }
 
@@ -103,14 +104,14 @@ ControllerGains GainCodec::Decode(const double* x) const {
 
 std::vector<double> GainCodec::GainValues(const double* x) const {
   std::vector<double> v(names_.size());
-  for (size_t i = 0; i < v.size(); ++i) v[i] = log_[i] ? std::pow(10.0, x[i]) : x[i];
+  for (size_t i = 0; i < v.size(); ++i) v[i] = log_[i] ? FastExp10(x[i]) : x[i];
   return v;
 }
 
 std::vector<double> GainCodec::Encode(const ControllerGains& g) const {
   std::vector<double> v = Flatten(g, per_joint_);
   for (size_t i = 0; i < v.size(); ++i)
-    if (log_[i]) v[i] = std::log10(std::max(v[i], 1e-300));
+    if (log_[i]) v[i] = FastLog10(std::max(v[i], 1e-300));
   return v;
 }
 

@@ -3,10 +3,12 @@
 // bit, and a report ros2_control's PID cannot reproduce is an input error
 // that says why.
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
@@ -195,6 +197,264 @@ TEST(Export, OutReplacesOnlyAFileExportWrote) {
   EXPECT_EQ(armtune::testing::Slurp(dir / "gains.yaml"), first);
   EXPECT_FALSE(fs::exists(dir / "gains.yaml.armtune-tmp"));
   fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace armtune
+
+namespace armtune {
+namespace {
+
+// --- Exports that mean exactly what they say -------------------------------
+//
+// Hostile strings (joint names YAML 1.1 takes for booleans or null, names with
+// line breaks, tabs, NEL and U+2028, a report path with line breaks) and
+// numbers YAML 1.1 takes for strings, each read back by a YAML 1.2 reader
+// (yaml-cpp) and a YAML 1.1 reader (PyYAML, as ROS tooling in Python reads
+// parameters), which must see exactly the strings and doubles written.
+
+// PyYAML's reading of a YAML file, as JSON: every scalar tagged with its type
+// ({"f": repr} for floats, {"s": text} for strings, {"b": ..} booleans,
+// {"n": null}); empty when python3 or PyYAML is missing.
+nlohmann::json PyYamlRead(const fs::path& file) {
+  const fs::path script = file.string() + ".py";
+  std::ofstream(script) << "import json, sys, yaml\n"
+                           "def t(v):\n"
+                           "    if isinstance(v, dict): return {'m': [[t(k), t(x)] for k, x in v.items()]}\n"
+                           "    if isinstance(v, list): return {'l': [t(x) for x in v]}\n"
+                           "    if isinstance(v, bool): return {'b': v}\n"
+                           "    if isinstance(v, float): return {'f': repr(v)}\n"
+                           "    if isinstance(v, int): return {'i': v}\n"
+                           "    if v is None: return {'n': None}\n"
+                           "    if isinstance(v, str): return {'s': v}\n"
+                           "    return {'other': str(type(v))}\n"
+                           "print(json.dumps(t(yaml.safe_load(open(sys.argv[1], encoding='utf-8')))))\n";
+  const fs::path out = file.string() + ".json";
+  const std::string cmd = "python3 -c 'import yaml' 2>/dev/null && python3 '" + script.string() + "' '" + file.string() +
+                          "' > '" + out.string() + "'";
+  if (std::system(cmd.c_str()) != 0) return {};
+  std::ifstream in(out);
+  return nlohmann::json::parse(in, nullptr, false);
+}
+
+// The value under `key` of a PyYAML mapping (tagged as above).
+const nlohmann::json* PyGet(const nlohmann::json& map, const std::string& key) {
+  if (!map.is_object() || !map.contains("m")) return nullptr;
+  for (const auto& kv : map["m"])
+    if (kv[0].contains("s") && kv[0]["s"] == key) return &kv[1];
+  return nullptr;
+}
+
+std::vector<std::string> PyStrings(const nlohmann::json& list) {
+  std::vector<std::string> out;
+  for (const auto& x : list["l"]) out.push_back(x.contains("s") ? x["s"].get<std::string>() : "<not a string: " + x.dump() + ">");
+  return out;
+}
+
+// A planar three-link arm whose joints carry hostile names, tuned briefly
+// (joint law, PID, sampled: exportable to ros2_control); returns the report.
+struct HostileArm {
+  fs::path dir;
+  std::vector<std::string> names;
+  fs::path report;
+};
+HostileArm MakeHostileArm(const std::string& tag, const std::vector<std::pair<std::string, std::string>>& names /* XML form, expected */) {
+  HostileArm h;
+  h.dir = fs::temp_directory_path() / ("armtune_export_hostile_" + tag + "_" + std::to_string(getpid()));
+  fs::remove_all(h.dir);
+  fs::create_directories(h.dir);
+  std::string urdf = armtune::testing::Slurp(kSrc + "/problems/arms/planar-3link.urdf");
+  for (int j = 0; j < 3; ++j) {
+    const std::string from = "joint name=\"joint" + std::to_string(j + 1) + "\"";
+    const size_t at = urdf.find(from);
+    urdf.replace(at, from.size(), "joint name=\"" + names[static_cast<size_t>(j)].first + "\"");
+    h.names.push_back(names[static_cast<size_t>(j)].second);
+  }
+  std::ofstream(h.dir / "arm.urdf") << urdf;
+  const std::string toml = R"(name = "hostile joint names"
+[robot]
+urdf = "arm.urdf"
+base = "base"
+tip = "tool"
+[task]
+q0 = ["pi/2", "-pi/4", "pi/4"]
+qf = ["pi/4", "pi/4", "-pi/6"]
+duration = 3.0
+[gains.pid]
+kp = [50, 50, 50]
+kd = [12, 12, 12]
+ki = [40, 40, 40]
+[controller]
+law = "joint"
+[simulation]
+mode = "sampled"
+sample_time = 0.001
+)";
+  std::ofstream(h.dir / "p.toml") << toml;
+  const auto r = RunArmtune("tune --problem p.toml --controller pid --max-evals 8 --no-figures --out t", h.dir);
+  EXPECT_EQ(r.status, 0) << r.err;
+  h.report = h.dir / "t/report.json";
+  return h;
+}
+
+TEST(ExportStrings, HostileJointNamesReadBackExactlyInYaml11And12) {
+  const HostileArm h = MakeHostileArm("words", {{"on", "on"}, {"Yes", "Yes"}, {"NULL", "NULL"}});
+  const HostileArm h2 = [&] {
+    // Line breaks, a tab, NEL and U+2028 inside names (XML character references).
+    return MakeHostileArm("breaks", {{"Off&#10;evil: 1", "Off\nevil: 1"}, {"t&#9;ab&#x85;x", "t\tab\u0085x"}, {"y&#x2028;z", "y\u2028z"}});
+  }();
+  for (const HostileArm* arm : {&h, &h2}) {
+    ASSERT_TRUE(fs::exists(arm->report));
+    for (const char* format : {"ros2_control", "yaml"}) {
+      const fs::path file = arm->dir / (std::string(format) + ".yaml");
+      const auto r = RunArmtune(fmt::format("export '{}' --format {} --out '{}'", arm->report.string(), format, file.string()), arm->dir);
+      ASSERT_EQ(r.status, 0) << r.err;
+      const YAML::Node doc = YAML::LoadFile(file.string());
+      const YAML::Node params = std::string(format) == "yaml" ? doc["armtune_gains"] : doc["pid_controller"]["ros__parameters"];
+      const char* list = std::string(format) == "yaml" ? "joints" : "dof_names";
+      EXPECT_EQ(params[list].as<std::vector<std::string>>(), arm->names) << format;
+      EXPECT_EQ(doc.size(), std::string(format) == "yaml" ? 1u : 2u) << "top-level keys of " << format;
+      if (std::string(format) == "ros2_control")
+        for (const std::string& n : arm->names) EXPECT_TRUE(params["gains"][n]["p"]) << n;
+      const nlohmann::json py = PyYamlRead(file);
+      if (py.is_discarded() || py.is_null()) {
+        ADD_FAILURE() << "PyYAML (Debian's python3-yaml) could not read " << file;
+        continue;
+      }
+      EXPECT_EQ(py["m"].size(), std::string(format) == "yaml" ? 1u : 2u) << py.dump();
+      const nlohmann::json* top = PyGet(py, std::string(format) == "yaml" ? "armtune_gains" : "pid_controller");
+      ASSERT_TRUE(top) << py.dump();
+      if (std::string(format) == "ros2_control") top = PyGet(*top, "ros__parameters");
+      ASSERT_TRUE(top);
+      const nlohmann::json* names = PyGet(*top, list);
+      ASSERT_TRUE(names) << top->dump();
+      EXPECT_EQ(PyStrings(*names), arm->names) << format;
+    }
+  }
+  fs::remove_all(h.dir);
+  fs::remove_all(h2.dir);
+}
+
+TEST(ExportStrings, NumbersAreFloatsToYaml11And12ReadersToTheLastBit) {
+  const fs::path dir = RunDir() / "numbers";
+  fs::create_directories(dir);
+  nlohmann::json r = Report("results/puma560-drives/tune-pid/report.json");
+  const std::vector<double> kp = {1e-05, 1e20, 3.0, 0.1, 123456789.0, 2.5e-300};
+  for (size_t i = 0; i < kp.size(); ++i) r["gains"]["tuned"]["kp"][i] = kp[i];
+  std::ofstream(dir / "r.json") << r.dump();
+  for (const char* format : {"ros2_control", "yaml"}) {
+    const fs::path file = dir / (std::string(format) + ".yaml");
+    const auto run = RunArmtune(fmt::format("export r.json --format {} --out '{}'", format, file.string()), dir);
+    ASSERT_EQ(run.status, 0) << run.err;
+    const YAML::Node doc = YAML::LoadFile(file.string());
+    const nlohmann::json py = PyYamlRead(file);
+    ASSERT_FALSE(py.is_discarded() || py.is_null()) << "PyYAML could not read " << file;
+    std::vector<std::string> py_kp;
+    if (std::string(format) == "yaml") {
+      EXPECT_EQ(doc["armtune_gains"]["gains"]["kp"].as<std::vector<double>>(), kp);
+      for (const auto& x : (*PyGet(*PyGet(*PyGet(py, "armtune_gains"), "gains"), "kp"))["l"])
+        py_kp.push_back(x.contains("f") ? x["f"].get<std::string>() : "not a float: " + x.dump());
+    } else {
+      const YAML::Node p = doc["pid_controller"]["ros__parameters"];
+      const auto names = p["dof_names"].as<std::vector<std::string>>();
+      const nlohmann::json* gains = PyGet(*PyGet(*PyGet(py, "pid_controller"), "ros__parameters"), "gains");
+      for (size_t i = 0; i < names.size(); ++i) {
+        EXPECT_EQ(p["gains"][names[i]]["p"].as<double>(), kp[i]);
+        const nlohmann::json& v = *PyGet(*PyGet(*gains, names[i]), "p");
+        py_kp.push_back(v.contains("f") ? v["f"].get<std::string>() : "not a float: " + v.dump());
+      }
+    }
+    ASSERT_EQ(py_kp.size(), kp.size()) << format;
+    for (size_t i = 0; i < kp.size(); ++i) EXPECT_EQ(std::stod(py_kp[i]), kp[i]) << format << " " << py_kp[i];
+  }
+}
+
+TEST(ExportStrings, AReportPathWithLineBreaksStaysInItsCommentLine) {
+  const fs::path base = RunDir() / "paths";
+  for (const std::string name : {std::string("a\nevil: 1\nb"), std::string("c\rd"), std::string("e\u2028f: 2"), std::string("g\u0085h: 3")}) {
+    const fs::path dir = base / name;
+    fs::create_directories(dir);
+    fs::copy_file(kSrc + "/results/puma560-drives/tune-pid/report.json", dir / "report.json", fs::copy_options::overwrite_existing);
+    for (const char* format : {"ros2_control", "yaml"}) {
+      const fs::path file = base / (std::string(format) + ".yaml");
+      const auto r = RunArmtune(fmt::format("export '{}' --format {} --out '{}'", (dir / "report.json").string(), format, file.string()), base);
+      ASSERT_EQ(r.status, 0) << r.err;
+      const std::string text = armtune::testing::Slurp(file);
+      EXPECT_EQ(YAML::Load(text).size(), std::string(format) == "yaml" ? 1u : 2u) << text.substr(0, 300);
+      const nlohmann::json py = PyYamlRead(file);
+      ASSERT_FALSE(py.is_discarded() || py.is_null());
+      EXPECT_EQ(py["m"].size(), std::string(format) == "yaml" ? 1u : 2u) << py.dump().substr(0, 300);
+      // The comment lines are plain ASCII.
+      for (unsigned char c : text.substr(0, text.find("\n", text.find("\n") + 1))) EXPECT_LT(c, 0x80);
+    }
+  }
+  fs::remove_all(base);
+}
+
+TEST(ExportFiles, OutWritesThroughATemporaryFileOfItsOwnAndFollowsNoSymlink) {
+  const fs::path dir = RunDir() / "tmpfile";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string report = kSrc + "/results/set2/tune-pid-smc/report.json";
+  std::ofstream(dir / "victim") << "not yours\n";
+  // The fixed name an earlier armtune used, planted as a symlink and as a file.
+  fs::create_symlink(dir / "victim", dir / "gains.yaml.armtune-tmp");
+  std::ofstream(dir / "other.yaml.armtune-tmp") << "mine\n";
+  auto r = RunArmtune("export '" + report + "' --format yaml --out gains.yaml", dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = RunArmtune("export '" + report + "' --format yaml --out other.yaml", dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(armtune::testing::Slurp(dir / "victim"), "not yours\n");
+  EXPECT_EQ(armtune::testing::Slurp(dir / "other.yaml.armtune-tmp"), "mine\n");
+  EXPECT_TRUE(fs::is_symlink(dir / "gains.yaml.armtune-tmp"));
+  // Nothing else was left behind.
+  size_t files = 0;
+  for (const auto& e : fs::directory_iterator(dir)) files += e.path().filename().string() != "stderr.txt";
+  EXPECT_EQ(files, 5u);
+  // A symlink as --out is refused, its target untouched.
+  fs::create_symlink(dir / "victim", dir / "link.yaml");
+  r = RunArmtune("export '" + report + "' --format yaml --out link.yaml", dir);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(armtune::testing::Slurp(dir / "victim"), "not yours\n");
+  fs::remove_all(dir);
+}
+
+TEST(ExportFiles, AnUnwritableStandardOutputIsExitOne) {
+  const std::string report = "'" + kSrc + "/results/set2/tune-pid-smc/report.json'";
+  auto r = RunArmtune("export " + report + " --format yaml > /dev/full", RunDir());
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("standard output"), std::string::npos) << r.err;
+  r = RunArmtune("export " + report + " --format yaml >&-", RunDir());
+  EXPECT_EQ(r.status, 1) << r.err;
+}
+
+TEST(ExportReports, AChangedOrIncompleteReportIsRefusedNamingTheReport) {
+  const fs::path dir = RunDir() / "changed";
+  fs::create_directories(dir);
+  const nlohmann::json good = Report("results/puma560-drives/tune-pid/report.json");
+  auto expect_refused = [&](const nlohmann::json& r, const std::string& file, const std::string& why) {
+    std::ofstream(dir / file) << r.dump();
+    const auto run = RunArmtune("export " + file + " --format ros2_control", dir);
+    EXPECT_EQ(run.status, 2) << file << ": " << run.err;
+    EXPECT_EQ(run.err.find("armtune: error: export " + file), 0u) << run.err;
+    EXPECT_NE(run.err.find(why), std::string::npos) << run.err;
+    EXPECT_TRUE(run.out.empty());
+  };
+  nlohmann::json r = good;
+  r["problem"]["sha256"] = std::string(64, '0');
+  expect_refused(r, "hash.json", "problem.sha256 does not match");
+  r = good;
+  r["problem"].erase("robot_urdf");
+  expect_refused(r, "nourdf.json", "not embedded in the report");
+  r = good;
+  r["problem"]["text"] = r["problem"]["text"].get<std::string>() + "\n[robot]\nfoo = 1\n";
+  expect_refused(r, "badtext.json", "embedded problem");
+  // The problem file on disk is never read: a report from another machine's folder.
+  r = good;
+  r["problem"]["source"] = "/nonexistent/folder/p.toml";
+  std::ofstream(dir / "moved.json") << r.dump();
+  const auto run = RunArmtune("export moved.json --format ros2_control", dir);
+  EXPECT_EQ(run.status, 0) << run.err;
 }
 
 }  // namespace

@@ -34,7 +34,8 @@ const std::string kMpiEnv = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CON
 
 CliResult RunMpi(int ranks, const std::string& args, const fs::path& cwd) {
   const fs::path err_file = cwd / "stderr.txt";
-  const std::string cmd = "cd '" + cwd.string() + "' && " + kMpiEnv + " '" ARMTUNE_MPIEXEC "' -np " +
+  // Under `timeout`: a job that hangs fails its test instead of blocking the suite.
+  const std::string cmd = "cd '" + cwd.string() + "' && " + kMpiEnv + " timeout -k 5 300 '" ARMTUNE_MPIEXEC "' -np " +
                           std::to_string(ranks) + " --oversubscribe '" ARMTUNE_BIN "' " + args + " 2>'" +
                           err_file.string() + "'";
   CliResult r;
@@ -158,6 +159,58 @@ TEST_F(MpiCli, OnlyRankZeroRunsASimulation) {
   EXPECT_EQ(wrote, 1u) << r.err;
 }
 
+// The commands that run on rank 0 alone (simulate, simulate --gains, verify,
+// export) with inputs far above Open MPI's eager limit (each over 64 KB):
+// under 2 and 3 ranks every one finishes (mpirun under `timeout`, so a hang
+// fails rather than blocks) and prints exactly what the plain run prints.
+TEST_F(MpiCli, RootOnlyCommandsWithLargeInputsFinishAndEqualThePlainRun) {
+  const fs::path d = dir_ / "large";
+  fs::create_directories(d);
+  const std::string src = ARMTUNE_SOURCE_DIR;
+  const std::string pad(70000, ' ');
+  std::string padding_comment = "\n";
+  for (int i = 0; i < 2000; ++i) padding_comment += "# padding line " + std::to_string(i) + " to pass Open MPI's eager limit\n";
+  for (const char* arm : {"puma560", "panda"}) {
+    std::string text = Slurp(src + "/problems/" + arm + ".toml");
+    // The URDF relative to the copy: the shipped arms' folder.
+    for (size_t at = 0; (at = text.find("\"arms/", at)) != std::string::npos; at += 6) text.replace(at, 6, "\"" + src + "/problems/arms/");
+    std::ofstream(d / (std::string(arm) + ".toml")) << text << padding_comment;
+    ASSERT_GT(fs::file_size(d / (std::string(arm) + ".toml")), 65536u);
+  }
+  const std::string report = Slurp(src + "/results/puma560/tune-pid-smc/report.json");
+  std::ofstream(d / "report.json") << report << pad;  // JSON allows trailing white space
+  std::ofstream(d / "drives.json") << Slurp(src + "/results/puma560-drives/tune-pid/report.json") << pad;
+  std::ofstream(d / "gains.json") << "{\"gains\": {\"tuned\": " << [&] {
+    // the tuned gains object of the committed report, with padding inside the JSON
+    const size_t at = report.find("\"tuned\"", report.find("\"gains\""));
+    const size_t open = report.find('{', at);
+    int depth = 0;
+    size_t end = open;
+    for (; end < report.size(); ++end) {
+      if (report[end] == '{') ++depth;
+      if (report[end] == '}' && --depth == 0) break;
+    }
+    return report.substr(open, end - open + 1);
+  }() << pad << "}}";
+  const std::vector<std::string> commands = {
+      "simulate --problem puma560.toml --json --no-figures --out s1",
+      "simulate --problem panda.toml --json --no-figures --out s2",
+      "simulate --problem puma560.toml --gains gains.json --json --no-figures --out s3",
+      "verify report.json",
+      "export drives.json --format ros2_control",
+      "export report.json --format yaml",
+  };
+  for (const std::string& c : commands) {
+    const CliResult plain = RunArmtune(c, d);
+    ASSERT_EQ(plain.status, 0) << c << "\n" << plain.err;
+    for (int ranks : {2, 3}) {
+      const CliResult r = RunMpi(ranks, c, d);
+      EXPECT_EQ(r.status, 0) << ranks << " ranks: " << c << "\n" << r.err;
+      EXPECT_TRUE(r.out == plain.out) << ranks << " ranks: " << c << " printed another output";
+    }
+  }
+}
+
 // Starts a robust tune under 2 ranks long enough to be stopped in the middle
 // of its search, and returns mpirun's pid once the search has begun (the
 // tune announces its training runs once the problem is read and the output
@@ -260,6 +313,40 @@ TEST_F(MpiCli, SigusrToMpirunStopsLikeCtrlC) {
   EXPECT_EQ(Slurp(dir / "k" / "report.json"), before) << "the complete report must stay";
   const std::string stopped = Slurp(dir / "k.interrupted" / "report.json");
   EXPECT_NE(stopped.find("\"interrupted\": true"), std::string::npos) << Slurp(dir / "long.err");
+}
+
+// SIGUSR1 the moment a robust validation of about a minute begins (the
+// signal may reach a rank just before it enters the validation's batch, or
+// inside it): the job ends within seconds, the best so far interrupted.
+TEST_F(MpiCli, SigusrAsValidationBeginsStopsWithinSeconds) {
+  const fs::path dir = dir_ / "validation";
+  fs::create_directories(dir);
+  std::string text = Slurp(std::string(ARMTUNE_SOURCE_DIR) + "/problems/set2.toml");
+  text += "\n[tuning.robust]\ndraws = 2\nvalidate_draws = 100000\nseed = 5\n";
+  std::ofstream(dir / "v.toml") << text;
+  const fs::path err = dir / "v.err";
+  const pid_t mpirun = fork();
+  if (mpirun == 0) {
+    const std::string cmd = "cd '" + dir.string() + "' && exec env " + kMpiEnv + " '" ARMTUNE_MPIEXEC
+                            "' -np 2 --oversubscribe '" ARMTUNE_BIN
+                            "' tune --problem v.toml --robust --max-evals 30 --threads 1 --no-figures --out v >/dev/null 2>'" +
+                            err.string() + "'";
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  bool begun = false;
+  for (int i = 0; i < 6000 && !begun; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    begun = Slurp(err).find("validating") != std::string::npos;
+  }
+  ASSERT_TRUE(begun) << Slurp(err);
+  kill(mpirun, SIGUSR1);
+  int status = 0;
+  const double secs = WaitFor(mpirun, &status);
+  ASSERT_GE(secs, 0) << "mpirun still running 60 s after SIGUSR1";
+  EXPECT_LE(secs, 15.0) << Slurp(err);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << Slurp(err);
+  EXPECT_NE(Slurp(dir / "v.interrupted" / "report.json").find("\"interrupted\": true"), std::string::npos) << Slurp(err);
 }
 
 TEST_F(MpiCli, AWallClockBudgetIsRefusedAcrossRanks) {

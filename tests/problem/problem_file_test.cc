@@ -12,6 +12,7 @@
 #include "io/angle_expr.h"
 #include "io/toml_archive.h"
 #include "problem/problem_file.h"
+#include "sim/run_case.h"
 
 namespace armtune {
 namespace {
@@ -213,13 +214,14 @@ TEST(ProblemFile, TheAllKeysFileSetsEveryKeyToANonDefaultValue) {
       EXPECT_NE(whole(a, m), whole(d, m)) << m << " keeps its default value";
       continue;
     }
+    if (key == "nominal") continue;  // [nominal]'s keys are all unset by default: an empty table, checked below
     ASSERT_TRUE(a.count(key)) << key << " is not set by the all-keys file";
     EXPECT_NE(a[key], value) << key << " keeps its default value";
   }
   // The keys that are unset (absent) by default are set too.
   for (const char* key : {"task.move_time", "actuators.torque_limit", "compare.torque_limit", "uncertainty.payload_max", "tuning.bounds.Kp1",
                           "pareto.best_under.peak_torque", "pareto.constraints.overshoot_pct", "robot.armature", "robot.damping",
-                          "robot.friction", "robot.friction_velocity", "nominal.armature", "nominal.friction_velocity",
+                          "robot.friction", "robot.friction_velocity", "nominal.m", "nominal.l", "nominal.armature", "nominal.friction_velocity",
                           "controller.law", "controller.antiwindup", "controller.tracking_time_constant",
                           "controller.integral_limit", "uncertainty.friction_tolerance"})
     EXPECT_TRUE(a.count(key)) << key;
@@ -304,6 +306,58 @@ sigma = 0.5
   EXPECT_EQ(s.gains.pid_smc->k_sal, Vec2(2, 3));
   EXPECT_EQ(s.gains.pid_smc->sigma, Vec2(0.5, 0.5));
   EXPECT_TRUE(s.gains.pid_smc->per_joint);
+}
+
+}  // namespace
+}  // namespace armtune
+
+namespace armtune {
+namespace {
+
+const char* kTwoLinkBase = R"(name = "nominal defaults"
+[robot]
+m = [5, 5]
+l = [0.34, 0.34]
+[task]
+q0 = ["pi", "pi/2"]
+qf = ["pi/2", "pi"]
+duration = 10
+[gains.pid]
+kp = [30, 32]
+kd = [12, 22]
+ki = [20, 30]
+)";
+
+// [nominal] m and l default to [robot]'s, as docs/problem-files.md says:
+// a section that sets one of them (or only drive keys) keeps the other.
+TEST(ProblemFile, NominalMassesAndLengthsDefaultToTheRobots) {
+  const ProblemSpec only_m = ParseProblem(std::string(kTwoLinkBase) + "[nominal]\nm = [6, 5]\n", "m.toml");
+  ASSERT_TRUE(only_m.nominal);
+  EXPECT_FALSE(only_m.nominal->l);
+  const RunCase c = only_m.Case();
+  const ProblemSpec explicit_l =
+      ParseProblem(std::string(kTwoLinkBase) + "[nominal]\nm = [6, 5]\nl = [0.34, 0.34]\n", "ml.toml");
+  const SimResult a = SimulateCase(c, only_m.PaperGains(ControllerKind::kPid));
+  const SimResult b = SimulateCase(explicit_l.Case(), explicit_l.PaperGains(ControllerKind::kPid));
+  EXPECT_EQ(a.metrics.ise, b.metrics.ise);
+  // and a nominal model that differs from the plant does change the run
+  const ProblemSpec same = ParseProblem(kTwoLinkBase, "same.toml");
+  EXPECT_NE(a.metrics.ise, SimulateCase(same.Case(), same.PaperGains(ControllerKind::kPid)).metrics.ise);
+  const ProblemSpec only_drives = ParseProblem(std::string(kTwoLinkBase) + "[nominal]\narmature = [0.1, 0.1]\n", "d.toml");
+  EXPECT_TRUE(only_drives.nominal);
+}
+
+TEST(ProblemFile, ARobustOrCompareSampleRateIsBlamedOnItsOwnKey) {
+  for (const char* section : {"[tuning.robust]", "[compare]"}) {
+    try {
+      ParseProblem(std::string(kTwoLinkBase) + section + "\nsample_rates_hz = [0.05]\n", "rates.toml");
+      ADD_FAILURE() << section << ": accepted a 20 s sample time over a 10 s task";
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find("sample_rates_hz"), std::string::npos) << msg;
+      EXPECT_EQ(msg.find("[simulation]"), std::string::npos) << msg;
+    }
+  }
 }
 
 }  // namespace

@@ -17,6 +17,6 @@ plot 'population.csv' using (column(22)==1 ? $9 : 1/0):10 every ::1 with points 
      '-' using 1:2 with points pt 6 ps 3 lw 2 lc rgb '#22aa22' title 'knee'
 7.047079703,341.2955674
 e
-4.079320228,297.0398925
+4.235884502,287.3170799
 e
 set output

@@ -17,6 +17,6 @@ plot 'population.csv' using (column(22)==1 ? $9 : 1/0):10 every ::1 with points 
      '-' using 1:2 with points pt 6 ps 3 lw 2 lc rgb '#22aa22' title 'knee'
 7.047079703,126.014497
 e
-2.775393373,119.6632299
+2.756356481,120.909633
 e
 set output

@@ -17,6 +17,6 @@ plot 'population.csv' using (column(22)==1 ? $9 : 1/0):10 every ::1 with points 
      '-' using 1:2 with points pt 6 ps 3 lw 2 lc rgb '#22aa22' title 'knee'
 1.920656212,152.9386867
 e
-0.6307826205,117.9334418
+0.7901154439,70.37232337
 e
 set output
