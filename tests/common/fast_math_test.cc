@@ -42,6 +42,37 @@ TEST(FastMath, SinCosMatchStd) {
   }
 }
 
+// The functions that replace glibc's on every path that makes a number
+// (common/fast_math.h), against glibc over the domains armtune uses them in.
+TEST(FastMath, Expm1TanhLog10AndExp10MatchLibm) {
+  std::mt19937 rng(11);
+  double worst_expm1 = 0, worst_tanh = 0, worst_log10 = 0, worst_exp10 = 0;
+  for (int k = 0; k < 200000; ++k) {
+    // Logarithmically spread magnitudes, both signs, and the switch at ln2/2.
+    const double mag = std::pow(10.0, std::uniform_real_distribution<double>(-12, 1.3)(rng));
+    const double x = (k % 2 ? -1 : 1) * mag;
+    worst_expm1 = std::max(worst_expm1, std::abs(FastExpm1(x) - std::expm1(x)) / std::abs(std::expm1(x)));
+    worst_tanh = std::max(worst_tanh, std::abs(FastTanh(x) - std::tanh(x)) / std::abs(std::tanh(x)));
+    const double g = std::pow(10.0, std::uniform_real_distribution<double>(-6, 6)(rng));  // a gain
+    worst_log10 = std::max(worst_log10, std::abs(FastLog10(g) - std::log10(g)) / std::max(1.0, std::abs(std::log10(g))));
+    const double y = std::uniform_real_distribution<double>(-6, 6)(rng);  // a decision variable
+    worst_exp10 = std::max(worst_exp10, std::abs(FastExp10(y) - std::pow(10.0, y)) / std::pow(10.0, y));
+  }
+  EXPECT_LE(worst_expm1, 4e-15);
+  EXPECT_LE(worst_tanh, 4e-15);
+  EXPECT_LE(worst_log10, 4e-15);
+  EXPECT_LE(worst_exp10, 4e-14);  // the exponent's own rounding, |y ln 10| up to 14
+  // The ends: exact zeros, saturation, odd symmetry, NaN passes through.
+  EXPECT_EQ(FastTanh(0.0), 0.0);
+  EXPECT_EQ(FastTanh(25.0), 1.0);
+  EXPECT_EQ(FastTanh(-1e300), -1.0);
+  EXPECT_EQ(FastTanh(-0.3), -FastTanh(0.3));
+  EXPECT_TRUE(std::isnan(FastTanh(std::nan(""))));
+  EXPECT_EQ(FastExpm1(0.0), 0.0);
+  EXPECT_EQ(FastExp10(0.0), 1.0);
+  RecordProperty("worst_tanh", std::to_string(worst_tanh));
+}
+
 TEST(BatchKernels, PidSmcCommandMatchesScalarFormula) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-3, 3);
