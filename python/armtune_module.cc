@@ -34,6 +34,7 @@
 #include "report/gains_json.h"
 #include "report/report_folder.h"
 #include "report/tune_report.h"
+#include "runs/requests.h"
 #include "runs/tune_runs.h"
 #include "sim/trajectory_recorder.h"
 #include "tune/gain_codec.h"
@@ -307,23 +308,17 @@ class Problem {
 
   py::object Compare(const std::vector<std::string>& tuned, const std::optional<std::vector<std::string>>& scenarios,
                    int threads, const std::string& out) const {
-    const std::vector<GainSet> rows = CompareRows(*spec_, tuned);
-    std::vector<CompareScenario> list = spec_->compare.scenarios;
-    if (scenarios) {
-      list.clear();
-      for (const std::string& name : *scenarios) {
-        CompareScenario s;
-        if (!EnumFromString(name, &s)) throw InputError(fmt::format("scenarios: unknown scenario '{}'", name));
-        list.push_back(s);
-      }
-    }
+    CompareRequest request;
+    request.tuned = tuned;
+    if (scenarios) request.scenarios = ParseScenarios(*scenarios, "scenarios");
+    request.threads = CheckThreads(threads);
+    request.keep_samples = !out.empty();
+    std::atomic<bool> stop{false};
+    request.stop = &stop;
+    const CompareRun run = ResolveCompare(*spec_, request);
     std::optional<ReportFolder> folder;
     if (!out.empty()) folder.emplace(out);
-    const int nt = ResolveThreads(CheckThreads(threads), spec_->compare.threads);
-    std::atomic<bool> stop{false};
-    const CompareResult res = Interruptible(stop, [&] {
-      return RunCompare(spec_->Case(), spec_->compare, spec_->uncertainty, rows, list, nt, folder.has_value(), &stop);
-    });
+    const CompareResult res = Interruptible(stop, [&] { return RunCompare(*spec_, run, request); });
     if (folder) {
       WriteCompareReport(*folder, *spec_, res);
       folder->Commit();
@@ -336,23 +331,17 @@ class Problem {
                   int gens, long long seed, int threads, bool cross_check, const std::string& out) const {
     const ControllerKind kind = Kind(controller);
     ProblemSpec spec = *spec_;
-    ParetoSpec& ps = spec.pareto;
-    if (objectives) {
-      ps.objectives.clear();
-      for (const std::string& name : *objectives) {
-        MetricKey k;
-        if (!ParseMetricKey(name, &k)) throw InputError(fmt::format("objectives: unknown metric '{}'", name));
-        ps.objectives.push_back(k);
-      }
-      if (std::string e = ps.Validate(); !e.empty()) throw InputError("pareto: " + e);
-    }
+    ParetoRequest request;
+    if (objectives) request.objectives = ParseObjectives(spec, *objectives, "objectives");
     if (pop != 0 && (pop < 8 || pop > 100000)) throw InputError(fmt::format("pop = {}: expected 8 to 100000 (0: the problem's)", pop));
     if (gens != 0 && (gens < 1 || gens > 1000000))
       throw InputError(fmt::format("gens = {}: expected 1 to 1e6 (0: the problem's)", gens));
-    if (pop > 0) ps.pop = pop;
-    if (gens > 0) ps.gens = gens;
-    if (CheckSeed(seed) >= 0) ps.seed = static_cast<std::uint64_t>(seed);
-    if (!cross_check) ps.cross_check = false;
+    request.pop = pop;
+    request.gens = gens;
+    request.seed = CheckSeed(seed);
+    request.cross_check = cross_check;
+    spec.pareto = ResolvePareto(spec, request);
+    const ParetoSpec& ps = spec.pareto;
     ParetoOptions o;
     o.threads = ResolveThreads(CheckThreads(threads), ps.threads);
     std::optional<ReportFolder> folder;

@@ -178,3 +178,14 @@ def test_a_pareto_result_holds_every_key_of_front_json(tmp_path):
     with open(tmp_path / "p" / "front.json") as f:
         front = json.load(f)
     assert set(front) <= set(rep)
+
+
+def test_a_settling_objective_on_a_sine_gets_the_cli_error(tmp_path):
+    p = armtune.Problem.load("problems/set2-sine.toml")
+    with pytest.raises(armtune.InputError) as e:
+        p.pareto(objectives=["ise", "settling_time"], pop=16, gens=2)
+    cli = subprocess.run([BIN, "pareto", "--problem", "problems/set2-sine.toml", "--objectives", "ise,settling_time",
+                          "--out", str(tmp_path / "o")], capture_output=True, text=True)
+    assert cli.returncode == 2
+    # the same rule, the same words: only the flag's spelling differs
+    assert str(e.value).replace("objectives:", "--objectives:", 1) in cli.stderr

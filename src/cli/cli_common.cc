@@ -68,6 +68,13 @@ std::string TuneFolder(ControllerKind kind, bool robust) {
   return fmt::format("tune-{}{}", ToString(kind), robust ? "-robust" : "");
 }
 
+std::vector<std::string> SplitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) out.push_back(item);
+  return out;
+}
+
 void AddFigureOption(CLI::App* cmd) {
   cmd->add_flag_callback("--no-figures", [] { ReportFolder::SetDrawFigures(false); },
                          "Write the figures' gnuplot scripts and data but do not draw them");

@@ -24,6 +24,9 @@ struct ProblemArgs {
 
 void AddProblemOptions(CLI::App* cmd, ProblemArgs* args);
 
+// "a,b,c" as {"a", "b", "c"} (a flag's comma-separated list).
+std::vector<std::string> SplitList(const std::string& text);
+
 // --no-figures: write each figure's gnuplot script and data but do not draw it
 // (scripted runs; the report notes the figures it does not show).
 void AddFigureOption(CLI::App* cmd);

@@ -12,6 +12,7 @@
 #include "io/json_file.h"
 #include "report/compare_report.h"
 #include "report/gains_json.h"
+#include "runs/requests.h"
 #include "runs/tune_runs.h"
 
 namespace armtune::cli {
@@ -28,38 +29,22 @@ struct CompareOptions {
 
 void Run(const CompareOptions& o) {
   const ProblemSpec spec = LoadProblem(o.problem);
-  std::vector<std::string> reports = o.tuned;
-  if (reports.empty()) {
-    for (const bool robust : {false, true})
-      for (const ControllerKind kind : {ControllerKind::kPid, ControllerKind::kPidSmc}) {
-        const auto p = DefaultOutDir(spec, TuneFolder(kind, robust)) / "report.json";
-        if (cluster::OnRoot([&] { return std::filesystem::exists(p); })) reports.push_back(p.string());
-      }
-  }
-  const std::vector<GainSet> rows = CompareRows(spec, reports);
-  std::vector<CompareScenario> scenarios = spec.compare.scenarios;
-  if (!o.scenarios.empty()) {
-    scenarios.clear();
-    std::stringstream ss(o.scenarios);
-    for (std::string item; std::getline(ss, item, ',');) {
-      CompareScenario s;
-      if (!EnumFromString(item, &s)) {
-        std::vector<std::string_view> all;
-        for (const auto& e : EnumNames(CompareScenario{})) all.push_back(e.name);
-        throw InputError(fmt::format("--scenarios {}: unknown scenario (expected {})", item, fmt::join(all, ", ")));
-      }
-      scenarios.push_back(s);
-    }
-  }
-  const int threads = ResolveThreads(o.threads, spec.compare.threads);
+  CompareRequest request;
+  request.tuned = o.tuned;
+  request.discover_reports = true;
+  if (!o.scenarios.empty()) request.scenarios = ParseScenarios(SplitList(o.scenarios), "--scenarios");
+  request.threads = o.threads;
+  request.stop = CatchInterrupt();
+  const CompareRun run = ResolveCompare(spec, request);
+  const int threads = run.threads;
   std::unique_ptr<ReportFolder> folder;  // rank 0 writes (common/cluster.h)
   cluster::OnRootDo([&] {
     folder = std::make_unique<ReportFolder>(o.out.empty() ? DefaultOutDir(spec, "compare") : std::filesystem::path(o.out));
   });
   const auto t0 = std::chrono::steady_clock::now();
-  std::cerr << fmt::format("armtune: compare {}: {} gain sets x {} scenarios on {} threads\n", spec.stem, rows.size(),
-                           scenarios.size(), threads);
-  const CompareResult res = RunCompare(spec.Case(), spec.compare, spec.uncertainty, rows, scenarios, threads, true, CatchInterrupt());
+  std::cerr << fmt::format("armtune: compare {}: {} gain sets x {} scenarios on {} threads\n", spec.stem, run.rows.size(),
+                           run.scenarios.size(), threads);
+  const CompareResult res = RunCompare(spec, run, request);
   if (!cluster::Root()) return;
   if (res.interrupted) {
     std::cerr << "armtune: compare interrupted: nothing written\n";

@@ -14,6 +14,7 @@
 #include "common/parallel.h"
 #include "pareto/pareto.h"
 #include "report/pareto_report.h"
+#include "runs/requests.h"
 #include "runs/tune_runs.h"
 #include "tune/versions.h"
 
@@ -34,27 +35,19 @@ void Run(const ParetoCmdOptions& c) {
   ProblemSpec spec = LoadProblem(c.problem);
   ControllerKind kind;
   ParseControllerKind(c.controller, &kind);
-  ParetoSpec& ps = spec.pareto;
-  if (!c.objectives.empty()) {
-    ps.objectives.clear();
-    std::stringstream ss(c.objectives);
-    for (std::string item; std::getline(ss, item, ',');) {
-      MetricKey k;
-      if (!ParseMetricKey(item, &k)) throw InputError(fmt::format("--objectives: unknown metric '{}'", item));
-      if (NeedsFinalValue(k) && spec.task.reference == ReferenceKind::kSine)
-        throw InputError(fmt::format("--objectives: {} has no meaning with reference = \"sine\" in {} (no final value)", item, spec.source));
-      if (std::find(ps.objectives.begin(), ps.objectives.end(), k) != ps.objectives.end())
-        throw InputError(fmt::format("--objectives: {} is named twice; give 2 to 4 different metrics", item));
-      ps.objectives.push_back(k);
-    }
-    if (ps.objectives.size() < 2 || ps.objectives.size() > 4) throw InputError("--objectives: give 2 to 4 metrics");
+  ParetoRequest request;
+  if (!c.objectives.empty()) request.objectives = ParseObjectives(spec, SplitList(c.objectives), "--objectives");
+  if (!c.algorithm.empty()) {
+    ParetoAlgorithm a;
+    if (EnumFromString(c.algorithm, &a)) request.algorithm = a;
   }
+  request.pop = c.pop;
+  request.gens = c.gens;
+  request.seed = c.seed;
+  request.cross_check = !c.no_check;
   // The flags override the problem's [pareto] keys; the report states what ran.
-  if (!c.algorithm.empty()) EnumFromString(c.algorithm, &ps.algorithm);
-  if (c.pop > 0) ps.pop = c.pop;
-  if (c.gens > 0) ps.gens = c.gens;
-  if (c.seed >= 0) ps.seed = static_cast<std::uint64_t>(c.seed);
-  if (c.no_check) ps.cross_check = false;
+  spec.pareto = ResolvePareto(spec, request);
+  const ParetoSpec& ps = spec.pareto;
   // A wall-clock stop would end the ranks of an MPI job at different
   // points of the search, and the ranks must agree on every batch.
   if (c.time_budget > 0 && cluster::Size() > 1)

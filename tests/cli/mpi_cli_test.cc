@@ -215,18 +215,23 @@ TEST_F(MpiCli, RootOnlyCommandsWithLargeInputsFinishAndEqualThePlainRun) {
 // of its search, and returns mpirun's pid once the search has begun (the
 // tune announces its training runs once the problem is read and the output
 // folder staged); *rank1 is rank 1's pid.
-pid_t StartLongTune(const fs::path& dir, pid_t* rank1) {
-  const fs::path err = dir / "long.err";
-  fs::remove(err);
+// Starts `mpirun -np 2 armtune <args>` in dir without waiting, its stderr
+// into `err`; returns mpirun's pid.
+pid_t SpawnMpirun(const fs::path& dir, const std::string& args, const fs::path& err) {
   const pid_t mpirun = fork();
   if (mpirun == 0) {
     const std::string cmd = "cd '" + dir.string() + "' && exec env " + kMpiEnv + " '" ARMTUNE_MPIEXEC
-                            "' -np 2 --oversubscribe '" ARMTUNE_BIN
-                            "' tune --problem p.toml --robust --max-evals 100000 --threads 1 --out k >/dev/null 2>'" +
-                            err.string() + "'";
+                            "' -np 2 --oversubscribe '" ARMTUNE_BIN "' " + args + " >/dev/null 2>'" + err.string() + "'";
     execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
+  return mpirun;
+}
+
+pid_t StartLongTune(const fs::path& dir, pid_t* rank1) {
+  const fs::path err = dir / "long.err";
+  fs::remove(err);
+  const pid_t mpirun = SpawnMpirun(dir, "tune --problem p.toml --robust --max-evals 100000 --threads 1 --out k", err);
   *rank1 = -1;
   bool begun = false;
   for (int i = 0; i < 1200 && *rank1 < 0; ++i) {
@@ -325,15 +330,7 @@ TEST_F(MpiCli, SigusrAsValidationBeginsStopsWithinSeconds) {
   text += "\n[tuning.robust]\ndraws = 2\nvalidate_draws = 100000\nseed = 5\n";
   std::ofstream(dir / "v.toml") << text;
   const fs::path err = dir / "v.err";
-  const pid_t mpirun = fork();
-  if (mpirun == 0) {
-    const std::string cmd = "cd '" + dir.string() + "' && exec env " + kMpiEnv + " '" ARMTUNE_MPIEXEC
-                            "' -np 2 --oversubscribe '" ARMTUNE_BIN
-                            "' tune --problem v.toml --robust --max-evals 30 --threads 1 --no-figures --out v >/dev/null 2>'" +
-                            err.string() + "'";
-    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  const pid_t mpirun = SpawnMpirun(dir, "tune --problem v.toml --robust --max-evals 30 --threads 1 --no-figures --out v", err);
   bool begun = false;
   for (int i = 0; i < 6000 && !begun; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));

@@ -1,0 +1,80 @@
+#include "runs/requests.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "common/cluster.h"
+#include "common/error.h"
+#include "common/parallel.h"
+#include "cost/metric_key.h"
+
+namespace armtune {
+
+std::vector<CompareScenario> ParseScenarios(const std::vector<std::string>& names, std::string_view where) {
+  std::vector<CompareScenario> out;
+  for (const std::string& item : names) {
+    CompareScenario s;
+    if (!EnumFromString(item, &s)) {
+      std::vector<std::string_view> all;
+      for (const auto& e : EnumNames(CompareScenario{})) all.push_back(e.name);
+      throw InputError(fmt::format("{} {}: unknown scenario (expected {})", where, item, fmt::join(all, ", ")));
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+CompareRun ResolveCompare(const ProblemSpec& spec, const CompareRequest& request) {
+  std::vector<std::string> reports = request.tuned;
+  if (reports.empty() && request.discover_reports) {
+    for (const bool robust : {false, true})
+      for (const ControllerKind kind : {ControllerKind::kPid, ControllerKind::kPidSmc}) {
+        const auto p = std::filesystem::path("results") / spec.stem /
+                       fmt::format("tune-{}{}", ToString(kind), robust ? "-robust" : "") / "report.json";
+        if (cluster::OnRoot([&] { return std::filesystem::exists(p); })) reports.push_back(p.string());
+      }
+  }
+  CompareRun run;
+  run.rows = CompareRows(spec, reports);
+  run.scenarios = request.scenarios ? *request.scenarios : spec.compare.scenarios;
+  run.threads = ResolveThreads(request.threads, spec.compare.threads);
+  return run;
+}
+
+CompareResult RunCompare(const ProblemSpec& spec, const CompareRun& run, const CompareRequest& request) {
+  return RunCompare(spec.Case(), spec.compare, spec.uncertainty, run.rows, run.scenarios, run.threads,
+                    request.keep_samples, request.stop);
+}
+
+std::vector<MetricKey> ParseObjectives(const ProblemSpec& spec, const std::vector<std::string>& names, std::string_view where) {
+  std::vector<MetricKey> out;
+  for (const std::string& item : names) {
+    MetricKey k;
+    if (!ParseMetricKey(item, &k)) throw InputError(fmt::format("{}: unknown metric '{}'", where, item));
+    if (NeedsFinalValue(k) && spec.task.reference == ReferenceKind::kSine)
+      throw InputError(fmt::format("{}: {} has no meaning with reference = \"sine\" in {} (no final value)", where, item, spec.source));
+    if (std::find(out.begin(), out.end(), k) != out.end())
+      throw InputError(fmt::format("{}: {} is named twice; give 2 to 4 different metrics", where, item));
+    out.push_back(k);
+  }
+  if (out.size() < 2 || out.size() > 4) throw InputError(fmt::format("{}: give 2 to 4 metrics", where));
+  return out;
+}
+
+ParetoSpec ResolvePareto(const ProblemSpec& spec, const ParetoRequest& request) {
+  ParetoSpec ps = spec.pareto;
+  if (request.objectives) ps.objectives = *request.objectives;
+  if (request.algorithm) ps.algorithm = *request.algorithm;
+  if (request.pop > 0) ps.pop = request.pop;
+  if (request.gens > 0) ps.gens = request.gens;
+  if (request.seed >= 0) ps.seed = static_cast<std::uint64_t>(request.seed);
+  if (!request.cross_check) ps.cross_check = false;
+  if (std::string e = ps.Validate(); !e.empty()) throw InputError("pareto: " + e);
+  if (ps.algorithm == ParetoAlgorithm::kEpsConstraint && ps.objectives.size() != 2)
+    throw InputError(fmt::format("pareto: the epsilon-constraint sweep takes exactly 2 objectives, not {}", ps.objectives.size()));
+  return ps;
+}
+
+}  // namespace armtune
