@@ -74,7 +74,7 @@ void SetupCompare(CLI::App& app) {
                   "Tuning report(s) whose tuned gains join the comparison (default: results/<problem>/tune-*/report.json)");
   cmd->add_option("--scenarios", o->scenarios,
                   "Comma-separated subset of nominal,sampled,paper-printed,torque-limit,mismatch,noise");
-  cmd->add_option("--threads", o->threads, "Threads (default: all cores)")->check(InRange(1, kMaxThreads));
+  cmd->add_option("--threads", o->threads, "Threads per rank (default: [compare] threads, else all cores)")->check(InRange(1, kMaxThreads));
   cmd->add_option("--out", o->out, "Output folder (default results/<problem>/compare)");
   cmd->add_flag("--json", o->json, "Print compare.json's object on stdout");
   cmd->callback([o] { Run(*o); });

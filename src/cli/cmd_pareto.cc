@@ -144,7 +144,7 @@ void SetupPareto(CLI::App& app) {
   cmd->add_option("--gens", o->gens, fmt::format("Generations (default: [pareto] gens, {})", d.gens))->check(InRange(1, 1000000));
   cmd->add_option("--seed", o->seed, fmt::format("Seed (default: [pareto] seed, {})", d.seed))
       ->check(InRange(0, 9007199254740992.0));
-  cmd->add_option("--threads", o->threads, "Threads (default: all cores)")->check(InRange(1, kMaxThreads));
+  cmd->add_option("--threads", o->threads, "Threads per rank (default: [pareto] threads, else all cores)")->check(InRange(1, kMaxThreads));
   cmd->add_flag("--no-check", o->no_check, "Skip the epsilon-constraint cross-check");
   cmd->add_option("--time-budget", o->time_budget,
                   "Stop after this many seconds and export the front found (exit 0)")

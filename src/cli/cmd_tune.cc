@@ -124,7 +124,7 @@ void SetupTune(CLI::App& app) {
   cmd->add_option("--optimizer", o->optimizer, "default | ceres | nlopt:<ALGORITHM> (default: the problem's [tuning])");
   cmd->add_option("--max-evals", o->max_evals, "Evaluation budget (default: the optimizer's)")->check(InRange(0, 1e8));
   cmd->add_option("--seed", o->seed, "Random seed (default: [tuning] seed, 1)")->check(InRange(0, 9007199254740992.0));
-  cmd->add_option("--threads", o->threads, "Threads for restarts (default: all cores)")->check(InRange(1, kMaxThreads));
+  cmd->add_option("--threads", o->threads, "Threads per rank (default: [tuning] threads, else all cores)")->check(InRange(1, kMaxThreads));
   cmd->add_option("--out", o->out, "Output folder (default results/<problem>/tune-<controller>)");
   cmd->add_flag("--json", o->json, "Print the report object on stdout");
   cmd->add_flag("--robust", o->robust,

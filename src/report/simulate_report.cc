@@ -23,7 +23,10 @@ nlohmann::json SimulateJson(const ProblemSpec& spec, const SimulateRun& run) {
   j["gains"] = GainsToJson(run.gains);
   j["metrics"] = run.result.status.ok() ? MetricsToJson(run.result.metrics) : nlohmann::json(nullptr);
   j["rhs_evals"] = run.result.rhs_evals;
-  j["diverged"] = !run.result.status.ok();
+  // A run that used up its right-hand-side budget stopped; it did not diverge.
+  const SimStatusCode code = run.result.status.code;
+  j["diverged"] = code == SimStatusCode::kDiverged;
+  j["status"] = code == SimStatusCode::kCompleted ? "completed" : code == SimStatusCode::kDiverged ? "diverged" : "budget_exceeded";
   return j;
 }
 

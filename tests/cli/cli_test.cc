@@ -148,7 +148,8 @@ TEST_F(Cli, SimulateJsonIsExactlyTheSpecObject) {
   std::set<std::string> keys;
   for (const auto& [k, v] : j.items()) keys.insert(k);
   EXPECT_EQ(keys, (std::set<std::string>{"problem", "controller", "model", "mode", "gains", "metrics",
-                                          "rhs_evals", "diverged"}));
+                                          "rhs_evals", "diverged", "status"}));
+  EXPECT_EQ(j["status"], "completed");
   EXPECT_EQ(j["controller"], "pid-smc");
   EXPECT_EQ(j["model"], "lagrange");
   EXPECT_EQ(j["diverged"], false);
@@ -214,4 +215,22 @@ TEST(CliHelp, ParetoHelpStatesTheRealDefaults) {
 }
 
 }  // namespace
+// A run that only used up its right-hand-side budget is reported as such:
+// "status": "budget_exceeded" and "diverged": false (SPEC's "diverged"
+// stays for a run whose state left its bounds).
+TEST(SimulateJson, ARunThatHitsItsBudgetIsNotCalledDiverged) {
+  const fs::path dir = fs::temp_directory_path() / ("armtune_budget_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  std::string text = armtune::testing::Slurp(std::string(ARMTUNE_SOURCE_DIR) + "/problems/set2.toml");
+  text.replace(text.find("[simulation]"), 12, "[simulation]\nmax_rhs_evals = 100");
+  std::ofstream(dir / "b.toml") << text;
+  const auto r = armtune::testing::RunArmtune("simulate --problem b.toml --json --no-figures --out o", dir);
+  const auto j = nlohmann::json::parse(r.out, nullptr, false);
+  ASSERT_TRUE(j.is_object()) << r.out << r.err;
+  EXPECT_EQ(j["status"], "budget_exceeded");
+  EXPECT_EQ(j["diverged"], false);
+  EXPECT_TRUE(j["metrics"].is_null());
+  fs::remove_all(dir);
+}
+
 }  // namespace armtune

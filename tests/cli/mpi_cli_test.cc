@@ -215,6 +215,36 @@ TEST_F(MpiCli, RootOnlyCommandsWithLargeInputsFinishAndEqualThePlainRun) {
 // of its search, and returns mpirun's pid once the search has begun (the
 // tune announces its training runs once the problem is read and the output
 // folder staged); *rank1 is rank 1's pid.
+// The distributed commands on the six- and seven-joint arms, with budgets
+// small enough for a test: under 2 and 3 ranks each finishes and writes the
+// files (timing.json aside) the plain run writes.
+TEST_F(MpiCli, DistributedCommandsOnThePumaAndThePandaEqualThePlainRun) {
+  const fs::path d = dir_ / "arms";
+  fs::create_directories(d);
+  const std::string src = ARMTUNE_SOURCE_DIR;
+  for (const char* arm : {"puma560", "panda"}) {
+    std::string text = Slurp(src + "/problems/" + arm + ".toml");
+    for (size_t at = 0; (at = text.find("\"arms/", at)) != std::string::npos; at += 6) text.replace(at, 6, "\"" + src + "/problems/arms/");
+    text += "\n[compare]\ndraws = 4\nscenarios = [\"nominal\", \"mismatch\"]\n[pareto]\npop = 8\ngens = 1\n";
+    std::ofstream(d / (std::string(arm) + ".toml")) << text;
+  }
+  const std::vector<std::pair<std::string, std::string>> runs = {
+      {"tune --problem puma560.toml --max-evals 24 --threads 1 --no-figures --out", "tune"},
+      {"compare --problem panda.toml --threads 1 --no-figures --out", "compare"},
+      {"pareto --problem panda.toml --no-check --threads 1 --no-figures --out", "pareto"},
+  };
+  for (const auto& [args, name] : runs) {
+    const CliResult plain = RunArmtune(args + " " + name + "-plain", d);
+    ASSERT_EQ(plain.status, 0) << args << "\n" << plain.err;
+    for (int ranks : {2, 3}) {
+      const std::string out = name + "-" + std::to_string(ranks);
+      const CliResult r = RunMpi(ranks, args + " " + out, d);
+      ASSERT_EQ(r.status, 0) << ranks << " ranks: " << args << "\n" << r.err;
+      ExpectSameFiles(d / (name + "-plain"), d / out, args + " under " + std::to_string(ranks) + " ranks");
+    }
+  }
+}
+
 // Starts `mpirun -np 2 armtune <args>` in dir without waiting, its stderr
 // into `err`; returns mpirun's pid.
 pid_t SpawnMpirun(const fs::path& dir, const std::string& args, const fs::path& err) {
