@@ -35,6 +35,7 @@ add_executable(armtune_core_tests
   report/report_test.cc
   cli/cli_test.cc
   cli/export_test.cc
+  cli/usage_doc_test.cc
 )
 target_link_libraries(armtune_core_tests PRIVATE armtune_testsupport armtune_runs GTest::gtest_main
                                                 urdfdom::urdfdom_model yaml-cpp)
