@@ -215,9 +215,10 @@ TEST_F(MpiCli, RootOnlyCommandsWithLargeInputsFinishAndEqualThePlainRun) {
 // of its search, and returns mpirun's pid once the search has begun (the
 // tune announces its training runs once the problem is read and the output
 // folder staged); *rank1 is rank 1's pid.
-// The distributed commands on the six- and seven-joint arms, with budgets
-// small enough for a test: under 2 and 3 ranks each finishes and writes the
-// files (timing.json aside) the plain run writes.
+// The distributed commands (tune, compare, pareto) on the six- and
+// seven-joint arms, with budgets small enough for a test: under 2 and 3
+// ranks each finishes and writes the files (timing.json aside) the plain
+// run writes.
 TEST_F(MpiCli, DistributedCommandsOnThePumaAndThePandaEqualThePlainRun) {
   const fs::path d = dir_ / "arms";
   fs::create_directories(d);
@@ -228,11 +229,12 @@ TEST_F(MpiCli, DistributedCommandsOnThePumaAndThePandaEqualThePlainRun) {
     text += "\n[compare]\ndraws = 4\nscenarios = [\"nominal\", \"mismatch\"]\n[pareto]\npop = 8\ngens = 1\n";
     std::ofstream(d / (std::string(arm) + ".toml")) << text;
   }
-  const std::vector<std::pair<std::string, std::string>> runs = {
-      {"tune --problem puma560.toml --max-evals 24 --threads 1 --no-figures --out", "tune"},
-      {"compare --problem panda.toml --threads 1 --no-figures --out", "compare"},
-      {"pareto --problem panda.toml --no-check --threads 1 --no-figures --out", "pareto"},
-  };
+  std::vector<std::pair<std::string, std::string>> runs;
+  for (const std::string arm : {"puma560", "panda"}) {
+    runs.emplace_back("tune --problem " + arm + ".toml --max-evals 24 --threads 1 --no-figures --out", "tune-" + arm);
+    runs.emplace_back("compare --problem " + arm + ".toml --threads 1 --no-figures --out", "compare-" + arm);
+    runs.emplace_back("pareto --problem " + arm + ".toml --no-check --threads 1 --no-figures --out", "pareto-" + arm);
+  }
   for (const auto& [args, name] : runs) {
     const CliResult plain = RunArmtune(args + " " + name + "-plain", d);
     ASSERT_EQ(plain.status, 0) << args << "\n" << plain.err;
