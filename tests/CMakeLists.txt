@@ -89,7 +89,7 @@ if(ARMTUNE_WITH_NLOPT AND ARMTUNE_WITH_CERES AND ARMTUNE_WITH_PAGMO)
                                                          ARMTUNE_BIN="$<TARGET_FILE:armtune>"
                                                          ARMTUNE_MPIEXEC="${MPIEXEC_EXECUTABLE}")
     add_dependencies(armtune_mpi_tests armtune)
-    # Serial: three ranks on two cores would starve the timed tests (Ctrl-C within 2 s) beside them.
+    # Serial: three ranks on two cores would starve the timed tests (the Ctrl-C bounds) beside them.
     gtest_discover_tests(armtune_mpi_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS mpi RUN_SERIAL TRUE)
   endif()
 
