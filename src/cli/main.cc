@@ -111,11 +111,16 @@ int Main(int argc, char** argv) {
 // does, before MPI or any thread, keeping the process id and every argument).
 // Set ARMTUNE_NATIVE_LIBM=1 to skip this (the numbers may then differ in the
 // last bits from a run on another CPU). If the exec fails, armtune goes on as
-// it is.
+// it is. The second start costs what loading the program costs: measured
+// 85 -> 151 ms for `armtune --version` (most of it the shared libraries, Open
+// MPI's among them), 0.3 -> 0.54 s in the sanitizer build.
 void PinLibmVariants(char** argv) {
 #if defined(__GLIBC__) && defined(__x86_64__)
   static constexpr char kMask[] = "glibc.cpu.hwcaps=-AVX2,-FMA,-FMA4";
   if (std::getenv("ARMTUNE_NATIVE_LIBM")) return;
+  // Without FMA (or FMA4) glibc runs its SSE2 builds anyway: nothing to mask.
+  __builtin_cpu_init();
+  if (!__builtin_cpu_supports("fma") && !__builtin_cpu_supports("fma4")) return;
   const char* now = std::getenv("GLIBC_TUNABLES");
   if (now && std::string_view(now).find(kMask) != std::string_view::npos) return;  // already pinned
   const std::string value = now && *now ? std::string(now) + ":" + kMask : std::string(kMask);
