@@ -119,18 +119,36 @@ foreach(cpu qemu64 Haswell)
   add_test(NAME CpuLevels.SimulateJson.${cpu}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cpu_levels/check.sh $<TARGET_FILE:armtune> ${PROJECT_SOURCE_DIR} ${cpu} simulate)
   set(nominal_reports "")
+  set(robust_nominal "")
   foreach(report ${armtune_committed_reports})
-    if(report MATCHES "robust")
-      # A robust report re-runs its training and validation plants: a test of its own.
+    if(report MATCHES "robust" AND NOT cpu STREQUAL "qemu64")
+      # Robust training and validation re-run emulated cost about 100 s a report: on the baseline
+      # CPU level only, whose arithmetic (no FMA) and libm builds differ most from this machine's;
+      # here the robust reports' nominal runs.
+      list(APPEND robust_nominal ${PROJECT_SOURCE_DIR}/${report})
+    elseif(report MATCHES "robust")
+      # A robust report re-runs its training and validation plants: a test of its own. The PUMA 560
+      # with drives (200 validation plants of 0.13 s each) would take about 13 minutes emulated: only
+      # its nominal runs are checked under emulation.
       string(REGEX REPLACE "^results/([^/]+)/([^/]+)/report.json$" "\\1.\\2" name ${report})
+      set(check verify)
+      if(report MATCHES "puma560")
+        set(check verify-nominal)
+      endif()
       add_test(NAME CpuLevels.Verify.${cpu}.${name}
                COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cpu_levels/check.sh $<TARGET_FILE:armtune> ${PROJECT_SOURCE_DIR} ${cpu}
-                       verify ${PROJECT_SOURCE_DIR}/${report})
+                       ${check} ${PROJECT_SOURCE_DIR}/${report})
       set_tests_properties(CpuLevels.Verify.${cpu}.${name} PROPERTIES SKIP_RETURN_CODE 77 LABELS cpu-levels)
     else()
       list(APPEND nominal_reports ${PROJECT_SOURCE_DIR}/${report})
     endif()
   endforeach()
+  if(robust_nominal)
+    add_test(NAME CpuLevels.Verify.${cpu}.RobustReportsNominalRuns
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cpu_levels/check.sh $<TARGET_FILE:armtune> ${PROJECT_SOURCE_DIR} ${cpu}
+                     verify-nominal ${robust_nominal})
+    set_tests_properties(CpuLevels.Verify.${cpu}.RobustReportsNominalRuns PROPERTIES SKIP_RETURN_CODE 77 LABELS cpu-levels)
+  endif()
   add_test(NAME CpuLevels.Verify.${cpu}.NominalReports
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cpu_levels/check.sh $<TARGET_FILE:armtune> ${PROJECT_SOURCE_DIR} ${cpu}
                    verify ${nominal_reports})

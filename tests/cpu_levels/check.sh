@@ -21,7 +21,11 @@ fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work" || exit 1
-emulated() { "$qemu" -cpu "$cpu" "$bin" "$@" 2>"$work/qemu-stderr"; }
+# With glibc's math builds pinned already, armtune does not start itself
+# again (which under qemu-user would run the second start natively, on this
+# machine's CPU, and test nothing): it runs emulated from start to end, with
+# the math builds a real CPU of that level would run after its restart.
+emulated() { GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA,-FMA4 "$qemu" -cpu "$cpu" "$bin" "$@" 2>"$work/qemu-stderr"; }
 fails=0 checks=0
 case $what in
   simulate)
@@ -56,6 +60,22 @@ case $what in
         echo "ok   verify $report"
       else
         echo "FAIL verify $report under -cpu $cpu:"
+        echo "$out" | head -20
+        fails=$((fails + 1))
+      fi
+    done
+    ;;
+  verify-nominal)
+    # The report's nominal runs only (its robust section left out): for a
+    # report whose robust validation would take many minutes emulated.
+    for report in "$@"; do
+      checks=$((checks + 1))
+      python3 -c 'import json,sys; r=json.load(open(sys.argv[1])); r.pop("robust",None); json.dump(r,open(sys.argv[2],"w"))' \
+        "$report" "$work/nominal.json"
+      if out=$(emulated verify "$work/nominal.json" 2>&1); then
+        echo "ok   verify (nominal runs) $report"
+      else
+        echo "FAIL verify (nominal runs) $report under -cpu $cpu:"
         echo "$out" | head -20
         fails=$((fails + 1))
       fi
