@@ -3,7 +3,7 @@
 # build of the fuzz stage): `simulate --json` of every shipped problem, both
 # controllers, must print the same bytes. Usage: compare_builds.sh A B SRC
 set -uo pipefail
-a=$1 b=$2 src=$3
+a=$(realpath "$1") b=$(realpath "$2") src=$(realpath "$3")
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work" || exit 1
