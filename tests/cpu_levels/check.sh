@@ -53,29 +53,22 @@ case $what in
       done
     done
     ;;
-  verify)
+  verify | verify-nominal)
+    # verify-nominal: the report's nominal runs only (its robust section left
+    # out), for a report whose robust validation would take many minutes
+    # emulated.
     for report in "$@"; do
       checks=$((checks + 1))
-      if out=$(emulated verify "$report" 2>&1); then
-        echo "ok   verify $report"
-      else
-        echo "FAIL verify $report under -cpu $cpu:"
-        echo "$out" | head -20
-        fails=$((fails + 1))
+      input=$report label="verify $report"
+      if [ "$what" = verify-nominal ]; then
+        input="$work/nominal.json" label="verify (nominal runs) $report"
+        python3 -c 'import json,sys; r=json.load(open(sys.argv[1])); r.pop("robust",None); json.dump(r,open(sys.argv[2],"w"))' \
+          "$report" "$input"
       fi
-    done
-    ;;
-  verify-nominal)
-    # The report's nominal runs only (its robust section left out): for a
-    # report whose robust validation would take many minutes emulated.
-    for report in "$@"; do
-      checks=$((checks + 1))
-      python3 -c 'import json,sys; r=json.load(open(sys.argv[1])); r.pop("robust",None); json.dump(r,open(sys.argv[2],"w"))' \
-        "$report" "$work/nominal.json"
-      if out=$(emulated verify "$work/nominal.json" 2>&1); then
-        echo "ok   verify (nominal runs) $report"
+      if out=$(emulated verify "$input" 2>&1); then
+        echo "ok   $label"
       else
-        echo "FAIL verify (nominal runs) $report under -cpu $cpu:"
+        echo "FAIL $label under -cpu $cpu:"
         echo "$out" | head -20
         fails=$((fails + 1))
       fi
