@@ -333,9 +333,6 @@ class Problem {
     ProblemSpec spec = *spec_;
     ParetoRequest request;
     if (objectives) request.objectives = ParseObjectives(spec, *objectives, "objectives");
-    if (pop != 0 && (pop < 8 || pop > 100000)) throw InputError(fmt::format("pop = {}: expected 8 to 100000 (0: the problem's)", pop));
-    if (gens != 0 && (gens < 1 || gens > 1000000))
-      throw InputError(fmt::format("gens = {}: expected 1 to 1e6 (0: the problem's)", gens));
     request.pop = pop;
     request.gens = gens;
     request.seed = CheckSeed(seed);

@@ -60,14 +60,6 @@ ProblemSpec LoadProblem(const ProblemArgs& args) {
   return LoadPaperSet(args.set, roots, fmt::format("--set {}", args.set));
 }
 
-std::filesystem::path DefaultOutDir(const ProblemSpec& spec, std::string_view command) {
-  return std::filesystem::path("results") / spec.stem / std::string(command);
-}
-
-std::string TuneFolder(ControllerKind kind, bool robust) {
-  return fmt::format("tune-{}{}", ToString(kind), robust ? "-robust" : "");
-}
-
 std::vector<std::string> SplitList(const std::string& text) {
   std::vector<std::string> out;
   std::stringstream ss(text);

@@ -14,6 +14,7 @@
 #include "io/json_file.h"
 #include "problem/problem_file.h"
 #include "report/report_folder.h"
+#include "runs/requests.h"
 
 namespace armtune::cli {
 
@@ -39,11 +40,7 @@ CLI::Validator InRange(double lo, double hi);
 // in the source tree armtune was built from. Throws InputError naming the flag.
 ProblemSpec LoadProblem(const ProblemArgs& args);
 
-// results/<problem stem>/<command>, relative to the working directory.
-std::filesystem::path DefaultOutDir(const ProblemSpec& spec, std::string_view command);
-
-// The default folder name of `tune`: tune-<controller>[-robust].
-std::string TuneFolder(ControllerKind kind, bool robust);
+// DefaultOutDir and TuneFolder (runs/requests.h) name the default output folders.
 
 
 

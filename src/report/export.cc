@@ -77,10 +77,11 @@ std::string YamlQuoted(std::string_view text, std::string_view what) {
     else if (cp == '\r') out += "\\r";
     else if (cp == '\t') out += "\\t";
     else if (cp < 0x20 || cp == 0x7f) out += fmt::format("\\x{:02X}", static_cast<unsigned>(cp));
-    // The C1 range (NEL among it) as \u: yaml-cpp turns \xNN and \N into one byte, not the
+    // The C1 range (NEL among it), the line and paragraph separators, the BOM and the
+    // noncharacters as \u: yaml-cpp turns \xNN and \N into one byte, not the
     // character's UTF-8, so only \u reads back alike in every reader.
-    else if (cp >= 0x80 && cp <= 0x9f) out += fmt::format("\\u{:04X}", static_cast<unsigned>(cp));
-    else if (cp == 0x2028 || cp == 0x2029 || cp == 0xfeff || cp == 0xfffe || cp == 0xffff) out += fmt::format("\\u{:04X}", static_cast<unsigned>(cp));
+    else if ((cp >= 0x80 && cp <= 0x9f) || cp == 0x2028 || cp == 0x2029 || cp == 0xfeff || cp == 0xfffe || cp == 0xffff)
+      out += fmt::format("\\u{:04X}", static_cast<unsigned>(cp));
     else out.append(text.substr(i, static_cast<size_t>(n)));
     i += static_cast<size_t>(n);
   }

@@ -200,10 +200,4 @@ bool FinishGnuplot(const std::filesystem::path& dir, const GnuplotRun& run, std:
   return true;
 }
 
-bool RunGnuplot(const std::filesystem::path& dir, const std::string& script, const std::string& png,
-                std::string* warning) {
-  GnuplotRun run;
-  return StartGnuplot(dir, script, png, &run, warning) && FinishGnuplot(dir, run, warning);
-}
-
 }  // namespace armtune

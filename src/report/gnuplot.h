@@ -79,8 +79,5 @@ struct GnuplotRun {
 bool StartGnuplot(const std::filesystem::path& dir, const std::string& script, const std::string& png,
                   GnuplotRun* run, std::string* warning);
 bool FinishGnuplot(const std::filesystem::path& dir, const GnuplotRun& run, std::string* warning);
-// Both in one (the caller waits).
-bool RunGnuplot(const std::filesystem::path& dir, const std::string& script, const std::string& png,
-                std::string* warning);
 
 }  // namespace armtune

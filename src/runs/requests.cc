@@ -12,6 +12,14 @@
 
 namespace armtune {
 
+std::filesystem::path DefaultOutDir(const ProblemSpec& spec, std::string_view command) {
+  return std::filesystem::path("results") / spec.stem / std::string(command);
+}
+
+std::string TuneFolder(ControllerKind kind, bool robust) {
+  return fmt::format("tune-{}{}", ToString(kind), robust ? "-robust" : "");
+}
+
 std::vector<CompareScenario> ParseScenarios(const std::vector<std::string>& names, std::string_view where) {
   std::vector<CompareScenario> out;
   for (const std::string& item : names) {
@@ -31,8 +39,7 @@ CompareRun ResolveCompare(const ProblemSpec& spec, const CompareRequest& request
   if (reports.empty() && request.discover_reports) {
     for (const bool robust : {false, true})
       for (const ControllerKind kind : {ControllerKind::kPid, ControllerKind::kPidSmc}) {
-        const auto p = std::filesystem::path("results") / spec.stem /
-                       fmt::format("tune-{}{}", ToString(kind), robust ? "-robust" : "") / "report.json";
+        const auto p = DefaultOutDir(spec, TuneFolder(kind, robust)) / "report.json";
         if (cluster::OnRoot([&] { return std::filesystem::exists(p); })) reports.push_back(p.string());
       }
   }
@@ -65,10 +72,14 @@ std::vector<MetricKey> ParseObjectives(const ProblemSpec& spec, const std::vecto
 
 ParetoSpec ResolvePareto(const ProblemSpec& spec, const ParetoRequest& request) {
   ParetoSpec ps = spec.pareto;
+  // 0 keeps the problem's value; anything else replaces it and meets ParetoSpec::Validate's range.
+  if (request.pop < 0 || request.gens < 0)
+    throw InputError(fmt::format("pareto: {} = {} must be 0 (the problem's) or in its range", request.pop < 0 ? "pop" : "gens",
+                                 request.pop < 0 ? request.pop : request.gens));
   if (request.objectives) ps.objectives = *request.objectives;
   if (request.algorithm) ps.algorithm = *request.algorithm;
-  if (request.pop > 0) ps.pop = request.pop;
-  if (request.gens > 0) ps.gens = request.gens;
+  if (request.pop != 0) ps.pop = request.pop;
+  if (request.gens != 0) ps.gens = request.gens;
   if (request.seed >= 0) ps.seed = static_cast<std::uint64_t>(request.seed);
   if (!request.cross_check) ps.cross_check = false;
   if (std::string e = ps.Validate(); !e.empty()) throw InputError("pareto: " + e);

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <atomic>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -16,6 +17,12 @@
 #include "runs/tune_runs.h"
 
 namespace armtune {
+
+// results/<problem stem>/<command>, relative to the working directory: where
+// a command writes by default.
+std::filesystem::path DefaultOutDir(const ProblemSpec& spec, std::string_view command);
+// The default folder name of `tune`: tune-<controller>[-robust].
+std::string TuneFolder(ControllerKind kind, bool robust);
 
 // `names` as scenarios; an unknown one is an InputError "<where> NAME:
 // unknown scenario (expected ...)".
