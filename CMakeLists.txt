@@ -12,6 +12,14 @@ option(ARMTUNE_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(ARMTUNE_NATIVE "Compile for this machine's CPU (-march=native): AVX2 for the metric pass" OFF)
 option(ARMTUNE_BUILD_TESTS "Build the GoogleTest suite and the benchmarks" ON)
 option(ARMTUNE_FUZZ "Build the libFuzzer harnesses in tests/fuzz (clang; the \"fuzz\" preset)" OFF)
+# The kernels' target_clones variants (AVX-512, AVX2, baseline) compute the
+# same bits (below) and only cost compile time: the sanitizer and fuzz
+# builds turn them off (rigid_chain.cc under ASan: 18 min with them, 6.5 min
+# without, measured on the 2-core CI machine).
+option(ARMTUNE_CLONES "Compile the kernels for AVX-512 and AVX2 as well, picked at load time (x86-64 Linux)" ON)
+if(NOT ARMTUNE_CLONES)
+  add_compile_definitions(ARMTUNE_NO_CLONES)
+endif()
 
 include(cmake/ArmtuneWarnings.cmake)
 
@@ -73,6 +81,7 @@ endif()
 add_library(armtune_core STATIC
   src/common/batch_kernels.cc
   src/common/cluster.cc
+  src/common/input_file.cc
   src/io/angle_expr.cc
   src/io/toml_archive.cc
   src/io/sha256.cc
@@ -189,6 +198,7 @@ armtune_set_warnings(armtune_runs)
 # --- the command-line tool
 add_executable(armtune
   src/cli/main.cc
+  src/cli/commands.cc
   src/cli/cli_common.cc
   src/cli/cmd_simulate.cc
   src/cli/cmd_tune.cc

@@ -19,6 +19,7 @@ add_executable(armtune_core_tests
   layering_test.cc
   common/fast_math_test.cc
   common/cluster_test.cc
+  common/input_file_test.cc
   model/two_link_arm_test.cc
   model/chain_arm_test.cc
   model/rigid_chain_test.cc

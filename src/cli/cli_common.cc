@@ -13,6 +13,7 @@
 #include <fmt/ranges.h>
 
 #include "common/cluster.h"
+#include "common/input_file.h"
 #include "common/error.h"
 
 namespace armtune::cli {
@@ -44,12 +45,8 @@ ProblemSpec LoadProblem(const ProblemArgs& args) {
     throw InputError("give the problem: --set N (problems/setN.toml) or --problem FILE");
   if (!args.problem.empty()) {
     // Read on rank 0 under MPI (common/cluster.h): the other ranks need no file system of their own.
-    const std::string missing = cluster::OnRoot([&] {
-      std::error_code ec;
-      if (std::filesystem::exists(args.problem, ec)) return std::string();
-      return fmt::format("--problem {}: no such file{}", Shorten(args.problem), ec ? " (" + ec.message() + ")" : std::string());
-    });
-    if (!missing.empty()) throw InputError(missing);
+    if (std::string why; !InputFileExists(args.problem, &why))
+      throw InputError(fmt::format("--problem {}: no such file{}", Shorten(args.problem), why.empty() ? why : " (" + why + ")"));
     return LoadProblemFile(args.problem);
   }
   // Beside the binary: <prefix>/bin/armtune once installed, <build>/armtune in a build tree.

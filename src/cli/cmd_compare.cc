@@ -37,15 +37,15 @@ void Run(const CompareOptions& o) {
   request.stop = CatchInterrupt();
   const CompareRun run = ResolveCompare(spec, request);
   const int threads = run.threads;
-  std::unique_ptr<ReportFolder> folder;  // rank 0 writes (common/cluster.h)
-  cluster::OnRootDo([&] {
-    folder = std::make_unique<ReportFolder>(o.out.empty() ? DefaultOutDir(spec, "compare") : std::filesystem::path(o.out));
+  // Rank 0 writes (common/cluster.h).
+  std::unique_ptr<ReportFolder> folder = cluster::RootOnly<ReportFolder>([&] {
+    return std::make_unique<ReportFolder>(o.out.empty() ? DefaultOutDir(spec, "compare") : std::filesystem::path(o.out));
   });
   const auto t0 = std::chrono::steady_clock::now();
   std::cerr << fmt::format("armtune: compare {}: {} gain sets x {} scenarios on {} threads\n", spec.stem, run.rows.size(),
                            run.scenarios.size(), threads);
   const CompareResult res = RunCompare(spec, run, request);
-  if (!cluster::Root()) return;
+  if (!folder) return;  // not the writing rank
   if (res.interrupted) {
     std::cerr << "armtune: compare interrupted: nothing written\n";
     throw ExitFailure();

@@ -99,10 +99,10 @@ void Run(const ParetoCmdOptions& c) {
   if (ps.objectives != std::vector<MetricKey>{MetricKey::kIse, MetricKey::kPeakTorque})
     for (MetricKey k : ps.objectives) suffix += "-" + std::string(ToString(k));
   const std::filesystem::path dir = c.out.empty() ? DefaultOutDir(spec, "pareto-" + suffix) : std::filesystem::path(c.out);
-  std::unique_ptr<ReportFolder> out;  // rank 0 writes (common/cluster.h); a bad --out fails now, not after the search
-  cluster::OnRootDo([&] { out = std::make_unique<ReportFolder>(dir); });
+  // Rank 0 writes (common/cluster.h); a bad --out fails now, not after the search.
+  std::unique_ptr<ReportFolder> out = cluster::RootOnly<ReportFolder>([&] { return std::make_unique<ReportFolder>(dir); });
   ParetoResult r = RunPareto(spec.Case(), spec.PaperGains(kind), spec.tuning, ps, o);
-  if (!cluster::Root()) return;
+  if (!out) return;  // not the writing rank
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const bool by_ctrl_c = r.interrupted && Interrupted();
   if (r.interrupted) r.stopped_by = by_ctrl_c ? "Ctrl-C" : fmt::format("the time budget ({:g} s)", c.time_budget);

@@ -39,8 +39,8 @@ void Run(const TuneCmdOptions& c) {
   ParseControllerKind(c.controller, &kind);
   const std::filesystem::path dir =
       c.out.empty() ? DefaultOutDir(spec, TuneFolder(kind, c.robust)) : std::filesystem::path(c.out);
-  std::unique_ptr<ReportFolder> out;  // rank 0 writes (common/cluster.h); a bad --out fails now, not after the search
-  cluster::OnRootDo([&] { out = std::make_unique<ReportFolder>(dir); });
+  // Rank 0 writes (common/cluster.h); a bad --out fails now, not after the search.
+  std::unique_ptr<ReportFolder> out = cluster::RootOnly<ReportFolder>([&] { return std::make_unique<ReportFolder>(dir); });
 
   TuneRequest rq;
   rq.kind = kind;
@@ -57,7 +57,7 @@ void Run(const TuneCmdOptions& c) {
     return progress.get();
   });
   if (progress) progress->Finish();
-  if (!cluster::Root()) return;
+  if (!out) return;  // not the writing rank
   TuneResult& res = tr.result;
   res.interrupted = res.interrupted || Interrupted();
   const Objective& obj = *tr.objective;

@@ -28,41 +28,23 @@ void RankError(const std::string& text) {
   }
 }
 
-// Every subcommand: its name, the function that binds its flags, and its
-// role under mpirun. A distributed command runs on every rank (its batches
-// spread over them); a root-only one runs on rank 0 alone, as a single
-// process that enters no collective, and the other ranks end at once.
-struct Command {
-  const char* name;
-  void (*setup)(CLI::App&);
-  bool distributed;
-};
-constexpr Command kCommands[] = {
-    {"simulate", armtune::cli::SetupSimulate, false}, {"tune", armtune::cli::SetupTune, true},
-    {"verify", armtune::cli::SetupVerify, false},     {"compare", armtune::cli::SetupCompare, true},
-#ifdef ARMTUNE_HAVE_PAGMO
-    {"pareto", armtune::cli::SetupPareto, true},
-#endif
-    {"export", armtune::cli::SetupExport, false},
-};
-
 int Main(int argc, char** argv) {
   CLI::App app{"armtune: measured, reproducible gain tuning for PID and PID-SMC control of robot arms"};
   app.set_version_flag("--version", ARMTUNE_VERSION);
   app.require_subcommand(1);
-  for (const Command& c : kCommands) c.setup(app);
-#ifndef ARMTUNE_HAVE_PAGMO
-  if (argc > 1 && std::string_view(argv[1]) == "pareto") {
-    std::cerr << "armtune: pareto: this armtune was built without pagmo (rebuild with -DARMTUNE_WITH_PAGMO=ON)\n";
+  using armtune::cli::Command;
+  for (const Command& c : armtune::cli::Commands())
+    if (c.setup) c.setup(app);
+  const Command* command = argc > 1 ? armtune::cli::FindCommand(argv[1]) : nullptr;
+  if (command && command->missing) {
+    if (!armtune::cluster::Root()) return 2;
+    std::cerr << "armtune: " << command->name << ": " << command->missing << "\n";
     return 2;
   }
-#endif
-  const Command* command = nullptr;
-  for (const Command& c : kCommands)
-    if (argc > 1 && std::string_view(argv[1]) == c.name) command = &c;
   if (argc > 1 && argv[1][0] != '-' && !command) {
     std::string names;
-    for (const Command& c : kCommands) names += std::string(names.empty() ? "" : ", ") + c.name;
+    for (const Command& c : armtune::cli::Commands())
+      if (c.setup) names += std::string(names.empty() ? "" : ", ") + c.name;
     std::cerr << "armtune: unknown command '" << argv[1] << "' (expected: " << names
               << ")\nRun 'armtune --help' for usage.\n";
     return 2;

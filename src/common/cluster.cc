@@ -144,13 +144,6 @@ std::vector<std::string_view> AllGatherBytes(const std::string& mine) {
   return {std::string_view(mine)};
 }
 
-void OnRootDo(const std::function<void()>& fn) {
-  (void)OnRoot([&] {
-    fn();
-    return true;
-  });
-}
-
 namespace detail {
 Failure Capture(std::exception_ptr e) {
   try {

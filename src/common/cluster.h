@@ -3,15 +3,18 @@
 // A command runs the same code on every rank. Three things differ:
 //   - inputs: a file is read on rank 0 and its bytes (or the error reading it
 //     raised) are broadcast, so every rank parses the same text and fails, if
-//     it fails, at the same point with the same message (OnRoot);
+//     it fails, at the same point with the same message (ReadInputFile in
+//     common/input_file.h, the only reader of inputs);
 //   - batches: DistributedMap(n, threads, fn) gives index i to rank
 //     i mod ranks, runs that rank's share on `threads` threads, and gathers
 //     every result to every rank in index order, so what follows (the best
 //     restart, the next generation, a summary) is computed from the same
 //     vector everywhere, and no result depends on the rank or thread count;
-//   - output: only rank 0 writes files and prints (Root()).
+//   - output: only rank 0 writes files and prints (RootOnly makes the report
+//     folder there; Root() tells a command whether to print).
 // Under one process (no mpirun, or a build without MPI) every call here is
-// the plain local code: DistributedMap is ParallelFor, OnRoot calls fn.
+// the plain local code: DistributedMap is ParallelFor, RootOnly makes the
+// object. No code above common/ asks whether the job is distributed.
 //
 // A batch inside a batch (an epsilon-constraint point's own restarts) runs
 // locally on the rank that owns the outer item. Only the main thread calls
@@ -20,7 +23,7 @@
 
 #include <atomic>
 #include <exception>
-#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -98,35 +101,48 @@ class InBatch {
 };
 }  // namespace detail
 
-// fn() on the root; its value, or the error it raised, on every rank.
+namespace detail {
+// fn() on the root; its value, or the error it raised, on every rank (the
+// input rule: common/input_file.cc).
 template <class Fn>
 auto OnRoot(Fn fn) -> decltype(fn()) {
   using T = decltype(fn());
   if (!Distributed()) return fn();
   std::string msg;
   if (Root()) {
-    detail::Failure f;
+    Failure f;
     std::optional<T> value;
     try {
       value.emplace(fn());
     } catch (...) {
-      f = detail::Capture(std::current_exception());
+      f = Capture(std::current_exception());
     }
     msg = wire::ToBytes(f);
     if (!f.kind) msg += wire::ToBytes(*value);
   }
   msg = BroadcastBytes(msg);
   wire::Reader r(msg.data(), msg.size());
-  detail::Failure f;
+  Failure f;
   r(f);
-  if (f.kind) detail::Raise(f);
+  if (f.kind) Raise(f);
   T value{};
   r(value);
   return value;
 }
+}  // namespace detail
 
-// fn() on the root only; the error it raised on every rank.
-void OnRootDo(const std::function<void()>& fn);
+// The output rule: make() on the root only, whose result it returns; nullptr
+// on every other rank. An error make() raised is raised on every rank, so a
+// bad output folder ends the whole job before any work.
+template <class T, class Make>
+std::unique_ptr<T> RootOnly(Make make) {
+  std::unique_ptr<T> out;
+  (void)detail::OnRoot([&] {
+    out = make();
+    return true;
+  });
+  return out;
+}
 
 // out[i] = fn(i) for i in [0, n), every rank's share gathered to every rank.
 // If items throw, the error of the lowest index is raised on every rank
@@ -179,6 +195,31 @@ std::vector<T> DistributedMap(long n, int threads, Fn fn) {
   }
   detail::AgreeStop(stop);
   if (first.kind) detail::Raise(first);
+  return out;
+}
+
+// fn(0), fn(1), ... up to and including the first result for which done()
+// holds (all n when none does). One process, or a single item: in order on
+// the calling thread, nothing after that first one run. Across ranks: the
+// items spread as by DistributedMap (one thread each), the vector then cut
+// at the same point, so the result is the same either way.
+template <class T, class Fn, class Done>
+std::vector<T> DistributedUntil(long n, Fn fn, Done done) {
+  std::vector<T> out;
+  if (n <= 1 || !Distributed()) {
+    out.reserve(static_cast<size_t>(std::max(0L, n)));
+    for (long i = 0; i < n; ++i) {
+      out.push_back(fn(i));
+      if (done(out.back())) break;
+    }
+    return out;
+  }
+  out = DistributedMap<T>(n, 1, fn);
+  for (size_t k = 0; k < out.size(); ++k)
+    if (done(out[k])) {
+      out.resize(k + 1);
+      break;
+    }
   return out;
 }
 

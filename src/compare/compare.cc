@@ -160,40 +160,29 @@ CompareResult RunCompare(const RunCase& base, const CompareSpec& spec, const Unc
   }
   // Bad gains or settings throw InputError from the runs; anything else is a
   // defect and propagates as what it is.
-  auto run_task = [&](const Task& t) {
-    const RunCase c = scen[t.s].make(t.draw);
-    if (t.draw < 0) {
-      GridObserver* obs = record_nominal && scen[t.s].name == "nominal" ? &res.nominal_trajectories[t.row] : nullptr;
-      res.scenarios[t.s].runs[t.row] = RunOne(rows[t.row], c, obs);
-    } else {
-      res.scenarios[t.s].samples[t.row][static_cast<size_t>(t.draw)] = RunOne(rows[t.row], c, nullptr);
-    }
+  auto run_fixed = [&](const Task& t) {
+    GridObserver* obs = record_nominal && scen[t.s].name == "nominal" ? &res.nominal_trajectories[t.row] : nullptr;
+    res.scenarios[t.s].runs[t.row] = RunOne(rows[t.row], scen[t.s].make(t.draw), obs);
   };
-  if (!cluster::Distributed()) {
-    // One process: every task on threads, each result stored in place.
-    ParallelFor(static_cast<long>(tasks.size()), threads, [&](long i) {
-      if (stop && stop->load()) return;
-      run_task(tasks[static_cast<size_t>(i)]);
-    });
-  } else {
-    // Across ranks: the fixed scenarios on every rank (a few runs each), the
-    // Monte Carlo draws as the batch, gathered in task order.
-    std::vector<size_t> fixed, mc_tasks;
-    for (size_t i = 0; i < tasks.size(); ++i) (tasks[i].draw < 0 ? fixed : mc_tasks).push_back(i);
-    ParallelFor(static_cast<long>(fixed.size()), threads, [&](long k) {
-      if (stop && stop->load()) return;
-      run_task(tasks[fixed[static_cast<size_t>(k)]]);
-    });
-    std::vector<RunOutcome> drawn =
-        cluster::DistributedMap<RunOutcome>(static_cast<long>(mc_tasks.size()), threads, [&](long k) {
-          if (stop && stop->load()) return RunOutcome{};
-          const Task& t = tasks[mc_tasks[static_cast<size_t>(k)]];
-          return RunOne(rows[t.row], scen[t.s].make(t.draw), nullptr);
-        });
-    for (size_t k = 0; k < mc_tasks.size(); ++k) {
-      const Task& t = tasks[mc_tasks[k]];
-      res.scenarios[t.s].samples[t.row][static_cast<size_t>(t.draw)] = std::move(drawn[k]);
-    }
+  // The fixed scenarios (a few runs each, the nominal one recording its
+  // trajectories) on this process's threads, on every rank alike; the Monte
+  // Carlo draws as the batch (common/cluster.h: spread over the ranks under
+  // MPI), gathered in task order.
+  std::vector<size_t> fixed, mc_tasks;
+  for (size_t i = 0; i < tasks.size(); ++i) (tasks[i].draw < 0 ? fixed : mc_tasks).push_back(i);
+  ParallelFor(static_cast<long>(fixed.size()), threads, [&](long k) {
+    if (stop && stop->load()) return;
+    run_fixed(tasks[fixed[static_cast<size_t>(k)]]);
+  });
+  std::vector<RunOutcome> drawn =
+      cluster::DistributedMap<RunOutcome>(static_cast<long>(mc_tasks.size()), threads, [&](long k) {
+        if (stop && stop->load()) return RunOutcome{};
+        const Task& t = tasks[mc_tasks[static_cast<size_t>(k)]];
+        return RunOne(rows[t.row], scen[t.s].make(t.draw), nullptr);
+      });
+  for (size_t k = 0; k < mc_tasks.size(); ++k) {
+    const Task& t = tasks[mc_tasks[k]];
+    res.scenarios[t.s].samples[t.row][static_cast<size_t>(t.draw)] = std::move(drawn[k]);
   }
   if (stop && stop->load()) {
     res.interrupted = true;

@@ -8,7 +8,7 @@
 
 #include <fmt/format.h>
 
-#include "common/cluster.h"
+#include "common/input_file.h"
 #include "common/error.h"
 
 namespace armtune {
@@ -82,19 +82,7 @@ nlohmann::json ParseJsonStrict(std::string_view text, std::string_view where) {
 
 nlohmann::json ReadJsonFile(const std::filesystem::path& path, std::string_view flag) {
   const std::string where = fmt::format("{} {}", flag, path.string().substr(0, 300));
-  const std::string text = cluster::OnRoot([&] {  // read on rank 0 under MPI
-    std::error_code ec;
-    const auto status = std::filesystem::status(path, ec);
-    if (ec || !std::filesystem::exists(status)) throw InputError(fmt::format("{}: no such file", where));
-    if (!std::filesystem::is_regular_file(status)) throw InputError(fmt::format("{}: not a regular file", where));
-    if (std::filesystem::file_size(path, ec) > kMaxJsonBytes)
-      throw InputError(fmt::format("{}: larger than {} bytes", where, kMaxJsonBytes));
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(fmt::format("{}: cannot open file", where));
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  });
+  const std::string text = ReadInputFile(path, kMaxJsonBytes, InputFileMessages::For(where, kMaxJsonBytes));
   return ParseJsonStrict(text, where);
 }
 

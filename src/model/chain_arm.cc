@@ -21,7 +21,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
-#include "common/cluster.h"
+#include "common/input_file.h"
 #include "common/error.h"
 #include "io/json_file.h"
 
@@ -248,13 +248,9 @@ std::string_view JointTypeName(int type) {
 }  // namespace
 
 ChainArm ChainArm::FromFile(const std::string& path, const std::string& base, const std::string& tip, double g) {
-  const std::string text = cluster::OnRoot([&] {  // read on rank 0 under MPI
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(fmt::format("{}: cannot read the URDF file", path));
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  });
+  const std::string cannot = fmt::format("{}: cannot read the URDF file", path);
+  const std::string text =
+      ReadInputFile(path, std::numeric_limits<std::uintmax_t>::max(), {cannot, cannot, cannot, cannot});
   return FromText(text, path, base, tip, g);
 }
 

@@ -88,10 +88,18 @@ struct ArmUdp {
   }
   // An evaluation made (cached, counted, its objectives); nullopt: skipped by a stop.
   pagmo::vector_double Record(const pagmo::vector_double& x, const std::optional<Evaluation>& ev) const {
-    if (!ev) return pagmo::vector_double(objs.size(), std::nan(""));
-    state->cache.Put(x, *ev);
+    if (ev) Count();
+    return Store(x, ev);
+  }
+  // Counted (the progress line) ...
+  void Count() const {
     const long n = state->evals.fetch_add(1) + 1;
     if (state->on_evaluation) state->on_evaluation(n);
+  }
+  // ... and cached, its objectives returned.
+  pagmo::vector_double Store(const pagmo::vector_double& x, const std::optional<Evaluation>& ev) const {
+    if (!ev) return pagmo::vector_double(objs.size(), std::nan(""));
+    state->cache.Put(x, *ev);
     return ObjectivesOf(*ev, objs, paper);
   }
   std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
@@ -103,36 +111,37 @@ struct ArmUdp {
 };
 
 
-// Batch fitness evaluation on our own threads; each fitness lands at its
-// index, so the thread count cannot change a result. Under MPI the batch is
-// spread over the ranks (common/cluster.h): each evaluates its share, every
-// rank receives every Evaluation in index order and caches it, and pagmo on
-// every rank continues from the same fitness vector.
+// Batch fitness evaluation (common/cluster.h): on our own threads, and
+// under MPI spread over the ranks, each evaluating its share. Every
+// Evaluation lands at its index and every rank receives all of them in
+// index order, caches them and hands pagmo the same fitness vector, so
+// neither the thread nor the rank count can change a result. Each counts
+// toward the progress line when it is made (under MPI the root's share
+// live, the rest at the gather).
 struct PoolBfe {
   int threads = 1;
   pagmo::vector_double operator()(const pagmo::problem& p, const pagmo::vector_double& dvs) const {
     const size_t nx = p.get_nx(), nf = p.get_nf(), n = dvs.size() / nx;
     pagmo::vector_double out(n * nf);
-    if (cluster::Distributed()) {
-      const ArmUdp& udp = *p.extract<ArmUdp>();
-      const std::vector<std::optional<Evaluation>> evs =
-          cluster::DistributedMap<std::optional<Evaluation>>(static_cast<long>(n), threads, [&](long i) {
-            if (udp.state->stop && udp.state->stop->load()) return std::optional<Evaluation>();
-            const pagmo::vector_double x(dvs.begin() + static_cast<long>(i * nx), dvs.begin() + static_cast<long>((i + 1) * nx));
-            return std::optional<Evaluation>(udp.obj->Evaluate(x.data()));
-          });
-      for (size_t i = 0; i < n; ++i) {
-        const pagmo::vector_double x(dvs.begin() + static_cast<long>(i * nx), dvs.begin() + static_cast<long>((i + 1) * nx));
-        const pagmo::vector_double f = udp.Record(x, evs[i]);
-        std::copy(f.begin(), f.end(), out.begin() + static_cast<long>(i * nf));
-      }
-      return out;
-    }
-    ParallelFor(static_cast<long>(n), threads, [&](long i) {
-      const pagmo::vector_double x(dvs.begin() + static_cast<long>(i * nx), dvs.begin() + static_cast<long>((i + 1) * nx));
-      const pagmo::vector_double f = p.fitness(x);
+    const ArmUdp& udp = *p.extract<ArmUdp>();
+    auto x_at = [&](size_t i) {
+      return pagmo::vector_double(dvs.begin() + static_cast<long>(i * nx), dvs.begin() + static_cast<long>((i + 1) * nx));
+    };
+    const long before = udp.state->evals.load();
+    const std::vector<std::optional<Evaluation>> evs =
+        cluster::DistributedMap<std::optional<Evaluation>>(static_cast<long>(n), threads, [&](long i) {
+          if (udp.state->stop && udp.state->stop->load()) return std::optional<Evaluation>();
+          std::optional<Evaluation> ev(udp.obj->Evaluate(x_at(static_cast<size_t>(i)).data()));
+          udp.Count();
+          return ev;
+        });
+    long made = 0;
+    for (size_t i = 0; i < n; ++i) {
+      made += evs[i].has_value();
+      const pagmo::vector_double f = udp.Store(x_at(i), evs[i]);
       std::copy(f.begin(), f.end(), out.begin() + static_cast<long>(i * nf));
-    });
+    }
+    udp.state->evals.store(before + made);  // every rank's count, not only its own share
     return out;
   }
   pagmo::thread_safety get_thread_safety() const { return pagmo::thread_safety::constant; }

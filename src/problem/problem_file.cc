@@ -11,7 +11,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
-#include "common/cluster.h"
+#include "common/input_file.h"
 #include "common/error.h"
 #include "io/json_file.h"
 #include "io/sha256.h"
@@ -203,26 +203,17 @@ std::filesystem::path ReferredPath(const std::string& source, const std::string&
 // A file the problem refers to (a reference CSV, a URDF), read whole.
 std::string ReadReferredFile(const std::filesystem::path& path, const std::string& where, bool sealed = false) {
   if (sealed) throw InputError(fmt::format("{}: the file is not embedded in the report (a report carries every file its problem refers to)", where));
-  // Read on rank 0 under MPI (common/cluster.h), checked the same way on every rank.
-  return cluster::OnRoot([&] {
-    std::error_code ec;
-    const auto status = std::filesystem::status(path, ec);
-    if (ec || !std::filesystem::exists(status)) throw InputError(fmt::format("{}: no such file ({})", where, path.string()));
-    if (!std::filesystem::is_regular_file(status)) throw InputError(fmt::format("{}: not a regular file", where));
-    if (std::filesystem::file_size(path, ec) > kMaxCsvBytes)
-      throw InputError(fmt::format("{}: larger than {} bytes", where, kMaxCsvBytes));
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(fmt::format("{}: cannot read {}", where, path.string()));
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    if (in.bad()) throw InputError(fmt::format("{}: cannot read {}", where, path.string()));
-    std::string text = ss.str();
-    if (const size_t bad = FirstInvalidUtf8(text); bad != std::string::npos)
-      throw InputError(fmt::format("{}: line {}: not UTF-8 text (byte {} of the file is 0x{:02X})", where,
-                                   1 + std::count(text.begin(), text.begin() + static_cast<long>(bad), '\n'), bad + 1,
-                                   static_cast<unsigned char>(text[bad])));
-    return text;
-  });
+  // Checked the same way on every rank: the same bytes everywhere (common/input_file.h).
+  std::string text = ReadInputFile(path, kMaxCsvBytes,
+                                   {fmt::format("{}: no such file ({})", where, path.string()),
+                                    fmt::format("{}: not a regular file", where),
+                                    fmt::format("{}: larger than {} bytes", where, kMaxCsvBytes),
+                                    fmt::format("{}: cannot read {}", where, path.string())});
+  if (const size_t bad = FirstInvalidUtf8(text); bad != std::string::npos)
+    throw InputError(fmt::format("{}: line {}: not UTF-8 text (byte {} of the file is 0x{:02X})", where,
+                                 1 + std::count(text.begin(), text.begin() + static_cast<long>(bad), '\n'), bad + 1,
+                                 static_cast<unsigned char>(text[bad])));
+  return text;
 }
 
 // Reads the reference CSV of [task] file (or its bytes embedded in a report):
@@ -446,11 +437,7 @@ ProblemSpec LoadPaperSet(int n, const std::vector<std::filesystem::path>& roots,
   std::vector<std::string> looked;
   for (const auto& dir : dirs) {
     const std::filesystem::path p = dir == "." ? std::filesystem::path(rel) : dir / rel;  // reports name it as given
-    if (cluster::OnRoot([&] {
-          std::error_code ec;
-          return std::filesystem::exists(p, ec);
-        }))
-      return LoadProblemFile(p);
+    if (InputFileExists(p)) return LoadProblemFile(p);
     looked.push_back((dir / "problems").string());
   }
   throw InputError(fmt::format("{}: no problem file {} (looked in {})", who, rel, fmt::join(looked, ", ")));
@@ -461,20 +448,12 @@ ProblemSpec LoadProblemFile(const std::filesystem::path& path) {
     throw InputError(fmt::format("{}: the problem file's name is not UTF-8; rename it", path.string()));
   if (path.string().size() > 4096) throw InputError(fmt::format("{}...: no such problem file (name too long)", path.string().substr(0, 200)));
   // Read on rank 0 under MPI, parsed on every rank from the same bytes.
-  const std::string text = cluster::OnRoot([&] {
-    std::error_code ec;
-    const auto status = std::filesystem::status(path, ec);
-    if (ec || !std::filesystem::exists(status)) throw InputError(fmt::format("{}: no such problem file", path.string()));
-    if (!std::filesystem::is_regular_file(status))
-      throw InputError(fmt::format("{}: not a regular file (a problem file is a TOML text file)", path.string()));
-    if (std::filesystem::file_size(path, ec) > kMaxProblemBytes)
-      throw InputError(fmt::format("{}: larger than {} bytes; not a problem file", path.string(), kMaxProblemBytes));
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(fmt::format("{}: cannot open problem file", path.string()));
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  });
+  const std::string text =
+      ReadInputFile(path, kMaxProblemBytes,
+                    {fmt::format("{}: no such problem file", path.string()),
+                     fmt::format("{}: not a regular file (a problem file is a TOML text file)", path.string()),
+                     fmt::format("{}: larger than {} bytes; not a problem file", path.string(), kMaxProblemBytes),
+                     fmt::format("{}: cannot open problem file", path.string())});
   return ParseProblem(text, path.string());
 }
 

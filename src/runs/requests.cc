@@ -5,7 +5,7 @@
 
 #include <fmt/format.h>
 
-#include "common/cluster.h"
+#include "common/input_file.h"
 #include "common/error.h"
 #include "common/parallel.h"
 #include "cost/metric_key.h"
@@ -40,7 +40,7 @@ CompareRun ResolveCompare(const ProblemSpec& spec, const CompareRequest& request
     for (const bool robust : {false, true})
       for (const ControllerKind kind : {ControllerKind::kPid, ControllerKind::kPidSmc}) {
         const auto p = DefaultOutDir(spec, TuneFolder(kind, robust)) / "report.json";
-        if (cluster::OnRoot([&] { return std::filesystem::exists(p); })) reports.push_back(p.string());
+        if (InputFileExists(p)) reports.push_back(p.string());
       }
   }
   CompareRun run;

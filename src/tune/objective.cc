@@ -190,26 +190,13 @@ Evaluation Objective::Finish(std::vector<SimResult>&& runs) const {
 }
 
 Evaluation Objective::EvaluateGains(const ControllerGains& gains) const {
-  // Every rank evaluating the same candidate at once (an MPI job's polish
-  // stage, which every rank runs in step): the plants are the batch. The
-  // runs after the first failure are cut, so Finish sees what the loop
-  // below would give it.
-  if (set_.cases.size() > 1 && cluster::Distributed()) {
-    std::vector<SimResult> runs = cluster::DistributedMap<SimResult>(
-        static_cast<long>(set_.cases.size()), 1, [&](long k) { return SimulateCase(set_.cases[static_cast<size_t>(k)], gains); });
-    for (size_t k = 0; k < runs.size(); ++k)
-      if (!runs[k].status.ok()) {
-        runs.resize(k + 1);
-        break;
-      }
-    return Finish(std::move(runs));
-  }
-  std::vector<SimResult> runs;
-  runs.reserve(set_.cases.size());
-  for (const RunCase& c : set_.cases) {
-    runs.push_back(SimulateCase(c, gains));
-    if (!runs.back().status.ok()) break;  // the set is infeasible: skip the rest
-  }
+  // The plants in order up to the first that fails (the set is infeasible:
+  // the rest are skipped). When every rank of an MPI job evaluates the same
+  // candidate at once (the polish stage, which every rank runs in step) the
+  // plants are spread over the ranks and the vector cut at the same point.
+  std::vector<SimResult> runs = cluster::DistributedUntil<SimResult>(
+      static_cast<long>(set_.cases.size()), [&](long k) { return SimulateCase(set_.cases[static_cast<size_t>(k)], gains); },
+      [](const SimResult& r) { return !r.status.ok(); });
   return Finish(std::move(runs));
 }
 

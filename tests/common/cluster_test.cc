@@ -99,8 +99,8 @@ TEST(Cluster, OneProcessIsRankZeroOfOne) {
   EXPECT_EQ(cluster::Size(), 1);
   EXPECT_TRUE(cluster::Root());
   EXPECT_FALSE(cluster::Distributed());
-  EXPECT_EQ(cluster::OnRoot([] { return std::string("text"); }), "text");
-  EXPECT_THROW(cluster::OnRoot([]() -> bool { throw InputError("bad"); }), InputError);
+  EXPECT_EQ(cluster::detail::OnRoot([] { return std::string("text"); }), "text");
+  EXPECT_THROW(cluster::detail::OnRoot([]() -> bool { throw InputError("bad"); }), InputError);
   EXPECT_EQ(cluster::BroadcastBytes("abc"), "abc");
   const std::string abc = "abc";
   EXPECT_EQ(cluster::AllGatherBytes(abc), std::vector<std::string_view>{"abc"});

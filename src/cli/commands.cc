@@ -1,0 +1,28 @@
+#include "cli/commands.h"
+
+namespace armtune::cli {
+
+namespace {
+constexpr Command kCommands[] = {
+    {"simulate", SetupSimulate, false},
+    {"tune", SetupTune, true},
+    {"verify", SetupVerify, false},
+    {"compare", SetupCompare, true},
+#ifdef ARMTUNE_HAVE_PAGMO
+    {"pareto", SetupPareto, true},
+#else
+    {"pareto", nullptr, true, "this armtune was built without pagmo (rebuild with -DARMTUNE_WITH_PAGMO=ON)"},
+#endif
+    {"export", SetupExport, false},
+};
+}  // namespace
+
+std::span<const Command> Commands() { return kCommands; }
+
+const Command* FindCommand(const std::string& name) {
+  for (const Command& c : kCommands)
+    if (name == c.name) return &c;
+  return nullptr;
+}
+
+}  // namespace armtune::cli
