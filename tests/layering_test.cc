@@ -73,4 +73,33 @@ TEST(Layering, ReportsCallNothingThatSimulates) {
   EXPECT_GT(files, 8);
 }
 
+// One cluster seam (docs/design.md, "One distribution layer over MPI"): no
+// file above common/ asks whether the job is distributed or runs something
+// on the root by itself; inputs, output and batches go through common/.
+// And main.cc walks the table of commands in cli/commands.cc, naming none.
+TEST(Layering, OnlyCommonDecidesWhatRunsWhereAndMainNamesNoCommand) {
+  const std::regex cluster_call(R"re(\b(Distributed\s*\(\s*\)|OnRoot\w*))re");
+  int files = 0;
+  for (const fs::path top : {fs::path(ARMTUNE_SOURCE_DIR) / "src", fs::path(ARMTUNE_SOURCE_DIR) / "python"})
+    for (const auto& e : fs::recursive_directory_iterator(top)) {
+      const std::string ext = e.path().extension().string();
+      if (!e.is_regular_file() || (ext != ".cc" && ext != ".h")) continue;
+      const std::string rel = fs::relative(e.path(), ARMTUNE_SOURCE_DIR).string();
+      if (rel.rfind("src/common/", 0) == 0) continue;
+      ++files;
+      std::ifstream in(e.path());
+      std::string line;
+      for (int n = 1; std::getline(in, line); ++n) {
+        if (line.find("//") != std::string::npos) line.erase(line.find("//"));
+        std::smatch m;
+        EXPECT_FALSE(std::regex_search(line, m, cluster_call)) << rel << ":" << n << " calls " << m[1];
+      }
+    }
+  EXPECT_GT(files, 50);
+  std::ifstream in(fs::path(ARMTUNE_SOURCE_DIR) / "src" / "cli" / "main.cc");
+  const std::regex name("\"(simulate|tune|verify|compare|pareto|export)\"");
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) EXPECT_FALSE(std::regex_search(line, name)) << "src/cli/main.cc:" << n << " names a command";
+}
+
 }  // namespace
