@@ -180,6 +180,7 @@ TEST_F(MpiCli, RootOnlyCommandsWithLargeInputsFinishAndEqualThePlainRun) {
   const std::string report = Slurp(src + "/results/puma560/tune-pid-smc/report.json");
   std::ofstream(d / "report.json") << report << pad;  // JSON allows trailing white space
   std::ofstream(d / "drives.json") << Slurp(src + "/results/puma560-drives/tune-pid/report.json") << pad;
+  std::ofstream(d / "panda.json") << Slurp(src + "/results/panda/tune-pid-smc/report.json") << pad;
   std::ofstream(d / "gains.json") << "{\"gains\": {\"tuned\": " << [&] {
     // the tuned gains object of the committed report, with padding inside the JSON
     const size_t at = report.find("\"tuned\"", report.find("\"gains\""));
@@ -199,6 +200,8 @@ TEST_F(MpiCli, RootOnlyCommandsWithLargeInputsFinishAndEqualThePlainRun) {
       "verify report.json",
       "export drives.json --format ros2_control",
       "export report.json --format yaml",
+      "verify panda.json",
+      "export panda.json --format yaml",
   };
   for (const std::string& c : commands) {
     const CliResult plain = RunArmtune(c, d);
