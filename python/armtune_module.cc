@@ -289,7 +289,7 @@ class Problem {
     TuneRequest rq;
     rq.kind = Kind(controller);
     rq.robust = robust;
-    rq.optimizer = optimizer;
+    if (!optimizer.empty()) rq.optimizer = ParseOptimizerName(optimizer, "optimizer");
     rq.max_evals = CheckMaxEvals(max_evals);
     rq.seed = CheckSeed(seed);
     rq.threads = CheckThreads(threads);

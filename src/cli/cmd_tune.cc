@@ -37,6 +37,8 @@ void Run(const TuneCmdOptions& c) {
   const ProblemSpec spec = LoadProblem(c.problem);
   ControllerKind kind;
   ParseControllerKind(c.controller, &kind);
+  std::optional<OptimizerName> optimizer;
+  if (!c.optimizer.empty()) optimizer = ParseOptimizerName(c.optimizer, "--optimizer");
   const std::filesystem::path dir =
       c.out.empty() ? DefaultOutDir(spec, TuneFolder(kind, c.robust)) : std::filesystem::path(c.out);
   // Rank 0 writes (common/cluster.h); a bad --out fails now, not after the search.
@@ -45,7 +47,7 @@ void Run(const TuneCmdOptions& c) {
   TuneRequest rq;
   rq.kind = kind;
   rq.robust = c.robust;
-  rq.optimizer = c.optimizer;
+  rq.optimizer = optimizer;
   rq.max_evals = c.max_evals;
   rq.seed = c.seed;
   rq.threads = c.threads;

@@ -391,7 +391,7 @@ void EpsilonSweep(Run& run, const RunCase& rc, const ControllerGains& paper, con
     t2.constraints.push_back({ps.objectives[1], bound(k), false});
     const Objective o2(rc, paper, t2);
     TuneOptions to;
-    to.optimizer = "default";
+    to.optimizer = OptimizerName{};  // the default pipeline
     to.max_evals = polish ? ps.eps_evals : std::max(ps.eps_evals, 1000L);  // alone, a sweep needs a real search
     to.restarts = restarts;
     to.threads = threads;

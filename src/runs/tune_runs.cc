@@ -90,7 +90,7 @@ std::vector<Sensitivity> Sensitivities(const RunCase& run, const Objective& obj,
       relaxed.constraints[j].value *= 1.1;
       const Objective o2(run, obj.paper_gains(), relaxed);
       TuneOptions o = base;
-      o.optimizer = "nlopt:LN_COBYLA";
+      o.optimizer = {OptimizerKind::kNlopt, "LN_COBYLA"};
       o.restarts = 1;
       o.threads = 1;
       o.max_evals = 300;
@@ -173,8 +173,10 @@ TuneRun RunTune(const ProblemSpec& spec, const TuneRequest& rq,
                 const std::function<TuneProgress*(const TuneOptions&)>& progress) {
   TuneRun t;
   const RunCase run = spec.Case();
-  const std::string optimizer = rq.optimizer.empty() ? spec.tuning.optimizer : rq.optimizer;
-  if (const auto parsed = ParseOptimizer(optimizer); rq.robust && parsed && parsed->kind == OptimizerKind::kCeres)
+  // The problem's name was checked when the file was read.
+  const OptimizerName optimizer =
+      rq.optimizer ? *rq.optimizer : ParseOptimizerName(spec.tuning.optimizer, "[tuning] optimizer");
+  if (rq.robust && optimizer.kind == OptimizerKind::kCeres)
     throw InputError("--robust: the ceres optimizer tunes the nominal plant only (use default or nlopt:<ALGORITHM>)");
   TuneOptions& o = t.options;
   o.optimizer = optimizer;
@@ -182,8 +184,6 @@ TuneRun RunTune(const ProblemSpec& spec, const TuneRequest& rq,
   o.seed = rq.seed >= 0 ? static_cast<std::uint64_t>(rq.seed) : spec.tuning.seed;
   o.threads = ResolveThreads(rq.threads, spec.tuning.threads);
   o.restarts = spec.tuning.restarts;
-  if (!IsKnownOptimizer(o.optimizer))
-    throw InputError(fmt::format("--optimizer {}: expected {}", o.optimizer, KnownOptimizersText()));
   o.stop = rq.stop;
   const PlantSet plants = rq.robust ? TrainingPlantSet(run, spec.uncertainty, spec.tuning.robust) : NominalPlantSet(run);
   if (rq.robust && rq.log)

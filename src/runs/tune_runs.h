@@ -44,11 +44,11 @@ RobustCheck CheckRobust(const ProblemSpec& spec, const Objective& objective, con
                         int threads, const std::atomic<bool>* stop = nullptr);
 
 // What `armtune tune` (and the Python module's tune) is asked: the
-// problem's [tuning] settings unless overridden. -1 / "" = the problem's.
+// problem's [tuning] settings unless overridden. -1 / nullopt = the problem's.
 struct TuneRequest {
   ControllerKind kind = ControllerKind::kPidSmc;
   bool robust = false;
-  std::string optimizer;
+  std::optional<OptimizerName> optimizer;  // parsed at the edge (ParseOptimizerName)
   long max_evals = -1;
   long long seed = -1;
   int threads = -1;

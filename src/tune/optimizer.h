@@ -36,7 +36,7 @@ class TuneProgress {
 };
 
 struct TuneOptions {
-  std::string optimizer = "default";
+  OptimizerName optimizer;  // the default pipeline unless set
   long max_evals = 0;        // 0 = the optimizer's default budget
   std::uint64_t seed = 1;
   int threads = 1;           // restarts run on this many threads

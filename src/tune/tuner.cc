@@ -5,6 +5,7 @@
 // tracker, and results are combined in restart order afterwards, so the
 // thread count changes only the wall time.
 #include <algorithm>
+#include <stdexcept>
 #include <random>
 
 #include <fmt/format.h>
@@ -107,25 +108,21 @@ struct Plan {
 // random points, then an augmented-Lagrangian polish (AUGLAG around LN_SBPLX)
 // of the best point.
 Plan MakePlan(const TuneOptions& o) {
-  const std::string& name = o.optimizer;
-  const std::optional<OptimizerName> parsed = ParseOptimizer(name);
-  if (!parsed) throw InputError(fmt::format("--optimizer {}: expected default, ceres or nlopt:<ALGORITHM>", name));
-  if (parsed->kind == OptimizerKind::kDefault) {
+  if (o.optimizer.kind == OptimizerKind::kDefault) {
     const long budget = o.max_evals > 0 ? o.max_evals : 3000;
     const int restarts = o.restarts > 0 ? o.restarts : 8;
     const long polish = budget >= 100 ? budget / 4 : 0;  // a tiny budget is all search
     return {Plan::kNlopt, "LN_COBYLA", budget, static_cast<int>(std::min<long>(restarts, budget - polish)), polish,
             "AUGLAG"};
   }
-  if (parsed->kind == OptimizerKind::kCeres) {
+  if (o.optimizer.kind == OptimizerKind::kCeres) {
     const long budget = o.max_evals > 0 ? o.max_evals : 600;
     return {Plan::kCeres, "", budget, static_cast<int>(std::min<long>(std::max(1, o.restarts), budget)), 0, ""};
   }
-  const std::string& algo = parsed->nlopt_algorithm;
+  const std::string& algo = o.optimizer.nlopt_algorithm;
   const auto all = NloptAlgorithms();
-  if (std::find(all.begin(), all.end(), algo) == all.end())
-    throw InputError(fmt::format("--optimizer {}: unknown NLopt algorithm (expected nlopt: followed by one of {})",
-                                 name, fmt::join(all, ", ")));
+  if (std::find(all.begin(), all.end(), algo) == all.end())  // names from the edge were checked there
+    throw std::logic_error("Tune: unknown NLopt algorithm " + algo);
   const long budget = o.max_evals > 0 ? o.max_evals : 3000;
   return {Plan::kNlopt, algo, budget, static_cast<int>(std::min<long>(std::max(1, o.restarts), budget)), 0, ""};
 }
@@ -209,7 +206,7 @@ TuneResult Tune(const Objective& obj, const TuneOptions& o) {
   for (const auto& r : reasons) ++counts[r];
   for (const auto& [r, c] : counts) res.stop_reason += (res.stop_reason.empty() ? "" : "; ") + (c > 1 ? fmt::format("{} x{}", r, c) : r);
   res.settings = all.front()->settings_;
-  res.settings["optimizer"] = o.optimizer;
+  res.settings["optimizer"] = ToString(o.optimizer);
   res.settings["budget"] = plan.budget;
   res.settings["restarts"] = plan.restarts;
   res.settings["evaluations_per_restart"] = per_restart;

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "common/error.h"
 #include "common/parallel.h"
 
 namespace armtune {
@@ -99,6 +100,15 @@ bool IsKnownOptimizer(std::string_view name) {
   for (std::string_view a : kNloptAlgorithms)
     if (o->nlopt_algorithm == a) return true;
   return false;
+}
+
+OptimizerName ParseOptimizerName(std::string_view name, std::string_view where) {
+  if (!IsKnownOptimizer(name)) throw InputError(fmt::format("{} {}: expected {}", where, name, KnownOptimizersText()));
+  return *ParseOptimizer(name);
+}
+
+std::string ToString(const OptimizerName& name) {
+  return name.kind == OptimizerKind::kNlopt ? "nlopt:" + name.nlopt_algorithm : std::string(EnumToString(name.kind));
 }
 
 std::string KnownOptimizersText() {

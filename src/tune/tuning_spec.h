@@ -151,10 +151,17 @@ std::span<const EnumName<OptimizerKind>> EnumNames(OptimizerKind);
 struct OptimizerName {
   OptimizerKind kind = OptimizerKind::kDefault;
   std::string nlopt_algorithm;  // kNlopt only
+  bool operator==(const OptimizerName&) const = default;
 };
 // The parsed name, or nullopt for a name that is none of the above.
 std::optional<OptimizerName> ParseOptimizer(std::string_view name);
 bool IsKnownOptimizer(std::string_view name);
+// A name given at the edge (--optimizer, the Python module's optimizer=),
+// parsed and checked once: InputError "<where> <name>: expected ..." for
+// anything IsKnownOptimizer refuses.
+OptimizerName ParseOptimizerName(std::string_view name, std::string_view where);
+// "default", "ceres" or "nlopt:<ALGORITHM>": the text ParseOptimizer reads.
+std::string ToString(const OptimizerName& name);
 std::vector<std::string> NloptAlgorithmNames();
 std::string KnownOptimizersText();
 

@@ -16,7 +16,7 @@ ProblemSpec Set2() { return LoadProblemFile(std::string(ARMTUNE_SOURCE_DIR) + "/
 
 TuneResult RunTune(const Objective& obj, const std::string& optimizer, long evals, int threads, std::uint64_t seed) {
   TuneOptions o;
-  o.optimizer = optimizer;
+  o.optimizer = ParseOptimizerName(optimizer, "test");
   o.max_evals = evals;
   o.threads = threads;
   o.seed = seed;
