@@ -90,9 +90,7 @@ void SetupExport(CLI::App& app) {
       ->required();
   cmd->add_option("--out", o->out, "file to write (default: standard output)");
   cmd->callback([o] {
-    ExportFormat format = ExportFormat::kYaml;
-    if (!ParseExportFormat(o->format, &format))
-      throw InputError(fmt::format("export --format {}: expected ros2_control or yaml", o->format.substr(0, 200)));
+    const ExportFormat format = ParseExportFormat(o->format);
     const nlohmann::json r = ReadJsonFile(o->report, "export");
     const ParsedTuneReport parsed = ParseTuneReport(r, "export " + o->report);
     // A report changed after armtune wrote it: its gains need not belong to

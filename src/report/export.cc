@@ -6,15 +6,24 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "common/error.h"
 
 namespace armtune {
 
-bool ParseExportFormat(std::string_view text, ExportFormat* out) {
-  if (text == "ros2_control") return *out = ExportFormat::kRos2Control, true;
-  if (text == "yaml") return *out = ExportFormat::kYaml, true;
-  return false;
+std::span<const EnumName<ExportFormat>> EnumNames(ExportFormat) {
+  static constexpr EnumName<ExportFormat> kNames[] = {{ExportFormat::kRos2Control, "ros2_control"},
+                                                      {ExportFormat::kYaml, "yaml"}};
+  return kNames;
+}
+
+ExportFormat ParseExportFormat(std::string_view text) {
+  ExportFormat f{};
+  if (EnumFromString(text, &f)) return f;
+  std::vector<std::string_view> names;
+  for (const auto& e : EnumNames(ExportFormat{})) names.push_back(e.name);
+  throw InputError(fmt::format("export --format {}: expected {}", text.substr(0, 200), fmt::join(names, " or ")));
 }
 
 namespace {

@@ -13,15 +13,19 @@
 //                 to mean the same (law, mode, sample time, limits).
 #pragma once
 
+#include <span>
 #include <string>
 #include <string_view>
 
+#include "common/name_value.h"
 #include "report/tune_report.h"
 
 namespace armtune {
 
 enum class ExportFormat { kRos2Control, kYaml };
-bool ParseExportFormat(std::string_view text, ExportFormat* out);
+std::span<const EnumName<ExportFormat>> EnumNames(ExportFormat);  // "ros2_control", "yaml"
+// The --format value: InputError "export --format <text>: expected ros2_control or yaml" otherwise.
+ExportFormat ParseExportFormat(std::string_view text);
 
 // The file's text; `source` names the report in its header comment and in
 // errors.

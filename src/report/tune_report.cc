@@ -107,7 +107,7 @@ nlohmann::json TuneReportJson(const TuneReportInput& in) {
   j["optimizer"] = res.settings;
   j["seed"] = in.seed;
   j["evaluations"] = res.evaluations;
-  j["stop_reason"] = res.stop_reason;
+  j["stop_reason"] = StopSummary(res.restart_stops);
   j["interrupted"] = res.interrupted;
   j["feasible"] = res.found_feasible;
   j["gains"] = {{"paper", GainsToJson(obj.paper_gains())}, {"tuned", GainsToJson(res.gains)}};
@@ -151,7 +151,7 @@ std::string TuneReportMarkdown(const TuneReportInput& in, const nlohmann::json& 
                     in.problem->sim.atol, in.problem->sim.metric_step_s);
   md += fmt::format("Optimizer `{}`, seed {}, {} evaluations, stop: {}{}. Result: **{}**.\n\n",
                     j["optimizer"]["optimizer"].get<std::string>(), in.seed, in.result->evaluations,
-                    in.result->stop_reason, in.result->interrupted ? " (INTERRUPTED: best so far)" : "",
+                    StopSummary(in.result->restart_stops), in.result->interrupted ? " (INTERRUPTED: best so far)" : "",
                     in.result->found_feasible ? "feasible" : "no feasible point found");
   const std::string ref_label = in.problem->reference_label();
   md += fmt::format("## Gains\n\n| gain | {} | tuned |\n|---|---|---|\n", ref_label);

@@ -9,6 +9,18 @@
 #include "tune/optimizer.h"
 
 namespace armtune {
+
+namespace {
+StopReason CeresStop(ceres::TerminationType t) {
+  switch (t) {
+    case ceres::CONVERGENCE: return StopReason::kCeresConvergence;
+    case ceres::NO_CONVERGENCE: return StopReason::kCeresNoConvergence;
+    case ceres::USER_SUCCESS: return StopReason::kCeresUserSuccess;
+    case ceres::USER_FAILURE: return StopReason::kCeresUserFailure;
+    default: return StopReason::kCeresFailure;
+  }
+}
+}  // namespace
 namespace {
 
 struct Residuals {
@@ -82,9 +94,9 @@ RestartOutcome RunCeres(const BoxProblem& p, long max_evals, const std::atomic<b
   out.x = x;
   out.f = 2 * summary.final_cost;  // Ceres reports half the sum of squares
   out.evaluations = evals;
-  out.stop_reason = budget.interrupted ? "interrupted"
-                    : budget.exhausted ? "max evaluations reached"
-                                       : ceres::TerminationTypeToString(summary.termination_type);
+  out.stop_reason = budget.interrupted ? StopReason::kInterrupted
+                    : budget.exhausted ? StopReason::kMaxEvaluations
+                                       : CeresStop(summary.termination_type);
   if (settings)
     *settings = {{"library", "ceres"},
                  {"method", "Levenberg-Marquardt, DENSE_QR"},

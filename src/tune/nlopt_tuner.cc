@@ -127,18 +127,18 @@ RestartOutcome RunNlopt(const BoxProblem& p, const std::string& algorithm, long 
   try {
     const nlopt::result r = opt.optimize(x, f);
     switch (r) {
-      case nlopt::SUCCESS: out.stop_reason = "success"; break;
-      case nlopt::STOPVAL_REACHED: out.stop_reason = "stopval reached"; break;
-      case nlopt::FTOL_REACHED: out.stop_reason = "ftol reached"; break;
-      case nlopt::XTOL_REACHED: out.stop_reason = "xtol reached"; break;
-      case nlopt::MAXEVAL_REACHED: out.stop_reason = "max evaluations reached"; break;
-      case nlopt::MAXTIME_REACHED: out.stop_reason = "max time reached"; break;
-      default: out.stop_reason = "stopped"; break;
+      case nlopt::SUCCESS: out.stop_reason = StopReason::kSuccess; break;
+      case nlopt::STOPVAL_REACHED: out.stop_reason = StopReason::kStopvalReached; break;
+      case nlopt::FTOL_REACHED: out.stop_reason = StopReason::kFtolReached; break;
+      case nlopt::XTOL_REACHED: out.stop_reason = StopReason::kXtolReached; break;
+      case nlopt::MAXEVAL_REACHED: out.stop_reason = StopReason::kMaxEvaluations; break;
+      case nlopt::MAXTIME_REACHED: out.stop_reason = StopReason::kMaxTime; break;
+      default: out.stop_reason = StopReason::kStopped; break;
     }
   } catch (const nlopt::roundoff_limited&) {
-    out.stop_reason = "roundoff limited (best point kept)";
+    out.stop_reason = StopReason::kRoundoffLimited;
   } catch (const nlopt::forced_stop&) {
-    out.stop_reason = cache.budget_hit ? "max evaluations reached" : "interrupted";
+    out.stop_reason = cache.budget_hit ? StopReason::kMaxEvaluations : StopReason::kInterrupted;
   }
   out.x = x;
   out.f = f;

@@ -16,11 +16,13 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "common/name_value.h"
 #include "tune/objective.h"
 
 namespace armtune {
@@ -62,13 +64,25 @@ struct HistoryPoint {
   }
 };
 
+// Why one restart ended: NLopt's result codes, Ceres's termination types
+// (their own upper-case names), the evaluation budget, a stop request.
+enum class StopReason {
+  kSuccess, kStopvalReached, kFtolReached, kXtolReached, kMaxEvaluations, kMaxTime, kStopped, kRoundoffLimited,
+  kInterrupted, kCeresConvergence, kCeresNoConvergence, kCeresFailure, kCeresUserSuccess, kCeresUserFailure,
+};
+std::span<const EnumName<StopReason>> EnumNames(StopReason);
+// The restarts' reasons as a report states them: each reason once, in name
+// order, with its count when more than one restart ended so
+// ("max evaluations reached x7; xtol reached").
+std::string StopSummary(const std::vector<StopReason>& restarts);
+
 struct TuneResult {
   std::vector<double> x;    // best point in decision space
   ControllerGains gains;
   Evaluation best;
   bool found_feasible = false;
   long evaluations = 0;
-  std::string stop_reason;  // per restart, joined
+  std::vector<StopReason> restart_stops;  // one per restart, in restart order
   bool interrupted = false;
   std::vector<HistoryPoint> history;
   nlohmann::json settings;  // the optimizer, its parameters and budget as run
@@ -95,7 +109,7 @@ struct RestartOutcome {
   std::vector<double> x;  // the algorithm's final point
   double f = 0;           // the algorithm's objective there (penalized where it penalizes)
   long evaluations = 0;
-  std::string stop_reason;
+  StopReason stop_reason = StopReason::kStopped;
 };
 RestartOutcome RunNlopt(const BoxProblem& p, const std::string& algorithm, long max_evals,
                         std::uint64_t seed, const std::atomic<bool>* stop, nlohmann::json* settings);

@@ -6,6 +6,7 @@
 // thread count changes only the wall time.
 #include <algorithm>
 #include <stdexcept>
+#include <map>
 #include <random>
 
 #include <fmt/format.h>
@@ -33,7 +34,7 @@ struct RestartRecord {
   std::vector<double> best_x_;
   std::vector<HistoryPoint> history_;
   double best_feasible_ = std::numeric_limits<double>::infinity();
-  std::string stop_reason_;
+  StopReason stop_reason_ = StopReason::kStopped;
   nlohmann::json settings_;
   template <class Ar>
   friend void Wire(Ar& ar, RestartRecord& r) {
@@ -131,6 +132,34 @@ Plan MakePlan(const TuneOptions& o) {
 
 long PlannedBudget(const TuneOptions& o) { return MakePlan(o).budget; }
 
+std::span<const EnumName<StopReason>> EnumNames(StopReason) {
+  static constexpr EnumName<StopReason> kNames[] = {
+      {StopReason::kSuccess, "success"},
+      {StopReason::kStopvalReached, "stopval reached"},
+      {StopReason::kFtolReached, "ftol reached"},
+      {StopReason::kXtolReached, "xtol reached"},
+      {StopReason::kMaxEvaluations, "max evaluations reached"},
+      {StopReason::kMaxTime, "max time reached"},
+      {StopReason::kStopped, "stopped"},
+      {StopReason::kRoundoffLimited, "roundoff limited (best point kept)"},
+      {StopReason::kInterrupted, "interrupted"},
+      {StopReason::kCeresConvergence, "CONVERGENCE"},  // Ceres's TerminationTypeToString
+      {StopReason::kCeresNoConvergence, "NO_CONVERGENCE"},
+      {StopReason::kCeresFailure, "FAILURE"},
+      {StopReason::kCeresUserSuccess, "USER_SUCCESS"},
+      {StopReason::kCeresUserFailure, "USER_FAILURE"},
+  };
+  return kNames;
+}
+
+std::string StopSummary(const std::vector<StopReason>& restarts) {
+  std::map<std::string_view, int> counts;
+  for (StopReason r : restarts) ++counts[EnumToString(r)];
+  std::string out;
+  for (const auto& [r, c] : counts) out += (out.empty() ? "" : "; ") + (c > 1 ? fmt::format("{} x{}", r, c) : std::string(r));
+  return out;
+}
+
 TuneResult Tune(const Objective& obj, const TuneOptions& o) {
   const Plan plan = MakePlan(o);
   const int n = obj.num_params();
@@ -185,7 +214,6 @@ TuneResult Tune(const Objective& obj, const TuneOptions& o) {
 
   TuneResult res;
   double best_feasible = std::numeric_limits<double>::infinity();
-  std::vector<std::string> reasons;
   for (auto& t : all) {
     for (HistoryPoint h : t->history_) {
       h.eval = static_cast<long>(res.history.size()) + 1;
@@ -193,7 +221,7 @@ TuneResult Tune(const Objective& obj, const TuneOptions& o) {
       h.best_feasible = best_feasible;
       res.history.push_back(h);
     }
-    reasons.push_back(t->stop_reason_);
+    res.restart_stops.push_back(t->stop_reason_);
   }
   res.evaluations = static_cast<long>(res.history.size());
   res.x = all[best]->best_x_;
@@ -201,10 +229,6 @@ TuneResult Tune(const Objective& obj, const TuneOptions& o) {
   res.gains = obj.codec().Decode(res.x.data());
   res.found_feasible = res.best.feasible;
   res.interrupted = o.stop && o.stop->load();
-  // Restarts with the same stop reason are counted, not repeated.
-  std::map<std::string, int> counts;
-  for (const auto& r : reasons) ++counts[r];
-  for (const auto& [r, c] : counts) res.stop_reason += (res.stop_reason.empty() ? "" : "; ") + (c > 1 ? fmt::format("{} x{}", r, c) : r);
   res.settings = all.front()->settings_;
   res.settings["optimizer"] = ToString(o.optimizer);
   res.settings["budget"] = plan.budget;

@@ -117,7 +117,7 @@ TEST(NloptAdapter, UncomputablePointsAndStopRequestsDoNotThrow) {
   EXPECT_NEAR(r.x[0], 1.5, 0.05);
   std::atomic<bool> stop{true};
   const RestartOutcome s = RunNlopt(Bowl(), "LN_COBYLA", 2000, 1, &stop, nullptr);
-  EXPECT_EQ(s.stop_reason, "interrupted");
+  EXPECT_EQ(s.stop_reason, StopReason::kInterrupted);
   EXPECT_EQ(s.evaluations, 0);
 }
 
@@ -137,8 +137,21 @@ TEST(CeresAdapter, HonoursBoundsAndBudget) {
   EXPECT_NEAR(r.x[0], 0.5, 5e-3);
   EXPECT_NEAR(r.x[1], 0.25, 5e-3);
   const RestartOutcome b = RunCeres(Rosenbrock(), 10, nullptr, nullptr);
-  EXPECT_EQ(b.stop_reason, "max evaluations reached");
+  EXPECT_EQ(b.stop_reason, StopReason::kMaxEvaluations);
 }
 
+}  // namespace
+}  // namespace armtune
+
+namespace armtune {
+namespace {
+// The report's stop_reason text: each reason once, in name order, counted.
+TEST(StopSummary, CountsEachReasonOnceInNameOrder) {
+  EXPECT_EQ(StopSummary({StopReason::kXtolReached, StopReason::kMaxEvaluations, StopReason::kMaxEvaluations,
+                         StopReason::kCeresConvergence}),
+            "CONVERGENCE; max evaluations reached x2; xtol reached");
+  EXPECT_EQ(StopSummary({StopReason::kRoundoffLimited}), "roundoff limited (best point kept)");
+  EXPECT_EQ(StopSummary({}), "");
+}
 }  // namespace
 }  // namespace armtune
