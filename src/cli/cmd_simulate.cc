@@ -6,9 +6,8 @@
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "common/error.h"
-#include "io/json_file.h"
-#include "report/gains_json.h"
 #include "report/simulate_report.h"
+#include "runs/requests.h"
 
 namespace armtune::cli {
 namespace {
@@ -22,60 +21,20 @@ struct SimulateOptions {
   bool json = false;
 };
 
-SimulateRun RunOne(const RunCase& c, ControllerKind kind, const ControllerGains& gains, std::string label) {
-  SimulateRun run{std::move(label), kind, gains, c.sim, c.plant.dynamics_name(), c.plant.Label(), {}, {}};
-  run.result = SimulateCase(c, gains, &run.trajectory);
-  return run;
-}
-
 void Run(const SimulateOptions& o) {
-  ProblemSpec spec = LoadProblem(o.problem);
-  ControllerKind kind;
-  ParseControllerKind(o.controller, &kind);
-
-  RunCase run_case = spec.Case();  // the flags override the problem's plant model and settings
-  SimConfig& cfg = run_case.sim;
-  if (!o.model.empty()) {
-    DynamicsModel model;
-    ParseDynamicsModel(o.model, &model);
-    run_case.plant = run_case.plant.WithDynamicsModel(model, "--model " + o.model);
-  }
-  if (!o.mode.empty()) ParseSimMode(o.mode, &cfg.mode);
-  if (!o.antiwindup.empty()) {
-    AntiWindup aw = AntiWindup::kNone;
-    EnumFromString(o.antiwindup, &aw);  // CLI11 checked the name
-    run_case.control.antiwindup = aw;
-    if (aw != AntiWindup::kBackCalculation) run_case.control.tracking_time_constant_s.reset();
-    if (aw == AntiWindup::kBackCalculation && !run_case.control.tracking_time_constant_s)
-      throw InputError("--antiwindup back_calculation: the problem sets no [controller] tracking_time_constant (its Tt)");
-  }
-  if (o.rtol > 0) cfg.rtol = o.rtol;
-  if (o.atol > 0) cfg.atol = o.atol;
-  if (o.sample_time > 0) cfg.sample_time_s = o.sample_time;
-  if (std::string err = cfg.Validate(); !err.empty()) throw InputError("flags: " + err);
-
-  ControllerGains gains;
-  std::string label = fmt::format("{} ({} gains)", ToString(kind), spec.reference_label());
-  if (!o.gains_file.empty()) {
-    const nlohmann::json j = ReadJsonFile(o.gains_file, "--gains");
-    if (j.is_object() && j.contains("gains") && j["gains"].is_object() && j["gains"].contains("tuned"))
-      gains = GainsFromJson(j["gains"]["tuned"], kind, "--gains " + o.gains_file + " (gains.tuned)", spec.joints());
-    else
-      gains = GainsFromJson(j, kind, "--gains " + o.gains_file, spec.joints());
-    label = fmt::format("{} ({})", ToString(kind), std::filesystem::path(o.gains_file).filename().string());
-  } else {
-    gains = spec.PaperGains(kind);
-  }
-
-  std::vector<SimulateRun> runs;
-  runs.push_back(RunOne(run_case, kind, gains, label));
-  // The figure overlays PID and PID-SMC, as the paper's do: the other
-  // controller runs with the problem's reference gains when it has them.
-  const ControllerKind other = kind == ControllerKind::kPid ? ControllerKind::kPidSmc : ControllerKind::kPid;
-  if (spec.HasGains(other))
-    runs.push_back(RunOne(run_case, other, spec.PaperGains(other),
-                          fmt::format("{} ({} gains)", ToString(other), spec.reference_label())));
-  if (runs.size() == 2 && kind == ControllerKind::kPidSmc) std::swap(runs[0], runs[1]);
+  const ProblemSpec spec = LoadProblem(o.problem);
+  SimulateRequest rq;
+  ParseControllerKind(o.controller, &rq.kind);  // CLI11 checked each name
+  if (!o.model.empty()) ParseDynamicsModel(o.model, &rq.model.emplace());
+  if (!o.mode.empty()) ParseSimMode(o.mode, &rq.mode.emplace());
+  if (!o.antiwindup.empty()) EnumFromString(o.antiwindup, &rq.antiwindup.emplace());
+  rq.rtol = o.rtol;
+  rq.atol = o.atol;
+  rq.sample_time_s = o.sample_time;
+  if (!o.gains_file.empty()) rq.gains = ReadGainsFile(o.gains_file, rq.kind, spec.joints(), &rq.gains_label);
+  const SimulateOutcome sim = RunSimulate(spec, rq);
+  const std::vector<SimulateRun>& runs = sim.runs;
+  const SimConfig& cfg = sim.run_case.sim;
 
   std::vector<const SimulateRun*> ptrs;
   for (const auto& r : runs) ptrs.push_back(&r);
@@ -84,11 +43,11 @@ void Run(const SimulateOptions& o) {
   out.Commit();
   PrintWarnings(out);
 
-  const SimulateRun& main_run = runs[0].kind == kind ? runs[0] : runs[1];
+  const SimulateRun& main_run = runs[sim.main];
   if (o.json) {
     std::cout << DumpJson(SimulateJson(spec, main_run)) << "\n";
   } else {
-    const std::string arm = run_case.plant.Label();
+    const std::string arm = sim.run_case.plant.Label();
     std::cout << fmt::format("{} ({}): {}, mode {}, rtol {:g}, atol {:g}\n\n", spec.name, spec.source, arm,
                              ToString(cfg.mode), cfg.rtol, cfg.atol)
               << MetricsTable(ptrs);

@@ -5,10 +5,12 @@
 
 #include <fmt/format.h>
 
-#include "common/input_file.h"
 #include "common/error.h"
+#include "common/input_file.h"
 #include "common/parallel.h"
 #include "cost/metric_key.h"
+#include "io/json_file.h"
+#include "report/gains_json.h"
 
 namespace armtune {
 
@@ -32,6 +34,56 @@ std::vector<CompareScenario> ParseScenarios(const std::vector<std::string>& name
     out.push_back(s);
   }
   return out;
+}
+
+namespace {
+SimulateRun RunOne(const RunCase& c, ControllerKind kind, const ControllerGains& gains, std::string label) {
+  SimulateRun run{std::move(label), kind, gains, c.sim, c.plant.dynamics_name(), c.plant.Label(), {}, {}};
+  run.result = SimulateCase(c, gains, &run.trajectory);
+  return run;
+}
+}  // namespace
+
+SimulateOutcome RunSimulate(const ProblemSpec& spec, const SimulateRequest& rq) {
+  SimulateOutcome out;
+  RunCase& run_case = out.run_case;
+  run_case = spec.Case();
+  SimConfig& cfg = run_case.sim;
+  if (rq.model) run_case.plant = run_case.plant.WithDynamicsModel(*rq.model, fmt::format("--model {}", ToString(*rq.model)));
+  if (rq.mode) cfg.mode = *rq.mode;
+  if (rq.antiwindup) {
+    const AntiWindup aw = *rq.antiwindup;
+    run_case.control.antiwindup = aw;
+    if (aw != AntiWindup::kBackCalculation) run_case.control.tracking_time_constant_s.reset();
+    if (aw == AntiWindup::kBackCalculation && !run_case.control.tracking_time_constant_s)
+      throw InputError("--antiwindup back_calculation: the problem sets no [controller] tracking_time_constant (its Tt)");
+  }
+  if (rq.rtol > 0) cfg.rtol = rq.rtol;
+  if (rq.atol > 0) cfg.atol = rq.atol;
+  if (rq.sample_time_s > 0) cfg.sample_time_s = rq.sample_time_s;
+  if (std::string err = cfg.Validate(); !err.empty()) throw InputError("flags: " + err);
+
+  const ControllerKind kind = rq.kind;
+  if (rq.gains)
+    out.runs.push_back(RunOne(run_case, kind, *rq.gains, fmt::format("{} ({})", ToString(kind), rq.gains_label)));
+  else
+    out.runs.push_back(
+        RunOne(run_case, kind, spec.PaperGains(kind), fmt::format("{} ({} gains)", ToString(kind), spec.reference_label())));
+  const ControllerKind other = kind == ControllerKind::kPid ? ControllerKind::kPidSmc : ControllerKind::kPid;
+  if (spec.HasGains(other))
+    out.runs.push_back(RunOne(run_case, other, spec.PaperGains(other),
+                              fmt::format("{} ({} gains)", ToString(other), spec.reference_label())));
+  if (out.runs.size() == 2 && kind == ControllerKind::kPidSmc) std::swap(out.runs[0], out.runs[1]);
+  out.main = out.runs[0].kind == kind ? 0 : 1;
+  return out;
+}
+
+ControllerGains ReadGainsFile(const std::string& path, ControllerKind kind, int joints, std::string* label) {
+  const nlohmann::json j = ReadJsonFile(path, "--gains");
+  *label = std::filesystem::path(path).filename().string();
+  if (j.is_object() && j.contains("gains") && j["gains"].is_object() && j["gains"].contains("tuned"))
+    return GainsFromJson(j["gains"]["tuned"], kind, "--gains " + path + " (gains.tuned)", joints);
+  return GainsFromJson(j, kind, "--gains " + path, joints);
 }
 
 CompareRun ResolveCompare(const ProblemSpec& spec, const CompareRequest& request) {

@@ -1,7 +1,8 @@
-// What `compare` and `pareto` are asked, in one typed form that the command
-// line and the Python module both fill and hand to the same functions, so
-// that the rules of a request (which metrics an objective may name, which
-// scenarios exist, how an override replaces a problem key) are written once.
+// What `simulate`, `compare` and `pareto` are asked (tune's request is in
+// runs/tune_runs.h), in one typed form that the command line and the Python
+// module both fill and hand to the same functions, so that the rules of a
+// request (which metrics an objective may name, which scenarios exist, how an
+// override replaces a problem key) are written once.
 #pragma once
 
 #include <atomic>
@@ -14,6 +15,7 @@
 #include "compare/compare.h"
 #include "pareto/pareto_spec.h"
 #include "problem/problem_file.h"
+#include "report/simulate_report.h"
 #include "runs/tune_runs.h"
 
 namespace armtune {
@@ -23,6 +25,30 @@ namespace armtune {
 std::filesystem::path DefaultOutDir(const ProblemSpec& spec, std::string_view command);
 // The default folder name of `tune`: tune-<controller>[-robust].
 std::string TuneFolder(ControllerKind kind, bool robust);
+
+// What `simulate` is asked: the problem's plant model and settings unless
+// overridden (unset / 0 = the problem's).
+struct SimulateRequest {
+  ControllerKind kind = ControllerKind::kPidSmc;
+  std::optional<DynamicsModel> model;
+  std::optional<SimMode> mode;
+  std::optional<AntiWindup> antiwindup;
+  double rtol = 0, atol = 0, sample_time_s = 0;
+  std::optional<ControllerGains> gains;  // unset = the problem's reference gains
+  std::string gains_label;               // what the legend calls `gains` (the file's name)
+};
+// The runs behind simulate's report: the asked controller, and the other one
+// with the problem's reference gains when it has them (the figure overlays
+// both, as the paper's do), PID first.
+struct SimulateOutcome {
+  RunCase run_case;  // the plant and settings as run
+  std::vector<SimulateRun> runs;
+  size_t main = 0;  // the asked controller's run
+};
+SimulateOutcome RunSimulate(const ProblemSpec& spec, const SimulateRequest& request);
+// --gains FILE: a JSON gains object (the keys of a [gains.*] table) or a
+// tuning report (its tuned gains); *label gets the legend's text.
+ControllerGains ReadGainsFile(const std::string& path, ControllerKind kind, int joints, std::string* label);
 
 // `names` as scenarios; an unknown one is an InputError "<where> NAME:
 // unknown scenario (expected ...)".
