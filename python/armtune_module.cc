@@ -450,9 +450,8 @@ to (the same transactional folders as the command line).)")
       .def("__repr__", [](const Problem& p) { return fmt::format("<armtune.Problem '{}' ({}, N = {})>", p.spec().name, p.spec().source, p.spec().joints()); });
 
   m.def("verify", [](const std::string& path) {
-        const nlohmann::json r = ReadJsonFile(path, "verify");
         std::atomic<bool> stop{false};
-        return Interruptible(stop, [&] { return VerifyTuneReport(r, path); });
+        return Interruptible(stop, [&] { return RunVerify(path).fails; });
       }, py::arg("path"),
         "Re-simulates a tuning report and checks every number in it; returns the list of failures (empty: verified).");
 }

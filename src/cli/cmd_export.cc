@@ -16,9 +16,8 @@
 
 #include "cli/commands.h"
 #include "common/error.h"
-#include "io/json_file.h"
 #include "report/export.h"
-#include "report/tune_report.h"
+#include "runs/requests.h"
 
 namespace armtune::cli {
 namespace {
@@ -91,15 +90,7 @@ void SetupExport(CLI::App& app) {
   cmd->add_option("--out", o->out, "file to write (default: standard output)");
   cmd->callback([o] {
     const ExportFormat format = ParseExportFormat(o->format);
-    const nlohmann::json r = ReadJsonFile(o->report, "export");
-    const ParsedTuneReport parsed = ParseTuneReport(r, "export " + o->report);
-    // A report changed after armtune wrote it: its gains need not belong to
-    // the problem it carries.
-    if (!r["problem"]["sha256"].is_string() || parsed.spec.IdentityHash() != r["problem"]["sha256"].get<std::string>())
-      throw InputError(fmt::format("export {}: problem.sha256 does not match the report's embedded problem (the report "
-                                   "was changed after armtune wrote it; `armtune verify` says what differs)",
-                                   o->report));
-    const std::string text = ExportGains(parsed, format, o->report);
+    const std::string text = RunExport(o->report, format);
     if (o->out.empty()) {
       std::cout << text << std::flush;
       if (!std::cout) throw OutputError("export: cannot write to standard output");

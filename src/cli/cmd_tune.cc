@@ -139,24 +139,16 @@ void SetupVerify(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("verify", "Re-simulate a tuning report and check every number in it");
   cmd->add_option("report", *file, "report.json written by armtune tune")->required();
   cmd->callback([file] {
-    const nlohmann::json r = ReadJsonFile(*file, "verify");
-    std::vector<std::string> fails;
-    try {
-      fails = VerifyTuneReport(r, *file);
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(fmt::format("verify {}: not a tuning report ({})", *file, e.what()));
-    }
-    const bool interrupted = r.contains("interrupted") && r["interrupted"] == true;
-    if (fails.empty()) {
-      const bool urdf = r["problem"].is_object() && r["problem"].contains("robot_urdf");
-      std::cout << "verified " << *file << ": problem hash and every metric of the " << (urdf ? "reference" : "paper's")
+    const VerifyOutcome v = RunVerify(*file);
+    if (v.fails.empty()) {
+      std::cout << "verified " << *file << ": problem hash and every metric of the " << (v.urdf ? "reference" : "paper's")
                 << " and the tuned gains reproduce"
-                << (r.contains("robust") ? ", and so do the robust training and validation" : "")
-                << (interrupted ? " (an INTERRUPTED run: its gains are the best found before Ctrl-C)" : "") << "\n";
+                << (v.robust ? ", and so do the robust training and validation" : "")
+                << (v.interrupted ? " (an INTERRUPTED run: its gains are the best found before Ctrl-C)" : "") << "\n";
       return;
     }
     std::cout << "FAILED " << *file << ":\n";
-    for (const auto& f : fails) std::cout << "  " << f << "\n";
+    for (const auto& f : v.fails) std::cout << "  " << f << "\n";
     throw ExitFailure();
   });
 }

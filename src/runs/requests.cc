@@ -86,6 +86,32 @@ ControllerGains ReadGainsFile(const std::string& path, ControllerKind kind, int 
   return GainsFromJson(j, kind, "--gains " + path, joints);
 }
 
+VerifyOutcome RunVerify(const std::string& path) {
+  const nlohmann::json r = ReadJsonFile(path, "verify");
+  VerifyOutcome out;
+  try {
+    out.fails = VerifyTuneReport(r, path);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(fmt::format("verify {}: not a tuning report ({})", path, e.what()));
+  }
+  out.interrupted = r.contains("interrupted") && r["interrupted"] == true;
+  out.urdf = r["problem"].is_object() && r["problem"].contains("robot_urdf");
+  out.robust = r.contains("robust");
+  return out;
+}
+
+std::string RunExport(const std::string& path, ExportFormat format) {
+  const nlohmann::json r = ReadJsonFile(path, "export");
+  const ParsedTuneReport parsed = ParseTuneReport(r, "export " + path);
+  // A report changed after armtune wrote it: its gains need not belong to
+  // the problem it carries.
+  if (!r["problem"]["sha256"].is_string() || parsed.spec.IdentityHash() != r["problem"]["sha256"].get<std::string>())
+    throw InputError(fmt::format("export {}: problem.sha256 does not match the report's embedded problem (the report "
+                                 "was changed after armtune wrote it; `armtune verify` says what differs)",
+                                 path));
+  return ExportGains(parsed, format, path);
+}
+
 CompareRun ResolveCompare(const ProblemSpec& spec, const CompareRequest& request) {
   std::vector<std::string> reports = request.tuned;
   if (reports.empty() && request.discover_reports) {

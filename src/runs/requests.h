@@ -15,6 +15,7 @@
 #include "compare/compare.h"
 #include "pareto/pareto_spec.h"
 #include "problem/problem_file.h"
+#include "report/export.h"
 #include "report/simulate_report.h"
 #include "runs/tune_runs.h"
 
@@ -49,6 +50,21 @@ SimulateOutcome RunSimulate(const ProblemSpec& spec, const SimulateRequest& requ
 // --gains FILE: a JSON gains object (the keys of a [gains.*] table) or a
 // tuning report (its tuned gains); *label gets the legend's text.
 ControllerGains ReadGainsFile(const std::string& path, ControllerKind kind, int joints, std::string* label);
+
+// `verify REPORT`: the report re-simulated and every number checked.
+struct VerifyOutcome {
+  std::vector<std::string> fails;  // empty: verified
+  bool interrupted = false;        // an interrupted run's report (best so far)
+  bool urdf = false;               // a URDF arm's (reference gains, not the paper's)
+  bool robust = false;             // with robust training and validation
+};
+// InputError "verify PATH: not a tuning report (...)" for JSON that is not one.
+VerifyOutcome RunVerify(const std::string& report_path);
+
+// `export REPORT --format F`: the report's gains as F's text. A report whose
+// embedded problem does not match its hash (changed after armtune wrote it)
+// is refused.
+std::string RunExport(const std::string& report_path, ExportFormat format);
 
 // `names` as scenarios; an unknown one is an InputError "<where> NAME:
 // unknown scenario (expected ...)".
