@@ -6,8 +6,10 @@
 // version where it can; elsewhere, and with ARMTUNE_NATIVE, once.
 // Measured on the 2-core EPYC build machine for the switching term: 12.6 ns
 // a point (baseline SSE2), 4.7 ns (AVX2), 2.3 ns (AVX-512).
-// (FMA contraction can change the last bit between clones: results are
-// deterministic on one machine, equal to ~1e-15 relative across machines.)
+// Every variant computes the same bits: the tree is built with
+// -ffp-contract=off, so no clone fuses a multiply and an add, and nothing is
+// reassociated (docs/design.md, "Reproducible bits"). -DARMTUNE_CLONES=OFF
+// compiles each kernel once.
 #pragma once
 
 namespace armtune::kernels {
