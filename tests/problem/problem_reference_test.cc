@@ -2,7 +2,11 @@
 // armtune reads: every key every section's Serialize lists is documented in
 // that section's table, and every key a table names is one armtune reads.
 // The keys are enumerated by an archive of this test, so the reference
-// cannot drift from the code in either direction.
+// cannot drift from the code in either direction. A second archive reads
+// each key's default from the structs' member initializers (the only place
+// defaults live) and whether it is required, and checks them against the
+// table's "required / default" column wherever that column gives a literal.
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <regex>
@@ -15,6 +19,7 @@
 #include <fmt/ranges.h>
 #include <gtest/gtest.h>
 
+#include "common/name_value.h"
 #include "problem/problem_file.h"
 
 namespace armtune {
@@ -103,6 +108,145 @@ TEST(ProblemReference, EveryKeyIsDocumentedAndEveryDocumentedKeyExists) {
     for (const std::string& k : keys)
       EXPECT_TRUE(code.count(section) && code.at(section).count(k))
           << "docs/problem-files.md documents [" << section << "] " << k << ", which armtune does not read";
+}
+
+// What the code says of one key: required, and its default as the table
+// would write it (a number, true/false, or a quoted name), when it is a
+// scalar.
+struct CodeKey {
+  bool required = false;
+  std::optional<double> number;
+  std::optional<std::string> text;  // "true", "false", "\"name\""
+};
+
+class DefaultsTree {
+ public:
+  static constexpr bool kReading = false;
+  static constexpr bool kListsKeys = true;
+  DefaultsTree(std::string section, std::map<std::string, std::map<std::string, CodeKey>>* out)
+      : section_(std::move(section)), out_(out) {}
+
+  template <class T>
+  void Visit(const NameValue<T>& nv) {
+    const std::string name(nv.name);
+    const std::string sub = section_.empty() ? name : section_ + "." + name;
+    if constexpr (requires(T& t, DefaultsTree* a) { t.Serialize(a); }) {
+      DefaultsTree tree(sub, out_);
+      nv.value->Serialize(&tree);
+    } else if constexpr (IsOptionalT<T>::value) {
+      using V = typename T::value_type;
+      if constexpr (requires(V& v, DefaultsTree* a) { v.Serialize(a); }) {
+        V v{};
+        DefaultsTree tree(sub, out_);
+        v.Serialize(&tree);
+      } else {
+        (*out_)[section_][name].required = nv.required;
+      }
+    } else {
+      CodeKey& k = (*out_)[section_][name];
+      k.required = nv.required;
+      if constexpr (std::is_same_v<T, bool>) k.text = *nv.value ? "true" : "false";
+      else if constexpr (std::is_arithmetic_v<T>) k.number = static_cast<double>(*nv.value);
+      else if constexpr (std::is_enum_v<T>) k.text = "\"" + std::string(EnumToString(*nv.value)) + "\"";
+      else if constexpr (std::is_same_v<T, std::string>) k.text = "\"" + *nv.value + "\"";
+    }
+  }
+
+ private:
+  std::string section_;
+  std::map<std::string, std::map<std::string, CodeKey>>* out_;
+};
+
+// The table's "required / default" cell of each key: section -> key -> cell.
+std::map<std::string, std::map<std::string, std::string>> DocumentedDefaults(const std::string& path) {
+  std::ifstream in(path);
+  std::map<std::string, std::map<std::string, std::string>> cells;
+  const std::regex heading(R"(^### `\[([a-z0-9.\-]+)\]`)"), top(R"(^### Top level)"), key("`([a-z0-9_\\-]+)`");
+  std::optional<std::string> section;
+  size_t default_col = 0;  // of the current table; 0: none
+  std::string line;
+  while (std::getline(in, line)) {
+    std::smatch m;
+    if (std::regex_search(line, m, heading)) section = m[1];
+    else if (std::regex_search(line, top)) section = "";
+    else if (line.rfind("## ", 0) == 0 || line.rfind("### ", 0) == 0) section.reset();
+    if (!section || line.rfind("| ", 0) != 0) continue;
+    std::vector<std::string> col;
+    for (size_t at = 2; at < line.size();) {
+      const size_t end = line.find(" | ", at);
+      col.push_back(line.substr(at, end == std::string::npos ? std::string::npos : end - at));
+      if (end == std::string::npos) break;
+      at = end + 3;
+    }
+    // "| key | type, unit | required / default | meaning |" or "| key | default | meaning |"
+    if (line.rfind("| key ", 0) == 0) {
+      default_col = 0;
+      for (size_t i = 1; i < col.size(); ++i)
+        if (col[i].find("default") != std::string::npos) default_col = i;
+      continue;
+    }
+    if (default_col == 0 || col.size() <= default_col) continue;
+    const std::string cell = col[default_col];
+    std::vector<std::string> names;
+    for (auto it = std::sregex_iterator(col[0].begin(), col[0].end(), key); it != std::sregex_iterator(); ++it)
+      names.push_back((*it)[1]);
+    // "1e-8, 1e-10" for "`rtol`, `atol`": one value per key; else one cell for all.
+    std::vector<std::string> parts;
+    for (size_t at = 0; names.size() > 1;) {
+      const size_t end = cell.find(", ", at);
+      parts.push_back(cell.substr(at, end == std::string::npos ? std::string::npos : end - at));
+      if (end == std::string::npos) break;
+      at = end + 2;
+    }
+    for (size_t i = 0; i < names.size(); ++i)
+      cells[*section][names[i]] = parts.size() == names.size() ? parts[i] : cell;
+  }
+  return cells;
+}
+
+// The literal a cell starts with ("9.81", "`\"lagrange\"` (the paper)" ->
+// "\"lagrange\"", "true"), or "" when it starts with prose.
+std::string Literal(std::string cell) {
+  if (const size_t paren = cell.find(" ("); paren != std::string::npos) cell.erase(paren);
+  while (!cell.empty() && cell.back() == ' ') cell.pop_back();
+  if (cell.size() > 2 && cell.front() == '`' && cell.back() == '`') cell = cell.substr(1, cell.size() - 2);
+  if (cell == "true" || cell == "false" || (cell.size() > 1 && cell.front() == '"' && cell.back() == '"')) return cell;
+  char* end = nullptr;
+  std::strtod(cell.c_str(), &end);
+  return !cell.empty() && end && *end == '\0' ? cell : "";
+}
+
+TEST(ProblemReference, EveryDocumentedDefaultAndRequiredKeyIsTheCodes) {
+  std::map<std::string, std::map<std::string, CodeKey>> code;
+  ProblemConfig config;
+  DefaultsTree tree("", &code);
+  config.Serialize(&tree);
+  const auto docs = DocumentedDefaults(std::string(ARMTUNE_SOURCE_DIR) + "/docs/problem-files.md");
+  int compared = 0, required = 0;
+  for (const auto& [section, keys] : code)
+    for (const auto& [name, k] : keys) {
+      if (!docs.count(section) || !docs.at(section).count(name)) continue;  // the test above reports it
+      const std::string& cell = docs.at(section).at(name);
+      const std::string where = "[" + section + "] " + name + ": docs/problem-files.md says \"" + cell + "\"";
+      if (k.required) {
+        EXPECT_EQ(cell.rfind("required", 0), 0u) << where << ", but a file must give the key";
+        ++required;
+        continue;
+      }
+      EXPECT_NE(cell, "required") << where << ", but armtune has a default";
+      const std::string lit = Literal(cell);
+      if (lit.empty()) continue;  // a default stated in words
+      if (k.number) {
+        EXPECT_EQ(std::strtod(lit.c_str(), nullptr), *k.number) << where << ", the code's default is " << *k.number;
+        ++compared;
+      } else if (k.text) {
+        EXPECT_EQ(lit, *k.text) << where << ", the code's default is " << *k.text;
+        ++compared;
+      }
+    }
+  // The check reached most of the reference (a parsing slip would compare nothing).
+  EXPECT_GT(compared, 30);
+  EXPECT_GT(required, 5);
 }
 
 }  // namespace
