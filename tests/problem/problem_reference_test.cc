@@ -2,10 +2,10 @@
 // armtune reads: every key every section's Serialize lists is documented in
 // that section's table, and every key a table names is one armtune reads.
 // The keys are enumerated by an archive of this test, so the reference
-// cannot drift from the code in either direction. A second archive reads
+// cannot drift from the code in either direction. The same archive reads
 // each key's default from the structs' member initializers (the only place
-// defaults live) and whether it is required, and checks them against the
-// table's "required / default" column wherever that column gives a literal.
+// defaults live) and whether it is required, and the second test checks them
+// against the table's "required / default" column wherever it gives a literal.
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -30,13 +30,22 @@ struct IsOptionalT : std::false_type {};
 template <class T>
 struct IsOptionalT<std::optional<T>> : std::true_type {};
 
-// Visits every key of a struct and of the structs inside it, recording
-// each leaf key under its section ("" for the top level, "gains.pid", ...).
+// What the code says of one key: required, and its default as the table
+// would write it (a number, true/false, or a quoted name), when it is a
+// scalar.
+struct CodeKey {
+  bool required = false;
+  std::optional<double> number;
+  std::optional<std::string> text;  // "true", "false", "\"name\""
+};
+
+// Visits every key of a struct and of the structs inside it, recording each
+// leaf key under its section ("" for the top level, "gains.pid", ...).
 class KeyTree {
  public:
   static constexpr bool kReading = false;
-  static constexpr bool kListsKeys = true;  // every key a struct can have, whatever its values
-  KeyTree(std::string section, std::map<std::string, std::set<std::string>>* out)
+  static constexpr bool kListsKeys = true;
+  KeyTree(std::string section, std::map<std::string, std::map<std::string, CodeKey>>* out)
       : section_(std::move(section)), out_(out) {}
 
   template <class T>
@@ -53,16 +62,21 @@ class KeyTree {
         KeyTree tree(sub, out_);
         v.Serialize(&tree);
       } else {
-        (*out_)[section_].insert(name);
+        (*out_)[section_][name].required = nv.required;
       }
     } else {
-      (*out_)[section_].insert(name);
+      CodeKey& k = (*out_)[section_][name];
+      k.required = nv.required;
+      if constexpr (std::is_same_v<T, bool>) k.text = *nv.value ? "true" : "false";
+      else if constexpr (std::is_arithmetic_v<T>) k.number = static_cast<double>(*nv.value);
+      else if constexpr (std::is_enum_v<T>) k.text = "\"" + std::string(EnumToString(*nv.value)) + "\"";
+      else if constexpr (std::is_same_v<T, std::string>) k.text = "\"" + *nv.value + "\"";
     }
   }
 
  private:
   std::string section_;
-  std::map<std::string, std::set<std::string>>* out_;
+  std::map<std::string, std::map<std::string, CodeKey>>* out_;
 };
 
 // Section -> keys, from the tables of docs/problem-files.md: each table
@@ -89,10 +103,13 @@ std::map<std::string, std::set<std::string>> DocumentedKeys(const std::string& p
 }
 
 TEST(ProblemReference, EveryKeyIsDocumentedAndEveryDocumentedKeyExists) {
-  std::map<std::string, std::set<std::string>> code;
+  std::map<std::string, std::map<std::string, CodeKey>> tree_keys;
   ProblemConfig config;
-  KeyTree tree("", &code);
+  KeyTree tree("", &tree_keys);
   config.Serialize(&tree);
+  std::map<std::string, std::set<std::string>> code;
+  for (const auto& [section, keys] : tree_keys)
+    for (const auto& [name, k] : keys) code[section].insert(name);
   ASSERT_GT(code.size(), 10u);  // the walk reached the sections
   ASSERT_TRUE(code.at("robot").count("urdf"));
   ASSERT_TRUE(code.at("tuning.robust").count("validate_draws"));
@@ -109,53 +126,6 @@ TEST(ProblemReference, EveryKeyIsDocumentedAndEveryDocumentedKeyExists) {
       EXPECT_TRUE(code.count(section) && code.at(section).count(k))
           << "docs/problem-files.md documents [" << section << "] " << k << ", which armtune does not read";
 }
-
-// What the code says of one key: required, and its default as the table
-// would write it (a number, true/false, or a quoted name), when it is a
-// scalar.
-struct CodeKey {
-  bool required = false;
-  std::optional<double> number;
-  std::optional<std::string> text;  // "true", "false", "\"name\""
-};
-
-class DefaultsTree {
- public:
-  static constexpr bool kReading = false;
-  static constexpr bool kListsKeys = true;
-  DefaultsTree(std::string section, std::map<std::string, std::map<std::string, CodeKey>>* out)
-      : section_(std::move(section)), out_(out) {}
-
-  template <class T>
-  void Visit(const NameValue<T>& nv) {
-    const std::string name(nv.name);
-    const std::string sub = section_.empty() ? name : section_ + "." + name;
-    if constexpr (requires(T& t, DefaultsTree* a) { t.Serialize(a); }) {
-      DefaultsTree tree(sub, out_);
-      nv.value->Serialize(&tree);
-    } else if constexpr (IsOptionalT<T>::value) {
-      using V = typename T::value_type;
-      if constexpr (requires(V& v, DefaultsTree* a) { v.Serialize(a); }) {
-        V v{};
-        DefaultsTree tree(sub, out_);
-        v.Serialize(&tree);
-      } else {
-        (*out_)[section_][name].required = nv.required;
-      }
-    } else {
-      CodeKey& k = (*out_)[section_][name];
-      k.required = nv.required;
-      if constexpr (std::is_same_v<T, bool>) k.text = *nv.value ? "true" : "false";
-      else if constexpr (std::is_arithmetic_v<T>) k.number = static_cast<double>(*nv.value);
-      else if constexpr (std::is_enum_v<T>) k.text = "\"" + std::string(EnumToString(*nv.value)) + "\"";
-      else if constexpr (std::is_same_v<T, std::string>) k.text = "\"" + *nv.value + "\"";
-    }
-  }
-
- private:
-  std::string section_;
-  std::map<std::string, std::map<std::string, CodeKey>>* out_;
-};
 
 // The table's "required / default" cell of each key: section -> key -> cell.
 std::map<std::string, std::map<std::string, std::string>> DocumentedDefaults(const std::string& path) {
@@ -219,7 +189,7 @@ std::string Literal(std::string cell) {
 TEST(ProblemReference, EveryDocumentedDefaultAndRequiredKeyIsTheCodes) {
   std::map<std::string, std::map<std::string, CodeKey>> code;
   ProblemConfig config;
-  DefaultsTree tree("", &code);
+  KeyTree tree("", &code);
   config.Serialize(&tree);
   const auto docs = DocumentedDefaults(std::string(ARMTUNE_SOURCE_DIR) + "/docs/problem-files.md");
   int compared = 0, required = 0;
