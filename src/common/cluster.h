@@ -99,9 +99,7 @@ class InBatch {
   InBatch(const InBatch&) = delete;
   InBatch& operator=(const InBatch&) = delete;
 };
-}  // namespace detail
 
-namespace detail {
 // fn() on the root; its value, or the error it raised, on every rank (the
 // input rule: common/input_file.cc).
 template <class Fn>
