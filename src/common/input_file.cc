@@ -22,8 +22,7 @@ std::string ReadInputFile(const std::filesystem::path& path, std::uintmax_t limi
     const auto status = std::filesystem::status(path, ec);
     if (ec || !std::filesystem::exists(status)) throw InputError(m.missing);
     if (!std::filesystem::is_regular_file(status)) throw InputError(m.not_regular);
-    if (limit != std::numeric_limits<std::uintmax_t>::max() && std::filesystem::file_size(path, ec) > limit)
-      throw InputError(m.too_large);
+    if (std::filesystem::file_size(path, ec) > limit) throw InputError(m.too_large);
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(m.unreadable);
     std::ostringstream ss;

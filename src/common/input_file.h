@@ -12,7 +12,6 @@
 
 #include <cstdint>
 #include <filesystem>
-#include <limits>
 #include <string>
 
 namespace armtune {

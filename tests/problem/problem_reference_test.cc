@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -79,27 +80,54 @@ class KeyTree {
   std::map<std::string, std::map<std::string, CodeKey>>* out_;
 };
 
-// Section -> keys, from the tables of docs/problem-files.md: each table
-// follows a "### `[section]`..." heading ("### Top level" for the top
-// level), and its first column names keys in backticks.
-std::map<std::string, std::set<std::string>> DocumentedKeys(const std::string& path, std::string* error) {
+// `s` cut at every `sep`.
+std::vector<std::string> Split(const std::string& s, const std::string& sep) {
+  std::vector<std::string> out;
+  for (size_t at = 0;;) {
+    const size_t end = s.find(sep, at);
+    out.push_back(s.substr(at, end == std::string::npos ? std::string::npos : end - at));
+    if (end == std::string::npos) return out;
+    at = end + sep.size();
+  }
+}
+
+// Section -> key -> its "required / default" cell ("" in a table without
+// one), from the tables of docs/problem-files.md: each table follows a
+// "### `[section]`..." heading ("### Top level" for the top level), its
+// header row names the columns ("| key | type, unit | required / default |
+// meaning |" or "| key | default | meaning |"), and its first column names
+// keys in backticks. A row for several keys ("`rtol`, `atol`") gives each
+// its own value when the cell lists one per key ("1e-8, 1e-10").
+std::map<std::string, std::map<std::string, std::string>> DocumentedKeys(const std::string& path, std::string* error) {
   std::ifstream in(path);
   if (!in) *error = "cannot read " + path;
-  std::map<std::string, std::set<std::string>> keys;
+  std::map<std::string, std::map<std::string, std::string>> cells;
   const std::regex heading(R"(^### `\[([a-z0-9.\-]+)\]`)"), top(R"(^### Top level)"), key("`([a-z0-9_\\-]+)`");
   std::optional<std::string> section;
+  size_t default_col = 0;  // of the current table; 0: none
   std::string line;
   while (std::getline(in, line)) {
     std::smatch m;
     if (std::regex_search(line, m, heading)) section = m[1];
     else if (std::regex_search(line, top)) section = "";
     else if (line.rfind("## ", 0) == 0 || line.rfind("### ", 0) == 0) section.reset();
-    if (!section || line.rfind("| ", 0) != 0 || line.rfind("| key ", 0) == 0) continue;
-    const std::string first = line.substr(2, line.find(" | ") - 2);
-    for (auto it = std::sregex_iterator(first.begin(), first.end(), key); it != std::sregex_iterator(); ++it)
-      keys[*section].insert((*it)[1]);
+    if (!section || line.rfind("| ", 0) != 0) continue;
+    const std::vector<std::string> col = Split(line.substr(2), " | ");
+    if (line.rfind("| key ", 0) == 0) {
+      default_col = 0;
+      for (size_t i = 1; i < col.size(); ++i)
+        if (col[i].find("default") != std::string::npos) default_col = i;
+      continue;
+    }
+    const std::string cell = default_col > 0 && col.size() > default_col ? col[default_col] : "";
+    std::vector<std::string> names;
+    for (auto it = std::sregex_iterator(col[0].begin(), col[0].end(), key); it != std::sregex_iterator(); ++it)
+      names.push_back((*it)[1]);
+    const std::vector<std::string> parts = Split(cell, ", ");
+    for (size_t i = 0; i < names.size(); ++i)
+      cells[*section][names[i]] = names.size() > 1 && parts.size() == names.size() ? parts[i] : cell;
   }
-  return keys;
+  return cells;
 }
 
 TEST(ProblemReference, EveryKeyIsDocumentedAndEveryDocumentedKeyExists) {
@@ -115,7 +143,9 @@ TEST(ProblemReference, EveryKeyIsDocumentedAndEveryDocumentedKeyExists) {
   ASSERT_TRUE(code.at("tuning.robust").count("validate_draws"));
 
   std::string error;
-  const auto docs = DocumentedKeys(std::string(ARMTUNE_SOURCE_DIR) + "/docs/problem-files.md", &error);
+  std::map<std::string, std::set<std::string>> docs;
+  for (const auto& [section, keys] : DocumentedKeys(std::string(ARMTUNE_SOURCE_DIR) + "/docs/problem-files.md", &error))
+    for (const auto& [name, cell] : keys) docs[section].insert(name);
   ASSERT_TRUE(error.empty()) << error;
   for (const auto& [section, keys] : code)
     for (const std::string& k : keys)
@@ -125,53 +155,6 @@ TEST(ProblemReference, EveryKeyIsDocumentedAndEveryDocumentedKeyExists) {
     for (const std::string& k : keys)
       EXPECT_TRUE(code.count(section) && code.at(section).count(k))
           << "docs/problem-files.md documents [" << section << "] " << k << ", which armtune does not read";
-}
-
-// The table's "required / default" cell of each key: section -> key -> cell.
-std::map<std::string, std::map<std::string, std::string>> DocumentedDefaults(const std::string& path) {
-  std::ifstream in(path);
-  std::map<std::string, std::map<std::string, std::string>> cells;
-  const std::regex heading(R"(^### `\[([a-z0-9.\-]+)\]`)"), top(R"(^### Top level)"), key("`([a-z0-9_\\-]+)`");
-  std::optional<std::string> section;
-  size_t default_col = 0;  // of the current table; 0: none
-  std::string line;
-  while (std::getline(in, line)) {
-    std::smatch m;
-    if (std::regex_search(line, m, heading)) section = m[1];
-    else if (std::regex_search(line, top)) section = "";
-    else if (line.rfind("## ", 0) == 0 || line.rfind("### ", 0) == 0) section.reset();
-    if (!section || line.rfind("| ", 0) != 0) continue;
-    std::vector<std::string> col;
-    for (size_t at = 2; at < line.size();) {
-      const size_t end = line.find(" | ", at);
-      col.push_back(line.substr(at, end == std::string::npos ? std::string::npos : end - at));
-      if (end == std::string::npos) break;
-      at = end + 3;
-    }
-    // "| key | type, unit | required / default | meaning |" or "| key | default | meaning |"
-    if (line.rfind("| key ", 0) == 0) {
-      default_col = 0;
-      for (size_t i = 1; i < col.size(); ++i)
-        if (col[i].find("default") != std::string::npos) default_col = i;
-      continue;
-    }
-    if (default_col == 0 || col.size() <= default_col) continue;
-    const std::string cell = col[default_col];
-    std::vector<std::string> names;
-    for (auto it = std::sregex_iterator(col[0].begin(), col[0].end(), key); it != std::sregex_iterator(); ++it)
-      names.push_back((*it)[1]);
-    // "1e-8, 1e-10" for "`rtol`, `atol`": one value per key; else one cell for all.
-    std::vector<std::string> parts;
-    for (size_t at = 0; names.size() > 1;) {
-      const size_t end = cell.find(", ", at);
-      parts.push_back(cell.substr(at, end == std::string::npos ? std::string::npos : end - at));
-      if (end == std::string::npos) break;
-      at = end + 2;
-    }
-    for (size_t i = 0; i < names.size(); ++i)
-      cells[*section][names[i]] = parts.size() == names.size() ? parts[i] : cell;
-  }
-  return cells;
 }
 
 // The literal a cell starts with ("9.81", "`\"lagrange\"` (the paper)" ->
@@ -191,7 +174,9 @@ TEST(ProblemReference, EveryDocumentedDefaultAndRequiredKeyIsTheCodes) {
   ProblemConfig config;
   KeyTree tree("", &code);
   config.Serialize(&tree);
-  const auto docs = DocumentedDefaults(std::string(ARMTUNE_SOURCE_DIR) + "/docs/problem-files.md");
+  std::string error;
+  const auto docs = DocumentedKeys(std::string(ARMTUNE_SOURCE_DIR) + "/docs/problem-files.md", &error);
+  ASSERT_TRUE(error.empty()) << error;
   int compared = 0, required = 0;
   for (const auto& [section, keys] : code)
     for (const auto& [name, k] : keys) {
