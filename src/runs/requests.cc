@@ -64,15 +64,13 @@ SimulateOutcome RunSimulate(const ProblemSpec& spec, const SimulateRequest& rq) 
   if (std::string err = cfg.Validate(); !err.empty()) throw InputError("flags: " + err);
 
   const ControllerKind kind = rq.kind;
-  if (rq.gains)
-    out.runs.push_back(RunOne(run_case, kind, *rq.gains, fmt::format("{} ({})", ToString(kind), rq.gains_label)));
-  else
-    out.runs.push_back(
-        RunOne(run_case, kind, spec.PaperGains(kind), fmt::format("{} ({} gains)", ToString(kind), spec.reference_label())));
+  auto reference_run = [&](ControllerKind k) {
+    return RunOne(run_case, k, spec.PaperGains(k), fmt::format("{} ({} gains)", ToString(k), spec.reference_label()));
+  };
+  out.runs.push_back(rq.gains ? RunOne(run_case, kind, *rq.gains, fmt::format("{} ({})", ToString(kind), rq.gains_label))
+                              : reference_run(kind));
   const ControllerKind other = kind == ControllerKind::kPid ? ControllerKind::kPidSmc : ControllerKind::kPid;
-  if (spec.HasGains(other))
-    out.runs.push_back(RunOne(run_case, other, spec.PaperGains(other),
-                              fmt::format("{} ({} gains)", ToString(other), spec.reference_label())));
+  if (spec.HasGains(other)) out.runs.push_back(reference_run(other));
   if (out.runs.size() == 2 && kind == ControllerKind::kPidSmc) std::swap(out.runs[0], out.runs[1]);
   out.main = out.runs[0].kind == kind ? 0 : 1;
   return out;
