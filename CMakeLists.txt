@@ -72,6 +72,7 @@ endif()
 # ones before it (tests/layering_test.cc checks the #includes):
 #   armtune_core     common io model control cost sim   (no optimizer, no report)
 #   armtune_tune     tune      (+ NLopt and Ceres adapters when enabled)
+#   armtune_ident    ident     identification from logs: regressor, filters, fits
 #   armtune_compare  compare
 #   armtune_pareto   pareto    (pagmo)
 #   armtune_problem  problem   the problem file: the one header with every section
@@ -155,6 +156,13 @@ if(ARMTUNE_WITH_CERES)
   target_compile_definitions(armtune_tune PUBLIC ARMTUNE_HAVE_CERES)
 endif()
 armtune_set_warnings(armtune_tune)
+
+# --- armtune_ident: identification from logs (SPEC section 14)
+add_library(armtune_ident STATIC
+  src/ident/regressor.cc
+)
+target_link_libraries(armtune_ident PUBLIC armtune_core)
+armtune_set_warnings(armtune_ident)
 
 add_library(armtune_compare STATIC src/compare/compare_spec.cc src/compare/compare.cc)
 target_link_libraries(armtune_compare PUBLIC armtune_core nlohmann_json::nlohmann_json)

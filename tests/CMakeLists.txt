@@ -45,6 +45,14 @@ target_compile_definitions(armtune_core_tests PRIVATE ARMTUNE_SOURCE_DIR="${PROJ
 add_dependencies(armtune_core_tests armtune)
 gtest_discover_tests(armtune_core_tests DISCOVERY_TIMEOUT 60)
 
+# Identification: the regressor, the log reader, the filters, the fits.
+add_executable(armtune_ident_tests
+  ident/regressor_test.cc
+)
+target_link_libraries(armtune_ident_tests PRIVATE armtune_ident armtune_problem GTest::gtest_main)
+target_compile_definitions(armtune_ident_tests PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(armtune_ident_tests DISCOVERY_TIMEOUT 60)
+
 # The install rules: binary and data folder, and --set N found beside the binary.
 add_test(NAME Install.SetTwoRunsFromTheInstalledDataFolder
          COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install-test

@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 // Lower rank = lower layer. Folders of equal rank may not include each other.
 const std::map<std::string, int> kRank = {
     {"common", 0}, {"io", 1},      {"model", 2},   {"control", 3}, {"cost", 4},   {"sim", 5},
-    {"tune", 6},   {"compare", 6}, {"pareto", 7},  {"problem", 8}, {"report", 9}, {"runs", 10}, {"cli", 11},
+    {"tune", 6},   {"compare", 6}, {"ident", 6}, {"pareto", 7},  {"problem", 8}, {"report", 9}, {"runs", 10}, {"cli", 11},
 };
 
 TEST(Layering, NoFileIncludesAFolderAboveItsOwn) {
