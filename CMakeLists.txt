@@ -160,6 +160,11 @@ armtune_set_warnings(armtune_tune)
 # --- armtune_ident: identification from logs (SPEC section 14)
 add_library(armtune_ident STATIC
   src/ident/regressor.cc
+  src/ident/filter.cc
+  src/ident/robot_log.cc
+  src/ident/fourier.cc
+  src/ident/base_parameters.cc
+  src/ident/identify.cc
 )
 target_link_libraries(armtune_ident PUBLIC armtune_core)
 armtune_set_warnings(armtune_ident)

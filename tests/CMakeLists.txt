@@ -48,6 +48,8 @@ gtest_discover_tests(armtune_core_tests DISCOVERY_TIMEOUT 60)
 # Identification: the regressor, the log reader, the filters, the fits.
 add_executable(armtune_ident_tests
   ident/regressor_test.cc
+  ident/filter_test.cc
+  ident/robot_log_test.cc
 )
 target_link_libraries(armtune_ident_tests PRIVATE armtune_ident armtune_problem GTest::gtest_main)
 target_compile_definitions(armtune_ident_tests PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -427,6 +427,12 @@ ChainArm ChainArm::FromText(std::string_view xml, const std::string& source, con
   return arm;
 }
 
+std::vector<std::string> ChainArm::link_names() const {
+  std::vector<std::string> out;
+  for (unsigned s = 0; s < kdl_->chain.getNrOfSegments(); ++s) out.push_back(kdl_->chain.getSegment(s).getName());
+  return out;
+}
+
 double ChainArm::body_mass(int k) const { return kdl_->chain.getSegment(static_cast<unsigned>(k)).getInertia().getMass(); }
 
 ChainArm ChainArm::Perturbed(std::span<const double> scale, double payload_kg) const {

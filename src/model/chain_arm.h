@@ -60,6 +60,8 @@ class ChainArm {
 
   int joints() const { return static_cast<int>(joint_names_.size()); }
   const std::vector<std::string>& joint_names() const { return joint_names_; }
+  // The link each joint moves (its body's frame is that link's frame).
+  std::vector<std::string> link_names() const;
   const std::string& base_link() const { return base_; }
   const std::string& tip_link() const { return tip_; }
   double g() const { return g_; }

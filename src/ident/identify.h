@@ -1,0 +1,74 @@
+// Identification of a chain arm from a log (SPEC section 14): the log
+// filtered and differentiated, the base parameters estimated by weighted
+// least squares with their standard errors, the fit validated on a second
+// log (or the log's held-out end), and the problem's own model (the CAD
+// values) scored on the same data beside it.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "common/name_value.h"
+#include "ident/base_parameters.h"
+#include "ident/robot_log.h"
+
+namespace armtune {
+class ChainArm;
+}
+
+namespace armtune::ident {
+
+// [identify]
+struct IdentifySpec {
+  double cutoff_hz = 20;              // the low-pass cutoff of q and tau [Hz], < half the log's rate
+  int filter_order = 4;               // Butterworth order (run forward and backward), 1..8
+  double validation_fraction = 0.25;  // without --validate: the log's end held out, 0 <= f < 1
+  double max_relative_std = 0.1;      // base parameters above this relative standard error are named poorly excited
+  int threads = 0;                    // 0 = all cores
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Field("cutoff_hz", &cutoff_hz));
+    a->Visit(Field("filter_order", &filter_order));
+    a->Visit(Field("validation_fraction", &validation_fraction));
+    a->Visit(Field("max_relative_std", &max_relative_std));
+    a->Visit(Field("threads", &threads));
+  }
+  bool operator==(const IdentifySpec&) const = default;
+  std::string Validate() const;  // "" or a sentence that begins with the offending key
+};
+
+// A log filtered (zero-phase Butterworth of q, tau and any logged dq),
+// differentiated and trimmed of the filter's edges. InputError, naming the
+// log, for a log that is not uniformly sampled (intervals within 1 % of
+// their mean), whose rate puts the cutoff at or above its Nyquist frequency,
+// or that is too short for the filter.
+struct ProcessedLog {
+  SampleSet samples;
+  double rate_hz = 0;  // 1 / the mean sampling interval
+  long trimmed = 0;    // samples dropped at each end
+};
+ProcessedLog Preprocess(const RobotLog& log, const IdentifySpec& spec);
+
+struct Identification {
+  std::vector<std::string> names;  // the standard parameters (ParameterNames)
+  BaseParameters base;
+  Eigen::VectorXd prior;           // the problem's own base parameters (P pi of its model)
+  BaseFit fit;
+  Eigen::VectorXd relative_std;    // std / max(|beta|, |prior|) per base parameter
+  std::vector<int> poorly_excited; // base indices above max_relative_std (or not identifiable at all)
+  double rate_hz = 0;
+  long train_samples = 0, validation_samples = 0, trimmed = 0;
+  std::string validation_source;   // the log it ran on: LOG2, or the end of LOG
+  Eigen::VectorXd train_rms, prior_train_rms;            // torque residual RMS per joint [N m]
+  Eigen::VectorXd validation_rms, prior_validation_rms;  // empty without validation data
+};
+
+// `log` (and `validate`, when given) on the arm of the problem; the arm's
+// own parameters are the prior and the comparison.
+Identification Identify(const ChainArm& arm, const RobotLog& log, const RobotLog* validate, const IdentifySpec& spec);
+
+}  // namespace armtune::ident
