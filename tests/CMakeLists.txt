@@ -50,8 +50,9 @@ add_executable(armtune_ident_tests
   ident/regressor_test.cc
   ident/filter_test.cc
   ident/robot_log_test.cc
+  ident/identify_test.cc
 )
-target_link_libraries(armtune_ident_tests PRIVATE armtune_ident armtune_problem GTest::gtest_main)
+target_link_libraries(armtune_ident_tests PRIVATE armtune_ident armtune_problem armtune_testsupport GTest::gtest_main)
 target_compile_definitions(armtune_ident_tests PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(armtune_ident_tests DISCOVERY_TIMEOUT 60)
 

@@ -63,7 +63,7 @@ ProcessedLog Preprocess(const RobotLog& log, const IdentifySpec& spec) {
     s.q.col(j) = q.segment(edge, kept);
     s.dq.col(j) = dq.segment(edge, kept);
     s.ddq.col(j) = ddq.segment(edge, kept);
-    s.tau.col(j) = lp.FiltFilt(log.tau.col(j)).segment(edge, kept);
+    s.tau.col(j) = log.tau.col(j).segment(edge, kept);
   }
   return out;
 }

@@ -23,7 +23,7 @@ namespace armtune::ident {
 
 // [identify]
 struct IdentifySpec {
-  double cutoff_hz = 20;              // the low-pass cutoff of q and tau [Hz], < half the log's rate
+  double cutoff_hz = 10;              // the low-pass cutoff of q [Hz], < half the log's rate (docs/identification.md: measured)
   int filter_order = 4;               // Butterworth order (run forward and backward), 1..8
   double validation_fraction = 0.25;  // without --validate: the log's end held out, 0 <= f < 1
   double max_relative_std = 0.1;      // base parameters above this relative standard error are named poorly excited
