@@ -185,7 +185,7 @@ if(ARMTUNE_WITH_PAGMO)
 endif()
 
 add_library(armtune_problem STATIC src/problem/problem_file.cc)
-target_link_libraries(armtune_problem PUBLIC armtune_core armtune_tune armtune_compare armtune_pareto_spec)
+target_link_libraries(armtune_problem PUBLIC armtune_core armtune_tune armtune_compare armtune_pareto_spec armtune_ident)
 armtune_set_warnings(armtune_problem)
 
 add_library(armtune_report STATIC
@@ -196,6 +196,7 @@ add_library(armtune_report STATIC
   src/report/tune_report.cc
   src/report/compare_report.cc
   src/report/export.cc
+  src/report/identify_report.cc
 )
 target_link_libraries(armtune_report PUBLIC armtune_problem nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto)
 if(ARMTUNE_WITH_PAGMO)
@@ -218,6 +219,7 @@ add_executable(armtune
   src/cli/progress.cc
   src/cli/cmd_compare.cc
   src/cli/cmd_export.cc
+  src/cli/cmd_identify.cc
 )
 target_link_libraries(armtune PRIVATE armtune_runs CLI11::CLI11)
 # `--set N` reads problems/setN.toml from ./problems, $ARMTUNE_DATA_DIR/problems,

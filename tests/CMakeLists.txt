@@ -51,9 +51,12 @@ add_executable(armtune_ident_tests
   ident/filter_test.cc
   ident/robot_log_test.cc
   ident/identify_test.cc
+  ident/identify_cli_test.cc
 )
 target_link_libraries(armtune_ident_tests PRIVATE armtune_ident armtune_problem armtune_testsupport GTest::gtest_main)
-target_compile_definitions(armtune_ident_tests PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(armtune_ident_tests PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                       ARMTUNE_BIN="$<TARGET_FILE:armtune>")
+add_dependencies(armtune_ident_tests armtune)
 gtest_discover_tests(armtune_ident_tests DISCOVERY_TIMEOUT 60)
 
 # The install rules: binary and data folder, and --set N found beside the binary.

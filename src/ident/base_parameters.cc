@@ -135,6 +135,22 @@ Normal Accumulate(const RigidChain& chain, double friction_velocity, const BaseP
   return out;
 }
 
+Eigen::MatrixXd PredictTorque(const RigidChain& chain, double friction_velocity, const BaseParameters& base,
+                              const SampleSet& s, long begin, long end, long stride, const Eigen::VectorXd& beta) {
+  const int n = chain.n;
+  Eigen::MatrixXd y(n, ParamCount(n));
+  Eigen::VectorXd pi = Eigen::VectorXd::Zero(ParamCount(n));
+  for (int b = 0; b < base.rank(); ++b) pi[base.independent[static_cast<size_t>(b)]] = beta[b];
+  Eigen::MatrixXd out((end - begin + stride - 1) / stride, n);
+  for (long i = begin, row = 0; i < end; i += stride, ++row) {
+    double q[kMaxJoints], dq[kMaxJoints], ddq[kMaxJoints];
+    for (int k = 0; k < n; ++k) q[k] = s.q(i, k), dq[k] = s.dq(i, k), ddq[k] = s.ddq(i, k);
+    Regressor(chain, friction_velocity, q, dq, ddq, y);
+    out.row(row) = (y * pi).transpose();
+  }
+  return out;
+}
+
 Eigen::VectorXd PredictionRms(const Normal& n, const Eigen::VectorXd& beta) {
   Eigen::VectorXd rms(static_cast<long>(n.r.size()));
   for (size_t j = 0; j < n.r.size(); ++j)

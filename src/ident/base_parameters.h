@@ -70,6 +70,9 @@ struct BaseFit {
 // The weighted fit. Directions the log does not excite (a constant log)
 // keep `prior` (the problem's own base parameters) and are flagged.
 BaseFit FitBase(const Normal& n, const Eigen::VectorXd& prior);
+// tau = W beta at samples [begin, end) (rows) per joint (columns).
+Eigen::MatrixXd PredictTorque(const RigidChain& chain, double friction_velocity, const BaseParameters& base,
+                              const SampleSet& s, long begin, long end, long stride, const Eigen::VectorXd& beta);
 // Per joint the torque prediction RMS of beta on the samples behind n.
 Eigen::VectorXd PredictionRms(const Normal& n, const Eigen::VectorXd& beta);
 

@@ -48,6 +48,7 @@ ProcessedLog Preprocess(const RobotLog& log, const IdentifySpec& spec) {
                                  log.source, n, spec.cutoff_hz, edge, need, static_cast<double>(need) * h, out.rate_hz));
   const long joints = log.q.cols(), kept = n - 2 * edge;
   out.trimmed = edge;
+  out.t0 = log.t[edge];
   SampleSet& s = out.samples;
   s.q.resize(kept, joints), s.dq.resize(kept, joints), s.ddq.resize(kept, joints), s.tau.resize(kept, joints);
   for (long j = 0; j < joints; ++j) {
@@ -84,6 +85,8 @@ Identification Identify(const ChainArm& arm, const RobotLog& log, const RobotLog
   const double vf = arm.drives().friction_velocity;
   const int threads = ResolveThreads(spec.threads, 0);
   Identification id;
+  id.spec = spec;
+  id.log_source = log.source;
   id.names = ParameterNames(arm.link_names(), arm.joint_names());
   id.base = FindBaseParameters(chain, vf, id.names);
   id.prior = id.base.projection * ParametersOf(chain, arm.drives());
@@ -121,6 +124,22 @@ Identification Identify(const ChainArm& arm, const RobotLog& log, const RobotLog
     id.validation_samples = val_end - val_begin;
     id.validation_rms = PredictionRms(v, id.fit.beta);
     id.prior_validation_rms = PredictionRms(v, id.prior);
+  }
+  {
+    const SampleSet& ps = val ? *val : train.samples;
+    const long a = val ? val_begin : 0, b = val ? val_end : train_end;
+    const long stride = std::max<long>(1, (b - a + 3999) / 4000);
+    const double t0 = (val && other ? other->t0 : train.t0), rate = val && other ? other->rate_hz : id.rate_hz;
+    id.plot_source = val ? id.validation_source : log.source;
+    id.plot_identified = PredictTorque(chain, vf, id.base, ps, a, b, stride, id.fit.beta);
+    id.plot_prior = PredictTorque(chain, vf, id.base, ps, a, b, stride, id.prior);
+    const long rows = id.plot_identified.rows();
+    id.plot_t.resize(rows);
+    id.plot_measured.resize(rows, joints);
+    for (long i = 0; i < rows; ++i) {
+      id.plot_t[i] = t0 + static_cast<double>(a + i * stride) / rate;
+      id.plot_measured.row(i) = ps.tau.row(a + i * stride);
+    }
   }
   id.relative_std.resize(p_base);
   for (long i = 0; i < p_base; ++i) {

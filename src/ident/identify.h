@@ -49,11 +49,14 @@ struct IdentifySpec {
 struct ProcessedLog {
   SampleSet samples;
   double rate_hz = 0;  // 1 / the mean sampling interval
+  double t0 = 0;       // the time of the first kept sample [s]
   long trimmed = 0;    // samples dropped at each end
 };
 ProcessedLog Preprocess(const RobotLog& log, const IdentifySpec& spec);
 
 struct Identification {
+  IdentifySpec spec;               // as run
+  std::string log_source;          // LOG
   std::vector<std::string> names;  // the standard parameters (ParameterNames)
   BaseParameters base;
   Eigen::VectorXd prior;           // the problem's own base parameters (P pi of its model)
@@ -65,6 +68,12 @@ struct Identification {
   std::string validation_source;   // the log it ran on: LOG2, or the end of LOG
   Eigen::VectorXd train_rms, prior_train_rms;            // torque residual RMS per joint [N m]
   Eigen::VectorXd validation_rms, prior_validation_rms;  // empty without validation data
+  // The figure's data: the validation samples (the training ones without),
+  // every k-th so that at most 4000 remain: t, the measured torque and the
+  // torques the fit and the problem's model predict (rows x joints).
+  Eigen::VectorXd plot_t;
+  Eigen::MatrixXd plot_measured, plot_identified, plot_prior;
+  std::string plot_source;
 };
 
 // `log` (and `validate`, when given) on the arm of the problem; the arm's

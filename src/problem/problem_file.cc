@@ -171,6 +171,7 @@ std::string ProblemSpec::IdentityHash() const {
   t.erase("name");
   t.erase("compare");
   t.erase("pareto");
+  t.erase("identify");
   if (toml::table* tun = t["tuning"].as_table()) {
     tun->erase("threads");
     if (tun->empty()) t.erase("tuning");  // [tuning] with only threads says nothing more than no [tuning]

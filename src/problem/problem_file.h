@@ -33,6 +33,7 @@
 #include "common/name_value.h"
 #include "common/vec.h"
 #include "compare/compare_spec.h"
+#include "ident/identify.h"
 #include "control/gains.h"
 #include "control/reference.h"
 #include "model/arm_params.h"
@@ -134,6 +135,7 @@ struct ProblemConfig {
   TuningSpec tuning;    // what `armtune tune` optimizes
   CompareSpec compare;  // the scenarios of `armtune compare`
   ParetoSpec pareto;    // what `armtune pareto` explores
+  ident::IdentifySpec identify;  // how `armtune identify` reads a log
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -153,6 +155,7 @@ struct ProblemConfig {
     a->Visit(Field("tuning", &tuning));
     a->Visit(Field("compare", &compare));
     a->Visit(Field("pareto", &pareto));
+    a->Visit(Field("identify", &identify));
   }
   bool operator==(const ProblemConfig&) const = default;
   // Rules across sections (a section's own rules are in its Validate).

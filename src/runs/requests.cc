@@ -9,7 +9,9 @@
 #include "common/input_file.h"
 #include "common/parallel.h"
 #include "cost/metric_key.h"
+#include "ident/robot_log.h"
 #include "io/json_file.h"
+#include "model/chain_arm.h"
 #include "report/gains_json.h"
 
 namespace armtune {
@@ -162,6 +164,22 @@ ParetoSpec ResolvePareto(const ProblemSpec& spec, const ParetoRequest& request) 
   if (ps.algorithm == ParetoAlgorithm::kEpsConstraint && ps.objectives.size() != 2)
     throw InputError(fmt::format("pareto: the epsilon-constraint sweep takes exactly 2 objectives, not {}", ps.objectives.size()));
   return ps;
+}
+
+ident::Identification RunIdentify(const ProblemSpec& spec, const IdentifyRequest& request) {
+  const Arm plant = spec.Plant();
+  const ChainArm* chain = plant.chain();
+  if (!chain)
+    throw InputError(fmt::format("identify: {} is the built-in two-link arm; identification works on a URDF arm: use "
+                                 "problems/set2-urdf.toml, its URDF twin",
+                                 spec.source));
+  const std::vector<std::string> joints = chain->joint_names();
+  const ident::RobotLog log = ident::ReadLogCsv(request.log, joints);
+  std::optional<ident::RobotLog> validate;
+  if (!request.validate.empty()) validate = ident::ReadLogCsv(request.validate, joints);
+  ident::IdentifySpec s = spec.identify;
+  if (request.threads > 0) s.threads = request.threads;
+  return ident::Identify(*chain, log, validate ? &*validate : nullptr, s);
 }
 
 }  // namespace armtune

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "compare/compare.h"
+#include "ident/identify.h"
 #include "pareto/pareto_spec.h"
 #include "problem/problem_file.h"
 #include "report/export.h"
@@ -107,5 +108,14 @@ struct ParetoRequest {
 // rules (ParetoSpec::Validate, and an epsilon-constraint sweep needs exactly
 // 2 objectives). InputError "pareto: ..." otherwise.
 ParetoSpec ResolvePareto(const ProblemSpec& spec, const ParetoRequest& request);
+
+// `identify --log LOG [--validate LOG2]` (SPEC section 14) on the problem's
+// arm, which must be a chain arm (the built-in one through its URDF twin,
+// problems/set2-urdf.toml); threads 0 = [identify] threads, else all cores.
+struct IdentifyRequest {
+  std::string log, validate;  // validate empty: the log's held-out end
+  int threads = 0;
+};
+ident::Identification RunIdentify(const ProblemSpec& spec, const IdentifyRequest& request);
 
 }  // namespace armtune

@@ -1,0 +1,163 @@
+#include "report/identify_report.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "io/json_file.h"
+#include "report/gnuplot.h"
+
+namespace armtune {
+namespace {
+
+nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json PerJoint(const std::vector<std::string>& joints, const Eigen::VectorXd& v) {
+  nlohmann::json j = nlohmann::json::object();
+  if (v.size() == 0) return nullptr;
+  for (size_t k = 0; k < joints.size(); ++k) j[joints[k]] = Number(v[static_cast<long>(k)]);
+  return j;
+}
+
+std::string Cell(double v, const char* fmt_spec = "{:.6g}") {
+  return std::isfinite(v) ? fmt::format(fmt::runtime(fmt_spec), v) : "—";
+}
+
+}  // namespace
+
+nlohmann::json IdentifyJson(const ProblemSpec& spec, const ident::Identification& id, const nlohmann::json& versions) {
+  const std::vector<std::string> joints = spec.joint_names();
+  nlohmann::json j;
+  j["armtune"] = ARMTUNE_VERSION;
+  j["kind"] = "identification";
+  j["problem"] = {{"source", spec.source}, {"sha256", spec.IdentityHash()}};
+  j.update(spec.Plant().IdentityKeys(Arm::ReportKeys::kChain));
+  j["libraries"] = versions;
+  j["log"] = {{"source", id.log_source}, {"rate_hz", id.rate_hz}, {"trimmed_each_end", id.trimmed},
+              {"fit_samples", id.train_samples}};
+  j["validation"] = id.validation_samples > 0
+                        ? nlohmann::json{{"source", id.validation_source}, {"samples", id.validation_samples}}
+                        : nlohmann::json(nullptr);
+  j["settings"] = {{"cutoff_hz", id.spec.cutoff_hz},
+                   {"filter_order", id.spec.filter_order},
+                   {"validation_fraction", id.spec.validation_fraction},
+                   {"max_relative_std", id.spec.max_relative_std}};
+  j["standard_parameters"] = id.names;
+  nlohmann::json base = nlohmann::json::array();
+  for (int i = 0; i < id.base.rank(); ++i) {
+    base.push_back({{"name", id.base.expressions[static_cast<size_t>(i)]},
+                    {"value", id.fit.beta[i]},
+                    {"std_error", Number(id.fit.std_error[i])},
+                    {"relative_std", Number(id.relative_std[i])},
+                    {"problem_value", id.prior[i]},
+                    {"identifiable", static_cast<bool>(id.fit.identifiable[static_cast<size_t>(i)])}});
+  }
+  j["base_parameters"] = base;
+  nlohmann::json poor = nlohmann::json::array();
+  for (int i : id.poorly_excited) poor.push_back(id.base.expressions[static_cast<size_t>(i)]);
+  j["poorly_excited"] = poor;
+  // beta = P pi: which standard parameters each base parameter sums.
+  nlohmann::json proj = nlohmann::json::array();
+  for (int i = 0; i < id.base.rank(); ++i) {
+    nlohmann::json row = nlohmann::json::object();
+    for (long p = 0; p < id.base.projection.cols(); ++p)
+      if (id.base.projection(i, p) != 0) row[id.names[static_cast<size_t>(p)]] = id.base.projection(i, p);
+    proj.push_back(row);
+  }
+  j["projection"] = proj;
+  nlohmann::json cov = nlohmann::json::array();
+  for (long r = 0; r < id.fit.covariance.rows(); ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (long c = 0; c < id.fit.covariance.cols(); ++c) row.push_back(id.fit.covariance(r, c));
+    cov.push_back(row);
+  }
+  j["covariance"] = cov;
+  j["condition_number"] = Number(id.fit.condition);
+  j["noise_std"] = PerJoint(joints, id.fit.noise_std);
+  j["residual_rms"] = {{"fit", PerJoint(joints, id.train_rms)}, {"problem_model", PerJoint(joints, id.prior_train_rms)}};
+  j["validation_rms"] = {{"fit", PerJoint(joints, id.validation_rms)},
+                         {"problem_model", PerJoint(joints, id.prior_validation_rms)}};
+  return j;
+}
+
+std::string IdentifySummary(const ProblemSpec& spec, const ident::Identification& id) {
+  const std::vector<std::string> joints = spec.joint_names();
+  std::string s = fmt::format("{} ({}): identified from {} ({} samples at {:.6g} Hz)\n", spec.name, spec.source,
+                              id.log_source, id.train_samples, id.rate_hz);
+  s += fmt::format("{} base parameters of {} standard ones, condition number {}, {} poorly excited\n\n", id.base.rank(),
+                   id.names.size(), Cell(id.fit.condition, "{:.4g}"), id.poorly_excited.size());
+  const bool val = id.validation_rms.size() > 0;
+  s += fmt::format("{:<16} {:>12} {:>14} {:>12}", "torque RMS [N m]", "fit", "problem model", "noise std");
+  if (val) s += fmt::format(" {:>12} {:>14}", "validation", "problem model");
+  s += "\n";
+  for (size_t k = 0; k < joints.size(); ++k) {
+    const long j = static_cast<long>(k);
+    s += fmt::format("{:<16} {:>12.5g} {:>14.5g} {:>12.5g}", joints[k], id.train_rms[j], id.prior_train_rms[j],
+                     id.fit.noise_std[j]);
+    if (val) s += fmt::format(" {:>12.5g} {:>14.5g}", id.validation_rms[j], id.prior_validation_rms[j]);
+    s += "\n";
+  }
+  if (val) s += fmt::format("(validation on {})\n", id.validation_source);
+  return s;
+}
+
+std::string IdentifyMarkdown(const ProblemSpec& spec, const ident::Identification& id) {
+  std::string md = fmt::format("# Identification: {}\n\n", spec.name);
+  md += fmt::format("Problem `{}`, {}. Log `{}`: {} samples at {:.6g} Hz fitted ({} trimmed at each end by the filter, "
+                    "cutoff {:g} Hz, order {}).\n\n",
+                    spec.source, spec.Plant().Describe(), id.log_source, id.train_samples, id.rate_hz, id.trimmed,
+                    id.spec.cutoff_hz, id.spec.filter_order);
+  md += "## Torque residuals\n\n```\n" + IdentifySummary(spec, id) + "```\n\n";
+  md += fmt::format("## Base parameters\n\n{} identifiable combinations of the {} standard parameters; condition number "
+                    "of the base regressor over the log {}. Relative std = std error / max(|value|, |problem value|); "
+                    "above {:g} a parameter is named poorly excited.\n\n",
+                    id.base.rank(), id.names.size(), Cell(id.fit.condition, "{:.4g}"), id.spec.max_relative_std);
+  md += "| # | base parameter | value | std error | relative std | problem's value |\n|---|---|---|---|---|---|\n";
+  for (int i = 0; i < id.base.rank(); ++i) {
+    const bool poor = std::find(id.poorly_excited.begin(), id.poorly_excited.end(), i) != id.poorly_excited.end();
+    md += fmt::format("| {} | `{}`{} | {:.6g} | {} | {} | {:.6g} |\n", i + 1, id.base.expressions[static_cast<size_t>(i)],
+                      !id.fit.identifiable[static_cast<size_t>(i)] ? " (not excited: the problem's value kept)"
+                      : poor                                        ? " (poorly excited)"
+                                                                    : "",
+                      id.fit.beta[i], Cell(id.fit.std_error[i], "{:.3g}"),
+                      std::isfinite(id.relative_std[i]) ? fmt::format("{:.2f} %", 100 * id.relative_std[i]) : "—",
+                      id.prior[i]);
+  }
+  md += "\n![measured and predicted torque](torque.png)\n";
+  return md;
+}
+
+void WriteIdentifyReport(ReportFolder& out, const ProblemSpec& spec, const ident::Identification& id,
+                         const nlohmann::json& versions) {
+  out.Write("report.json", DumpJson(IdentifyJson(spec, id, versions), 2) + "\n");
+  out.Write("report.md", out.WithFigureNotes(IdentifyMarkdown(spec, id)));
+  out.Write("problem.resolved.toml", DumpResolvedProblem(spec));
+  const long n = id.plot_measured.cols();
+  std::string csv = "t";
+  for (long j = 1; j <= n; ++j) csv += fmt::format(",tau{0},fit{0},problem{0}", j);
+  csv += "\n";
+  for (long i = 0; i < id.plot_t.size(); ++i) {
+    csv += fmt::format("{:.9g}", id.plot_t[i]);
+    for (long j = 0; j < n; ++j)
+      csv += fmt::format(",{:.9g},{:.9g},{:.9g}", id.plot_measured(i, j), id.plot_identified(i, j), id.plot_prior(i, j));
+    csv += "\n";
+  }
+  out.Write("torque.csv", csv);
+  const std::vector<std::string> joints = spec.joint_names();
+  GnuplotScript gp("torque.png", 1200, 260 * static_cast<int>(n) + 80);
+  gp << "set key top right\nset grid\n"
+     << fmt::format("set multiplot layout {},1 title {}\n", n,
+                    GnuplotScript::Str(fmt::format("{}: measured and predicted torque on {}", spec.name, id.plot_source)));
+  for (long j = 0; j < n; ++j) {
+    gp << fmt::format("set ylabel {}\n", GnuplotScript::Str(fmt::format("{} [N m]", joints[static_cast<size_t>(j)])));
+    if (j + 1 == n) gp << "set xlabel 't [s]'\n";
+    gp << fmt::format("plot 'torque.csv' every ::1 using 1:{} with lines lc rgb '#aaaaaa' title 'measured', "
+                      "'' every ::1 using 1:{} with lines lw 2 lc rgb '#1f77b4' title 'identified', "
+                      "'' every ::1 using 1:{} with lines dt 2 lw 2 lc rgb '#d62728' title 'problem model'\n",
+                      2 + 3 * j, 3 + 3 * j, 4 + 3 * j);
+  }
+  gp << "unset multiplot\n";
+  out.Figure(gp);
+}
+
+}  // namespace armtune
