@@ -165,8 +165,15 @@ add_library(armtune_ident STATIC
   src/ident/fourier.cc
   src/ident/base_parameters.cc
   src/ident/identify.cc
+  src/ident/excitation_spec.cc
 )
 target_link_libraries(armtune_ident PUBLIC armtune_core)
+if(ARMTUNE_WITH_NLOPT)  # armtune excite: the search over the Fourier coefficients
+  find_package(NLopt REQUIRED)
+  target_sources(armtune_ident PRIVATE src/ident/excitation.cc)
+  target_link_libraries(armtune_ident PRIVATE NLopt::nlopt)
+  target_compile_definitions(armtune_ident PUBLIC ARMTUNE_HAVE_EXCITE)
+endif()
 armtune_set_warnings(armtune_ident)
 
 add_library(armtune_compare STATIC src/compare/compare_spec.cc src/compare/compare.cc)
@@ -197,6 +204,7 @@ add_library(armtune_report STATIC
   src/report/compare_report.cc
   src/report/export.cc
   src/report/identify_report.cc
+  src/report/excite_report.cc
 )
 target_link_libraries(armtune_report PUBLIC armtune_problem nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto)
 if(ARMTUNE_WITH_PAGMO)
@@ -220,6 +228,7 @@ add_executable(armtune
   src/cli/cmd_compare.cc
   src/cli/cmd_export.cc
   src/cli/cmd_identify.cc
+  src/cli/cmd_excite.cc
 )
 target_link_libraries(armtune PRIVATE armtune_runs CLI11::CLI11)
 # `--set N` reads problems/setN.toml from ./problems, $ARMTUNE_DATA_DIR/problems,

@@ -53,6 +53,9 @@ add_executable(armtune_ident_tests
   ident/identify_test.cc
   ident/identify_cli_test.cc
 )
+if(ARMTUNE_WITH_NLOPT)
+  target_sources(armtune_ident_tests PRIVATE ident/excite_test.cc)
+endif()
 target_link_libraries(armtune_ident_tests PRIVATE armtune_ident armtune_problem armtune_testsupport GTest::gtest_main)
 target_compile_definitions(armtune_ident_tests PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                        ARMTUNE_BIN="$<TARGET_FILE:armtune>")
@@ -110,7 +113,7 @@ if(ARMTUNE_WITH_NLOPT AND ARMTUNE_WITH_CERES AND ARMTUNE_WITH_PAGMO)
 
   if(benchmark_FOUND)
     add_executable(armtune_bench bench/bench_main.cc)
-    target_link_libraries(armtune_bench PRIVATE armtune_testsupport armtune_problem benchmark::benchmark)
+    target_link_libraries(armtune_bench PRIVATE armtune_testsupport armtune_problem armtune_ident benchmark::benchmark)
     target_compile_definitions(armtune_bench PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     if(ARMTUNE_WITH_MPI AND MPIEXEC_EXECUTABLE)
       target_compile_definitions(armtune_bench PRIVATE ARMTUNE_BIN="$<TARGET_FILE:armtune>"

@@ -14,6 +14,7 @@ constexpr Command kCommands[] = {
     {"pareto", nullptr, true, "this armtune was built without pagmo (rebuild with -DARMTUNE_WITH_PAGMO=ON)"},
 #endif
     {"export", SetupExport, false},
+    {"excite", SetupExcite, false},
     {"identify", SetupIdentify, false},
 };
 }  // namespace

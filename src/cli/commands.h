@@ -16,6 +16,7 @@ void SetupCompare(CLI::App& app);
 void SetupPareto(CLI::App& app);
 void SetupExport(CLI::App& app);
 void SetupIdentify(CLI::App& app);
+void SetupExcite(CLI::App& app);
 
 // Every subcommand: its name, the function that binds its flags, and its
 // role under mpirun. A distributed command runs on every rank (its batches

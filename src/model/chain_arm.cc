@@ -322,6 +322,8 @@ ChainArm ChainArm::FromText(std::string_view xml, const std::string& source, con
     bool has_inertial = false;
     double damping = 0, friction = 0;  // the joint's <dynamics>
     double effort = 0;                 // its <limit effort>, 0 = none
+    double lower = -std::numeric_limits<double>::infinity(), upper = std::numeric_limits<double>::infinity();
+    double velocity = std::numeric_limits<double>::infinity();  // <limit lower upper velocity>
   };
   std::vector<Body> bodies;
   std::set<const urdf::Link*> folded;  // links whose inertia is in a body: each once
@@ -356,6 +358,10 @@ ChainArm ChainArm::FromText(std::string_view xml, const std::string& source, con
             throw InputError(fmt::format("{}: joint '{}': <limit effort=\"{}\"> must be finite and >= 0 N m (0: no limit)",
                                          source, joint.name, joint.limits->effort));
           b.effort = joint.limits->effort;
+          if (joint.type == urdf::Joint::REVOLUTE && std::isfinite(joint.limits->lower) &&
+              std::isfinite(joint.limits->upper) && joint.limits->lower < joint.limits->upper)
+            b.lower = joint.limits->lower, b.upper = joint.limits->upper;
+          if (std::isfinite(joint.limits->velocity) && joint.limits->velocity > 0) b.velocity = joint.limits->velocity;
         }
         b.name = link.name;
         b.joint = joint.name;
@@ -391,6 +397,14 @@ ChainArm ChainArm::FromText(std::string_view xml, const std::string& source, con
     arm.effort_limits_ = JVec::Constant(static_cast<int>(bodies.size()), std::numeric_limits<double>::infinity());
     for (size_t k = 0; k < bodies.size(); ++k)
       if (bodies[k].effort > 0) arm.effort_limits_[static_cast<int>(k)] = bodies[k].effort;
+  }
+  if (bodies.size() <= static_cast<size_t>(kMaxJoints)) {
+    const int n = static_cast<int>(bodies.size());
+    arm.lower_.resize(n), arm.upper_.resize(n), arm.velocity_.resize(n);
+    for (int k = 0; k < n; ++k) {
+      const Body& b = bodies[static_cast<size_t>(k)];
+      arm.lower_[k] = b.lower, arm.upper_[k] = b.upper, arm.velocity_[k] = b.velocity;
+    }
   }
   if (any_dynamics && bodies.size() <= static_cast<size_t>(kMaxJoints)) {
     const int n = static_cast<int>(bodies.size());
@@ -453,6 +467,7 @@ ChainArm ChainArm::Perturbed(std::span<const double> scale, double payload_kg) c
   out.kdl_solvers_ = kdl_solvers_;
   out.drives_ = drives_;
   out.effort_limits_ = effort_limits_;
+  out.lower_ = lower_, out.upper_ = upper_, out.velocity_ = velocity_;
   out.BuildRigid();
   return out;
 }

@@ -81,6 +81,12 @@ class ChainArm {
   // empty when no joint on the chain has one: the drives' torque limits
   // when the problem sets no [actuators] torque_limit.
   const JVec& effort_limits() const { return effort_limits_; }
+  // The joints' <limit lower upper velocity> (SPEC section 14's excitation):
+  // [rad] and [rad/s]; -inf / +inf / +inf where the URDF gives none (a
+  // continuous joint, a velocity of 0).
+  const JVec& lower_limits() const { return lower_; }
+  const JVec& upper_limits() const { return upper_; }
+  const JVec& velocity_limits() const { return velocity_; }
   // A copy with these drives (each array empty or of N entries).
   ChainArm WithDrives(const JointDrives& drives) const;
 
@@ -101,6 +107,7 @@ class ChainArm {
   bool kdl_solvers_ = false;
   JointDrives drives_;
   JVec effort_limits_;
+  JVec lower_, upper_, velocity_;
   std::vector<std::string> joint_names_;
   std::string base_, tip_;  // the links the chain runs between
   double g_ = 9.81;

@@ -172,6 +172,7 @@ std::string ProblemSpec::IdentityHash() const {
   t.erase("compare");
   t.erase("pareto");
   t.erase("identify");
+  t.erase("excitation");
   if (toml::table* tun = t["tuning"].as_table()) {
     tun->erase("threads");
     if (tun->empty()) t.erase("tuning");  // [tuning] with only threads says nothing more than no [tuning]
@@ -223,7 +224,9 @@ std::string ReadReferredFile(const std::filesystem::path& path, const std::strin
 // file and, where there is one, the line.
 void LoadCsvReference(ProblemSpec* spec, bool qf_given, const std::optional<std::string>& embedded, bool sealed) {
   const int nj = spec->joints();
-  const size_t cols = static_cast<size_t>(nj) + 1;
+  // t, q1..qN; or, after a header that names 3 N + 1 columns, t, q, dq,
+  // ddq (the trajectory armtune excite writes; q alone is read).
+  size_t cols = static_cast<size_t>(nj) + 1;
   const std::string names = nj == 2 ? "t, q1, q2" : fmt::format("t, q1, ..., q{}", nj);
   const std::filesystem::path rel(*spec->task.file);
   const std::filesystem::path path = ReferredPath(spec->source, *spec->task.file);
@@ -281,8 +284,11 @@ void LoadCsvReference(ProblemSpec* spec, bool qf_given, const std::optional<std:
     }
     if (!seen_row && !any_numeric) {  // a header of column names
       seen_row = true;
+      if (fields.size() == 3 * static_cast<size_t>(nj) + 1) cols = fields.size();
       if (fields.size() != cols)
-        throw InputError(fmt::format("{}: line {}: the header has {} columns; expected {} ({})", where, line_no, fields.size(), cols, names));
+        throw InputError(fmt::format("{}: line {}: the header has {} columns; expected {} ({}), or {} (t, then q, dq and "
+                                     "ddq of each joint, as armtune excite writes)",
+                                     where, line_no, fields.size(), cols, names, 3 * nj + 1));
       continue;
     }
     seen_row = true;
@@ -458,9 +464,13 @@ ProblemSpec LoadProblemFile(const std::filesystem::path& path) {
   return ParseProblem(text, path.string());
 }
 
-std::string DumpResolvedProblem(const ProblemSpec& spec) {
-  return fmt::format("# Resolved from {} (every key written out, defaults filled in).\n", spec.source) +
-         WriteToml(static_cast<const ProblemConfig&>(spec));
+std::string DumpResolvedProblem(const ProblemSpec& spec, bool identification) {
+  ProblemConfig c = spec;
+  if (!identification) {
+    const toml::table t = ParseTomlText(spec.text, spec.source);
+    c.write_identification = t.contains("identify") || t.contains("excitation");
+  }
+  return fmt::format("# Resolved from {} (every key written out, defaults filled in).\n", spec.source) + WriteToml(c);
 }
 
 }  // namespace armtune

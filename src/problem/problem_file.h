@@ -33,6 +33,7 @@
 #include "common/name_value.h"
 #include "common/vec.h"
 #include "compare/compare_spec.h"
+#include "ident/excitation.h"
 #include "ident/identify.h"
 #include "control/gains.h"
 #include "control/reference.h"
@@ -136,6 +137,11 @@ struct ProblemConfig {
   CompareSpec compare;  // the scenarios of `armtune compare`
   ParetoSpec pareto;    // what `armtune pareto` explores
   ident::IdentifySpec identify;  // how `armtune identify` reads a log
+  ident::ExcitationSpec excitation;  // what `armtune excite` writes
+  // Whether a writing archive visits [identify] and [excitation] (reading
+  // always does): the other commands' resolved problems leave them out, so
+  // their reports have the bytes they had before the sections existed.
+  bool write_identification = true;
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -155,7 +161,10 @@ struct ProblemConfig {
     a->Visit(Field("tuning", &tuning));
     a->Visit(Field("compare", &compare));
     a->Visit(Field("pareto", &pareto));
-    a->Visit(Field("identify", &identify));
+    if (Archive::kReading || write_identification) {
+      a->Visit(Field("identify", &identify));
+      a->Visit(Field("excitation", &excitation));
+    }
   }
   bool operator==(const ProblemConfig&) const = default;
   // Rules across sections (a section's own rules are in its Validate).
@@ -230,6 +239,8 @@ ProblemSpec ParseProblem(std::string_view text, std::string_view source, const P
 
 // The problem with every key written out (defaults filled in), as TOML that
 // ParseProblem reads back to an equal ProblemConfig.
-std::string DumpResolvedProblem(const ProblemSpec& spec);
+// `identification`: with [identify] and [excitation] (the commands that read
+// them); the others write them only when the file sets them.
+std::string DumpResolvedProblem(const ProblemSpec& spec, bool identification = false);
 
 }  // namespace armtune

@@ -131,7 +131,7 @@ void WriteIdentifyReport(ReportFolder& out, const ProblemSpec& spec, const ident
                          const nlohmann::json& versions) {
   out.Write("report.json", DumpJson(IdentifyJson(spec, id, versions), 2) + "\n");
   out.Write("report.md", out.WithFigureNotes(IdentifyMarkdown(spec, id)));
-  out.Write("problem.resolved.toml", DumpResolvedProblem(spec));
+  out.Write("problem.resolved.toml", DumpResolvedProblem(spec, true));
   const long n = id.plot_measured.cols();
   std::string csv = "t";
   for (long j = 1; j <= n; ++j) csv += fmt::format(",tau{0},fit{0},problem{0}", j);

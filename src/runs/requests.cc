@@ -166,13 +166,32 @@ ParetoSpec ResolvePareto(const ProblemSpec& spec, const ParetoRequest& request) 
   return ps;
 }
 
-ident::Identification RunIdentify(const ProblemSpec& spec, const IdentifyRequest& request) {
-  const Arm plant = spec.Plant();
+namespace {
+// The problem's arm as a chain; the built-in arm is identified through its URDF twin.
+const ChainArm& ChainOf(const ProblemSpec& spec, const Arm& plant, std::string_view command) {
   const ChainArm* chain = plant.chain();
   if (!chain)
-    throw InputError(fmt::format("identify: {} is the built-in two-link arm; identification works on a URDF arm: use "
+    throw InputError(fmt::format("{}: {} is the built-in two-link arm; identification works on a URDF arm: use "
                                  "problems/set2-urdf.toml, its URDF twin",
-                                 spec.source));
+                                 command, spec.source));
+  return *chain;
+}
+}  // namespace
+
+ident::Excitation RunExcite(const ProblemSpec& spec) {
+  const Arm plant = spec.Plant();
+  const ChainArm& chain = ChainOf(spec, plant, "excite");
+#ifdef ARMTUNE_HAVE_EXCITE
+  return ident::Excite(chain, spec.excitation);
+#else
+  (void)chain;
+  throw InputError("excite: this armtune was built without NLopt (rebuild with -DARMTUNE_WITH_NLOPT=ON)");
+#endif
+}
+
+ident::Identification RunIdentify(const ProblemSpec& spec, const IdentifyRequest& request) {
+  const Arm plant = spec.Plant();
+  const ChainArm* chain = &ChainOf(spec, plant, "identify");
   const std::vector<std::string> joints = chain->joint_names();
   const ident::RobotLog log = ident::ReadLogCsv(request.log, joints);
   std::optional<ident::RobotLog> validate;

@@ -118,4 +118,8 @@ struct IdentifyRequest {
 };
 ident::Identification RunIdentify(const ProblemSpec& spec, const IdentifyRequest& request);
 
+// `excite` (SPEC section 14): the problem's [excitation] on its arm (a
+// chain arm, as for identify). InputError in a build without NLopt.
+ident::Excitation RunExcite(const ProblemSpec& spec);
+
 }  // namespace armtune

@@ -26,6 +26,9 @@
 #include "support/problems.h"
 
 #include "control/factory.h"
+#include "ident/identify.h"
+#include "ident/regressor.h"
+#include "support/synthetic_log.h"
 #include "model/rigid_chain.h"
 #include "problem/problem_file.h"
 #include "sim/run_case.h"
@@ -310,6 +313,33 @@ void BM_RobustTuneSet2RanksVsThreads(benchmark::State& state) {
 }
 BENCHMARK(BM_RobustTuneSet2RanksVsThreads)->Iterations(3)->UseManualTime()->Unit(benchmark::kSecond);
 #endif
+
+// Identification (SPEC section 14): a seven-joint arm (the Panda, its
+// drives' friction on) from 60 s of 1 kHz data, the whole of Identify: the
+// filter, the base parameters, the regressor at every sample, the fits and
+// the validation on the held-out quarter; and the regressor's cost per sample.
+void BM_IdentifyPanda60s(benchmark::State& state) {
+  const ProblemSpec spec = LoadProblemFile(std::string(ARMTUNE_SOURCE_DIR) + "/problems/panda.toml");
+  const ChainArm& arm = *spec.Plant().chain();
+  const ident::RobotLog log =
+      armtune::testing::SyntheticLog(arm, armtune::testing::RandomFourier(7, 5, 0.1, 1.0, 3), 60, 1000, {0.1, 2.4e-5, 1});
+  ident::IdentifySpec s;
+  s.threads = static_cast<int>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(ident::Identify(arm, log, nullptr, s));
+}
+BENCHMARK(BM_IdentifyPanda60s)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kSecond)->MinTime(2);
+
+void BM_RegressorPanda(benchmark::State& state) {
+  const ProblemSpec spec = LoadProblemFile(std::string(ARMTUNE_SOURCE_DIR) + "/problems/panda.toml");
+  const ChainArm& arm = *spec.Plant().chain();
+  Eigen::MatrixXd y(7, ident::ParamCount(7));
+  double q[7] = {0.1, -0.4, 0.3, -1.2, 0.2, 1.1, 0.5}, dq[7] = {0.3, -0.2, 0.5, 0.1, -0.4, 0.2, 0.6}, ddq[7] = {1, -1, 2, 0.5, -0.3, 0.8, -2};
+  for (auto _ : state) {
+    ident::Regressor(arm.rigid(), 0.01, q, dq, ddq, y);
+    benchmark::DoNotOptimize(y.data());
+  }
+}
+BENCHMARK(BM_RegressorPanda);
 
 }  // namespace
 

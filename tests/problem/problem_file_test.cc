@@ -170,6 +170,23 @@ eps_points = 9
 eps_evals = 300
 cross_check = false
 best_under = { peak_torque = 60.0 }
+
+[identify]
+cutoff_hz = 15.0
+filter_order = 2
+validation_fraction = 0.5
+max_relative_std = 0.2
+threads = 2
+
+[excitation]
+harmonics = 4
+base_frequency = 0.2
+duration = 10.0
+max_velocity = 2.0
+max_acceleration = 8.0
+rate_hz = 500.0
+max_evals = 300
+seed = 5
 )";
 
 // Leaf key paths of a TOML text ("tuning.cost.ise") with their values as text.
