@@ -174,6 +174,12 @@ if(ARMTUNE_WITH_NLOPT)  # armtune excite: the search over the Fourier coefficien
   target_link_libraries(armtune_ident PRIVATE NLopt::nlopt)
   target_compile_definitions(armtune_ident PUBLIC ARMTUNE_HAVE_EXCITE)
 endif()
+if(ARMTUNE_WITH_CERES)  # the physically consistent standard parameters
+  find_package(Ceres REQUIRED)
+  target_sources(armtune_ident PRIVATE src/ident/consistent.cc)
+  target_link_libraries(armtune_ident PRIVATE Ceres::ceres)
+  target_compile_definitions(armtune_ident PUBLIC ARMTUNE_HAVE_CONSISTENT)
+endif()
 armtune_set_warnings(armtune_ident)
 
 add_library(armtune_compare STATIC src/compare/compare_spec.cc src/compare/compare.cc)

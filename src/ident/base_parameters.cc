@@ -225,6 +225,9 @@ BaseFit FitBase(const Normal& n, const Eigen::VectorXd& prior) {
       fit.std_error[free[static_cast<size_t>(i)]] = std::sqrt(cov(i, i));
     }
   }
+  fit.weighted_r = Eigen::MatrixXd::Zero(r, r);
+  for (long i = 0; i < k; ++i)
+    for (long l = 0; l < k; ++l) fit.weighted_r(i, free[static_cast<size_t>(l)]) = rf(i, l) / std::sqrt(s2);
   fit.rms = PredictionRms(n, fit.beta);
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(a);
   const Eigen::VectorXd sv = svd.singularValues();

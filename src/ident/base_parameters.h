@@ -66,6 +66,11 @@ struct BaseFit {
   Eigen::VectorXd rms;          // per joint, the fit's torque residual RMS
   std::vector<bool> identifiable;  // per base parameter: excited by this log at all
   double condition = 0;         // of the base regressor over the log (its columns as they are)
+  // The weighted regressor's triangular factor (r x r, rows and columns of
+  // the unidentifiable entries zero): ||W_w beta - tau_w||^2 =
+  // (||R (beta - beta_hat)||^2 + its minimum) / s^2: R^T R is the inverse of
+  // `covariance` on the identifiable entries, the data term of a later fit.
+  Eigen::MatrixXd weighted_r;
 };
 // The weighted fit. Directions the log does not excite (a constant log)
 // keep `prior` (the problem's own base parameters) and are flagged.

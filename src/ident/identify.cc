@@ -20,6 +20,7 @@ std::string IdentifySpec::Validate() const {
     return fmt::format("validation_fraction = {}: must be in [0, 1)", validation_fraction);
   if (!(max_relative_std > 0) || !std::isfinite(max_relative_std))
     return fmt::format("max_relative_std = {}: must be > 0", max_relative_std);
+  if (!(prior_weight > 0) || !std::isfinite(prior_weight)) return fmt::format("prior_weight = {}: must be > 0", prior_weight);
   if (threads < 0 || threads > kMaxThreads) return fmt::format("threads = {}: must be 0..{} (0: all cores)", threads, kMaxThreads);
   return "";
 }
@@ -89,7 +90,8 @@ Identification Identify(const ChainArm& arm, const RobotLog& log, const RobotLog
   id.log_source = log.source;
   id.names = ParameterNames(arm.link_names(), arm.joint_names());
   id.base = FindBaseParameters(chain, vf, id.names);
-  id.prior = id.base.projection * ParametersOf(chain, arm.drives());
+  id.prior_pi = ParametersOf(chain, arm.drives());
+  id.prior = id.base.projection * id.prior_pi;
   const ProcessedLog train = Preprocess(log, spec);
   id.rate_hz = train.rate_hz;
   id.trimmed = train.trimmed;
@@ -119,11 +121,19 @@ Identification Identify(const ChainArm& arm, const RobotLog& log, const RobotLog
   id.fit = FitBase(n, id.prior);
   id.train_rms = id.fit.rms;
   id.prior_train_rms = PredictionRms(n, id.prior);
+#ifdef ARMTUNE_HAVE_CONSISTENT
+  id.consistent = FitConsistent(id.base, id.fit, id.prior_pi, spec.prior_weight);
+  const Eigen::VectorXd consistent_beta = id.base.projection * id.consistent->pi;
+  id.consistent_train_rms = PredictionRms(n, consistent_beta);
+#endif
   if (val && val_end > val_begin) {
     const Normal v = Accumulate(chain, vf, id.base, *val, val_begin, val_end, threads);
     id.validation_samples = val_end - val_begin;
     id.validation_rms = PredictionRms(v, id.fit.beta);
     id.prior_validation_rms = PredictionRms(v, id.prior);
+#ifdef ARMTUNE_HAVE_CONSISTENT
+    id.consistent_validation_rms = PredictionRms(v, consistent_beta);
+#endif
   }
   {
     const SampleSet& ps = val ? *val : train.samples;

@@ -13,6 +13,7 @@
 
 #include "common/name_value.h"
 #include "ident/base_parameters.h"
+#include "ident/consistent.h"
 #include "ident/robot_log.h"
 
 namespace armtune {
@@ -27,6 +28,7 @@ struct IdentifySpec {
   int filter_order = 4;               // Butterworth order (run forward and backward), 1..8
   double validation_fraction = 0.25;  // without --validate: the log's end held out, 0 <= f < 1
   double max_relative_std = 0.1;      // base parameters above this relative standard error are named poorly excited
+  double prior_weight = 1.0;          // the consistent fit's prior: each parameter's std = its problem value / sqrt(w)
   int threads = 0;                    // 0 = all cores
 
   template <class Archive>
@@ -35,6 +37,7 @@ struct IdentifySpec {
     a->Visit(Field("filter_order", &filter_order));
     a->Visit(Field("validation_fraction", &validation_fraction));
     a->Visit(Field("max_relative_std", &max_relative_std));
+    a->Visit(Field("prior_weight", &prior_weight));
     a->Visit(Field("threads", &threads));
   }
   bool operator==(const IdentifySpec&) const = default;
@@ -74,6 +77,11 @@ struct Identification {
   Eigen::VectorXd plot_t;
   Eigen::MatrixXd plot_measured, plot_identified, plot_prior;
   std::string plot_source;
+  // The physically consistent standard parameters (a build with Ceres), the
+  // problem's own, and the torque RMS of the consistent model per joint.
+  Eigen::VectorXd prior_pi;
+  std::optional<ConsistentFit> consistent;
+  Eigen::VectorXd consistent_train_rms, consistent_validation_rms;
 };
 
 // `log` (and `validate`, when given) on the arm of the problem; the arm's

@@ -72,6 +72,26 @@ nlohmann::json IdentifyJson(const ProblemSpec& spec, const ident::Identification
     cov.push_back(row);
   }
   j["covariance"] = cov;
+  if (id.consistent) {
+    const ident::ConsistentFit& c = *id.consistent;
+    nlohmann::json params = nlohmann::json::array();
+    for (size_t k = 0; k < id.names.size(); ++k)
+      params.push_back({{"name", id.names[k]},
+                        {"value", c.pi[static_cast<long>(k)]},
+                        {"std_error", Number(c.std_error[static_cast<long>(k)])},
+                        {"problem_value", id.prior_pi[static_cast<long>(k)]}});
+    j["consistent"] = {{"parameters", params},
+                       {"data_cost", c.data_cost},
+                       {"prior_cost", c.prior_cost},
+                       {"iterations", c.iterations},
+                       {"converged", c.converged},
+                       {"solver", c.message},
+                       {"prior_weight", id.spec.prior_weight},
+                       {"residual_rms", PerJoint(joints, id.consistent_train_rms)},
+                       {"validation_rms", PerJoint(joints, id.consistent_validation_rms)}};
+  } else {
+    j["consistent"] = nullptr;
+  }
   j["condition_number"] = Number(id.fit.condition);
   j["noise_std"] = PerJoint(joints, id.fit.noise_std);
   j["residual_rms"] = {{"fit", PerJoint(joints, id.train_rms)}, {"problem_model", PerJoint(joints, id.prior_train_rms)}};
@@ -122,6 +142,27 @@ std::string IdentifyMarkdown(const ProblemSpec& spec, const ident::Identificatio
                       id.fit.beta[i], Cell(id.fit.std_error[i], "{:.3g}"),
                       std::isfinite(id.relative_std[i]) ? fmt::format("{:.2f} %", 100 * id.relative_std[i]) : "—",
                       id.prior[i]);
+  }
+  if (id.consistent) {
+    const ident::ConsistentFit& c = *id.consistent;
+    md += fmt::format("\n## Physically consistent standard parameters\n\nEvery link a body that can exist (positive mass, an "
+                      "inertia about its centre of mass that is positive definite and satisfies the triangle inequalities), "
+                      "fitted by Ceres over each link's log-Cholesky coordinates: the base parameters they imply are at "
+                      "Mahalanobis distance² {:.4g} from the estimate above ({} base parameters), the prior (weight {:g}) "
+                      "costs {:.4g}. {}\n\n",
+                      c.data_cost, id.base.rank(), id.spec.prior_weight, c.prior_cost, c.message);
+    if (id.consistent_validation_rms.size() > 0) {
+      md += "| joint | validation RMS, consistent model [N m] | base fit | problem model |\n|---|---|---|---|\n";
+      const std::vector<std::string> joints = spec.joint_names();
+      for (size_t k = 0; k < joints.size(); ++k)
+        md += fmt::format("| {} | {:.5g} | {:.5g} | {:.5g} |\n", joints[k], id.consistent_validation_rms[static_cast<long>(k)],
+                          id.validation_rms[static_cast<long>(k)], id.prior_validation_rms[static_cast<long>(k)]);
+      md += "\n";
+    }
+    md += "| parameter | value | std error | problem's value |\n|---|---|---|---|\n";
+    for (size_t k = 0; k < id.names.size(); ++k)
+      md += fmt::format("| `{}` | {:.6g} | {} | {:.6g} |\n", id.names[k], c.pi[static_cast<long>(k)],
+                        Cell(c.std_error[static_cast<long>(k)], "{:.3g}"), id.prior_pi[static_cast<long>(k)]);
   }
   md += "\n![measured and predicted torque](torque.png)\n";
   return md;

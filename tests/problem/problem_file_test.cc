@@ -176,6 +176,7 @@ cutoff_hz = 15.0
 filter_order = 2
 validation_fraction = 0.5
 max_relative_std = 0.2
+prior_weight = 3.0
 threads = 2
 
 [excitation]
