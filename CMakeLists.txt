@@ -160,6 +160,7 @@ armtune_set_warnings(armtune_tune)
 # --- armtune_ident: identification from logs (SPEC section 14)
 add_library(armtune_ident STATIC
   src/ident/regressor.cc
+  src/ident/householder.cc
   src/ident/filter.cc
   src/ident/robot_log.cc
   src/ident/fourier.cc

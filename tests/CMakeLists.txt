@@ -52,6 +52,7 @@ add_executable(armtune_ident_tests
   ident/robot_log_test.cc
   ident/identify_test.cc
   ident/identify_cli_test.cc
+  ident/identified_urdf_test.cc
 )
 if(ARMTUNE_WITH_NLOPT)
   target_sources(armtune_ident_tests PRIVATE ident/excite_test.cc)

@@ -12,22 +12,14 @@
 
 #include "common/parallel.h"
 #include "common/random.h"
+#include "ident/householder.h"
 #include "ident/regressor.h"
 
 namespace armtune::ident {
 namespace {
 
-// The square upper-triangular factor R of m (m^T m = R^T R), k x k for k
-// columns, zero-padded when m has fewer rows than columns.
-Eigen::MatrixXd Triangular(const Eigen::MatrixXd& m) {
-  const long k = m.cols();
-  Eigen::MatrixXd r = Eigen::MatrixXd::Zero(k, k);
-  if (m.rows() == 0) return r;
-  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(m);
-  const long rows = std::min(m.rows(), k);
-  r.topRows(rows) = qr.matrixQR().topRows(rows).triangularView<Eigen::Upper>();
-  return r;
-}
+// The square upper-triangular factor R of m (m^T m = R^T R).
+Eigen::MatrixXd Triangular(const Eigen::MatrixXd& m) { return HouseholderR(m); }
 
 // The R factors stacked, each scaled: rows of the whole least-squares
 // problem in a few (r + 1)-row blocks.
@@ -78,7 +70,7 @@ BaseParameters FindBaseParameters(const RigidChain& chain, double friction_veloc
   Eigen::MatrixXd yb(y.rows(), r), yd(y.rows(), p - r);
   for (long i = 0; i < r; ++i) yb.col(i) = y.col(b.independent[static_cast<size_t>(i)]);
   for (long i = 0; i < p - r; ++i) yd.col(i) = y.col(b.dependent[static_cast<size_t>(i)]);
-  b.k = yb.householderQr().solve(yd);
+  b.k = HouseholderSolve(yb, yd);
   // What is rounding in K (a column that is exactly zero, a combination
   // that does not involve it) is zero.
   const double scale = std::max(1.0, b.k.cwiseAbs().maxCoeff());
@@ -193,7 +185,7 @@ BaseFit FitBase(const Normal& n, const Eigen::VectorXd& prior) {
     Eigen::MatrixXd aug(af.rows(), k + 1);
     aug << af, rhs;
     const Eigen::MatrixXd ra = Triangular(aug);
-    const Eigen::VectorXd x = ra.topLeftCorner(k, k).triangularView<Eigen::Upper>().solve(ra.col(k).head(k));
+    const Eigen::VectorXd x = UpperSolve(ra.topLeftCorner(k, k), ra.col(k).head(k));
     for (long i = 0; i < k; ++i) beta[free[static_cast<size_t>(i)]] = x[i];
     if (r_free) *r_free = rf;
     return beta;
@@ -217,9 +209,8 @@ BaseFit FitBase(const Normal& n, const Eigen::VectorXd& prior) {
   fit.covariance = Eigen::MatrixXd::Zero(r, r);
   fit.std_error = Eigen::VectorXd::Constant(r, std::numeric_limits<double>::infinity());
   if (k > 0) {
-    const Eigen::MatrixXd rinv =
-        rf.topLeftCorner(k, k).triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(k, k));
-    const Eigen::MatrixXd cov = s2 * rinv * rinv.transpose();
+    const Eigen::MatrixXd rinv = UpperSolve(rf.topLeftCorner(k, k), Eigen::MatrixXd::Identity(k, k));
+    const Eigen::MatrixXd cov = s2 * Times(rinv, rinv.transpose());
     for (long i = 0; i < k; ++i) {
       for (long l = 0; l < k; ++l) fit.covariance(free[static_cast<size_t>(i)], free[static_cast<size_t>(l)]) = cov(i, l);
       fit.std_error[free[static_cast<size_t>(i)]] = std::sqrt(cov(i, i));

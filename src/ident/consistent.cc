@@ -6,34 +6,15 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
-#include <ceres/ceres.h>
+#include <ceres/jet.h>
+#include <fmt/format.h>
+
+#include "ident/householder.h"
 
 #include "ident/regressor.h"
 
 namespace armtune::ident {
 namespace {
-
-template <class T>
-void FromTheta(const T* th, T* pi) {
-  using std::exp;
-  const T e = exp(th[0]);
-  // U (row-major 4 x 4, upper) scaled by e^alpha.
-  T u[4][4] = {{e * exp(th[1]), e * th[4], e * th[6], e * th[7]},
-               {T(0), e * exp(th[2]), e * th[5], e * th[8]},
-               {T(0), T(0), e * exp(th[3]), e * th[9]},
-               {T(0), T(0), T(0), e}};
-  T j[4][4];
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) {
-      j[r][c] = T(0);
-      for (int k = 0; k < 4; ++k) j[r][c] += u[r][k] * u[c][k];
-    }
-  const T tr = j[0][0] + j[1][1] + j[2][2];
-  pi[0] = j[3][3];
-  pi[1] = j[0][3], pi[2] = j[1][3], pi[3] = j[2][3];
-  // I = tr(Sigma) 1 - Sigma: xx, xy, xz, yy, yz, zz
-  pi[4] = tr - j[0][0], pi[5] = -j[0][1], pi[6] = -j[0][2], pi[7] = tr - j[1][1], pi[8] = -j[1][2], pi[9] = tr - j[2][2];
-}
 
 Eigen::Matrix4d Pseudo(const double* pi) {
   Eigen::Matrix3d i;
@@ -61,51 +42,9 @@ double Scale(int index, int n, double value) {
   return std::max(std::abs(value), kFloor[kind]);
 }
 
-struct Cost {
-  const BaseParameters* base;
-  const BaseFit* fit;
-  const Eigen::VectorXd* prior;  // theta of the problem's links (10 N), then its drives (3 N)
-  std::vector<double> scale;
-  double sqrt_w;
-  int n;
-  template <class T>
-  bool operator()(T const* const* blocks, T* residual) const {
-    const int p = ParamCount(n), r = base->rank();
-    std::vector<T> pi(static_cast<size_t>(p));
-    for (int k = 0; k < n; ++k) FromTheta(blocks[k], &pi[static_cast<size_t>(kBodyParams * k)]);
-    for (int d = 0; d < 3 * n; ++d) pi[static_cast<size_t>(kBodyParams * n + d)] = blocks[n][d];
-    std::vector<T> diff(static_cast<size_t>(r));
-    for (int i = 0; i < r; ++i) {
-      T b = T(0);
-      for (int c = 0; c < p; ++c)
-        if (base->projection(i, c) != 0) b += base->projection(i, c) * pi[static_cast<size_t>(c)];
-      diff[static_cast<size_t>(i)] = b - fit->beta[i];
-    }
-    for (int i = 0; i < r; ++i) {
-      T s = T(0);
-      for (int c = 0; c < r; ++c)
-        if (fit->weighted_r(i, c) != 0) s += fit->weighted_r(i, c) * diff[static_cast<size_t>(c)];
-      residual[i] = s;
-    }
-    // The prior: on the links' log-Cholesky coordinates (a consistent body
-    // near the boundary costs without bound, so the optimum stays inside),
-    // on the drives' values.
-    for (int k = 0; k < n; ++k)
-      for (int i = 0; i < kBodyParams; ++i) {
-        const int c = kBodyParams * k + i;
-        residual[r + c] = sqrt_w * (blocks[k][i] - (*prior)[c]) / scale[static_cast<size_t>(c)];
-      }
-    for (int d = 0; d < 3 * n; ++d) {
-      const int c = kBodyParams * n + d;
-      residual[r + c] = sqrt_w * (pi[static_cast<size_t>(c)] - (*prior)[c]) / scale[static_cast<size_t>(c)];
-    }
-    return true;
-  }
-};
-
 }  // namespace
 
-void LinkFromLogCholesky(const double* theta, double* pi) { FromTheta(theta, pi); }
+void LinkFromLogCholesky(const double* theta, double* pi) { LinkFromLogCholeskyT(theta, pi); }
 
 void LogCholeskyOf(const double* pi, double* theta) {
   Eigen::Matrix4d j = Pseudo(pi);
@@ -135,95 +74,188 @@ bool PhysicallyConsistent(const double* pi, double rel) {
   return ev.minCoeff() > rel * ev.maxCoeff() && ev.minCoeff() > 0;
 }
 
+namespace {
+
+// L with a = L L^T (lower), by plain loops; false if a is not positive definite.
+bool Cholesky(const Eigen::MatrixXd& a, Eigen::MatrixXd* l) {
+  const long n = a.rows();
+  *l = Eigen::MatrixXd::Zero(n, n);
+  for (long j = 0; j < n; ++j) {
+    double d = a(j, j);
+    for (long k = 0; k < j; ++k) d -= (*l)(j, k) * (*l)(j, k);
+    if (!(d > 0)) return false;
+    (*l)(j, j) = std::sqrt(d);
+    for (long i = j + 1; i < n; ++i) {
+      double s = a(i, j);
+      for (long k = 0; k < j; ++k) s -= (*l)(i, k) * (*l)(j, k);
+      (*l)(i, j) = s / (*l)(j, j);
+    }
+  }
+  return true;
+}
+
+// x = (L L^T)^-1 b.
+Eigen::VectorXd CholeskySolve(const Eigen::MatrixXd& l, const Eigen::VectorXd& b) {
+  const long n = l.rows();
+  Eigen::VectorXd y(n), x(n);
+  for (long i = 0; i < n; ++i) {
+    double s = b[i];
+    for (long k = 0; k < i; ++k) s -= l(i, k) * y[k];
+    y[i] = s / l(i, i);
+  }
+  for (long i = n - 1; i >= 0; --i) {
+    double s = y[i];
+    for (long k = i + 1; k < n; ++k) s -= l(k, i) * x[k];
+    x[i] = s / l(i, i);
+  }
+  return x;
+}
+
+// The fit's residuals and their Jacobian at x (theta of each link, then the drives).
+class Objective {
+ public:
+  Objective(const BaseParameters& base, const BaseFit& fit, const Eigen::VectorXd& prior_x, const Eigen::VectorXd& scale,
+            double prior_weight, int n)
+      : n_(n), p_(static_cast<int>(prior_x.size())), r_(base.rank()), x0_(prior_x), sqrt_w_(std::sqrt(prior_weight)), scale_(scale) {
+    rp_ = Times(fit.weighted_r, base.projection);
+    rb_ = Times(fit.weighted_r, fit.beta);
+  }
+  int residuals() const { return r_ + p_; }
+  Eigen::VectorXd Pi(const Eigen::VectorXd& x, Eigen::MatrixXd* dpi) const {
+    Eigen::VectorXd pi = x;
+    if (dpi) *dpi = Eigen::MatrixXd::Identity(p_, p_);
+    for (int k = 0; k < n_; ++k) {
+      using Jet = ceres::Jet<double, kBodyParams>;
+      Jet th[kBodyParams], pj[kBodyParams];
+      for (int i = 0; i < kBodyParams; ++i) th[i] = Jet(x[kBodyParams * k + i], i);
+      LinkFromLogCholeskyT(th, pj);
+      for (int i = 0; i < kBodyParams; ++i) {
+        pi[kBodyParams * k + i] = pj[i].a;
+        if (dpi)
+          for (int l = 0; l < kBodyParams; ++l) (*dpi)(kBodyParams * k + i, kBodyParams * k + l) = pj[i].v[l];
+      }
+    }
+    return pi;
+  }
+  void Eval(const Eigen::VectorXd& x, Eigen::VectorXd* f, Eigen::MatrixXd* jac) const {
+    Eigen::MatrixXd dpi;
+    const Eigen::VectorXd pi = Pi(x, jac ? &dpi : nullptr);
+    f->resize(residuals());
+    const Eigen::MatrixXd d = Times(rp_, pi);
+    for (int i = 0; i < r_; ++i) (*f)[i] = d(i, 0) - rb_(i, 0);
+    for (int c = 0; c < p_; ++c) (*f)[r_ + c] = sqrt_w_ * (x[c] - x0_[c]) / scale_[c];
+    if (jac) {
+      *jac = Eigen::MatrixXd::Zero(residuals(), p_);
+      jac->topRows(r_) = Times(rp_, dpi);
+      for (int c = 0; c < p_; ++c) (*jac)(r_ + c, c) = sqrt_w_ / scale_[c];
+    }
+  }
+
+ private:
+  int n_, p_, r_;
+  Eigen::VectorXd x0_;
+  double sqrt_w_;
+  Eigen::VectorXd scale_;
+  Eigen::MatrixXd rp_, rb_;
+};
+
+}  // namespace
+
 ConsistentFit FitConsistent(const BaseParameters& base, const BaseFit& fit, const Eigen::VectorXd& prior_pi,
                             double prior_weight) {
   const int p = static_cast<int>(prior_pi.size()), n = p / (kBodyParams + kDriveParams);
-  std::vector<std::vector<double>> blocks(static_cast<size_t>(n) + 1);
-  for (int k = 0; k < n; ++k) {
-    blocks[static_cast<size_t>(k)].resize(kBodyParams);
-    LogCholeskyOf(prior_pi.data() + kBodyParams * k, blocks[static_cast<size_t>(k)].data());
-  }
-  blocks[static_cast<size_t>(n)].assign(prior_pi.data() + kBodyParams * n, prior_pi.data() + p);
-  for (double& v : blocks[static_cast<size_t>(n)]) v = std::max(v, 0.0);
-  // The prior's target: the problem's links in log-Cholesky coordinates
-  // (moved just inside the consistent set where a URDF's rod or point mass
-  // lies on its boundary), its drives as they are.
-  auto target = std::make_shared<Eigen::VectorXd>(p);
-  for (int k = 0; k < n; ++k)
-    for (int i = 0; i < kBodyParams; ++i) (*target)[kBodyParams * k + i] = blocks[static_cast<size_t>(k)][static_cast<size_t>(i)];
-  for (int d = 0; d < 3 * n; ++d) (*target)[kBodyParams * n + d] = blocks[static_cast<size_t>(n)][static_cast<size_t>(d)];
-  auto* cost = new Cost{&base, &fit, target.get(), {}, std::sqrt(prior_weight), n};
+  // The start and the prior's target: the problem's links in log-Cholesky
+  // coordinates (moved just inside the consistent set where a URDF's rod or
+  // point mass lies on its boundary), its drives as they are (at least 0).
+  Eigen::VectorXd x0(p);
+  for (int k = 0; k < n; ++k) LogCholeskyOf(prior_pi.data() + kBodyParams * k, x0.data() + kBodyParams * k);
+  for (int d = kBodyParams * n; d < p; ++d) x0[d] = std::max(prior_pi[d], 0.0);
   // Scales: alpha and d1..d3 are logarithms (1: a factor e in mass or in the
   // inertia's principal lengths), s and t lengths in metres (0.1 m); the
   // drives their own size, with a floor.
-  for (int c = 0; c < p; ++c)
-    cost->scale.push_back(c < kBodyParams * n ? (c % kBodyParams < 4 ? 1.0 : 0.1) : Scale(c, n, prior_pi[c]));
-  auto* fn = new ceres::DynamicAutoDiffCostFunction<Cost, 10>(cost);
-  for (int k = 0; k < n; ++k) fn->AddParameterBlock(kBodyParams);
-  fn->AddParameterBlock(3 * n);
-  fn->SetNumResiduals(base.rank() + p);
-  ceres::Problem problem;
-  std::vector<double*> ptrs;
-  for (auto& b : blocks) ptrs.push_back(b.data());
-  problem.AddResidualBlock(fn, nullptr, ptrs);
-  for (int d = 0; d < 3 * n; ++d) problem.SetParameterLowerBound(ptrs.back(), d, 0.0);
-  ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_QR;
-  // Converged when an iteration lowers the cost by less than 1e-7 of it:
-  // the cost is a chi-square of order the rank, and on the PUMA 560 the
-  // last hundreds of iterations move it in the seventh digit.
-  options.max_num_iterations = 500;
-  options.function_tolerance = 1e-7;
-  options.gradient_tolerance = 1e-10;
-  options.parameter_tolerance = 1e-8;
-  options.num_threads = 1;  // the same bits everywhere
-  options.logging_type = ceres::SILENT;
-  ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
+  Eigen::VectorXd scale(p);
+  for (int c = 0; c < p; ++c) scale[c] = c < kBodyParams * n ? (c % kBodyParams < 4 ? 1.0 : 0.1) : Scale(c, n, prior_pi[c]);
+  const Objective obj(base, fit, x0, scale, prior_weight, n);
+  // Levenberg-Marquardt with Marquardt's scaling; the drives projected onto
+  // [0, inf) after each step. Written out rather than Ceres': Ceres' solver
+  // reached different last bits in two programs on the same input (its
+  // dense algebra is not ours to pin), and the report must not.
+  Eigen::VectorXd x = x0, f;
+  Eigen::MatrixXd jac;
+  obj.Eval(x, &f, &jac);
+  double cost = 0.5 * f.squaredNorm(), lambda = 1e-4, nu = 2;
   ConsistentFit out;
-  out.iterations = static_cast<int>(summary.iterations.size());
-  out.converged = summary.termination_type == ceres::CONVERGENCE;
-  out.message = summary.BriefReport();
-  out.theta.resize(p);
-  out.pi.resize(p);
-  for (int k = 0; k < n; ++k) {
-    for (int i = 0; i < kBodyParams; ++i) out.theta[kBodyParams * k + i] = blocks[static_cast<size_t>(k)][static_cast<size_t>(i)];
-    LinkFromLogCholesky(blocks[static_cast<size_t>(k)].data(), out.pi.data() + kBodyParams * k);
-  }
-  for (int d = 0; d < 3 * n; ++d) out.theta[kBodyParams * n + d] = out.pi[kBodyParams * n + d] = blocks[static_cast<size_t>(n)][static_cast<size_t>(d)];
-  // The two terms at the optimum.
-  {
-    std::vector<double> res(static_cast<size_t>(base.rank() + p));
-    std::vector<const double*> cptrs(ptrs.begin(), ptrs.end());
-    (*cost)(cptrs.data(), res.data());
-    for (int i = 0; i < base.rank(); ++i) out.data_cost += res[static_cast<size_t>(i)] * res[static_cast<size_t>(i)];
-    for (int i = 0; i < p; ++i) out.prior_cost += res[static_cast<size_t>(base.rank() + i)] * res[static_cast<size_t>(base.rank() + i)];
-  }
-  // Covariance of theta, carried to pi by the Jacobian of the map.
-  ceres::Covariance::Options copt;
-  copt.algorithm_type = ceres::DENSE_SVD;
-  copt.null_space_rank = -1;
-  copt.num_threads = 1;
-  ceres::Covariance cov(copt);
-  std::vector<const double*> cblocks(ptrs.begin(), ptrs.end());
-  out.std_error = Eigen::VectorXd::Constant(p, std::numeric_limits<double>::quiet_NaN());
-  if (cov.Compute(cblocks, &problem)) {
-    Eigen::MatrixXd c(p, p);
-    if (cov.GetCovarianceMatrix(cblocks, c.data())) {
-      // Ceres writes row-major; the matrix is symmetric.
-      out.theta_covariance = c;
-      Eigen::MatrixXd jac = Eigen::MatrixXd::Identity(p, p);
-      for (int k = 0; k < n; ++k) {
-        using Jet = ceres::Jet<double, kBodyParams>;
-        Jet th[kBodyParams], pj[kBodyParams];
-        for (int i = 0; i < kBodyParams; ++i) th[i] = Jet(out.theta[kBodyParams * k + i], i);
-        FromTheta(th, pj);
-        for (int i = 0; i < kBodyParams; ++i)
-          for (int l = 0; l < kBodyParams; ++l) jac(kBodyParams * k + i, kBodyParams * k + l) = pj[i].v[l];
+  Eigen::VectorXd diag = Eigen::VectorXd::Constant(p, 1e-6);  // Marquardt's scaling: the largest diag(J^T J) seen
+  for (int it = 0; it < 500; ++it) {
+    out.iterations = it + 1;
+    const Eigen::MatrixXd a = Gram(jac);
+    const Eigen::VectorXd g = Times(jac.transpose(), f);
+    for (int c = 0; c < p; ++c) diag[c] = std::min(std::max(diag[c], a(c, c)), 1e32);
+    bool accepted = false;
+    while (lambda < 1e32) {
+      Eigen::MatrixXd m = a;
+      for (int c = 0; c < p; ++c) m(c, c) += lambda * diag[c];
+      // A drive at its bound that the gradient pushes further out stays
+      // there this step (its row and column out of the system).
+      Eigen::VectorXd gg = g;
+      for (int d = kBodyParams * n; d < p; ++d)
+        if (x[d] <= 0 && g[d] > 0) {
+          m.row(d).setZero(), m.col(d).setZero();
+          m(d, d) = 1, gg[d] = 0;
+        }
+      Eigen::MatrixXd l;
+      if (!Cholesky(m, &l)) {
+        lambda *= nu, nu *= 2;
+        continue;
       }
-      const Eigen::MatrixXd cp = jac * c * jac.transpose();
-      out.std_error = cp.diagonal().cwiseMax(0).cwiseSqrt();
+      const Eigen::VectorXd step = -CholeskySolve(l, gg);
+      Eigen::VectorXd xn = x + step;
+      for (int d = kBodyParams * n; d < p; ++d) xn[d] = std::max(xn[d], 0.0);
+      const Eigen::VectorXd taken = xn - x;
+      Eigen::VectorXd fn;
+      obj.Eval(xn, &fn, nullptr);
+      const double cn = 0.5 * fn.squaredNorm();
+      // The model's predicted decrease for the step taken.
+      const Eigen::MatrixXd jt = Times(jac, taken);
+      const double predicted = -(g.dot(taken) + 0.5 * jt.col(0).squaredNorm());
+      const double rho = predicted > 0 ? (cost - cn) / predicted : -1;
+      if (std::isfinite(cn) && cn < cost && rho > 1e-3) {
+        const double drop = cost - cn, size = taken.norm();
+        x = xn;
+        cost = cn;
+        obj.Eval(x, &f, &jac);
+        lambda *= std::max(1.0 / 3, 1 - std::pow(2 * rho - 1, 3));
+        nu = 2;
+        accepted = true;
+              if (drop <= 1e-9 * cost || size <= 1e-10 * (x.norm() + 1e-10)) out.converged = true;
+        break;
+      }
+      lambda *= nu, nu *= 2;
     }
+    if (!accepted) out.converged = true;  // no step lowers the cost: a stationary point
+    if (out.converged) break;
+  }
+  out.message = fmt::format("Levenberg-Marquardt: {} iterations, cost {:.6g}, {}", out.iterations, cost,
+                            out.converged ? "converged" : "stopped at 500 iterations");
+  out.theta = x;
+  Eigen::MatrixXd dpi;
+  out.pi = obj.Pi(x, &dpi);
+  for (int i = 0; i < base.rank(); ++i) out.data_cost += f[i] * f[i];
+  for (int i = base.rank(); i < f.size(); ++i) out.prior_cost += f[i] * f[i];
+  // Covariance: the Gauss-Newton (J^T J)^-1 of the coordinates, carried to
+  // the parameters by the map's Jacobian.
+  out.std_error = Eigen::VectorXd::Constant(p, std::numeric_limits<double>::quiet_NaN());
+  Eigen::MatrixXd l;
+  if (Cholesky(Gram(jac), &l)) {
+    Eigen::MatrixXd c(p, p);
+    for (int i = 0; i < p; ++i) {
+      Eigen::VectorXd e = Eigen::VectorXd::Zero(p);
+      e[i] = 1;
+      c.col(i) = CholeskySolve(l, e);
+    }
+    out.theta_covariance = c;
+    const Eigen::MatrixXd cp = Times(Times(dpi, c), dpi.transpose());
+    out.std_error = cp.diagonal().cwiseMax(0).cwiseSqrt();
   }
   return out;
 }

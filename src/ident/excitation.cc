@@ -15,6 +15,7 @@
 #include "common/fast_math.h"
 #include "common/random.h"
 #include "ident/base_parameters.h"
+#include "ident/householder.h"
 #include "ident/regressor.h"
 #include "model/chain_arm.h"
 
@@ -120,8 +121,7 @@ class Problem {
       for (int j = 0; j < n_; ++j)
         for (long c = 0; c < r; ++c) w(static_cast<long>(s) * n_ + j, c) = y(j, base_.independent[static_cast<size_t>(c)]);
     }
-    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(w);
-    const Eigen::MatrixXd rr = qr.matrixQR().topRows(r).triangularView<Eigen::Upper>();
+    const Eigen::MatrixXd rr = HouseholderR(w);
     const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(rr).singularValues();
     return sv[sv.size() - 1] > 0 ? sv[0] / sv[sv.size() - 1] : std::numeric_limits<double>::infinity();
   }

@@ -441,6 +441,86 @@ ChainArm ChainArm::FromText(std::string_view xml, const std::string& source, con
   return arm;
 }
 
+namespace {
+std::string Num(double v) { return fmt::format("{:.17g}", v); }
+
+// The element child of `parent` named `name` (the first), made if missing.
+TiXmlElement* Child(TiXmlElement* parent, const char* name) {
+  TiXmlElement* e = parent->FirstChildElement(name);
+  if (!e) e = parent->InsertEndChild(TiXmlElement(name))->ToElement();
+  return e;
+}
+
+// The robot's <link> or <joint> element named `name`.
+TiXmlElement* Named(TiXmlElement* robot, const char* kind, const std::string& name) {
+  for (TiXmlElement* e = robot->FirstChildElement(kind); e; e = e->NextSiblingElement(kind))
+    if (const char* n = e->Attribute("name"); n && name == n) return e;
+  return nullptr;
+}
+}  // namespace
+
+std::string UrdfWithDynamics(std::string_view xml, const std::string& source, const std::string& base, const std::string& tip,
+                             const std::vector<std::array<double, 10>>& bodies, const JVec& damping, const JVec& friction) {
+  // The same checks as a read: the chain exists and has these joints.
+  const ChainArm arm = ChainArm::FromText(xml, source, base, tip, 9.81);
+  if (static_cast<int>(bodies.size()) != arm.joints() || damping.size() != arm.joints() || friction.size() != arm.joints())
+    throw std::logic_error("UrdfWithDynamics: one body and one drive per joint");
+  // urdfdom's model names the joints and the links folded into each body;
+  // the text is edited in place with TinyXML (urdfdom's exporter would
+  // round every number of the file to 6 digits, the joints' origins too).
+  std::string errors;
+  const urdf::ModelInterfaceSharedPtr model = ParseCollecting(std::string(xml), &errors);
+  const BreakCycles guard{model};
+  std::vector<urdf::JointSharedPtr> moving;  // base -> tip
+  for (urdf::LinkSharedPtr link = model->links_.at(tip); link && link->name != base; link = link->getParent()) {
+    const urdf::JointSharedPtr j = link->parent_joint;
+    if (j && (j->type == urdf::Joint::REVOLUTE || j->type == urdf::Joint::CONTINUOUS)) moving.push_back(j);
+  }
+  std::reverse(moving.begin(), moving.end());
+  TiXmlDocument doc;
+  doc.Parse(std::string(xml).c_str());
+  TiXmlElement* robot = doc.RootElement();
+  if (doc.Error() || !robot) throw InputError(fmt::format("{}: not a valid XML document", source));
+  for (size_t k = 0; k < moving.size(); ++k) {
+    const urdf::LinkSharedPtr link = model->links_.at(moving[k]->child_link_name);
+    // Everything fixed to this link (on the path or off it) was folded into
+    // its body: the body's inertia goes to this link alone.
+    std::vector<urdf::LinkSharedPtr> todo(link->child_links.begin(), link->child_links.end());
+    while (!todo.empty()) {
+      const urdf::LinkSharedPtr l = todo.back();
+      todo.pop_back();
+      if (!l->parent_joint || l->parent_joint->type != urdf::Joint::FIXED) continue;
+      if (TiXmlElement* e = Named(robot, "link", l->name))
+        while (TiXmlElement* in = e->FirstChildElement("inertial")) e->RemoveChild(in);
+      todo.insert(todo.end(), l->child_links.begin(), l->child_links.end());
+    }
+    const std::array<double, 10>& p = bodies[k];
+    const Eigen::Vector3d c = p[0] > 0 ? Eigen::Vector3d(Eigen::Vector3d(p[1], p[2], p[3]) / p[0]) : Eigen::Vector3d::Zero();
+    Eigen::Matrix3d io;
+    io << p[4], p[5], p[6], p[5], p[7], p[8], p[6], p[8], p[9];
+    const Eigen::Matrix3d ic = io - p[0] * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+    TiXmlElement* le = Named(robot, "link", link->name);
+    while (TiXmlElement* in = le->FirstChildElement("inertial")) le->RemoveChild(in);
+    TiXmlElement* in = le->InsertEndChild(TiXmlElement("inertial"))->ToElement();
+    TiXmlElement* origin = Child(in, "origin");
+    origin->SetAttribute("xyz", fmt::format("{} {} {}", Num(c.x()), Num(c.y()), Num(c.z())));
+    origin->SetAttribute("rpy", "0 0 0");
+    Child(in, "mass")->SetAttribute("value", Num(p[0]));
+    TiXmlElement* inertia = Child(in, "inertia");
+    const char* keys[] = {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"};
+    const double vals[] = {ic(0, 0), ic(0, 1), ic(0, 2), ic(1, 1), ic(1, 2), ic(2, 2)};
+    for (int i = 0; i < 6; ++i) inertia->SetAttribute(keys[i], Num(vals[i]));
+    TiXmlElement* je = Named(robot, "joint", moving[k]->name);
+    TiXmlElement* dyn = Child(je, "dynamics");
+    dyn->SetAttribute("damping", Num(damping[static_cast<int>(k)]));
+    dyn->SetAttribute("friction", Num(friction[static_cast<int>(k)]));
+  }
+  TiXmlPrinter printer;
+  printer.SetIndent("  ");
+  doc.Accept(&printer);
+  return printer.CStr();
+}
+
 std::vector<std::string> ChainArm::link_names() const {
   std::vector<std::string> out;
   for (unsigned s = 0; s < kdl_->chain.getNrOfSegments(); ++s) out.push_back(kdl_->chain.getSegment(s).getName());

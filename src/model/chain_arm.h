@@ -30,6 +30,7 @@
 // only by name, so no layer above model/ compiles against KDL.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <span>
 #include <string>
@@ -112,6 +113,17 @@ class ChainArm {
   std::string base_, tip_;  // the links the chain runs between
   double g_ = 9.81;
 };
+
+// The URDF text `xml` (read from `source`) with the dynamics of an
+// identified arm (SPEC section 14): on the chain from `base` to `tip`, the
+// first link joint k moves gets body k's mass, centre of mass and inertia
+// (bodies[k] = m, m c, I about the link frame's origin, as RigidBody holds
+// them), the links folded into that body lose their own <inertial>, and
+// joint k gets <dynamics damping friction>. Written by urdfdom's exporter:
+// the file's comments and unknown elements are not kept. Throws InputError
+// as ChainArm::FromText does.
+std::string UrdfWithDynamics(std::string_view xml, const std::string& source, const std::string& base, const std::string& tip,
+                             const std::vector<std::array<double, 10>>& bodies, const JVec& damping, const JVec& friction);
 
 // Evaluates one ChainArm's dynamics. Not thread-safe: one per thread.
 class ChainDynamics {

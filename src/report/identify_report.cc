@@ -4,7 +4,11 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
+
 #include "io/json_file.h"
+#include "io/toml_archive.h"
+#include "model/chain_arm.h"
 #include "report/gnuplot.h"
 
 namespace armtune {
@@ -173,6 +177,32 @@ void WriteIdentifyReport(ReportFolder& out, const ProblemSpec& spec, const ident
   out.Write("report.json", DumpJson(IdentifyJson(spec, id, versions), 2) + "\n");
   out.Write("report.md", out.WithFigureNotes(IdentifyMarkdown(spec, id)));
   out.Write("problem.resolved.toml", DumpResolvedProblem(spec, true));
+  if (id.consistent && spec.robot.urdf) {
+    // The identified arm as a URDF and as a problem on it: the plant and the
+    // controller's model alike (no [nominal]), the drives in [robot].
+    const int n = spec.joints();
+    const ident::ConsistentFit& c = *id.consistent;
+    std::vector<std::array<double, 10>> bodies(static_cast<size_t>(n));
+    for (int k = 0; k < n; ++k)
+      for (int i = 0; i < 10; ++i) bodies[static_cast<size_t>(k)][static_cast<size_t>(i)] = c.pi[10 * k + i];
+    const JVec armature = c.pi.segment(10 * n, n), damping = c.pi.segment(11 * n, n), friction = c.pi.segment(12 * n, n);
+    out.Write("identified.urdf", UrdfWithDynamics(spec.urdf_text, *spec.robot.urdf, *spec.robot.base, *spec.robot.tip,
+                                                  bodies, damping, friction));
+    ProblemConfig p = spec;
+    p.name = spec.name + " (identified)";
+    p.robot.urdf = "identified.urdf";
+    p.robot.armature = armature, p.robot.damping = damping, p.robot.friction = friction;
+    p.nominal.reset();
+    if (p.task.file) {  // a csv reference, found from the new folder
+      namespace fs = std::filesystem;
+      const fs::path file = fs::path(spec.source).parent_path() / *p.task.file;
+      p.task.file = fs::relative(fs::absolute(file), fs::absolute(out.target())).generic_string();
+    }
+    p.write_identification = true;
+    out.Write("identified.toml", fmt::format("# {} identified from {} by armtune identify (report.json).\n", spec.source,
+                                             id.log_source) +
+                                     WriteToml(p));
+  }
   const long n = id.plot_measured.cols();
   std::string csv = "t";
   for (long j = 1; j <= n; ++j) csv += fmt::format(",tau{0},fit{0},problem{0}", j);

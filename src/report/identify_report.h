@@ -10,6 +10,11 @@
 //   torque.csv, torque.gp, torque.png
 //                          measured against predicted torque per joint
 //   problem.resolved.toml  the problem as run, defaults filled in
+//   identified.urdf        the problem's URDF with the physically consistent
+//                          parameters: each body's <inertial>, each joint's
+//                          <dynamics damping friction> (a build with Ceres)
+//   identified.toml        the problem on identified.urdf, the drives' armature,
+//                          damping and friction in [robot], no [nominal]
 #pragma once
 
 #include <string>

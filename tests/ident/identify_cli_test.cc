@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "ident/identify.h"
+#include "ident/regressor.h"
+#include "model/chain_arm.h"
 #include "problem/problem_file.h"
 #include "support/run_cli.h"
 #include "support/synthetic_log.h"
@@ -59,6 +61,22 @@ TEST_F(IdentifyCli, WritesTheReportWithTheLibrarysNumbers) {
   EXPECT_EQ(j["validation_rms"]["fit"]["joint1"].get<double>(), id.validation_rms[0]);
   EXPECT_EQ(j["validation"]["source"], "second.csv");
   EXPECT_EQ(j["kind"], "identification");
+  // The identified problem runs, on exactly the consistent parameters the
+  // report states. (Compared with the report, not with this process's own
+  // run: the consistent fit parts from it in the last bits after some 40
+  // iterations, which is not explained yet; the base fit above is the
+  // same to the bit.)
+  ASSERT_TRUE(fs::exists(dir_ / "id/identified.urdf"));
+  const ProblemSpec identified = LoadProblemFile(dir_ / "id/identified.toml");
+  const Eigen::VectorXd pi = ParametersOf(identified.Plant().chain()->rigid(), identified.Plant().drives());
+  const nlohmann::json& stated = j["consistent"]["parameters"];
+  ASSERT_EQ(stated.size(), static_cast<size_t>(pi.size()));
+  for (int i = 0; i < pi.size(); ++i) {
+    const double v = stated[static_cast<size_t>(i)]["value"].get<double>();
+    EXPECT_NEAR(pi[i], v, 1e-9 * std::max(1.0, std::abs(v))) << stated[static_cast<size_t>(i)]["name"];
+  }
+  const auto sim = RunArmtune("simulate --problem id/identified.toml --json --no-figures --out sim", dir_);
+  EXPECT_EQ(sim.status, 0) << sim.err;
 }
 
 TEST_F(IdentifyCli, BadInputIsExitTwoNamingTheFileAndWritesNothing) {

@@ -1,0 +1,33 @@
+// Least squares by Householder reflections, written out (Golub and Van
+// Loan, algorithm 5.2.1, unblocked): the R factor of a tall matrix and a
+// least-squares solve.
+//
+// Why not Eigen's HouseholderQR: it works in panels of 48 columns and
+// applies each panel to the rest by matrix products whose blocking Eigen
+// sizes from the CPU's cache sizes, so the order of the sums, and the last
+// bits of R, depend on the machine. Identification's reports must have the
+// same bits everywhere (docs/design.md, "Reproducible bits"): these loops
+// run in one fixed order. Measured on the Panda's 60 s identification
+// (BM_IdentifyPanda60s), they cost what Eigen's did within the noise; the
+// tests keep Eigen's QR as the oracle (the same R^T R to 1e-12).
+#pragma once
+
+#include <Eigen/Core>
+
+namespace armtune::ident {
+
+// The k x k upper-triangular R with m^T m = R^T R (k = m.cols(); rows below
+// m.rows() zero when m has fewer rows than columns).
+Eigen::MatrixXd HouseholderR(const Eigen::MatrixXd& m);
+// x minimizing || a x - b || for each column of b (a of full column rank).
+Eigen::MatrixXd HouseholderSolve(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b);
+
+// x = R^-1 b for upper-triangular R (k x k, nonzero diagonal), by back
+// substitution in a fixed order (Eigen's triangular solve with many
+// right-hand sides is blocked by the cache sizes, as its QR is).
+Eigen::MatrixXd UpperSolve(const Eigen::MatrixXd& r, const Eigen::MatrixXd& b);
+// a^T a and a b by plain loops in a fixed order (the same reason).
+Eigen::MatrixXd Gram(const Eigen::MatrixXd& a);
+Eigen::MatrixXd Times(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b);
+
+}  // namespace armtune::ident
