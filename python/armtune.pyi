@@ -51,6 +51,10 @@ class Problem:
                gens: int = 0, seed: int = -1, threads: int = 0, cross_check: bool = True,
                out: str = "") -> dict[str, Any]:
         """front.json as a dict, plus front_objectives: the front as an array (points, objectives)."""
+    def identify(self, log: str, validate: str = "", threads: int = 0, out: str = "") -> dict[str, Any]:
+        """What `armtune identify` reports (report.json as a dict); `out` writes the report folder too."""
+    def excite(self, out: str = "") -> dict[str, Any]:
+        """What `armtune excite` reports (excitation.json as a dict); `out` writes the folder too."""
 
 def verify(path: str) -> list[str]:
     """Re-simulates a tuning report; the list of failures (empty: verified)."""

@@ -31,6 +31,8 @@
 #include "io/json_file.h"
 #include "problem/problem_file.h"
 #include "report/compare_report.h"
+#include "report/excite_report.h"
+#include "report/identify_report.h"
 #include "report/gains_json.h"
 #include "report/report_folder.h"
 #include "report/tune_report.h"
@@ -326,6 +328,30 @@ class Problem {
     return ToPy(CompareJson(*spec_, res));
   }
 
+  // SPEC section 14, through the command's own run and report functions.
+  py::object Identify(const std::string& log, const std::string& validate, int threads, const std::string& out) const {
+    IdentifyRequest request;
+    request.log = log;
+    request.validate = validate;
+    request.threads = CheckThreads(threads);
+    const ident::Identification id = RunIdentify(*spec_, request);
+    if (!out.empty()) {
+      ReportFolder folder(out);
+      WriteIdentifyReport(folder, *spec_, id, LibraryVersions());
+      folder.Commit();
+    }
+    return ToPy(IdentifyJson(*spec_, id, LibraryVersions()));
+  }
+  py::object Excite(const std::string& out) const {
+    const ident::Excitation e = RunExcite(*spec_);
+    if (!out.empty()) {
+      ReportFolder folder(out);
+      WriteExciteReport(folder, *spec_, e);
+      folder.Commit();
+    }
+    return ToPy(ExcitationJson(*spec_, e));
+  }
+
 #ifdef ARMTUNE_HAVE_PAGMO
   py::object Pareto(const std::string& controller, const std::optional<std::vector<std::string>>& objectives, int pop,
                   int gens, long long seed, int threads, bool cross_check, const std::string& out) const {
@@ -440,6 +466,12 @@ to (the same transactional folders as the command line).)")
            py::arg("threads") = 0, py::arg("out") = "",
            "The problem's own gains and the tuned gains of the given tuning reports under each scenario, as "
            "`armtune compare --json` reports it.")
+      .def("identify", &Problem::Identify, py::arg("log"), py::arg("validate") = "", py::arg("threads") = 0,
+           py::arg("out") = "",
+           "The arm's base and physically consistent parameters from a CSV log of t, q and tau, as `armtune "
+           "identify` reports it (report.json as a dict); out: a folder for the whole report.")
+      .def("excite", &Problem::Excite, py::arg("out") = "",
+           "An exciting trajectory for identification, as `armtune excite` reports it (excitation.json as a dict).")
 #ifdef ARMTUNE_HAVE_PAGMO
       .def("pareto", &Problem::Pareto, py::arg("controller") = "pid-smc", py::arg("objectives") = py::none(),
            py::arg("pop") = 0, py::arg("gens") = 0, py::arg("seed") = -1, py::arg("threads") = 0,

@@ -189,3 +189,41 @@ def test_a_settling_objective_on_a_sine_gets_the_cli_error(tmp_path):
     assert cli.returncode == 2
     # the same rule, the same words: only the flag's spelling differs
     assert str(e.value).replace("objectives:", "--objectives:", 1) in cli.stderr
+
+
+def _log_from_simulate(folder, out_csv, joints):
+    """A robot log (t, q, tau) cut from a simulate trajectory: the closed-loop run as the robot's record."""
+    import csv
+    with open(folder / "trajectory-pid-smc.csv") as f:
+        rows = list(csv.reader(f))
+    head = rows[0]
+    cols = [head.index("t")] + [head.index(f"q{j}") for j in range(1, joints + 1)] + \
+           [head.index(f"tau{j}") for j in range(1, joints + 1)]
+    with open(out_csv, "w") as f:
+        f.write(",".join(["t"] + [f"q{j}" for j in range(1, joints + 1)] + [f"tau{j}" for j in range(1, joints + 1)]) + "\n")
+        for r in rows[1:]:
+            f.write(",".join(r[c] for c in cols) + "\n")
+
+
+def test_identify_gives_the_cli_numbers(tmp_path):
+    sim = subprocess.run([BIN, "simulate", "--problem", "problems/planar3.toml", "--mode", "sampled",
+                          "--sample-time", "0.001", "--out", str(tmp_path / "s"), "--no-figures"],
+                         capture_output=True, text=True)
+    assert sim.returncode == 0, sim.stderr
+    _log_from_simulate(tmp_path / "s", tmp_path / "log.csv", 3)
+    cli = subprocess.run([BIN, "identify", "--problem", "problems/planar3.toml", "--log", str(tmp_path / "log.csv"),
+                          "--out", str(tmp_path / "id"), "--no-figures"], capture_output=True, text=True)
+    assert cli.returncode == 0, cli.stderr
+    with open(tmp_path / "id" / "report.json") as f:
+        want = json.load(f)
+    got = armtune.Problem.load("problems/planar3.toml").identify(str(tmp_path / "log.csv"))
+    assert [b["value"] for b in got["base_parameters"]] == [b["value"] for b in want["base_parameters"]]
+    assert got["validation_rms"] == want["validation_rms"]
+    assert got["condition_number"] == want["condition_number"]
+    assert [c["value"] for c in got["consistent"]["parameters"]] == [c["value"] for c in want["consistent"]["parameters"]]
+
+
+def test_identify_refuses_the_built_in_arm_as_the_cli_does(tmp_path):
+    with pytest.raises(armtune.InputError) as e:
+        armtune.Problem.load("problems/set2.toml").identify(str(tmp_path / "none.csv"))
+    assert "set2-urdf.toml" in str(e.value)
