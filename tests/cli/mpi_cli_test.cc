@@ -193,7 +193,33 @@ TEST_F(MpiCli, RootOnlyCommandsWithLargeInputsFinishAndEqualThePlainRun) {
     }
     return report.substr(open, end - open + 1);
   }() << pad << "}}";
+  // A robot log (t, q, tau) cut from a simulated run, 1.7 MB, and a problem
+  // whose exciting trajectory takes a short search.
+  {
+    ASSERT_EQ(RunArmtune("simulate --problem puma560.toml --no-figures --out run", d).status, 0);
+    std::ifstream in(d / "run/trajectory-pid-smc.csv");
+    std::ofstream log(d / "log.csv");
+    std::string line;
+    for (bool head = true; std::getline(in, line); head = false) {
+      std::vector<std::string> f;
+      for (size_t a = 0, b; a <= line.size(); a = b + 1) {
+        b = line.find(',', a);
+        if (b == std::string::npos) b = line.size();
+        f.push_back(line.substr(a, b - a));
+      }
+      // t, x1..6, q1..6, dq1..6, tau1..6, ...: keep t, q and tau
+      std::string out = f[0];
+      for (int k = 7; k < 13; ++k) out += "," + f[static_cast<size_t>(k)];
+      for (int k = 19; k < 25; ++k) out += "," + f[static_cast<size_t>(k)];
+      log << out << "\n";
+      (void)head;
+    }
+    ASSERT_GT(fs::file_size(d / "log.csv"), 65536u);
+    std::ofstream(d / "excite.toml") << Slurp(d / "puma560.toml") << "\n[excitation]\nmax_evals = 40\n";
+  }
   const std::vector<std::string> commands = {
+      "identify --problem puma560.toml --log log.csv --no-figures --out i1",
+      "excite --problem excite.toml --no-figures --out x1",
       "simulate --problem puma560.toml --json --no-figures --out s1",
       "simulate --problem panda.toml --json --no-figures --out s2",
       "simulate --problem puma560.toml --gains gains.json --json --no-figures --out s3",
@@ -206,10 +232,13 @@ TEST_F(MpiCli, RootOnlyCommandsWithLargeInputsFinishAndEqualThePlainRun) {
   for (const std::string& c : commands) {
     const CliResult plain = RunArmtune(c, d);
     ASSERT_EQ(plain.status, 0) << c << "\n" << plain.err;
+    const fs::path report = c.rfind("identify", 0) == 0 ? d / "i1/report.json" : c.rfind("excite", 0) == 0 ? d / "x1/trajectory.csv" : fs::path();
+    const std::string plain_file = report.empty() ? "" : Slurp(report);
     for (int ranks : {2, 3}) {
       const CliResult r = RunMpi(ranks, c, d);
       EXPECT_EQ(r.status, 0) << ranks << " ranks: " << c << "\n" << r.err;
       EXPECT_TRUE(r.out == plain.out) << ranks << " ranks: " << c << " printed another output";
+      if (!report.empty()) EXPECT_TRUE(Slurp(report) == plain_file) << ranks << " ranks: " << c << " wrote another " << report;
     }
   }
 }
