@@ -136,10 +136,14 @@ void SetupTune(CLI::App& app) {
 
 void SetupVerify(CLI::App& app) {
   auto file = std::make_shared<std::string>();
-  CLI::App* cmd = app.add_subcommand("verify", "Re-simulate a tuning report and check every number in it");
-  cmd->add_option("report", *file, "report.json written by armtune tune")->required();
+  CLI::App* cmd = app.add_subcommand("verify", "Re-run a tuning or identification report and check every number in it");
+  cmd->add_option("report", *file, "report.json written by armtune tune or armtune identify")->required();
   cmd->callback([file] {
     const VerifyOutcome v = RunVerify(*file);
+    if (v.fails.empty() && v.identification) {
+      std::cout << "verified " << *file << ": problem hash, the logs' sha256 and every number of the identification reproduce\n";
+      return;
+    }
     if (v.fails.empty()) {
       std::cout << "verified " << *file << ": problem hash and every metric of the " << (v.urdf ? "reference" : "paper's")
                 << " and the tuned gains reproduce"

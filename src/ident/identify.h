@@ -60,6 +60,7 @@ ProcessedLog Preprocess(const RobotLog& log, const IdentifySpec& spec);
 struct Identification {
   IdentifySpec spec;               // as run
   std::string log_source;          // LOG
+  std::string log_sha256, validation_sha256;  // of the files' bytes (set by the caller that read them)
   std::vector<std::string> names;  // the standard parameters (ParameterNames)
   BaseParameters base;
   Eigen::VectorXd prior;           // the problem's own base parameters (P pi of its model)

@@ -10,6 +10,7 @@
 #include "io/toml_archive.h"
 #include "model/chain_arm.h"
 #include "report/gnuplot.h"
+#include "report/tune_report.h"
 
 namespace armtune {
 namespace {
@@ -34,14 +35,15 @@ nlohmann::json IdentifyJson(const ProblemSpec& spec, const ident::Identification
   nlohmann::json j;
   j["armtune"] = ARMTUNE_VERSION;
   j["kind"] = "identification";
-  j["problem"] = {{"source", spec.source}, {"sha256", spec.IdentityHash()}};
+  j["problem"] = EmbeddedProblemJson(spec);  // what verify identifies again from
   j.update(spec.Plant().IdentityKeys(Arm::ReportKeys::kChain));
   j["libraries"] = versions;
-  j["log"] = {{"source", id.log_source}, {"rate_hz", id.rate_hz}, {"trimmed_each_end", id.trimmed},
-              {"fit_samples", id.train_samples}};
+  j["log"] = {{"source", id.log_source}, {"sha256", id.log_sha256}, {"rate_hz", id.rate_hz},
+              {"trimmed_each_end", id.trimmed}, {"fit_samples", id.train_samples}};
   j["validation"] = id.validation_samples > 0
                         ? nlohmann::json{{"source", id.validation_source}, {"samples", id.validation_samples}}
                         : nlohmann::json(nullptr);
+  if (id.validation_samples > 0 && !id.validation_sha256.empty()) j["validation"]["sha256"] = id.validation_sha256;
   j["settings"] = {{"cutoff_hz", id.spec.cutoff_hz},
                    {"filter_order", id.spec.filter_order},
                    {"validation_fraction", id.spec.validation_fraction},

@@ -262,6 +262,45 @@ void WriteTuneReport(ReportFolder& out, const TuneReportInput& in, const nlohman
   out.Write("report.json", DumpJson(j, 2) + "\n");
 }
 
+ProblemSpec ParseEmbeddedProblem(const nlohmann::json& problem, const std::string& where, const std::string& what_report) {
+  auto need = [&](bool ok, const std::string& what) {
+    if (!ok) throw InputError(fmt::format("{}: not {} ({})", where, what_report, what));
+  };
+  need(problem.is_object() && problem.contains("text") && problem["text"].is_string() && problem.contains("source") &&
+           problem["source"].is_string(),
+       "no embedded problem");
+  const std::string text = problem["text"].get<std::string>();
+  // The files the problem refers to, embedded so that verify reads none.
+  ProblemAttachments files;
+  for (auto [key, slot, what] : {std::tuple{"reference_csv", &files.reference_csv, "the reference CSV's text"},
+                                 std::tuple{"robot_urdf", &files.robot_urdf, "the robot's URDF text"},
+                                 std::tuple{"nominal_urdf", &files.nominal_urdf, "the nominal model's URDF text"}}) {
+    if (!problem.contains(key)) continue;
+    need(problem[key].is_string(), fmt::format("problem.{}: expected {}", key, what));
+    *slot = problem[key].get<std::string>();
+  }
+  // Nothing outside the report is read, and an error in the embedded problem
+  // names the report (the file it was once read from may be gone, or another).
+  files.sealed = true;
+  const std::string source = problem["source"].get<std::string>();
+  try {
+    return ParseProblem(text, source, files);
+  } catch (const InputError& e) {
+    std::string msg = e.what();
+    if (msg.rfind(source, 0) == 0) msg = msg.substr(source.size());
+    if (msg.rfind(": ", 0) == 0) msg = msg.substr(2);
+    throw InputError(fmt::format("{}: its embedded problem (problem.text, once read from {}): {}", where, source, msg));
+  }
+}
+
+nlohmann::json EmbeddedProblemJson(const ProblemSpec& s) {
+  nlohmann::json j = {{"source", s.source}, {"name", s.name}, {"sha256", s.IdentityHash()}, {"text", s.text}};
+  if (!s.csv_text.empty()) j["reference_csv"] = s.csv_text;
+  if (!s.urdf_text.empty()) j["robot_urdf"] = s.urdf_text;
+  if (!s.nominal_urdf_text.empty()) j["nominal_urdf"] = s.nominal_urdf_text;
+  return j;
+}
+
 ParsedTuneReport ParseTuneReport(const nlohmann::json& r, const std::string& where) try {
   auto need = [&](bool ok, const char* what) {
     if (!ok) throw InputError(fmt::format("{}: not a tuning report ({})", where, what));
@@ -278,30 +317,7 @@ ParsedTuneReport ParseTuneReport(const nlohmann::json& r, const std::string& whe
   ControllerKind kind = ControllerKind::kPidSmc;
   need(r.contains("controller") && r["controller"].is_string() && ParseControllerKind(r["controller"].get<std::string>(), &kind),
        "no controller");
-  const std::string text = r["problem"]["text"].get<std::string>();
-  // The files the problem refers to, embedded so that verify reads none.
-  ProblemAttachments files;
-  for (auto [key, slot, what] : {std::tuple{"reference_csv", &files.reference_csv, "the reference CSV's text"},
-                                 std::tuple{"robot_urdf", &files.robot_urdf, "the robot's URDF text"},
-                                 std::tuple{"nominal_urdf", &files.nominal_urdf, "the nominal model's URDF text"}}) {
-    if (!r["problem"].contains(key)) continue;
-    need(r["problem"][key].is_string(), fmt::format("problem.{}: expected {}", key, what).c_str());
-    *slot = r["problem"][key].get<std::string>();
-  }
-  // Nothing outside the report is read, and an error in the embedded problem
-  // names the report (the file it was once read from may be gone, or another).
-  files.sealed = true;
-  const std::string source = r["problem"]["source"].get<std::string>();
-  ProblemSpec spec = [&] {
-    try {
-      return ParseProblem(text, source, files);
-    } catch (const InputError& e) {
-      std::string msg = e.what();
-      if (msg.rfind(source, 0) == 0) msg = msg.substr(source.size());
-      if (msg.rfind(": ", 0) == 0) msg = msg.substr(2);
-      throw InputError(fmt::format("{}: its embedded problem (problem.text, once read from {}): {}", where, source, msg));
-    }
-  }();
+  ProblemSpec spec = ParseEmbeddedProblem(r["problem"], where, "a tuning report");
   const ControllerGains paper = GainsFromJson(r["gains"]["paper"], kind, where + " gains.paper", spec.joints());
   const ControllerGains tuned = GainsFromJson(r["gains"]["tuned"], kind, where + " gains.tuned", spec.joints());
   return {std::move(spec), kind, paper, tuned};

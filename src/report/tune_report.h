@@ -81,5 +81,10 @@ struct ParsedTuneReport {
   ControllerGains paper, tuned;
 };
 ParsedTuneReport ParseTuneReport(const nlohmann::json& report, const std::string& where);
+// A report's "problem" object: the problem file's text and the files it
+// refers to, parsed sealed (nothing read from disk); InputError "<where>:
+// not <what_report> (...)" otherwise. And the object a report embeds.
+ProblemSpec ParseEmbeddedProblem(const nlohmann::json& problem, const std::string& where, const std::string& what_report);
+nlohmann::json EmbeddedProblemJson(const ProblemSpec& spec);
 
 }  // namespace armtune

@@ -11,6 +11,10 @@
 #include "cost/metric_key.h"
 #include "ident/robot_log.h"
 #include "io/json_file.h"
+#include "tune/versions.h"
+#include "report/tune_report.h"
+#include "report/identify_report.h"
+#include "io/sha256.h"
 #include "model/chain_arm.h"
 #include "report/gains_json.h"
 
@@ -86,9 +90,22 @@ ControllerGains ReadGainsFile(const std::string& path, ControllerKind kind, int 
   return GainsFromJson(j, kind, "--gains " + path, joints);
 }
 
+namespace {
+std::vector<std::string> VerifyIdentification(const nlohmann::json& r, const std::string& path);
+}  // namespace
+
 VerifyOutcome RunVerify(const std::string& path) {
   const nlohmann::json r = ReadJsonFile(path, "verify");
   VerifyOutcome out;
+  if (r.is_object() && r.contains("kind") && r["kind"] == "identification") {
+    out.identification = true;
+    try {
+      out.fails = VerifyIdentification(r, path);
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(fmt::format("verify {}: not an identification report ({})", path, e.what()));
+    }
+    return out;
+  }
   try {
     out.fails = VerifyTuneReport(r, path);
   } catch (const nlohmann::json::exception& e) {
@@ -193,12 +210,63 @@ ident::Identification RunIdentify(const ProblemSpec& spec, const IdentifyRequest
   const Arm plant = spec.Plant();
   const ChainArm* chain = &ChainOf(spec, plant, "identify");
   const std::vector<std::string> joints = chain->joint_names();
-  const ident::RobotLog log = ident::ReadLogCsv(request.log, joints);
+  auto read = [&](const std::string& path, std::string* sha) {
+    const std::string text = ReadInputFile(path, ident::kMaxLogBytes, InputFileMessages::For(path, ident::kMaxLogBytes));
+    *sha = Sha256Hex(text);
+    return ident::ParseLogCsv(text, path, joints);
+  };
+  std::string log_sha, validate_sha;
+  const ident::RobotLog log = read(request.log, &log_sha);
   std::optional<ident::RobotLog> validate;
-  if (!request.validate.empty()) validate = ident::ReadLogCsv(request.validate, joints);
+  if (!request.validate.empty()) validate = read(request.validate, &validate_sha);
   ident::IdentifySpec s = spec.identify;
   if (request.threads > 0) s.threads = request.threads;
-  return ident::Identify(*chain, log, validate ? &*validate : nullptr, s);
+  ident::Identification id = ident::Identify(*chain, log, validate ? &*validate : nullptr, s);
+  id.log_sha256 = log_sha;
+  id.validation_sha256 = validate_sha;
+  return id;
 }
+
+namespace {
+// `verify` of an identification report: the embedded problem and the logs
+// (at the paths the report names, as given or beside the report; their
+// sha256 must match) identified again, and every entry but the library
+// versions compared.
+std::vector<std::string> VerifyIdentification(const nlohmann::json& r, const std::string& path) {
+  const std::string where = "verify " + path;
+  const ProblemSpec spec = ParseEmbeddedProblem(r["problem"], where, "an identification report");
+  std::vector<std::string> fails;
+  if (!r["problem"]["sha256"].is_string() || spec.IdentityHash() != r["problem"]["sha256"].get<std::string>())
+    fails.push_back("problem.sha256 does not match the embedded problem");
+  auto locate = [&](const nlohmann::json& entry, const char* what) -> std::string {
+    if (!entry.is_object() || !entry["source"].is_string() || !entry["sha256"].is_string())
+      throw InputError(fmt::format("{}: not an identification report ({}.source, {}.sha256)", where, what, what));
+    const std::string given = entry["source"].get<std::string>();
+    std::string found = given;
+    if (!InputFileExists(found)) found = (std::filesystem::path(path).parent_path() / std::filesystem::path(given).filename()).string();
+    if (!InputFileExists(found))
+      throw InputError(fmt::format("{}: the {} {} is needed to verify it (looked for it as given and beside the report)",
+                                   where, what, given));
+    const std::string text = ReadInputFile(found, ident::kMaxLogBytes, InputFileMessages::For(found, ident::kMaxLogBytes));
+    if (Sha256Hex(text) != entry["sha256"].get<std::string>())
+      throw InputError(fmt::format("{}: {} is not the {} the report was made from (its sha256 differs)", where, found, what));
+    return found;
+  };
+  IdentifyRequest rq;
+  rq.log = locate(r["log"], "log");
+  if (r["validation"].is_object() && r["validation"].contains("sha256")) rq.validate = locate(r["validation"], "validation");
+  ident::Identification id = RunIdentify(spec, rq);
+  // The report names the files as they were given when it was made.
+  id.log_source = r["log"]["source"].get<std::string>();
+  if (!rq.validate.empty()) id.validation_source = r["validation"]["source"].get<std::string>();
+  const nlohmann::json now = IdentifyJson(spec, id, r.contains("libraries") ? r["libraries"] : LibraryVersions());
+  for (const auto& [key, value] : now.items()) {
+    if (key == "libraries" || key == "armtune") continue;
+    if (!r.contains(key)) fails.push_back(fmt::format("{} is missing", key));
+    else if (r[key] != value) fails.push_back(fmt::format("{} differs from the identification run again", key));
+  }
+  return fails;
+}
+}  // namespace
 
 }  // namespace armtune

@@ -58,8 +58,12 @@ struct VerifyOutcome {
   bool interrupted = false;        // an interrupted run's report (best so far)
   bool urdf = false;               // a URDF arm's (reference gains, not the paper's)
   bool robust = false;             // with robust training and validation
+  bool identification = false;     // an identification report (the logs identified again)
 };
-// InputError "verify PATH: not a tuning report (...)" for JSON that is not one.
+// An identification report is identified again from its embedded problem
+// and its logs (found as the report names them, or beside the report, their
+// sha256 checked). InputError "verify PATH: not a tuning report (...)" for
+// JSON that is neither.
 VerifyOutcome RunVerify(const std::string& report_path);
 
 // `export REPORT --format F`: the report's gains as F's text. A report whose

@@ -79,6 +79,30 @@ TEST_F(IdentifyCli, WritesTheReportWithTheLibrarysNumbers) {
   EXPECT_EQ(sim.status, 0) << sim.err;
 }
 
+TEST_F(IdentifyCli, VerifyIdentifiesAgainAndCatchesAChangedNumberOrLog) {
+  ASSERT_EQ(RunArmtune("identify --problem problems/puma560-drives.toml --log run.csv --validate second.csv --out id "
+                       "--no-figures",
+                       dir_)
+                .status,
+            0);
+  auto r = RunArmtune("verify id/report.json", dir_);
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("verified id/report.json"), std::string::npos) << r.out;
+  // One number changed in the report: exit 1 naming it.
+  std::ifstream in(dir_ / "id/report.json");
+  nlohmann::json j = nlohmann::json::parse(in);
+  j["validation_rms"]["fit"]["joint2"] = j["validation_rms"]["fit"]["joint2"].get<double>() * 1.0001;
+  std::ofstream(dir_ / "id/changed.json") << j.dump(2);
+  r = RunArmtune("verify id/changed.json", dir_);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("validation_rms differs"), std::string::npos) << r.out;
+  // Another log under the same name: exit 2 naming it.
+  Write("second.csv", FormatLogCsv(log_));
+  r = RunArmtune("verify id/report.json", dir_);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("second.csv is not the validation the report was made from"), std::string::npos) << r.err;
+}
+
 TEST_F(IdentifyCli, BadInputIsExitTwoNamingTheFileAndWritesNothing) {
   Write("bad.csv", "t,q1,q2,q3,q4,q5,q6,tau1,tau2,tau3,tau4,tau5,tau6\n0,0,0,0,0,0,0,0,0,0,0,0,0\n0.001,0,0,nan,0,0,0,0,0,0,0,0,0\n");
   auto r = RunArmtune("identify --problem problems/puma560-drives.toml --log bad.csv --out id", dir_);
