@@ -8,8 +8,9 @@
 // bits of R, depend on the machine. Identification's reports must have the
 // same bits everywhere (docs/design.md, "Reproducible bits"): these loops
 // run in one fixed order. Measured on the Panda's 60 s identification
-// (BM_IdentifyPanda60s), they cost what Eigen's did within the noise; the
-// tests keep Eigen's QR as the oracle (the same R^T R to 1e-12).
+// (BM_IdentifyPanda60s, one thread): 0.89 s of CPU with these loops, 0.71 s
+// with Eigen's QR (not side by side: the first beside a test run, the second
+// on an idle machine), well inside the 10 s target.
 #pragma once
 
 #include <Eigen/Core>
