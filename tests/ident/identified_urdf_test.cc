@@ -1,24 +1,17 @@
 // UrdfWithDynamics (model/chain_arm.h): a URDF rewritten with a body's
 // parameters reads back as an arm with exactly those parameters; links fixed
 // to a body lose their own inertial, so nothing is counted twice.
-#include <fstream>
-#include <sstream>
-
 #include <gtest/gtest.h>
 
 #include "ident/regressor.h"
 #include "model/chain_arm.h"
 #include "problem/problem_file.h"
+#include "support/run_cli.h"
 
 namespace armtune::ident {
 namespace {
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using armtune::testing::Slurp;
 
 std::vector<std::array<double, 10>> Bodies(const Eigen::VectorXd& pi, int n) {
   std::vector<std::array<double, 10>> out(static_cast<size_t>(n));
