@@ -60,8 +60,6 @@ class Problem {
     FourierTrajectory f;
     f.base_hz = spec_.base_frequency;
     f.a = Eigen::MatrixXd::Zero(n_, l_), f.b = Eigen::MatrixXd::Zero(n_, l_);
-    f.q0.resize(n_);
-    const double w = 2 * std::numbers::pi * spec_.base_frequency;
     size_t k = 0;
     for (int j = 0; j < n_; ++j) {
       double sa = 0, sb = 0;
@@ -72,25 +70,25 @@ class Problem {
       }
       f.a(j, 0) = -sa, f.b(j, 0) = -sb;
     }
+    // The shapes' extremes over the grid: the series with no offset.
+    f.q0 = Eigen::VectorXd::Zero(n_);
+    std::vector<double> smax(static_cast<size_t>(n_), 0.0), smin = smax, vm = smax, am = smax;
+    for (long i = 0; i < samples_; ++i) {
+      double s[kMaxJoints], ds[kMaxJoints], dds[kMaxJoints];
+      f.AtPhases(&sin_(i, 0), &cos_(i, 0), s, ds, dds);
+      for (size_t j = 0; j < static_cast<size_t>(n_); ++j)
+        smax[j] = std::max(smax[j], s[j]), smin[j] = std::min(smin[j], s[j]), vm[j] = std::max(vm[j], std::abs(ds[j])),
+        am[j] = std::max(am[j], std::abs(dds[j]));
+    }
     for (int j = 0; j < n_; ++j) {
       const double c = lower_[j] + x[k++] * (upper_[j] - lower_[j]);
-      // The shape's extremes over the grid: s (zero-mean position), ds, dds.
-      double smax = 0, smin = 0, vm = 0, am = 0;
-      for (long i = 0; i < samples_; ++i) {
-        double s = 0, ds = 0, dds = 0;
-        for (int l = 1; l <= l_; ++l) {
-          const double wl = w * l, a = f.a(j, l - 1), b = f.b(j, l - 1), sn = sin_(i, l - 1), cs = cos_(i, l - 1);
-          s += a / wl * sn - b / wl * cs;
-          ds += a * cs + b * sn;
-          dds += -a * wl * sn + b * wl * cs;
-        }
-        smax = std::max(smax, s), smin = std::min(smin, s), vm = std::max(vm, std::abs(ds)), am = std::max(am, std::abs(dds));
-      }
+      const size_t u = static_cast<size_t>(j);
+      const double smax_j = smax[u], smin_j = smin[u], vm_j = vm[u], am_j = am[u];
       double scale = std::numeric_limits<double>::infinity();
-      if (vm > 0) scale = std::min(scale, vmax_[j] / vm);
-      if (am > 0) scale = std::min(scale, amax_[j] / am);
-      if (smax > 0) scale = std::min(scale, (upper_[j] - c) / smax);
-      if (smin < 0) scale = std::min(scale, (c - lower_[j]) / -smin);
+      if (vm_j > 0) scale = std::min(scale, vmax_[j] / vm_j);
+      if (am_j > 0) scale = std::min(scale, amax_[j] / am_j);
+      if (smax_j > 0) scale = std::min(scale, (upper_[j] - c) / smax_j);
+      if (smin_j < 0) scale = std::min(scale, (c - lower_[j]) / -smin_j);
       // A hair inside, so that the rounding of the scaled series cannot put
       // the binding sample a last bit beyond its limit.
       scale = std::isfinite(scale) ? scale * (1 - 1e-9) : 0;
@@ -104,19 +102,10 @@ class Problem {
     const long r = base_.rank();
     Eigen::MatrixXd w(static_cast<long>(cond_rows_.size()) * n_, r);
     Eigen::MatrixXd y(n_, ParamCount(n_));
-    const double wf = 2 * std::numbers::pi * f.base_hz;
     for (size_t s = 0; s < cond_rows_.size(); ++s) {
       const long i = cond_rows_[s];
       double q[kMaxJoints], dq[kMaxJoints], ddq[kMaxJoints];
-      for (int j = 0; j < n_; ++j) {
-        q[j] = f.q0[j], dq[j] = 0, ddq[j] = 0;
-        for (int l = 1; l <= l_; ++l) {
-          const double wl = wf * l, a = f.a(j, l - 1), b = f.b(j, l - 1), sn = sin_(i, l - 1), cs = cos_(i, l - 1);
-          q[j] += a / wl * sn - b / wl * cs;
-          dq[j] += a * cs + b * sn;
-          ddq[j] += -a * wl * sn + b * wl * cs;
-        }
-      }
+      f.AtPhases(&sin_(i, 0), &cos_(i, 0), q, dq, ddq);
       Regressor(arm_.rigid(), arm_.drives().friction_velocity, q, dq, ddq, y);
       for (int j = 0; j < n_; ++j)
         for (long c = 0; c < r; ++c) w(static_cast<long>(s) * n_ + j, c) = y(j, base_.independent[static_cast<size_t>(c)]);
@@ -150,7 +139,8 @@ class Problem {
   int n_, l_;
   long samples_ = 0;
   Eigen::VectorXd t_, lower_, upper_, vmax_, amax_;
-  Eigen::MatrixXd sin_, cos_;  // samples x harmonics
+  // sin and cos of w l t per sample (row) and harmonic, row-major: a row is what AtPhases reads.
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> sin_, cos_;
   std::vector<long> cond_rows_;
   std::vector<std::string> names_;
   BaseParameters base_;

@@ -20,6 +20,9 @@ struct FourierTrajectory {
   int harmonics() const { return static_cast<int>(a.cols()); }
   // q, dq, ddq at t (arrays of joints()).
   void At(double t, double* q, double* dq, double* ddq) const;
+  // The same from sin(w l t) and cos(w l t), l = 1..harmonics(), already
+  // computed (a caller that evaluates one grid many times tabulates them).
+  void AtPhases(const double* sin_l, const double* cos_l, double* q, double* dq, double* ddq) const;
 };
 
 }  // namespace armtune::ident
