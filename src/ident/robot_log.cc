@@ -9,6 +9,7 @@
 
 #include "common/error.h"
 #include "common/input_file.h"
+#include "io/sha256.h"
 
 namespace armtune::ident {
 namespace {
@@ -145,9 +146,11 @@ RobotLog ParseLogCsv(std::string_view text, const std::string& source, const std
   return log;
 }
 
-RobotLog ReadLogCsv(const std::filesystem::path& path, const std::vector<std::string>& joints) {
+RobotLog ReadLogCsv(const std::filesystem::path& path, const std::vector<std::string>& joints, std::string* sha256) {
   const std::string where = path.string();
-  return ParseLogCsv(ReadInputFile(path, kMaxLogBytes, InputFileMessages::For(where, kMaxLogBytes)), where, joints);
+  const std::string text = ReadInputFile(path, kMaxLogBytes, InputFileMessages::For(where, kMaxLogBytes));
+  if (sha256) *sha256 = Sha256Hex(text);
+  return ParseLogCsv(text, where, joints);
 }
 
 std::string FormatLogCsv(const RobotLog& log) {

@@ -35,7 +35,8 @@ struct RobotLog {
 // every column is about 0.6 GB as text).
 inline constexpr std::uintmax_t kMaxLogBytes = std::uintmax_t{1} << 30;
 
-RobotLog ReadLogCsv(const std::filesystem::path& path, const std::vector<std::string>& joints);
+// *sha256, when given, receives the sha256 of the file's bytes (reports name the log by it).
+RobotLog ReadLogCsv(const std::filesystem::path& path, const std::vector<std::string>& joints, std::string* sha256 = nullptr);
 // The same from the file's text; `source` names it in messages.
 RobotLog ParseLogCsv(std::string_view text, const std::string& source, const std::vector<std::string>& joints);
 

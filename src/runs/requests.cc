@@ -210,15 +210,10 @@ ident::Identification RunIdentify(const ProblemSpec& spec, const IdentifyRequest
   const Arm plant = spec.Plant();
   const ChainArm* chain = &ChainOf(spec, plant, "identify");
   const std::vector<std::string> joints = chain->joint_names();
-  auto read = [&](const std::string& path, std::string* sha) {
-    const std::string text = ReadInputFile(path, ident::kMaxLogBytes, InputFileMessages::For(path, ident::kMaxLogBytes));
-    *sha = Sha256Hex(text);
-    return ident::ParseLogCsv(text, path, joints);
-  };
   std::string log_sha, validate_sha;
-  const ident::RobotLog log = read(request.log, &log_sha);
+  const ident::RobotLog log = ident::ReadLogCsv(request.log, joints, &log_sha);
   std::optional<ident::RobotLog> validate;
-  if (!request.validate.empty()) validate = read(request.validate, &validate_sha);
+  if (!request.validate.empty()) validate = ident::ReadLogCsv(request.validate, joints, &validate_sha);
   ident::IdentifySpec s = spec.identify;
   if (request.threads > 0) s.threads = request.threads;
   ident::Identification id = ident::Identify(*chain, log, validate ? &*validate : nullptr, s);
