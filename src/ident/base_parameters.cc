@@ -161,7 +161,7 @@ BaseFit FitBase(const Normal& n, const Eigen::VectorXd& prior) {
   const Eigen::MatrixXd a = plain.leftCols(r);
   Eigen::VectorXd norms = a.colwise().norm().transpose();
   Eigen::MatrixXd scaled = a;
-  for (long i = 0; i < r; ++i) scaled.col(i) = norms[i] > 0 ? Eigen::VectorXd(a.col(i) / norms[i]) : Eigen::VectorXd::Zero(r);
+  for (long i = 0; i < r; ++i) scaled.col(i) = norms[i] > 0 ? Eigen::VectorXd(a.col(i) / norms[i]) : Eigen::VectorXd::Zero(a.rows());
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> pq(r, r);
   pq.setThreshold(1e-8);
   pq.compute(scaled);
