@@ -95,7 +95,7 @@ BaseParameters FindBaseParameters(const RigidChain& chain, double friction_veloc
 }
 
 Normal Accumulate(const RigidChain& chain, double friction_velocity, const BaseParameters& base, const SampleSet& s,
-                  long begin, long end, int threads) {
+                  long begin, long end, int threads, double min_speed) {
   const int n = chain.n, p = ParamCount(n);
   const long r = base.rank();
   const long chunks = (end - begin + kChunk - 1) / kChunk;
@@ -112,6 +112,7 @@ Normal Accumulate(const RigidChain& chain, double friction_velocity, const BaseP
         Eigen::MatrixXd& m = rows[static_cast<size_t>(j)];
         for (long b = 0; b < r; ++b) m(i - from, b) = y(j, base.independent[static_cast<size_t>(b)]);
         m(i - from, r) = s.tau(i, j);
+        if (std::abs(s.dq(i, j)) < min_speed) m.row(i - from).setZero();  // a zero row adds nothing to R
       }
     }
     auto& out = parts[static_cast<size_t>(c)];
@@ -119,6 +120,11 @@ Normal Accumulate(const RigidChain& chain, double friction_velocity, const BaseP
   });
   Normal out;
   out.samples = end - begin;
+  for (int j = 0; j < n; ++j) {
+    long kept = 0;
+    for (long i = begin; i < end; ++i) kept += !(std::abs(s.dq(i, j)) < min_speed);
+    out.rows.push_back(kept);
+  }
   for (int j = 0; j < n; ++j) {
     Eigen::MatrixXd all(static_cast<long>(chunks) * (r + 1), r + 1);
     for (long c = 0; c < chunks; ++c) all.middleRows(c * (r + 1), r + 1) = parts[static_cast<size_t>(c)][static_cast<size_t>(j)];
@@ -146,14 +152,15 @@ Eigen::MatrixXd PredictTorque(const RigidChain& chain, double friction_velocity,
 Eigen::VectorXd PredictionRms(const Normal& n, const Eigen::VectorXd& beta) {
   Eigen::VectorXd rms(static_cast<long>(n.r.size()));
   for (size_t j = 0; j < n.r.size(); ++j)
-    rms[static_cast<long>(j)] = std::sqrt(SquaredResidual(n.r[j], beta) / static_cast<double>(n.samples));
+    rms[static_cast<long>(j)] = std::sqrt(SquaredResidual(n.r[j], beta) / static_cast<double>(std::max(1L, n.rows[j])));
   return rms;
 }
 
 BaseFit FitBase(const Normal& n, const Eigen::VectorXd& prior) {
   const long joints = static_cast<long>(n.r.size());
   const long r = n.r.front().cols() - 1;
-  const double t = static_cast<double>(n.samples);
+  double rows_all = 0;  // rows kept over all joints
+  for (long j = 0; j < joints; ++j) rows_all += static_cast<double>(n.rows[static_cast<size_t>(j)]);
   BaseFit fit;
   // Which directions the log excites at all: a pivoted QR of the
   // regressor's factor with its columns scaled to unit norm.
@@ -194,8 +201,9 @@ BaseFit FitBase(const Normal& n, const Eigen::VectorXd& prior) {
   // Per-joint noise from the ordinary fit's residuals, floored so that an
   // exact (noise-free) log still gives finite weights.
   fit.noise_std.resize(joints);
-  const double dof = std::max(1.0, t - static_cast<double>(k) / static_cast<double>(joints));
   for (long j = 0; j < joints; ++j) {
+    const double t = static_cast<double>(std::max(1L, n.rows[static_cast<size_t>(j)]));
+    const double dof = std::max(1.0, t - static_cast<double>(k) / static_cast<double>(joints));
     const double tau_rms = std::sqrt(n.r[static_cast<size_t>(j)].col(r).squaredNorm() / t);
     const double s = std::sqrt(SquaredResidual(n.r[static_cast<size_t>(j)], ordinary) / dof);
     fit.noise_std[j] = std::max(s, 1e-9 * tau_rms + std::numeric_limits<double>::min());
@@ -205,7 +213,7 @@ BaseFit FitBase(const Normal& n, const Eigen::VectorXd& prior) {
   fit.beta = solve(Triangular(Stacked(n, w)), &rf);
   double weighted = 0;
   for (long j = 0; j < joints; ++j) weighted += SquaredResidual(n.r[static_cast<size_t>(j)], fit.beta) * w[j] * w[j];
-  const double s2 = weighted / std::max(1.0, t * static_cast<double>(joints) - static_cast<double>(k));
+  const double s2 = weighted / std::max(1.0, rows_all - static_cast<double>(k));
   fit.covariance = Eigen::MatrixXd::Zero(r, r);
   fit.std_error = Eigen::VectorXd::Constant(r, std::numeric_limits<double>::infinity());
   if (k > 0) {

@@ -50,13 +50,19 @@ struct SampleSet {
   long size() const { return q.rows(); }
 };
 
-// Per joint the R factor of [W_j | tau_j] over samples [begin, end).
+// Per joint the R factor of [W_j | tau_j] over samples [begin, end), less
+// the rows where that joint moves slower than min_speed [rad/s]: there
+// its Coulomb friction is anywhere between -fc and fc (the joint sticks, or
+// the filtered velocity's sign is not the true one), which no model of the
+// velocity alone predicts. A row of joint j holds only joint j's friction,
+// so the other joints' rows of the sample are kept.
 struct Normal {
   std::vector<Eigen::MatrixXd> r;  // per joint, (r + 1) x (r + 1) upper triangular
+  std::vector<long> rows;          // per joint, the rows kept
   long samples = 0;
 };
 Normal Accumulate(const RigidChain& chain, double friction_velocity, const BaseParameters& base, const SampleSet& s,
-                  long begin, long end, int threads);
+                  long begin, long end, int threads, double min_speed = 0);
 
 struct BaseFit {
   Eigen::VectorXd beta;         // r

@@ -28,7 +28,7 @@ Eigen::Matrix4d Pseudo(const double* pi) {
 }
 
 // Floors of the prior's scale per kind of parameter: m [kg], h [kg m], I [kg m^2]; J, b, fc.
-constexpr double kFloor[] = {0.01, 1e-3, 1e-4, 1e-4, 1e-3, 1e-2};
+constexpr double kFloor[] = {0.01, 1e-3, 1e-4, 1e-2, 1.0, 1.0};
 
 double Scale(int index, int n, double value) {
   const int nb = kBodyParams * n;
@@ -77,23 +77,6 @@ bool PhysicallyConsistent(const double* pi, double rel) {
 namespace {
 
 // L with a = L L^T (lower), by plain loops; false if a is not positive definite.
-bool Cholesky(const Eigen::MatrixXd& a, Eigen::MatrixXd* l) {
-  const long n = a.rows();
-  *l = Eigen::MatrixXd::Zero(n, n);
-  for (long j = 0; j < n; ++j) {
-    double d = a(j, j);
-    for (long k = 0; k < j; ++k) d -= (*l)(j, k) * (*l)(j, k);
-    if (!(d > 0)) return false;
-    (*l)(j, j) = std::sqrt(d);
-    for (long i = j + 1; i < n; ++i) {
-      double s = a(i, j);
-      for (long k = 0; k < j; ++k) s -= (*l)(i, k) * (*l)(j, k);
-      (*l)(i, j) = s / (*l)(j, j);
-    }
-  }
-  return true;
-}
-
 // x = (L L^T)^-1 b.
 Eigen::VectorXd CholeskySolve(const Eigen::MatrixXd& l, const Eigen::VectorXd& b) {
   const long n = l.rows();

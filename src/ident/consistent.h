@@ -34,32 +34,12 @@
 #include <Eigen/Core>
 
 #include "ident/base_parameters.h"
+#include "model/log_cholesky.h"
 
 namespace armtune::ident {
 
-// A link's 10 parameters (m, h, I) from its log-Cholesky coordinates, for
-// doubles and for automatic differentiation's jets.
-template <class T>
-void LinkFromLogCholeskyT(const T* th, T* pi) {
-  using std::exp;
-  const T e = exp(th[0]);
-  // U (row-major 4 x 4, upper) scaled by e^alpha.
-  T u[4][4] = {{e * exp(th[1]), e * th[4], e * th[6], e * th[7]},
-               {T(0), e * exp(th[2]), e * th[5], e * th[8]},
-               {T(0), T(0), e * exp(th[3]), e * th[9]},
-               {T(0), T(0), T(0), e}};
-  T j[4][4];
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) {
-      j[r][c] = T(0);
-      for (int k = 0; k < 4; ++k) j[r][c] += u[r][k] * u[c][k];
-    }
-  const T tr = j[0][0] + j[1][1] + j[2][2];
-  pi[0] = j[3][3];
-  pi[1] = j[0][3], pi[2] = j[1][3], pi[3] = j[2][3];
-  // I = tr(Sigma) 1 - Sigma: xx, xy, xz, yy, yz, zz
-  pi[4] = tr - j[0][0], pi[5] = -j[0][1], pi[6] = -j[0][2], pi[7] = tr - j[1][1], pi[8] = -j[1][2], pi[9] = tr - j[2][2];
-}
+// A link's 10 parameters (m, h, I) from its log-Cholesky coordinates
+// (LinkFromLogCholeskyT of model/log_cholesky.h, with std::exp).
 void LinkFromLogCholesky(const double* theta, double* pi);
 // The coordinates of a link, after moving a pseudo-inertia that is not
 // positive definite (a rod with no inertia about its axis) just inside.

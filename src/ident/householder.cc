@@ -95,4 +95,21 @@ Eigen::MatrixXd Times(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   return c;
 }
 
+bool Cholesky(const Eigen::MatrixXd& a, Eigen::MatrixXd* l) {
+  const long n = a.rows();
+  *l = Eigen::MatrixXd::Zero(n, n);
+  for (long j = 0; j < n; ++j) {
+    double d = a(j, j);
+    for (long k = 0; k < j; ++k) d -= (*l)(j, k) * (*l)(j, k);
+    if (!(d > 0)) return false;
+    (*l)(j, j) = std::sqrt(d);
+    for (long i = j + 1; i < n; ++i) {
+      double s = a(i, j);
+      for (long k = 0; k < j; ++k) s -= (*l)(i, k) * (*l)(j, k);
+      (*l)(i, j) = s / (*l)(j, j);
+    }
+  }
+  return true;
+}
+
 }  // namespace armtune::ident

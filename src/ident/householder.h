@@ -30,5 +30,9 @@ Eigen::MatrixXd UpperSolve(const Eigen::MatrixXd& r, const Eigen::MatrixXd& b);
 // a^T a and a b by plain loops in a fixed order (the same reason).
 Eigen::MatrixXd Gram(const Eigen::MatrixXd& a);
 Eigen::MatrixXd Times(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b);
+// The lower-triangular L with a = L L^T (a symmetric), in a fixed order
+// (Eigen's LLT is blocked and multiplies by cache-sized products); false
+// when a is not positive definite.
+bool Cholesky(const Eigen::MatrixXd& a, Eigen::MatrixXd* l);
 
 }  // namespace armtune::ident

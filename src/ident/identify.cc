@@ -21,6 +21,7 @@ std::string IdentifySpec::Validate() const {
   if (!(max_relative_std > 0) || !std::isfinite(max_relative_std))
     return fmt::format("max_relative_std = {}: must be > 0", max_relative_std);
   if (!(prior_weight > 0) || !std::isfinite(prior_weight)) return fmt::format("prior_weight = {}: must be > 0", prior_weight);
+  if (!(min_speed >= 0 && min_speed <= 10)) return fmt::format("min_speed = {}: must lie in [0, 10] rad/s", min_speed);
   if (threads < 0 || threads > kMaxThreads) return fmt::format("threads = {}: must be 0..{} (0: all cores)", threads, kMaxThreads);
   return "";
 }
@@ -116,7 +117,7 @@ Identification Identify(const ChainArm& arm, const RobotLog& log, const RobotLog
     throw InputError(fmt::format("{}: {} samples after filtering and the held-out part; the fit of {} base parameters needs "
                                  "more than {}",
                                  log.source, train_end, p_base, p_base / joints));
-  const Normal n = Accumulate(chain, vf, id.base, train.samples, 0, train_end, threads);
+  const Normal n = Accumulate(chain, vf, id.base, train.samples, 0, train_end, threads, spec.min_speed);
   id.train_samples = train_end;
   id.fit = FitBase(n, id.prior);
   id.train_rms = id.fit.rms;
@@ -127,7 +128,7 @@ Identification Identify(const ChainArm& arm, const RobotLog& log, const RobotLog
   id.consistent_train_rms = PredictionRms(n, consistent_beta);
 #endif
   if (val && val_end > val_begin) {
-    const Normal v = Accumulate(chain, vf, id.base, *val, val_begin, val_end, threads);
+    const Normal v = Accumulate(chain, vf, id.base, *val, val_begin, val_end, threads, spec.min_speed);
     id.validation_samples = val_end - val_begin;
     id.validation_rms = PredictionRms(v, id.fit.beta);
     id.prior_validation_rms = PredictionRms(v, id.prior);

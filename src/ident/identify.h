@@ -29,6 +29,7 @@ struct IdentifySpec {
   double validation_fraction = 0.25;  // without --validate: the log's end held out, 0 <= f < 1
   double max_relative_std = 0.1;      // base parameters above this relative standard error are named poorly excited
   double prior_weight = 1.0;          // the consistent fit's prior: each parameter's std = its problem value / sqrt(w)
+  double min_speed = 0.1;             // [rad/s] a joint's torque rows below this speed are left out (Coulomb friction's switch)
   int threads = 0;                    // 0 = all cores
 
   template <class Archive>
@@ -38,6 +39,7 @@ struct IdentifySpec {
     a->Visit(Field("validation_fraction", &validation_fraction));
     a->Visit(Field("max_relative_std", &max_relative_std));
     a->Visit(Field("prior_weight", &prior_weight));
+    a->Visit(Field("min_speed", &min_speed));
     a->Visit(Field("threads", &threads));
   }
   bool operator==(const IdentifySpec&) const = default;

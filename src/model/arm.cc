@@ -1,11 +1,17 @@
 #include "model/arm.h"
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
 #include "common/error.h"
+#include "common/fast_math.h"
 #include "common/random.h"
 #include "model/chain_arm.h"
+#include "model/log_cholesky.h"
 
 namespace armtune {
 namespace {
@@ -33,6 +39,28 @@ std::shared_ptr<const ChainArm> DrawPlant(const ChainArm& nominal, const Uncerta
   for (int i = 0; i < n; ++i) scale[static_cast<size_t>(i)] = 1.0 + u.mass_tolerance * (2.0 * Uniform01(seed, k, i, salt) - 1.0);
   const double payload = payload_max * Uniform01(seed, k, 2 * kMaxJoints, salt);
   return std::make_shared<const ChainArm>(nominal.Perturbed(scale, payload));
+}
+
+// SPEC section 14: an identified arm's log-Cholesky coordinates and drive
+// terms drawn from N(theta^, k^2 Sigma). Fixed-order loops and the
+// portable exponential: the same plant on every CPU.
+std::shared_ptr<const ChainArm> DrawIdentified(const ChainArm& nominal, const UncertaintySpec& u, std::uint64_t seed,
+                                               long k, PlantStream stream) {
+  const int n = nominal.joints();
+  const Eigen::VectorXd theta = IdentifiedCoordinates(*u.draws, u.confidence_k(), seed, stream, k);
+  std::vector<double> inertial(static_cast<size_t>(kLogCholeskyParams * n));
+  for (int b = 0; b < n; ++b)
+    LinkFromLogCholeskyT(theta.data() + kLogCholeskyParams * b, inertial.data() + kLogCholeskyParams * b,
+                         [](double x) { return FastExp(x); });
+  JointDrives drives = nominal.drives();
+  drives.armature = drives.damping = drives.friction = JVec::Zero(n);
+  const int t0 = kLogCholeskyParams * n;
+  for (int j = 0; j < n; ++j) {
+    drives.armature[j] = std::max(0.0, theta[t0 + j]);
+    drives.damping[j] = std::max(0.0, theta[t0 + n + j]);
+    drives.friction[j] = std::max(0.0, theta[t0 + 2 * n + j]);
+  }
+  return std::make_shared<const ChainArm>(nominal.WithDrives(drives).WithBodies(inertial));
 }
 
 }  // namespace
@@ -105,6 +133,7 @@ Arm Arm::WithKdlSolvers() const {
 }
 
 double Arm::PayloadMax(const UncertaintySpec& u) const {
+  if (u.draws && chain()) return 0;  // an identified arm's draws carry no payload
   if (u.payload_max_kg) return *u.payload_max_kg;
   if (const ChainArm* c = chain()) return 0.2 * c->body_mass(c->joints() - 1);
   return 0.2 * two_link()->params().m[1];
@@ -117,7 +146,14 @@ std::string Arm::DescribeDrawFriction(const UncertaintySpec& u) const {
   return fmt::format(", joint damping and friction x U(1 ± {:g})", u.friction_tol());
 }
 
+std::string Arm::DescribeIdentified(const UncertaintySpec& u) const {
+  return fmt::format("physically consistent arms drawn from the identification `{}`: its {} log-Cholesky and drive "
+                     "coordinates ~ N(fit, ({:g} sigma)^2)",
+                     u.identified.value_or(""), u.draws->theta.size(), u.confidence_k());
+}
+
 std::string Arm::DescribeDraw(const UncertaintySpec& u) const {
+  if (u.draws && chain()) return DescribeIdentified(u);
   const double tm = u.mass_tolerance;
   if (chain())
     return fmt::format("each moving body's mass and inertia x U(1-{0:g}, 1+{0:g}), payload U(0, {1:g}) kg at the tip{2}",
@@ -128,6 +164,7 @@ std::string Arm::DescribeDraw(const UncertaintySpec& u) const {
 }
 
 std::string Arm::DrawBounds(const UncertaintySpec& u) const {
+  if (u.draws && chain()) return DescribeIdentified(u);
   if (chain())
     return fmt::format("each moving body's mass and inertia x U(1 ± {:g}), payload up to {:g} kg at the tip{}; "
                        "geometry exact", u.mass_tolerance, PayloadMax(u), DescribeDrawFriction(u));
@@ -136,6 +173,7 @@ std::string Arm::DrawBounds(const UncertaintySpec& u) const {
 }
 
 Arm Arm::Perturbed(const UncertaintySpec& u, std::uint64_t seed, PlantStream stream, long k) const {
+  if (u.draws && chain()) return Arm(DrawIdentified(*chain(), u, seed, k, stream), source_);
   Arm out = chain() ? Arm(DrawPlant(*chain(), u, PayloadMax(u), seed, k, stream), source_)
                     : Arm(DrawPlant(two_link()->params(), u, PayloadMax(u), seed, k, stream));
   // The drives' damping and friction (SPEC section 11), on channels of

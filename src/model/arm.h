@@ -100,7 +100,8 @@ class Arm {
   Arm Perturbed(const UncertaintySpec& u, std::uint64_t seed, PlantStream stream, long k) const;
 
  private:
-  std::string DescribeDrawFriction(const UncertaintySpec& u) const;  // "" or ", joint damping and friction x ..."
+  std::string DescribeDrawFriction(const UncertaintySpec& u) const;
+  std::string DescribeIdentified(const UncertaintySpec& u) const;  // [uncertainty] identified's draws  // "" or ", joint damping and friction x ..."
   std::variant<TwoLinkArm, std::shared_ptr<const ChainArm>> v_;
   std::string source_;  // a chain's file, as the problem names it
 };

@@ -552,6 +552,35 @@ ChainArm ChainArm::Perturbed(std::span<const double> scale, double payload_kg) c
   return out;
 }
 
+ChainArm ChainArm::WithBodies(std::span<const double> inertial) const {
+  const int n = joints();
+  if (static_cast<int>(inertial.size()) != 10 * n) throw std::logic_error("ChainArm::WithBodies: 10 parameters per body");
+  ChainArm out = *this;
+  auto kdl = std::make_shared<ChainArm::Kdl>();
+  kdl->tip_in_last = kdl_->tip_in_last;
+  auto rigid = std::make_shared<RigidChain>(*rigid_);
+  for (int k = 0; k < n; ++k) {
+    const double* p = inertial.data() + 10 * k;
+    const double m = p[0];
+    const KDL::Vector c = m > 0 ? KDL::Vector(p[1] / m, p[2] / m, p[3] / m) : KDL::Vector::Zero();
+    // KDL takes the rotational inertia about the centre of mass.
+    const double cc = KDL::dot(c, c);
+    const KDL::RotationalInertia ic(p[4] - m * (cc - c.x() * c.x()), p[7] - m * (cc - c.y() * c.y()),
+                                    p[9] - m * (cc - c.z() * c.z()), p[5] + m * c.x() * c.y(), p[6] + m * c.x() * c.z(),
+                                    p[8] + m * c.y() * c.z());
+    const KDL::Segment& seg = kdl_->chain.getSegment(static_cast<unsigned>(k));
+    kdl->chain.addSegment(KDL::Segment(seg.getName(), seg.getJoint(), seg.getFrameToTip(), KDL::RigidBodyInertia(m, c, ic)));
+    RigidBody& b = rigid->body[static_cast<size_t>(k)];
+    b.m = m;
+    b.h << p[1], p[2], p[3];
+    b.i_o << p[4], p[5], p[6], p[5], p[7], p[8], p[6], p[8], p[9];
+  }
+  rigid->Prepare();
+  out.kdl_ = std::move(kdl);
+  out.rigid_ = std::move(rigid);
+  return out;
+}
+
 ChainArm ChainArm::WithDrives(const JointDrives& drives) const {
   const int n = joints();
   for (const JVec* v : {&drives.armature, &drives.damping, &drives.friction})

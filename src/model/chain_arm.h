@@ -74,6 +74,11 @@ class ChainArm {
   // scale[k] (centres of mass unchanged), with a point mass `payload_kg` at
   // the tip link's origin (SPEC section 8 for a URDF arm).
   ChainArm Perturbed(std::span<const double> scale, double payload_kg) const;
+  // A copy whose bodies have these inertial parameters: 10 per body, m,
+  // h = m c and the rotational inertia about the body's frame origin (xx,
+  // xy, xz, yy, yz, zz), as RigidBody holds them. The recursions get them
+  // exactly; KDL's chain (the oracle's solvers) gets the same body.
+  ChainArm WithBodies(std::span<const double> inertial) const;
 
   // The joints' drives (SPEC section 11): damping and friction from the
   // URDF's <dynamics>, unless replaced; no armature unless given.

@@ -13,6 +13,7 @@
 
 #include "common/input_file.h"
 #include "common/error.h"
+#include "ident/householder.h"
 #include "io/json_file.h"
 #include "io/sha256.h"
 #include "io/toml_archive.h"
@@ -182,6 +183,7 @@ std::string ProblemSpec::IdentityHash() const {
   if (!csv_sha256.empty()) os << "\n# reference csv sha256 " << csv_sha256;  // the path itself counts too
   if (!urdf_text.empty()) os << "\n# robot urdf sha256 " << Sha256Hex(urdf_text);
   if (!nominal_urdf_text.empty()) os << "\n# nominal urdf sha256 " << Sha256Hex(nominal_urdf_text);
+  if (uncertainty.draws) os << "\n# identified draws sha256 " << uncertainty.draws->sha256;
   return Sha256Hex(os.str());
 }
 
@@ -345,6 +347,69 @@ void LoadUrdfArms(ProblemSpec* spec, const ProblemAttachments& files) {
                                  spec->nominal_arm->joints(), spec->arm->joints()));
 }
 
+// [uncertainty] identified (SPEC section 14): the consistent fit's
+// coordinates and covariance from an identification report (or the
+// canonical extract of them a report embeds), checked against the arm.
+void LoadIdentifiedDraws(ProblemSpec* spec, const ProblemAttachments& files) {
+  const std::string& file = *spec->uncertainty.identified;
+  const std::string where = fmt::format("{}: [uncertainty] identified = \"{}\"", spec->source, file.substr(0, 200));
+  auto fail = [&](const std::string& what) { throw InputError(fmt::format("{}: {}", where, what)); };
+  if (!spec->arm)
+    fail("an identified arm's draws need a URDF arm ([robot] urdf); the built-in arm is identified through its URDF twin, "
+         "problems/set2-urdf.toml");
+  const std::string text =
+      files.identified_draws ? *files.identified_draws : ReadReferredFile(ReferredPath(spec->source, file), where, files.sealed);
+  const nlohmann::json j = ParseJsonStrict(text, where);
+  if (!j.is_object() || !j.contains("kind") || j["kind"] != "identification")
+    fail("not an identification report (report.json of armtune identify, \"kind\": \"identification\")");
+  const std::vector<std::string> joints = spec->arm->joint_names();
+  const nlohmann::json* names = j.contains("urdf") && j["urdf"].is_object() && j["urdf"].contains("joint_names")
+                                    ? &j["urdf"]["joint_names"]
+                                    : nullptr;
+  if (!names || !names->is_array() || !std::all_of(names->begin(), names->end(), [](const auto& v) { return v.is_string(); }))
+    fail("the report names no joints (urdf.joint_names)");
+  if (names->get<std::vector<std::string>>() != joints)
+    fail(fmt::format("the report identified the joints [{}]; this problem's arm has [{}]",
+                     fmt::join(names->get<std::vector<std::string>>(), ", "), fmt::join(joints, ", ")));
+  if (!j.contains("consistent") || !j["consistent"].is_object())
+    fail("the report has no physically consistent fit (identify ran in a build without Ceres)");
+  const nlohmann::json& c = j["consistent"];
+  const long p = 13L * static_cast<long>(joints.size());
+  auto numbers = [&](const nlohmann::json& v, const char* key) {
+    if (!v.is_array() || static_cast<long>(v.size()) != p ||
+        !std::all_of(v.begin(), v.end(), [](const auto& x) { return x.is_number() && std::isfinite(x.template get<double>()); }))
+      fail(fmt::format("consistent.{}: expected {} finite numbers (13 per joint)", key, p));
+    Eigen::VectorXd out(p);
+    for (long i = 0; i < p; ++i) out[i] = v[static_cast<size_t>(i)].get<double>();
+    return out;
+  };
+  if (!c.contains("theta") || !c.contains("theta_covariance"))
+    fail("the report's consistent fit states no coordinates and covariance (consistent.theta, theta_covariance; a report "
+         "of an older armtune: identify again)");
+  if (c["theta_covariance"].is_null()) fail("the consistent fit has no covariance (its Gram matrix was singular)");
+  auto draws = std::make_shared<IdentifiedDraws>();
+  draws->joint_names = joints;
+  draws->theta = numbers(c["theta"], "theta");
+  const nlohmann::json& cj = c["theta_covariance"];
+  if (!cj.is_array() || static_cast<long>(cj.size()) != p) fail(fmt::format("consistent.theta_covariance: expected {} rows", p));
+  Eigen::MatrixXd cov(p, p);
+  for (long r = 0; r < p; ++r) cov.row(r) = numbers(cj[static_cast<size_t>(r)], "theta_covariance rows").transpose();
+  // Symmetric up to the rounding of its inversion; the factor reads the
+  // lower triangle.
+  for (long r = 0; r < p; ++r)
+    for (long k = 0; k < r; ++k)
+      if (!(std::abs(cov(r, k) - cov(k, r)) <= 1e-8 * std::sqrt(std::abs(cov(r, r) * cov(k, k)))))
+        fail(fmt::format("consistent.theta_covariance is not symmetric (entries {0},{1} and {1},{0})", r, k));
+  if (!ident::Cholesky(cov, &draws->factor)) fail("consistent.theta_covariance is not positive definite");
+  // What reports embed and hash: only what the draws read.
+  const nlohmann::json canonical = {{"kind", "identification"},
+                                    {"urdf", {{"joint_names", joints}}},
+                                    {"consistent", {{"theta", c["theta"]}, {"theta_covariance", cj}}}};
+  draws->text = canonical.dump();
+  draws->sha256 = Sha256Hex(draws->text);
+  spec->uncertainty.draws = std::move(draws);
+}
+
 // Throws the URDF chain's joint-limit error if [robot] names a URDF chain
 // of more than kMaxJoints joints; does nothing otherwise (whatever else is
 // wrong is reported by the caller's own error).
@@ -433,6 +498,7 @@ ProblemSpec ParseProblem(std::string_view text, std::string_view source, const P
     spec.arm = std::make_shared<const ChainArm>(spec.arm->WithDrives(r.Drives(spec.arm->drives())));
   if (spec.task.reference == ReferenceKind::kCsv)
     LoadCsvReference(&spec, table.at_path("task.qf").node() != nullptr, files.reference_csv, files.sealed);
+  if (spec.uncertainty.identified) LoadIdentifiedDraws(&spec, files);
   return spec;
 }
 

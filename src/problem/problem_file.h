@@ -229,6 +229,9 @@ ProblemSpec LoadPaperSet(int n, const std::vector<std::filesystem::path>& roots,
 // no file): unset ones are read from disk relative to `source`.
 struct ProblemAttachments {
   std::optional<std::string> reference_csv, robot_urdf, nominal_urdf;
+  // [uncertainty] identified: the distribution's canonical JSON
+  // (IdentifiedDraws::text), not the whole identification report.
+  std::optional<std::string> identified_draws;
   // A report's embedded problem: every file it refers to must be attached;
   // nothing is read from disk (a missing one is an InputError).
   bool sealed = false;

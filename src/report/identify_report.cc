@@ -47,7 +47,8 @@ nlohmann::json IdentifyJson(const ProblemSpec& spec, const ident::Identification
   j["settings"] = {{"cutoff_hz", id.spec.cutoff_hz},
                    {"filter_order", id.spec.filter_order},
                    {"validation_fraction", id.spec.validation_fraction},
-                   {"max_relative_std", id.spec.max_relative_std}};
+                   {"max_relative_std", id.spec.max_relative_std},
+                   {"min_speed", id.spec.min_speed}};
   j["standard_parameters"] = id.names;
   nlohmann::json base = nlohmann::json::array();
   for (int i = 0; i < id.base.rank(); ++i) {
@@ -80,6 +81,17 @@ nlohmann::json IdentifyJson(const ProblemSpec& spec, const ident::Identification
   j["covariance"] = cov;
   if (id.consistent) {
     const ident::ConsistentFit& c = *id.consistent;
+    // The coordinates the fit searched and their covariance: what
+    // [uncertainty] identified draws from (model/uncertainty.h).
+    nlohmann::json theta_cov = nullptr;
+    if (c.theta_covariance.size() > 0) {
+      theta_cov = nlohmann::json::array();
+      for (long r = 0; r < c.theta_covariance.rows(); ++r) {
+        nlohmann::json row = nlohmann::json::array();
+        for (long k = 0; k < c.theta_covariance.cols(); ++k) row.push_back(c.theta_covariance(r, k));
+        theta_cov.push_back(row);
+      }
+    }
     nlohmann::json params = nlohmann::json::array();
     for (size_t k = 0; k < id.names.size(); ++k)
       params.push_back({{"name", id.names[k]},
@@ -93,6 +105,8 @@ nlohmann::json IdentifyJson(const ProblemSpec& spec, const ident::Identification
                        {"converged", c.converged},
                        {"solver", c.message},
                        {"prior_weight", id.spec.prior_weight},
+                       {"theta", std::vector<double>(c.theta.data(), c.theta.data() + c.theta.size())},
+                       {"theta_covariance", theta_cov},
                        {"residual_rms", PerJoint(joints, id.consistent_train_rms)},
                        {"validation_rms", PerJoint(joints, id.consistent_validation_rms)}};
   } else {
@@ -195,6 +209,12 @@ void WriteIdentifyReport(ReportFolder& out, const ProblemSpec& spec, const ident
     p.robot.urdf = "identified.urdf";
     p.robot.armature = armature, p.robot.damping = damping, p.robot.friction = friction;
     p.nominal.reset();
+    // Robust tuning and the mismatch scenario over the arms the data cannot
+    // tell apart (SPEC section 14).
+    if (c.theta_covariance.size() > 0) {
+      p.uncertainty = UncertaintySpec{};
+      p.uncertainty.identified = "report.json";
+    }
     if (p.task.file) {  // a csv reference, found from the new folder
       namespace fs = std::filesystem;
       const fs::path file = fs::path(spec.source).parent_path() / *p.task.file;

@@ -73,11 +73,8 @@ nlohmann::json TuneReportJson(const TuneReportInput& in) {
   nlohmann::json j;
   j["armtune_version"] = ARMTUNE_VERSION;
   j["command"] = "tune";
-  j["problem"] = {{"source", s.source}, {"name", s.name}, {"sha256", s.IdentityHash()},
-                  {"text", s.text}, {"resolved", DumpResolvedProblem(s)}};
-  if (!s.csv_text.empty()) j["problem"]["reference_csv"] = s.csv_text;
-  if (!s.urdf_text.empty()) j["problem"]["robot_urdf"] = s.urdf_text;
-  if (!s.nominal_urdf_text.empty()) j["problem"]["nominal_urdf"] = s.nominal_urdf_text;
+  j["problem"] = EmbeddedProblemJson(s);
+  j["problem"]["resolved"] = DumpResolvedProblem(s);
   j["controller"] = std::string(ToString(obj.kind()));
   const Arm plant = s.Plant();
   j["model"] = plant.dynamics_name();
@@ -274,7 +271,8 @@ ProblemSpec ParseEmbeddedProblem(const nlohmann::json& problem, const std::strin
   ProblemAttachments files;
   for (auto [key, slot, what] : {std::tuple{"reference_csv", &files.reference_csv, "the reference CSV's text"},
                                  std::tuple{"robot_urdf", &files.robot_urdf, "the robot's URDF text"},
-                                 std::tuple{"nominal_urdf", &files.nominal_urdf, "the nominal model's URDF text"}}) {
+                                 std::tuple{"nominal_urdf", &files.nominal_urdf, "the nominal model's URDF text"},
+                                 std::tuple{"identified_draws", &files.identified_draws, "the identified arm's distribution"}}) {
     if (!problem.contains(key)) continue;
     need(problem[key].is_string(), fmt::format("problem.{}: expected {}", key, what));
     *slot = problem[key].get<std::string>();
@@ -298,6 +296,7 @@ nlohmann::json EmbeddedProblemJson(const ProblemSpec& s) {
   if (!s.csv_text.empty()) j["reference_csv"] = s.csv_text;
   if (!s.urdf_text.empty()) j["robot_urdf"] = s.urdf_text;
   if (!s.nominal_urdf_text.empty()) j["nominal_urdf"] = s.nominal_urdf_text;
+  if (s.uncertainty.draws) j["identified_draws"] = s.uncertainty.draws->text;
   return j;
 }
 

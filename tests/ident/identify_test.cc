@@ -6,6 +6,7 @@
 // torque prediction on a second excitation against the noise.
 #include <cmath>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "common/error.h"
@@ -62,8 +63,14 @@ TEST_P(IdentifyArm, FindsTheRealArmWithinItsStandardErrorsAndPredictsASecondExci
   const Identification id = Identify(cad, log, &second, s);
   const Eigen::VectorXd truth = id.base.projection * ParametersOf(real.rigid(), real.drives());
   int within = 0;
-  for (int i = 0; i < id.base.rank(); ++i) within += std::abs(id.fit.beta[i] - truth[i]) <= 3 * id.fit.std_error[i];
-  EXPECT_GE(within, 0.95 * id.base.rank()) << within << " of " << id.base.rank() << " base parameters within 3 sigma";
+  std::string outside;
+  for (int i = 0; i < id.base.rank(); ++i) {
+    const double z = (id.fit.beta[i] - truth[i]) / id.fit.std_error[i];
+    within += std::abs(z) <= 3;
+    if (!(std::abs(z) <= 3)) outside += fmt::format(" {} (z = {:.2f})", id.base.expressions[static_cast<size_t>(i)], z);
+  }
+  EXPECT_GE(within, 0.95 * id.base.rank()) << within << " of " << id.base.rank() << " base parameters within 3 sigma;"
+                                           << outside;
   for (int j = 0; j < n; ++j) {
     EXPECT_LE(id.validation_rms[j], 1.2 * sigma) << "joint " << j + 1;
     EXPECT_GT(id.prior_validation_rms[j], id.validation_rms[j]) << "joint " << j + 1 << ": the CAD model predicts worse";
