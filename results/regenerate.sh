@@ -33,3 +33,5 @@ run tune --problem problems/puma560-drives.toml --controller pid --robust
 for p in set1 set2 set1-settling set2-quintic set2-sine set2-waypoints puma560-drives; do
   run compare --problem problems/$p.toml
 done
+# The identification example: logs from a simulated "real" PUMA 560, identified, tuned (about 15 min).
+python3 examples/identification/puma560.py --armtune "$a"

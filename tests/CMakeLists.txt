@@ -58,7 +58,8 @@ if(ARMTUNE_WITH_NLOPT)
   target_sources(armtune_ident_tests PRIVATE ident/excite_test.cc)
 endif()
 if(ARMTUNE_WITH_CERES)
-  target_sources(armtune_ident_tests PRIVATE ident/consistent_test.cc ident/identified_draws_test.cc)
+  target_sources(armtune_ident_tests PRIVATE ident/consistent_test.cc ident/identified_draws_test.cc
+                                                  ident/worked_example_test.cc)
 endif()
 target_link_libraries(armtune_ident_tests PRIVATE armtune_ident armtune_problem armtune_testsupport GTest::gtest_main)
 target_compile_definitions(armtune_ident_tests PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -22,8 +22,10 @@ Every number in summary.md is computed by this script from armtune's outputs.
 """
 import argparse
 import json
+import os
 import pathlib
 import re
+import shutil
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
@@ -99,7 +101,8 @@ def log_from_run(trajectory_csv, out, seed):
     q = ENCODER * np.round(q / ENCODER)
     tau = tau + rng.normal(0.0, SIGMA_TAU, tau.shape)
     cols = ["t"] + [f"q{j + 1}" for j in range(n)] + [f"tau{j + 1}" for j in range(n)]
-    np.savetxt(out, np.column_stack([t, q, tau]), delimiter=",", header=",".join(cols), comments="", fmt="%.10g")
+    fmt = ["%.6f"] + ["%.10g"] * n + ["%.7g"] * n
+    np.savetxt(out, np.column_stack([t, q, tau]), delimiter=",", header=",".join(cols), comments="", fmt=fmt)
 
 
 def metrics(armtune, problem, gains, cwd, out):
@@ -126,40 +129,48 @@ def main():
     cad = ROOT / "problems" / "puma560-drives.toml"
     cad_text = cad.read_text()
 
+    # Every command runs from the repository's top, on paths relative to it,
+    # so the reports name no machine's folders.
+    o = os.path.relpath(out, ROOT)
+
     # 1. Two exciting trajectories (the second from its own seed).
     seed2 = out / "puma560-drives-seed2.toml"
-    seed2.write_text(cad_text.replace('urdf = "arms/puma560.urdf"', f'urdf = "{ROOT / "problems/arms/puma560.urdf"}"')
+    seed2.write_text(cad_text.replace('urdf = "arms/puma560.urdf"', 'urdf = "../../problems/arms/puma560.urdf"')
                      + "\n[excitation]\nseed = 2\n")
-    run(armtune, ["excite", "--problem", str(cad), "--out", "excite1"], out)
-    run(armtune, ["excite", "--problem", seed2.name, "--out", "excite2"], out)
+    run(armtune, ["excite", "--problem", "problems/puma560-drives.toml", "--out", f"{o}/excite1"], ROOT)
+    run(armtune, ["excite", "--problem", f"{o}/puma560-drives-seed2.toml", "--out", f"{o}/excite2"], ROOT)
 
     # 2. The real arm runs them; its logs.
     real_urdf(ROOT / "problems" / "arms" / "puma560.urdf", REAL_DIR / "puma560-real.urdf")
     (REAL_DIR / "real.toml").write_text(real_problem(cad_text, "puma560-real.urdf", "PUMA 560, the real arm"))
     for k in (1, 2):
         ref = f"../excite{k}/trajectory.csv"
-        (REAL_DIR / f"run{k}.toml").write_text(real_problem(cad_text, "puma560-real.urdf", f"PUMA 560, the real arm, excitation {k}", ref))
-        run(armtune, ["simulate", "--problem", f"real/run{k}.toml", "--controller", "pid", "--no-figures", "--out", f"real/run{k}"], out)
+        (REAL_DIR / f"run{k}.toml").write_text(
+            real_problem(cad_text, "puma560-real.urdf", f"PUMA 560, the real arm, excitation {k}", ref))
+        run(armtune, ["simulate", "--problem", f"{o}/real/run{k}.toml", "--controller", "pid", "--no-figures",
+                      "--out", f"{o}/real/run{k}"], ROOT)
         log_from_run(REAL_DIR / f"run{k}" / "trajectory-pid.csv", out / f"run{k}.csv", seed=k)
 
     # 3. Identify.
-    run(armtune, ["identify", "--problem", str(cad), "--log", "run1.csv", "--validate", "run2.csv", "--out", "identify"], out)
+    run(armtune, ["identify", "--problem", "problems/puma560-drives.toml", "--log", f"{o}/run1.csv", "--validate",
+                  f"{o}/run2.csv", "--out", f"{o}/identify"], ROOT)
     report = json.loads((out / "identify" / "report.json").read_text())
 
     # 4. Tune on each model; run every set of gains on the real arm.
-    run(armtune, ["tune", "--problem", "identify/identified.toml", "--controller", "pid", "--out", "tune-identified"], out)
-    run(armtune, ["tune", "--problem", "identify/identified.toml", "--controller", "pid", "--robust", "--out", "tune-identified-robust"], out)
-    run(armtune, ["tune", "--problem", str(cad), "--controller", "pid", "--out", "tune-cad"], out)
-    run(armtune, ["tune", "--problem", "real/real.toml", "--controller", "pid", "--out", "tune-real"], out)
+    ident = f"{o}/identify/identified.toml"
+    run(armtune, ["tune", "--problem", ident, "--controller", "pid", "--no-figures", "--out", f"{o}/tune-identified"], ROOT)
+    run(armtune, ["tune", "--problem", ident, "--controller", "pid", "--robust", "--no-figures", "--out", f"{o}/tune-identified-robust"], ROOT)
+    run(armtune, ["tune", "--problem", "problems/puma560-drives.toml", "--controller", "pid", "--no-figures", "--out", f"{o}/tune-cad"], ROOT)
+    run(armtune, ["tune", "--problem", f"{o}/real/real.toml", "--controller", "pid", "--no-figures", "--out", f"{o}/tune-real"], ROOT)
     rows = [("the problem's reference gains", None)] + [
-        (label, f"{d}/report.json") for label, d in (("tuned on the CAD model", "tune-cad"),
-                                                     ("tuned on the identified arm", "tune-identified"),
-                                                     ("tuned robustly on the identified arm", "tune-identified-robust"),
-                                                     ("tuned on the real arm (for reference)", "tune-real"))]
+        (label, f"{o}/{d}/report.json") for label, d in (("tuned on the CAD model", "tune-cad"),
+                                                         ("tuned on the identified arm", "tune-identified"),
+                                                         ("tuned robustly on the identified arm", "tune-identified-robust"),
+                                                         ("tuned on the real arm (for reference)", "tune-real"))]
     table = []
     for label, gains in rows:
-        on_real = metrics(armtune, "real/real.toml", gains, out, "real/sim")
-        on_ident = metrics(armtune, "identify/identified.toml", gains, out, "identify/sim")
+        on_real = metrics(armtune, f"{o}/real/real.toml", gains, ROOT, f"{o}/real/sim")
+        on_ident = metrics(armtune, ident, gains, ROOT, f"{o}/identify/sim")
         table.append((label, on_real, on_ident))
 
     joints = list(report["noise_std"].keys())
@@ -178,6 +189,9 @@ def main():
         md.append(f"| {label} | {r['ise']:.5g} | {i['ise']:.5g} | {r['peak_torque']:.4g} | "
                   f"{'yes' if r['settling_time'] is not None else 'no'} |")
     (out / "summary.md").write_text("\n".join(md) + "\n")
+    # The runs behind the logs and the tables can be made again; the logs are kept (verify reads them).
+    for d in ("real/run1", "real/run2", "real/sim", "identify/sim"):
+        shutil.rmtree(out / d, ignore_errors=True)
     print("\n".join(md))
 
 

@@ -237,10 +237,19 @@ std::vector<std::string> VerifyIdentification(const nlohmann::json& r, const std
     if (!entry.is_object() || !entry["source"].is_string() || !entry["sha256"].is_string())
       throw InputError(fmt::format("{}: not an identification report ({}.source, {}.sha256)", where, what, what));
     const std::string given = entry["source"].get<std::string>();
+    // As given; beside the report; then the path as given from each folder
+    // above the report (a report committed in a repository names its logs
+    // from the repository's top). The sha256 below says whether it is the log.
     std::string found = given;
-    if (!InputFileExists(found)) found = (std::filesystem::path(path).parent_path() / std::filesystem::path(given).filename()).string();
+    namespace fs = std::filesystem;
+    if (!InputFileExists(found)) found = (fs::path(path).parent_path() / fs::path(given).filename()).string();
+    if (fs::path(given).is_relative())
+      for (fs::path up = fs::absolute(fs::path(path)).parent_path(); !InputFileExists(found) && up.has_relative_path();
+           up = up.parent_path())
+        if (InputFileExists((up / given).string())) found = (up / given).string();
     if (!InputFileExists(found))
-      throw InputError(fmt::format("{}: the {} {} is needed to verify it (looked for it as given and beside the report)",
+      throw InputError(fmt::format("{}: the {} {} is needed to verify it (looked for it as given, beside the report and "
+                                   "from each folder above it)",
                                    where, what, given));
     const std::string text = ReadInputFile(found, ident::kMaxLogBytes, InputFileMessages::For(found, ident::kMaxLogBytes));
     if (Sha256Hex(text) != entry["sha256"].get<std::string>())

@@ -191,7 +191,7 @@ TEST(CommittedResults, ParetoFrontPointsResimulateToTheirObjectives) {
   }
 }
 
-TEST(CommittedResults, OnlyCheckableFilesAreCommittedAndTheyStayUnder8MiB) {
+TEST(CommittedResults, OnlyCheckableFilesAreCommittedAndTheyStayUnder12MiB) {
   const std::string cmd = "git -C '" + kSrc.string() + "' ls-files results > /dev/null 2>&1";
   if (std::system(cmd.c_str()) != 0) GTEST_SKIP() << "not a git checkout";
   const fs::path list = fs::temp_directory_path() / "armtune_results_files.txt";
@@ -212,8 +212,10 @@ TEST(CommittedResults, OnlyCheckableFilesAreCommittedAndTheyStayUnder8MiB) {
     EXPECT_FALSE(name.rfind("front-", 0) == 0) << line << ": the per-method fronts are regenerated; front.csv is committed";
   }
   EXPECT_GT(files, 20);
-  // Reports, fronts and figures: 8.1 MB, 5.0 MB of it figures.
-  EXPECT_LT(bytes, 8u << 20) << bytes << " bytes";
+  // Reports, fronts and figures: 8.1 MB, 5.0 MB of it figures; the
+  // identification example 3.7 MB more, 2.4 MB of it the two robot logs
+  // that verify of its identification reads.
+  EXPECT_LT(bytes, 12u << 20) << bytes << " bytes";
 }
 
 // ', " and \ in a problem's name reach every figure title: each command's

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <regex>
 
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
@@ -172,7 +173,13 @@ TEST_F(IdentifiedDrawsTest, CompareAndRobustTuningRunOnTheIdentifiedArm) {
   auto r = RunArmtune("compare --problem id/identified.toml --scenarios mismatch --out cmp --no-figures --json", *dir_);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("drawn from the identification"), std::string::npos) << r.out.substr(0, 2000);
-  r = RunArmtune("tune --problem id/identified.toml --controller pid --robust --max-evals 12 --out tune --no-figures", *dir_);
+  // A small robust set (4 training and 16 validation draws), beside identified.toml so that its paths hold.
+  std::string text = armtune::testing::Slurp((*dir_ / "id/identified.toml").string());
+  text = std::regex_replace(text, std::regex("\ndraws = \\d+"), "\ndraws = 4");
+  text = std::regex_replace(text, std::regex("\nvalidate_draws = \\d+"), "\nvalidate_draws = 16");
+  ASSERT_NE(text.find("\nvalidate_draws = 16"), std::string::npos);
+  Write("id/robust.toml", text);
+  r = RunArmtune("tune --problem id/robust.toml --controller pid --robust --max-evals 12 --out tune --no-figures", *dir_);
   ASSERT_EQ(r.status, 0) << r.err;
   std::ifstream in(*dir_ / "tune/report.json");
   const nlohmann::json j = nlohmann::json::parse(in);
