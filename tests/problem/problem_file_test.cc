@@ -177,6 +177,7 @@ filter_order = 2
 validation_fraction = 0.5
 max_relative_std = 0.2
 prior_weight = 3.0
+min_speed = 0.3
 threads = 2
 
 [excitation]
