@@ -14,9 +14,8 @@
 #include "ident/regressor.h"
 
 namespace armtune::ident {
-namespace {
 
-Eigen::Matrix4d Pseudo(const double* pi) {
+Eigen::Matrix4d PseudoInertia(const double* pi) {
   Eigen::Matrix3d i;
   i << pi[4], pi[5], pi[6], pi[5], pi[7], pi[8], pi[6], pi[8], pi[9];
   Eigen::Matrix4d j;
@@ -26,6 +25,8 @@ Eigen::Matrix4d Pseudo(const double* pi) {
   j(3, 3) = pi[0];
   return j;
 }
+
+namespace {
 
 // Floors of the prior's scale per kind of parameter: m [kg], h [kg m], I [kg m^2]; J, b, fc.
 constexpr double kFloor[] = {0.01, 1e-3, 1e-4, 1e-2, 1.0, 1.0};
@@ -47,7 +48,7 @@ double Scale(int index, int n, double value) {
 void LinkFromLogCholesky(const double* theta, double* pi) { LinkFromLogCholeskyT(theta, pi); }
 
 void LogCholeskyOf(const double* pi, double* theta) {
-  Eigen::Matrix4d j = Pseudo(pi);
+  Eigen::Matrix4d j = PseudoInertia(pi);
   // Just inside the consistent set: a pseudo-inertia on its boundary (a
   // point mass, a rod) or outside it gets its Sigma's smallest direction
   // lifted to 1e-6 of its largest, and a tiny mass.
@@ -70,7 +71,7 @@ void LogCholeskyOf(const double* pi, double* theta) {
 }
 
 bool PhysicallyConsistent(const double* pi, double rel) {
-  const Eigen::Vector4d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(Pseudo(pi)).eigenvalues();
+  const Eigen::Vector4d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(PseudoInertia(pi)).eigenvalues();
   return ev.minCoeff() > rel * ev.maxCoeff() && ev.minCoeff() > 0;
 }
 

@@ -44,6 +44,8 @@ void LinkFromLogCholesky(const double* theta, double* pi);
 // The coordinates of a link, after moving a pseudo-inertia that is not
 // positive definite (a rod with no inertia about its axis) just inside.
 void LogCholeskyOf(const double* pi, double* theta);
+// A link's pseudo-inertia [tr(I)/2 1 - I, h; h^T, m] from its 10 parameters.
+Eigen::Matrix4d PseudoInertia(const double* pi);
 // Whether a link is physically consistent: J positive definite, its
 // smallest eigenvalue above `rel` times its largest.
 bool PhysicallyConsistent(const double* pi, double rel = 0);

@@ -39,7 +39,6 @@ namespace armtune {
 struct IdentifiedDraws {
   std::string sha256;                    // of `text`
   std::string text;                      // the canonical JSON they were read from (embedded in reports)
-  std::vector<std::string> joint_names;  // the identified arm's
   Eigen::VectorXd theta;
   Eigen::MatrixXd factor;                // L, lower triangular
 };

@@ -388,7 +388,6 @@ void LoadIdentifiedDraws(ProblemSpec* spec, const ProblemAttachments& files) {
          "of an older armtune: identify again)");
   if (c["theta_covariance"].is_null()) fail("the consistent fit has no covariance (its Gram matrix was singular)");
   auto draws = std::make_shared<IdentifiedDraws>();
-  draws->joint_names = joints;
   draws->theta = numbers(c["theta"], "theta");
   const nlohmann::json& cj = c["theta_covariance"];
   if (!cj.is_array() || static_cast<long>(cj.size()) != p) fail(fmt::format("consistent.theta_covariance: expected {} rows", p));

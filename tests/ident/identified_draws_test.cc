@@ -82,14 +82,7 @@ std::string IdentifiedDrawsTest::err_;
 // pi from J and J again from pi: a drawn body thin along a direction the
 // data cannot see has an eigenvalue down at that rounding.
 double SmallestPseudoInertiaEigenvalue(const double* pi) {
-  Eigen::Matrix3d i;
-  i << pi[4], pi[5], pi[6], pi[5], pi[7], pi[8], pi[6], pi[8], pi[9];
-  Eigen::Matrix4d j;
-  j.topLeftCorner<3, 3>() = 0.5 * i.trace() * Eigen::Matrix3d::Identity() - i;
-  j.topRightCorner<3, 1>() << pi[1], pi[2], pi[3];
-  j.bottomLeftCorner<1, 3>() << pi[1], pi[2], pi[3];
-  j(3, 3) = pi[0];
-  const Eigen::Vector4d e = Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(j).eigenvalues();
+  const Eigen::Vector4d e = Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(PseudoInertia(pi)).eigenvalues();
   return e[0] / e[3];
 }
 
