@@ -167,8 +167,48 @@ add_library(armtune_ident STATIC
   src/ident/base_parameters.cc
   src/ident/identify.cc
   src/ident/excitation_spec.cc
+  src/ident/robot_bag.cc
 )
 target_link_libraries(armtune_ident PUBLIC armtune_core)
+# Robot logs as robots record them (SPEC section 16), each format behind its
+# option and built when its libraries are found: ROS 2 bags (SQLite, Fast
+# CDR, yaml-cpp for metadata.yaml) and ROS 1 bags (Debian's rosbag storage).
+option(ARMTUNE_WITH_ROS2_BAGS "Read ROS 2 bags (sqlite3 storage) as robot logs (SQLite, Fast CDR, yaml-cpp)" ON)
+if(ARMTUNE_WITH_ROS2_BAGS)
+  find_package(SQLite3)
+  find_package(fastcdr CONFIG QUIET)
+  find_package(yaml-cpp CONFIG QUIET)
+  if(SQLite3_FOUND AND fastcdr_FOUND AND yaml-cpp_FOUND)
+    target_sources(armtune_ident PRIVATE src/ident/ros2_bag.cc)
+    target_link_libraries(armtune_ident PRIVATE SQLite::SQLite3 fastcdr yaml-cpp)
+    target_compile_definitions(armtune_ident PUBLIC ARMTUNE_HAVE_ROS2_BAGS)
+  else()
+    message(STATUS "SQLite, Fast CDR or yaml-cpp not found (libsqlite3-dev, libfastcdr-dev, libyaml-cpp-dev): no ROS 2 bags")
+    set(ARMTUNE_WITH_ROS2_BAGS OFF)
+  endif()
+endif()
+option(ARMTUNE_WITH_ROS1_BAGS "Read ROS 1 bags as robot logs (Debian's librosbag-dev, libsensor-msgs-dev)" ON)
+if(ARMTUNE_WITH_ROS1_BAGS)
+  find_package(rosbag_storage CONFIG QUIET)
+  find_path(ARMTUNE_SENSOR_MSGS_INCLUDE sensor_msgs/JointState.h)
+  if(rosbag_storage_FOUND AND ARMTUNE_SENSOR_MSGS_INCLUDE)
+    target_sources(armtune_ident PRIVATE src/ident/ros1_bag.cc)
+    # ROS 1's message headers use std::allocator<void>::rebind, gone in C++20.
+    set_source_files_properties(src/ident/ros1_bag.cc PROPERTIES COMPILE_OPTIONS -std=c++17)
+    target_include_directories(armtune_ident SYSTEM PRIVATE ${rosbag_storage_INCLUDE_DIRS} ${ARMTUNE_SENSOR_MSGS_INCLUDE})
+    # The catkin config lists rosbag_storage's own libraries only; its
+    # message types need roscpp's serialization and time too.
+    find_library(ARMTUNE_ROSTIME_LIB rostime)
+    find_library(ARMTUNE_ROSCPP_SERIALIZATION_LIB roscpp_serialization)
+    find_library(ARMTUNE_CPP_COMMON_LIB cpp_common)
+    target_link_libraries(armtune_ident PRIVATE ${rosbag_storage_LIBRARIES} ${ARMTUNE_ROSCPP_SERIALIZATION_LIB}
+                                                ${ARMTUNE_ROSTIME_LIB} ${ARMTUNE_CPP_COMMON_LIB})
+    target_compile_definitions(armtune_ident PUBLIC ARMTUNE_HAVE_ROS1_BAGS)
+  else()
+    message(STATUS "rosbag storage or sensor_msgs not found (librosbag-dev, libsensor-msgs-dev): no ROS 1 bags")
+    set(ARMTUNE_WITH_ROS1_BAGS OFF)
+  endif()
+endif()
 if(ARMTUNE_WITH_NLOPT)  # armtune excite: the search over the Fourier coefficients
   find_package(NLopt REQUIRED)
   target_sources(armtune_ident PRIVATE src/ident/excitation.cc)

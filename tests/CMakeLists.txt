@@ -61,6 +61,19 @@ if(ARMTUNE_WITH_CERES)
   target_sources(armtune_ident_tests PRIVATE ident/consistent_test.cc ident/identified_draws_test.cc
                                                   ident/worked_example_test.cc)
 endif()
+# Bags: written by the tests with the libraries robots write them with.
+target_sources(armtune_ident_tests PRIVATE ident/robot_bag_test.cc)
+if(ARMTUNE_WITH_ROS2_BAGS)
+  target_sources(armtune_ident_tests PRIVATE ident/ros2_bag_writer.cc)
+  target_link_libraries(armtune_ident_tests PRIVATE SQLite::SQLite3)
+endif()
+if(ARMTUNE_WITH_ROS1_BAGS)
+  target_sources(armtune_ident_tests PRIVATE ident/ros1_bag_writer.cc)
+  set_source_files_properties(ident/ros1_bag_writer.cc PROPERTIES COMPILE_OPTIONS -std=c++17)
+  target_include_directories(armtune_ident_tests SYSTEM PRIVATE ${rosbag_storage_INCLUDE_DIRS} ${ARMTUNE_SENSOR_MSGS_INCLUDE})
+  target_link_libraries(armtune_ident_tests PRIVATE ${rosbag_storage_LIBRARIES} ${ARMTUNE_ROSCPP_SERIALIZATION_LIB}
+                                                    ${ARMTUNE_ROSTIME_LIB} ${ARMTUNE_CPP_COMMON_LIB})
+endif()
 target_link_libraries(armtune_ident_tests PRIVATE armtune_ident armtune_problem armtune_testsupport GTest::gtest_main)
 target_compile_definitions(armtune_ident_tests PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                        ARMTUNE_BIN="$<TARGET_FILE:armtune>")

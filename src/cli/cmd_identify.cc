@@ -37,9 +37,13 @@ void SetupIdentify(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("identify", "Identify the arm's dynamic parameters from a log of q and tau");
   AddProblemOptions(cmd, &o->problem);
   AddFigureOption(cmd);
-  cmd->add_option("--log", o->request.log, "CSV log: t, q1..qN, tau1..tauN [, dq1..dqN] (or q_<joint> ...)")->required();
+  cmd->add_option("--log", o->request.log,
+                  "The log: a CSV (t, q1..qN, tau1..tauN [, dq1..dqN], or q_<joint> ...), a ROS 2 bag folder "
+                  "(sqlite3) or a ROS 1 .bag")
+      ->required();
   cmd->add_option("--validate", o->request.validate,
                   "A second log to validate on (default: the last [identify] validation_fraction of --log)");
+  cmd->add_option("--topic", o->request.topic, "A bag's sensor_msgs/JointState topic")->capture_default_str();
   cmd->add_option("--threads", o->request.threads, "Threads (default: [identify] threads, else all cores)")
       ->check(InRange(1, kMaxThreads));
   cmd->add_option("--out", o->out, "Output folder (default results/<problem>/identify)");

@@ -32,6 +32,10 @@ std::string ReadInputFile(const std::filesystem::path& path, std::uintmax_t limi
   });
 }
 
+std::string ReadInputThrough(const std::function<std::string()>& read) {
+  return cluster::detail::OnRoot([&] { return read(); });
+}
+
 bool InputFileExists(const std::filesystem::path& path, std::string* why) {
   // "" it exists, "-" it does not, anything else the reason it cannot tell.
   const std::string answer = cluster::detail::OnRoot([&] {

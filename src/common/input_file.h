@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 
 namespace armtune {
@@ -34,5 +35,10 @@ std::string ReadInputFile(const std::filesystem::path& path, std::uintmax_t limi
 // when given, receives the file system's reason when it could not tell
 // (empty otherwise).
 bool InputFileExists(const std::filesystem::path& path, std::string* why = nullptr);
+
+// An input that is not one file's bytes (a robot's bag: a folder of
+// metadata and a database read through its library): read() runs on rank 0
+// only, and the text it returns, or the error it raised, reaches every rank.
+std::string ReadInputThrough(const std::function<std::string()>& read);
 
 }  // namespace armtune

@@ -62,7 +62,8 @@ ProcessedLog Preprocess(const RobotLog& log, const IdentifySpec& spec);
 struct Identification {
   IdentifySpec spec;               // as run
   std::string log_source;          // LOG
-  std::string log_sha256, validation_sha256;  // of the files' bytes (set by the caller that read them)
+  std::string log_sha256, validation_sha256;  // of the logs (ident/robot_bag.h; set by the caller that read them)
+  std::string log_topic;                      // the bags' topic; empty for CSV logs
   std::vector<std::string> names;  // the standard parameters (ParameterNames)
   BaseParameters base;
   Eigen::VectorXd prior;           // the problem's own base parameters (P pi of its model)

@@ -40,6 +40,7 @@ nlohmann::json IdentifyJson(const ProblemSpec& spec, const ident::Identification
   j["libraries"] = versions;
   j["log"] = {{"source", id.log_source}, {"sha256", id.log_sha256}, {"rate_hz", id.rate_hz},
               {"trimmed_each_end", id.trimmed}, {"fit_samples", id.train_samples}};
+  if (!id.log_topic.empty()) j["log"]["topic"] = id.log_topic;
   j["validation"] = id.validation_samples > 0
                         ? nlohmann::json{{"source", id.validation_source}, {"samples", id.validation_samples}}
                         : nlohmann::json(nullptr);

@@ -211,14 +211,17 @@ ident::Identification RunIdentify(const ProblemSpec& spec, const IdentifyRequest
   const ChainArm* chain = &ChainOf(spec, plant, "identify");
   const std::vector<std::string> joints = chain->joint_names();
   std::string log_sha, validate_sha;
-  const ident::RobotLog log = ident::ReadLogCsv(request.log, joints, &log_sha);
+  const ident::RobotLog log = ident::ReadRobotLog(request.log, joints, request.topic, &log_sha);
   std::optional<ident::RobotLog> validate;
-  if (!request.validate.empty()) validate = ident::ReadLogCsv(request.validate, joints, &validate_sha);
+  if (!request.validate.empty()) validate = ident::ReadRobotLog(request.validate, joints, request.topic, &validate_sha);
   ident::IdentifySpec s = spec.identify;
   if (request.threads > 0) s.threads = request.threads;
   ident::Identification id = ident::Identify(*chain, log, validate ? &*validate : nullptr, s);
   id.log_sha256 = log_sha;
   id.validation_sha256 = validate_sha;
+  const bool bag = ident::LogFormatOf(request.log) != ident::LogFormat::kCsv ||
+                   (!request.validate.empty() && ident::LogFormatOf(request.validate) != ident::LogFormat::kCsv);
+  if (bag) id.log_topic = request.topic;
   return id;
 }
 
@@ -251,14 +254,24 @@ std::vector<std::string> VerifyIdentification(const nlohmann::json& r, const std
       throw InputError(fmt::format("{}: the {} {} is needed to verify it (looked for it as given, beside the report and "
                                    "from each folder above it)",
                                    where, what, given));
-    const std::string text = ReadInputFile(found, ident::kMaxLogBytes, InputFileMessages::For(found, ident::kMaxLogBytes));
-    if (Sha256Hex(text) != entry["sha256"].get<std::string>())
-      throw InputError(fmt::format("{}: {} is not the {} the report was made from (its sha256 differs)", where, found, what));
     return found;
   };
   IdentifyRequest rq;
   rq.log = locate(r["log"], "log");
   if (r["validation"].is_object() && r["validation"].contains("sha256")) rq.validate = locate(r["validation"], "validation");
+  if (r["log"].contains("topic")) {
+    if (!r["log"]["topic"].is_string()) throw InputError(fmt::format("{}: log.topic is not a string", where));
+    rq.topic = r["log"]["topic"].get<std::string>();
+  }
+  // The sha256 says whether a file found is the log (of a bag: of the log it decodes to).
+  auto check = [&](const std::string& found, const nlohmann::json& entry, const char* what) {
+    std::string sha;
+    ident::ReadRobotLog(found, spec.joint_names(), rq.topic, &sha);
+    if (sha != entry["sha256"].get<std::string>())
+      throw InputError(fmt::format("{}: {} is not the {} the report was made from (its sha256 differs)", where, found, what));
+  };
+  check(rq.log, r["log"], "log");
+  if (!rq.validate.empty()) check(rq.validate, r["validation"], "validation");
   ident::Identification id = RunIdentify(spec, rq);
   // The report names the files as they were given when it was made.
   id.log_source = r["log"]["source"].get<std::string>();

@@ -14,6 +14,7 @@
 
 #include "compare/compare.h"
 #include "ident/identify.h"
+#include "ident/robot_bag.h"
 #include "pareto/pareto_spec.h"
 #include "problem/problem_file.h"
 #include "report/export.h"
@@ -117,7 +118,8 @@ ParetoSpec ResolvePareto(const ProblemSpec& spec, const ParetoRequest& request);
 // arm, which must be a chain arm (the built-in one through its URDF twin,
 // problems/set2-urdf.toml); threads 0 = [identify] threads, else all cores.
 struct IdentifyRequest {
-  std::string log, validate;  // validate empty: the log's held-out end
+  std::string log, validate;  // validate empty: the log's held-out end; CSV or a bag
+  std::string topic = ident::kDefaultLogTopic;  // a bag's sensor_msgs/JointState topic
   int threads = 0;
 };
 ident::Identification RunIdentify(const ProblemSpec& spec, const IdentifyRequest& request);
