@@ -189,20 +189,41 @@ if(ARMTUNE_WITH_ROS2_BAGS)
 endif()
 option(ARMTUNE_WITH_ROS1_BAGS "Read ROS 1 bags as robot logs (Debian's librosbag-dev, libsensor-msgs-dev)" ON)
 if(ARMTUNE_WITH_ROS1_BAGS)
-  find_package(rosbag_storage CONFIG QUIET)
+  # Found by hand, not with find_package(rosbag_storage): Debian's catkin
+  # config pulls in pluginlib and ament, which run a Python module that the
+  # configuring interpreter may lack. The message types need roscpp's
+  # serialization and time besides the storage library.
+  find_path(ARMTUNE_ROSBAG_INCLUDE rosbag/bag.h)
   find_path(ARMTUNE_SENSOR_MSGS_INCLUDE sensor_msgs/JointState.h)
-  if(rosbag_storage_FOUND AND ARMTUNE_SENSOR_MSGS_INCLUDE)
+  # rosbag/bag.h includes pluginlib (for its encryption plugins), which
+  # Debian installs with its dependencies each in a folder of its own.
+  set(ARMTUNE_ROS1_INCLUDES ${ARMTUNE_ROSBAG_INCLUDE} ${ARMTUNE_SENSOR_MSGS_INCLUDE})
+  set(ARMTUNE_ROS1_HEADERS_FOUND ON)
+  foreach(header pluginlib/class_loader.hpp class_loader/class_loader.hpp rcutils/allocator.h
+                 rcpputils/shared_library.hpp ament_index_cpp/get_package_prefix.hpp)
+    get_filename_component(part ${header} DIRECTORY)
+    find_path(ARMTUNE_ROS1_${part}_INCLUDE ${header} PATH_SUFFIXES ${part})
+    if(ARMTUNE_ROS1_${part}_INCLUDE)
+      list(APPEND ARMTUNE_ROS1_INCLUDES ${ARMTUNE_ROS1_${part}_INCLUDE})
+    else()
+      set(ARMTUNE_ROS1_HEADERS_FOUND OFF)
+    endif()
+  endforeach()
+  find_library(ARMTUNE_ROSBAG_STORAGE_LIB rosbag_storage)
+  find_library(ARMTUNE_ROSTIME_LIB rostime)
+  find_library(ARMTUNE_ROSCPP_SERIALIZATION_LIB roscpp_serialization)
+  find_library(ARMTUNE_CPP_COMMON_LIB cpp_common)
+  find_package(Boost)
+  if(ARMTUNE_ROSBAG_INCLUDE AND ARMTUNE_SENSOR_MSGS_INCLUDE AND ARMTUNE_ROS1_HEADERS_FOUND AND ARMTUNE_ROSBAG_STORAGE_LIB
+     AND ARMTUNE_ROSTIME_LIB
+     AND ARMTUNE_ROSCPP_SERIALIZATION_LIB AND ARMTUNE_CPP_COMMON_LIB AND Boost_FOUND)
+    set(ARMTUNE_ROS1_LIBS ${ARMTUNE_ROSBAG_STORAGE_LIB} ${ARMTUNE_ROSCPP_SERIALIZATION_LIB} ${ARMTUNE_ROSTIME_LIB}
+                          ${ARMTUNE_CPP_COMMON_LIB} Boost::headers)
     target_sources(armtune_ident PRIVATE src/ident/ros1_bag.cc)
     # ROS 1's message headers use std::allocator<void>::rebind, gone in C++20.
     set_source_files_properties(src/ident/ros1_bag.cc PROPERTIES COMPILE_OPTIONS -std=c++17)
-    target_include_directories(armtune_ident SYSTEM PRIVATE ${rosbag_storage_INCLUDE_DIRS} ${ARMTUNE_SENSOR_MSGS_INCLUDE})
-    # The catkin config lists rosbag_storage's own libraries only; its
-    # message types need roscpp's serialization and time too.
-    find_library(ARMTUNE_ROSTIME_LIB rostime)
-    find_library(ARMTUNE_ROSCPP_SERIALIZATION_LIB roscpp_serialization)
-    find_library(ARMTUNE_CPP_COMMON_LIB cpp_common)
-    target_link_libraries(armtune_ident PRIVATE ${rosbag_storage_LIBRARIES} ${ARMTUNE_ROSCPP_SERIALIZATION_LIB}
-                                                ${ARMTUNE_ROSTIME_LIB} ${ARMTUNE_CPP_COMMON_LIB})
+    target_include_directories(armtune_ident SYSTEM PRIVATE ${ARMTUNE_ROS1_INCLUDES})
+    target_link_libraries(armtune_ident PRIVATE ${ARMTUNE_ROS1_LIBS})
     target_compile_definitions(armtune_ident PUBLIC ARMTUNE_HAVE_ROS1_BAGS)
   else()
     message(STATUS "rosbag storage or sensor_msgs not found (librosbag-dev, libsensor-msgs-dev): no ROS 1 bags")

@@ -70,9 +70,8 @@ endif()
 if(ARMTUNE_WITH_ROS1_BAGS)
   target_sources(armtune_ident_tests PRIVATE ident/ros1_bag_writer.cc)
   set_source_files_properties(ident/ros1_bag_writer.cc PROPERTIES COMPILE_OPTIONS -std=c++17)
-  target_include_directories(armtune_ident_tests SYSTEM PRIVATE ${rosbag_storage_INCLUDE_DIRS} ${ARMTUNE_SENSOR_MSGS_INCLUDE})
-  target_link_libraries(armtune_ident_tests PRIVATE ${rosbag_storage_LIBRARIES} ${ARMTUNE_ROSCPP_SERIALIZATION_LIB}
-                                                    ${ARMTUNE_ROSTIME_LIB} ${ARMTUNE_CPP_COMMON_LIB})
+  target_include_directories(armtune_ident_tests SYSTEM PRIVATE ${ARMTUNE_ROS1_INCLUDES})
+  target_link_libraries(armtune_ident_tests PRIVATE ${ARMTUNE_ROS1_LIBS})
 endif()
 target_link_libraries(armtune_ident_tests PRIVATE armtune_ident armtune_problem armtune_testsupport GTest::gtest_main)
 target_compile_definitions(armtune_ident_tests PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

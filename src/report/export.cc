@@ -13,8 +13,10 @@
 namespace armtune {
 
 std::span<const EnumName<ExportFormat>> EnumNames(ExportFormat) {
-  static constexpr EnumName<ExportFormat> kNames[] = {{ExportFormat::kRos2Control, "ros2_control"},
-                                                      {ExportFormat::kYaml, "yaml"}};
+  static constexpr EnumName<ExportFormat> kNames[] = {
+      {ExportFormat::kRos2Control, "ros2_control"},
+      {ExportFormat::kJointTrajectoryController, "joint_trajectory_controller"},
+      {ExportFormat::kYaml, "yaml"}};
   return kNames;
 }
 
@@ -138,23 +140,32 @@ std::vector<std::string> JointKeys(const ParsedTuneReport& r, const std::string&
   return keys;
 }
 
-// Why ros2_control's PID cannot reproduce this report, or "".
-std::string NotReproducible(const ParsedTuneReport& r) {
+// Why a control_toolbox PID per joint (`controller`: pid_controller, or
+// the joint_trajectory_controller's effort loop) cannot reproduce this
+// report, or "".
+std::string NotReproducible(const ParsedTuneReport& r, std::string_view controller) {
   const ControlOptions& c = r.spec.controller;
   if (r.kind != ControllerKind::kPid)
-    return "its controller is pid-smc; ros2_control's pid_controller runs a PID (export pid-smc gains with --format yaml)";
+    return fmt::format("its controller is pid-smc; ros2_control's {} runs a PID (export pid-smc gains with --format yaml)",
+                       controller);
   if (c.control_law() != ControlLaw::kJoint)
-    return "it tunes the paper's law tau = B^(q) f, which ros2_control's pid_controller does not compute; tune with "
-           "[controller] law = \"joint\" (independent joint PID, gains in torque units)";
+    return fmt::format("it tunes the paper's law tau = B^(q) f, which ros2_control's {} does not compute; tune with "
+                       "[controller] law = \"joint\" (independent joint PID, gains in torque units)",
+                       controller);
   if (r.spec.sim.mode != SimMode::kSampled)
     return "it was tuned in continuous mode; a ros2_control controller runs at a fixed update rate: tune with "
            "[simulation] mode = \"sampled\" and sample_time = 1 / update rate";
   if (c.compensation != Compensation::kNone)
-    return fmt::format("it adds model compensation (compensation = \"{}\"), which pid_controller does not compute",
-                       ToString(c.compensation));
+    return fmt::format("it adds model compensation (compensation = \"{}\"), which {} does not compute",
+                       ToString(c.compensation), controller);
   if (c.feedforward && !r.spec.Case().reference.is_step())
-    return "it feeds the reference's acceleration forward through B^(q) (feedforward = true on a moving reference), "
-           "which pid_controller does not compute";
+    return fmt::format("it feeds the reference's acceleration forward through B^(q) (feedforward = true on a moving "
+                       "reference), which {} does not compute{}",
+                       controller,
+                       controller == "pid_controller"
+                           ? ""
+                           : " (its ff_velocity_scale feeds velocity forward, not acceleration): tune with "
+                             "[controller] feedforward = false");
   const double rate = 1.0 / r.spec.sim.sample_time_s;
   if (std::abs(rate - std::round(rate)) > 1e-9 * rate)
     return fmt::format("its sample_time = {} s is not 1/n s for a whole update rate n [Hz] (controller_manager's "
@@ -162,14 +173,63 @@ std::string NotReproducible(const ParsedTuneReport& r) {
   return {};
 }
 
-std::string Ros2Control(const ParsedTuneReport& r, const std::string& source) {
-  if (const std::string why = NotReproducible(r); !why.empty())
-    throw InputError(fmt::format("export {}: ros2_control's PID cannot reproduce this report: {}", source, why));
+// One control_toolbox PID's parameters per joint (the gains: block of
+// pid_controller and of the joint_trajectory_controller), at `indent`.
+std::string PidGainBlocks(const ParsedTuneReport& r, const std::vector<std::string>& keys, const std::string& indent,
+                          bool ff_velocity_scale) {
   const PidGains& g = std::get<PidGains>(r.tuned);
   const RunCase c = r.spec.Case();
   const ControlOptions& opt = r.spec.controller;
-  const std::vector<std::string> names = r.spec.joint_names();
-  const int n = static_cast<int>(names.size());
+  const int n = static_cast<int>(keys.size());
+  const AntiWindup aw = opt.anti_windup();
+  const char* strategy = aw == AntiWindup::kClamp ? "conditional_integration"
+                         : aw == AntiWindup::kBackCalculation ? "back_calculation"
+                                                              : "none";
+  std::string s;
+  for (int i = 0; i < n; ++i) {
+    const double u = c.limits.max_abs.size() == n ? c.limits.max_abs[i] : std::numeric_limits<double>::infinity();
+    const double ilim = opt.integral_limit ? (*opt.integral_limit)[i] : std::numeric_limits<double>::infinity();
+    s += fmt::format("{}{}:\n", indent, keys[static_cast<size_t>(i)]);
+    const std::string in = indent + "  ";
+    s += fmt::format("{}p: {}\n", in, YamlNumber(g.kp[i]));
+    s += fmt::format("{}i: {}\n", in, YamlNumber(g.ki[i]));
+    s += fmt::format("{}d: {}\n", in, YamlNumber(g.kd[i]));
+    s += fmt::format("{}i_clamp_max: {}\n", in, YamlNumber(ilim));
+    s += fmt::format("{}i_clamp_min: {}\n", in, YamlNumber(-ilim));
+    s += fmt::format("{}u_clamp_max: {}\n", in, YamlNumber(u));
+    s += fmt::format("{}u_clamp_min: {}\n", in, YamlNumber(-u));
+    s += fmt::format("{}antiwindup_strategy: {}\n", in, strategy);
+    if (aw == AntiWindup::kBackCalculation)
+      s += fmt::format("{}tracking_time_constant: {}\n", in, YamlNumber(*opt.tracking_time_constant_s));
+    if (ff_velocity_scale) s += fmt::format("{}ff_velocity_scale: 0.0\n", in);
+  }
+  return s;
+}
+
+std::string JointTrajectoryController(const ParsedTuneReport& r, const std::string& source) {
+  if (const std::string why = NotReproducible(r, "joint_trajectory_controller"); !why.empty())
+    throw InputError(fmt::format("export {}: the joint_trajectory_controller cannot reproduce this report: {}", source, why));
+  const long rate = std::lround(1.0 / r.spec.sim.sample_time_s);
+  std::string s = Header(r, source, "ros2_controllers joint_trajectory_controller parameters (effort command interface)");
+  s += "# Equivalent to armtune's sampled joint-law PID: per joint, cmd = ff_velocity_scale v_ref + PID(e, de/dt)\n"
+       "# with the control_toolbox PID of pid_controller; ff_velocity_scale is 0 (armtune's law feeds no velocity\n"
+       "# forward). The keys of ros2_controllers 5.x (Kilted, Rolling), whose control_toolbox has antiwindup_strategy.\n";
+  s += "controller_manager:\n  ros__parameters:\n";
+  s += fmt::format("    update_rate: {}  # Hz = 1 / sample_time\n", rate);
+  s += "    joint_trajectory_controller:\n      type: joint_trajectory_controller/JointTrajectoryController\n\n";
+  s += "joint_trajectory_controller:\n  ros__parameters:\n";
+  const std::vector<std::string> keys = JointKeys(r, source);
+  s += fmt::format("    joints: [{}]\n", fmt::join(keys, ", "));
+  s += "    command_interfaces: [effort]\n";
+  s += "    state_interfaces: [position, velocity]\n";
+  s += "    gains:\n";
+  s += PidGainBlocks(r, keys, "      ", true);
+  return s;
+}
+
+std::string Ros2Control(const ParsedTuneReport& r, const std::string& source) {
+  if (const std::string why = NotReproducible(r, "pid_controller"); !why.empty())
+    throw InputError(fmt::format("export {}: ros2_control's PID cannot reproduce this report: {}", source, why));
   const long rate = std::lround(1.0 / r.spec.sim.sample_time_s);
   std::string s = Header(r, source, "ros2_control pid_controller parameters (control_toolbox PID per joint)");
   s += "# Equivalent to armtune's sampled joint-law PID: cmd = p e + d de/dt + i_term, clamped to [u_clamp_min,\n"
@@ -184,25 +244,7 @@ std::string Ros2Control(const ParsedTuneReport& r, const std::string& source) {
   s += "    command_interface: effort\n";
   s += "    reference_and_state_interfaces: [position, velocity]\n";
   s += "    gains:\n";
-  const AntiWindup aw = opt.anti_windup();
-  const char* strategy = aw == AntiWindup::kClamp ? "conditional_integration"
-                         : aw == AntiWindup::kBackCalculation ? "back_calculation"
-                                                              : "none";
-  for (int i = 0; i < n; ++i) {
-    const double u = c.limits.max_abs.size() == n ? c.limits.max_abs[i] : std::numeric_limits<double>::infinity();
-    const double ilim = opt.integral_limit ? (*opt.integral_limit)[i] : std::numeric_limits<double>::infinity();
-    s += fmt::format("      {}:\n", keys[static_cast<size_t>(i)]);
-    s += fmt::format("        p: {}\n", YamlNumber(g.kp[i]));
-    s += fmt::format("        i: {}\n", YamlNumber(g.ki[i]));
-    s += fmt::format("        d: {}\n", YamlNumber(g.kd[i]));
-    s += fmt::format("        i_clamp_max: {}\n", YamlNumber(ilim));
-    s += fmt::format("        i_clamp_min: {}\n", YamlNumber(-ilim));
-    s += fmt::format("        u_clamp_max: {}\n", YamlNumber(u));
-    s += fmt::format("        u_clamp_min: {}\n", YamlNumber(-u));
-    s += fmt::format("        antiwindup_strategy: {}\n", strategy);
-    if (aw == AntiWindup::kBackCalculation)
-      s += fmt::format("        tracking_time_constant: {}\n", YamlNumber(*opt.tracking_time_constant_s));
-  }
+  s += PidGainBlocks(r, keys, "      ", false);
   return s;
 }
 
@@ -240,7 +282,12 @@ std::string ArmtuneYaml(const ParsedTuneReport& r, const std::string& source) {
 }  // namespace
 
 std::string ExportGains(const ParsedTuneReport& report, ExportFormat format, const std::string& source) {
-  return format == ExportFormat::kRos2Control ? Ros2Control(report, source) : ArmtuneYaml(report, source);
+  switch (format) {
+    case ExportFormat::kRos2Control: return Ros2Control(report, source);
+    case ExportFormat::kJointTrajectoryController: return JointTrajectoryController(report, source);
+    case ExportFormat::kYaml: break;
+  }
+  return ArmtuneYaml(report, source);
 }
 
 }  // namespace armtune

@@ -9,6 +9,12 @@
 //                 the joint law, PID, sampled mode, no model compensation and
 //                 no feedforward of a moving reference; anything else is an
 //                 InputError that says why.
+//   joint_trajectory_controller
+//                 the same PID per joint as the effort loop of ros2_controllers'
+//                 joint_trajectory_controller (joints, command_interfaces
+//                 [effort], state_interfaces [position, velocity], gains with
+//                 ff_velocity_scale 0), under the same conditions, and no
+//                 acceleration feedforward of a moving reference.
 //   yaml          armtune's own YAML of any tuned gains, with what they need
 //                 to mean the same (law, mode, sample time, limits).
 #pragma once
@@ -22,9 +28,10 @@
 
 namespace armtune {
 
-enum class ExportFormat { kRos2Control, kYaml };
-std::span<const EnumName<ExportFormat>> EnumNames(ExportFormat);  // "ros2_control", "yaml"
-// The --format value: InputError "export --format <text>: expected ros2_control or yaml" otherwise.
+enum class ExportFormat { kRos2Control, kJointTrajectoryController, kYaml };
+// "ros2_control", "joint_trajectory_controller", "yaml"
+std::span<const EnumName<ExportFormat>> EnumNames(ExportFormat);
+// The --format value: InputError "export --format <text>: expected ros2_control or ... or yaml" otherwise.
 ExportFormat ParseExportFormat(std::string_view text);
 
 // The file's text; `source` names the report in its header comment and in

@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <random>
+#include <set>
 #include <string>
 
 #include <fmt/format.h>
@@ -14,7 +16,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include "common/error.h"
+#include "control/factory.h"
 #include "io/json_file.h"
+#include "model/chain_arm.h"
 #include "problem/problem_file.h"
 #include "report/export.h"
 #include "support/run_cli.h"
@@ -99,7 +103,12 @@ TEST(Export, AReportRos2ControlCannotReproduceIsAnInputErrorThatSaysWhy) {
   EXPECT_NE(r.err.find("the paper's law"), std::string::npos) << r.err;
   r = RunArmtune("export '" + kSrc + "/results/set2/tune-pid/report.json' --format csv", RunDir());
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("expected ros2_control or yaml"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("expected ros2_control or joint_trajectory_controller or yaml"), std::string::npos) << r.err;
+  r = RunArmtune("export '" + kSrc + "/results/set2/tune-pid/report.json' --format joint_trajectory_controller", RunDir());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("the joint_trajectory_controller cannot reproduce this report: it tunes the paper's law"),
+            std::string::npos)
+      << r.err;
 
   // The rest of the rules, on reports built here: a joint-law PID in
   // continuous mode, with compensation, at a rate that is not whole.
@@ -118,20 +127,26 @@ ki = [20, 30]
 [controller]
 law = "joint"
 )";
-  auto expect_reason = [&](const std::string& extra, const std::string& needle) {
-    const ProblemSpec spec = ParseProblem(base + extra, "joint.toml");
+  auto expect_reason = [&](const std::string& extra, const std::string& needle, const std::string& task = "") {
+    std::string text = base;
+    text.insert(text.find("duration = 2.0\n"), task);
+    const ProblemSpec spec = ParseProblem(text + extra, "joint.toml");
     const ParsedTuneReport rep{spec, ControllerKind::kPid, *spec.gains.pid, *spec.gains.pid};
-    try {
-      ExportGains(rep, ExportFormat::kRos2Control, "report.json");
-      ADD_FAILURE() << "exported; expected an error naming " << needle;
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    for (ExportFormat f : {ExportFormat::kRos2Control, ExportFormat::kJointTrajectoryController}) {
+      try {
+        ExportGains(rep, f, "report.json");
+        ADD_FAILURE() << "exported; expected an error naming " << needle;
+      } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+      }
     }
     EXPECT_NO_THROW(ExportGains(rep, ExportFormat::kYaml, "report.json"));  // armtune's own YAML takes any
   };
   expect_reason("", "continuous mode");
   expect_reason("compensation = \"gravity\"\n[simulation]\nmode = \"sampled\"\n", "model compensation");
   expect_reason("[simulation]\nmode = \"sampled\"\nsample_time = 0.0015\n", "not 1/n s");
+  expect_reason("[simulation]\nmode = \"sampled\"\n", "acceleration forward",
+                "reference = \"quintic\"\nmove_time = 1.0\n");
   const ProblemSpec ok = ParseProblem(base + "[simulation]\nmode = \"sampled\"\n", "joint.toml");
   EXPECT_NO_THROW(ExportGains({ok, ControllerKind::kPid, *ok.gains.pid, *ok.gains.pid}, ExportFormat::kRos2Control, "r"));
 }
@@ -455,6 +470,102 @@ TEST(ExportReports, AChangedOrIncompleteReportIsRefusedNamingTheReport) {
   std::ofstream(dir / "moved.json") << r.dump();
   const auto run = RunArmtune("export moved.json --format ros2_control", dir);
   EXPECT_EQ(run.status, 0) << run.err;
+}
+
+
+// control_toolbox's Pid::compute_command (control_toolbox 5.x, the PID of
+// ros2_controllers' pid_controller and of the joint_trajectory_controller's
+// effort loop), transcribed for the three antiwindup strategies armtune
+// writes: the command from the i_term of the samples before, clamped to the
+// u_clamps, then the i_term's update and its clamp to the i_clamps.
+struct ToolboxPid {
+  double p, i, d, i_max, i_min, u_max, u_min, tt = 0;
+  std::string strategy;
+  double i_term = 0;
+  double Compute(double error, double error_dot, double dt) {
+    const double unsat = p * error + i_term + d * error_dot;
+    const double cmd = std::isfinite(u_min) || std::isfinite(u_max) ? std::clamp(unsat, u_min, u_max) : unsat;
+    if (strategy == "back_calculation" && i != 0) i_term += dt * (i * error + 1 / tt * (cmd - unsat));
+    else if (strategy == "conditional_integration") {
+      if (!(cmd - unsat != 0 && error * unsat > 0)) i_term += dt * i * error;
+    } else if (strategy == "none") i_term += dt * i * error;
+    i_term = std::clamp(i_term, i_min, i_max);
+    return cmd;
+  }
+};
+
+// The joint_trajectory_controller's effort command, step for step against
+// armtune's sampled joint law: the exported file's gains in the
+// transcription above (cmd = ff_velocity_scale v_ref + PID(e, de)), armtune's
+// controller and its integral step, the same states: a held set point with
+// errors large enough to saturate the drives and wind the integrals up.
+TEST(Export, TheJointTrajectoryControllerFileComputesTheTunedLawStepForStep) {
+  const std::string rel = "results/puma560-drives/tune-pid/report.json";
+  const auto r = RunArmtune("export '" + kSrc + "/" + rel + "' --format joint_trajectory_controller", RunDir());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const YAML::Node doc = YAML::Load(r.out);
+  EXPECT_EQ(doc["controller_manager"]["ros__parameters"]["update_rate"].as<int>(), 1000);
+  EXPECT_EQ(doc["controller_manager"]["ros__parameters"]["joint_trajectory_controller"]["type"].as<std::string>(),
+            "joint_trajectory_controller/JointTrajectoryController");
+  const YAML::Node p = doc["joint_trajectory_controller"]["ros__parameters"];
+  // Exactly the documented keys.
+  std::set<std::string> keys, gain_keys;
+  for (const auto& kv : p) keys.insert(kv.first.as<std::string>());
+  EXPECT_EQ(keys, (std::set<std::string>{"joints", "command_interfaces", "state_interfaces", "gains"}));
+  EXPECT_EQ(p["command_interfaces"].as<std::vector<std::string>>(), std::vector<std::string>{"effort"});
+  EXPECT_EQ(p["state_interfaces"].as<std::vector<std::string>>(), (std::vector<std::string>{"position", "velocity"}));
+  const ParsedTuneReport rep = ParseTuneReport(Report(rel), rel);
+  const std::vector<std::string> names = p["joints"].as<std::vector<std::string>>();
+  ASSERT_EQ(names, rep.spec.joint_names());
+  const int n = static_cast<int>(names.size());
+  std::vector<ToolboxPid> pids;
+  std::vector<double> ff;
+  for (const auto& name : names) {
+    const YAML::Node g = p["gains"][name];
+    gain_keys.clear();
+    for (const auto& kv : g) gain_keys.insert(kv.first.as<std::string>());
+    EXPECT_EQ(gain_keys, (std::set<std::string>{"p", "i", "d", "i_clamp_max", "i_clamp_min", "u_clamp_max", "u_clamp_min",
+                                                "antiwindup_strategy", "tracking_time_constant", "ff_velocity_scale"}))
+        << name;
+    ToolboxPid pid{g["p"].as<double>(),           g["i"].as<double>(),           g["d"].as<double>(),
+                   g["i_clamp_max"].as<double>(), g["i_clamp_min"].as<double>(), g["u_clamp_max"].as<double>(),
+                   g["u_clamp_min"].as<double>(), g["tracking_time_constant"].as<double>()};
+    pid.strategy = g["antiwindup_strategy"].as<std::string>();
+    pids.push_back(pid);
+    ff.push_back(g["ff_velocity_scale"].as<double>());
+  }
+  const RunCase c = rep.spec.Case();
+  const auto ctrl = MakeController(c.nominal, c.reference, c.control, c.limits, rep.tuned);
+  ChainDynamics dyn(*c.nominal.chain());
+  ChainNominal nominal{dyn};
+  const double ts = rep.spec.sim.sample_time_s;
+  const JVec qd = c.qf();
+  std::mt19937 rng(11);
+  std::normal_distribution<double> gauss;
+  JVec x = JVec::Zero(n), q = c.q0, dq = JVec::Zero(n);
+  long saturated = 0;
+  for (long k = 0; k < 4000; ++k) {
+    // A random walk about the path from q0 to the target, with bursts of large error.
+    const double a = std::min(1.0, static_cast<double>(k) / 2000);
+    for (int i = 0; i < n; ++i) {
+      dq[i] = 0.9 * dq[i] + (k % 700 < 40 ? 3.0 : 0.3) * gauss(rng);
+      q[i] = (1 - a) * c.q0[i] + a * qd[i] + 0.05 * gauss(rng) + (k % 700 < 40 ? 0.5 : 0.0);
+    }
+    nominal.At(q);
+    JVec e, dx;
+    const JVec tau = ctrl->Torque(nominal, ts * static_cast<double>(k), q, dq, x, &e, &dx);
+    if (!ctrl->shapes_integral()) dx = e;
+    ctrl->StepIntegral(&x, dx, ts);
+    for (int i = 0; i < n; ++i) {
+      const double v_ref = 0.0;  // a set point
+      const double cmd = v_ref * ff[static_cast<size_t>(i)] + pids[static_cast<size_t>(i)].Compute(qd[i] - q[i], v_ref - dq[i], ts);
+      saturated += std::abs(cmd) == pids[static_cast<size_t>(i)].u_max;
+      // armtune integrates x = sum Ts e and multiplies by Ki; control_toolbox
+      // sums Ts Ki e: the same to rounding.
+      ASSERT_NEAR(tau[i], cmd, 1e-9 * std::max(1.0, std::abs(cmd))) << names[static_cast<size_t>(i)] << " at sample " << k;
+    }
+  }
+  EXPECT_GT(saturated, 200) << "the drives saturate, so the anti-windup rule is exercised";
 }
 
 }  // namespace
