@@ -15,7 +15,8 @@ std::span<const EnumName<ReferenceKind>> EnumNames(ReferenceKind) {
   static constexpr EnumName<ReferenceKind> kNames[] = {{ReferenceKind::kStep, "step"},
                                                        {ReferenceKind::kQuintic, "quintic"},
                                                        {ReferenceKind::kSine, "sine"},
-                                                       {ReferenceKind::kCsv, "csv"}};
+                                                       {ReferenceKind::kCsv, "csv"},
+                                                       {ReferenceKind::kLog, "log"}};
   return kNames;
 }
 std::string_view ToString(ReferenceKind kind) { return EnumToString(kind); }
@@ -176,6 +177,7 @@ void Reference::Eval(double t, V* qd, V* dqd, V* ddqd) const {
       }
       return;
     case ReferenceKind::kCsv:
+    case ReferenceKind::kLog:  // (a log is made a csv path when loaded)
       path_->Eval(t, qd, dqd, ddqd);
       return;
   }

@@ -25,7 +25,8 @@
 
 namespace armtune {
 
-enum class ReferenceKind { kStep, kQuintic, kSine, kCsv };
+// kLog: a robot log's q(t) (SPEC section 16), loaded as a csv path.
+enum class ReferenceKind { kStep, kQuintic, kSine, kCsv, kLog };
 std::span<const EnumName<ReferenceKind>> EnumNames(ReferenceKind);
 std::string_view ToString(ReferenceKind kind);
 

@@ -1,5 +1,7 @@
 #include "problem/problem_file.h"
 
+#include "ident/robot_bag.h"
+
 #include <algorithm>
 #include <cstdlib>
 #include <cmath>
@@ -61,6 +63,12 @@ std::string TaskSpec::Validate() const {
     if (!(std::isfinite((*frequency_hz)[i]) && (*frequency_hz)[i] > 0 && (*frequency_hz)[i] <= 1e4))
       return fmt::format("frequency[{}] = {} must lie in (0, 1e4] Hz", i + 1, (*frequency_hz)[i]);
   if (file && file->empty()) return "file = \"\" must name a CSV file";
+  if (std::string e = only_with("log", log.has_value(), ReferenceKind::kLog); !e.empty())
+    return e + (reference == ReferenceKind::kLog ? " (a robot log: a CSV of t, q1.., tau1.., or a ROS bag, relative to the problem file)" : "");
+  if (log_topic && reference != ReferenceKind::kLog)
+    return fmt::format("log_topic is read only with reference = \"log\" (this task's reference is \"{}\")", ref);
+  if (log && log->empty()) return "log = \"\" must name a robot log";
+  if (log_topic && log_topic->empty()) return "log_topic = \"\" must name a topic";
   return {};
 }
 
@@ -146,6 +154,7 @@ RunCase ProblemSpec::Case() const {
     case ReferenceKind::kQuintic: c.reference = Reference::Quintic(task.q0, task.qf, *task.move_time_s); break;
     case ReferenceKind::kSine: c.reference = Reference::Sine(task.qf, *task.amplitude, *task.frequency_hz); break;
     case ReferenceKind::kCsv:
+    case ReferenceKind::kLog:
       if (!csv_path) throw InputError(fmt::format("{}: [task] file: the csv reference was not loaded", source));
       c.reference = Reference::Csv(csv_path);
       break;
@@ -224,16 +233,53 @@ std::string ReadReferredFile(const std::filesystem::path& path, const std::strin
 // rows "t, q1, q2" (commas and/or blanks), '#' comments and blank lines
 // skipped, one optional header line of names first. Every error names the
 // file and, where there is one, the line.
+void LoadCsvPath(ProblemSpec* spec, bool qf_given, const std::string& bytes, const std::string& where);
+
 void LoadCsvReference(ProblemSpec* spec, bool qf_given, const std::optional<std::string>& embedded, bool sealed) {
+  const std::filesystem::path rel(*spec->task.file);
+  const std::filesystem::path path = ReferredPath(spec->source, *spec->task.file);
+  const std::string where = fmt::format("{}: [task] file = \"{}\"", spec->source, rel.string().substr(0, 200));
+  LoadCsvPath(spec, qf_given, embedded ? *embedded : ReadReferredFile(path, where, sealed), where);
+}
+
+// [task] reference = "log" (SPEC section 16): the log's q(t), from its first
+// sample's time, becomes the csv path's rows "t, q1, ..., qN" (17 digits,
+// which read back to the same doubles), and then the path is the csv
+// reference's in everything: the spline, qf, the limits. Tune reports embed
+// those rows (a report carries its reference, not the robot's bag).
+void LoadLogReference(ProblemSpec* spec, bool qf_given, const std::optional<std::string>& embedded, bool sealed) {
+  const std::string where = fmt::format("{}: [task] log = \"{}\"", spec->source, spec->task.log->substr(0, 200));
+  if (embedded) return LoadCsvPath(spec, qf_given, *embedded, where);
+  if (sealed) throw InputError(fmt::format("{}: the log's path is not embedded in the report", where));
+  const std::filesystem::path path = ReferredPath(spec->source, *spec->task.log);
+  ident::RobotLog log;
+  try {
+    log = ident::ReadRobotLog(path, spec->joint_names(), spec->task.log_topic.value_or(ident::kDefaultLogTopic));
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}: {}", where, e.what()));
+  }
+  std::string text = "t";
+  for (int j = 1; j <= log.q.cols(); ++j) text += fmt::format(",q{}", j);
+  text += '\n';
+  for (long k = 0; k < log.samples(); ++k) {
+    text += fmt::format("{:.17g}", log.t[k] - log.t[0]);
+    for (int j = 0; j < log.q.cols(); ++j) text += fmt::format(",{:.17g}", log.q(k, j));
+    text += '\n';
+    if (text.size() > kMaxCsvBytes)
+      throw InputError(fmt::format("{}: the path of its first {} samples is already over {} bytes as text, the most a "
+                                   "reference holds (tune reports embed it): use a shorter log",
+                                   where, k + 1, kMaxCsvBytes));
+  }
+  LoadCsvPath(spec, qf_given, text, where);
+}
+
+// The rows of a csv path, `where` naming them in errors.
+void LoadCsvPath(ProblemSpec* spec, bool qf_given, const std::string& bytes, const std::string& where) {
   const int nj = spec->joints();
   // t, q1..qN; or, after a header that names 3 N + 1 columns, t, q, dq,
   // ddq (the trajectory armtune excite writes; q alone is read).
   size_t cols = static_cast<size_t>(nj) + 1;
   const std::string names = nj == 2 ? "t, q1, q2" : fmt::format("t, q1, ..., q{}", nj);
-  const std::filesystem::path rel(*spec->task.file);
-  const std::filesystem::path path = ReferredPath(spec->source, *spec->task.file);
-  const std::string where = fmt::format("{}: [task] file = \"{}\"", spec->source, rel.string().substr(0, 200));
-  const std::string bytes = embedded ? *embedded : ReadReferredFile(path, where, sealed);
   std::vector<double> t;
   std::vector<JVec> q;
   std::istringstream lines(bytes);
@@ -445,7 +491,9 @@ void FitJointCounts(ProblemSpec* spec, const toml::table& table) {
                                 v.size() == 1 ? "y" : "ies", n, n == 1 ? "" : "s", n));
   };
   check("task", "q0", spec->task.q0);
-  if (table.at_path("task.qf").node() || spec->task.reference != ReferenceKind::kCsv) check("task", "qf", spec->task.qf);
+  if (table.at_path("task.qf").node() ||
+      (spec->task.reference != ReferenceKind::kCsv && spec->task.reference != ReferenceKind::kLog))
+    check("task", "qf", spec->task.qf);
   if (spec->task.amplitude) check("task", "amplitude", *spec->task.amplitude);
   if (spec->task.frequency_hz) check("task", "frequency", *spec->task.frequency_hz);
   if (spec->actuators.torque_limit_Nm) check("actuators", "torque_limit", *spec->actuators.torque_limit_Nm);
@@ -497,6 +545,8 @@ ProblemSpec ParseProblem(std::string_view text, std::string_view source, const P
     spec.arm = std::make_shared<const ChainArm>(spec.arm->WithDrives(r.Drives(spec.arm->drives())));
   if (spec.task.reference == ReferenceKind::kCsv)
     LoadCsvReference(&spec, table.at_path("task.qf").node() != nullptr, files.reference_csv, files.sealed);
+  if (spec.task.reference == ReferenceKind::kLog)
+    LoadLogReference(&spec, table.at_path("task.qf").node() != nullptr, files.reference_csv, files.sealed);
   if (spec.uncertainty.identified) LoadIdentifiedDraws(&spec, files);
   return spec;
 }

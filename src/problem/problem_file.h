@@ -50,19 +50,21 @@ namespace armtune {
 // (SPEC section 9).
 struct TaskSpec {
   JVec q0 = JVec::Zero(2);  // start angles [rad], one per joint
-  JVec qf = JVec::Zero(2);  // target angles [rad]; csv: may be omitted (the last row)
+  JVec qf = JVec::Zero(2);  // target angles [rad]; csv, log: may be omitted (the last row)
   double duration_s = 0;  // horizon T [s], in (0, 1e5]
   ReferenceKind reference = ReferenceKind::kStep;
   std::optional<double> move_time_s;    // quintic: duration of the move [s], > 0
   std::optional<JVec> amplitude;        // sine: [rad] per joint
   std::optional<JVec> frequency_hz;     // sine: [Hz] per joint, > 0
   std::optional<std::string> file;      // csv: t, q1 .. qN rows, relative to the problem file
+  std::optional<std::string> log;       // log: a robot log (CSV or bag, SPEC section 16), relative to the problem file
+  std::optional<std::string> log_topic; // log: a bag's sensor_msgs/JointState topic (default /joint_states)
 
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit(Field("reference", &reference));
     a->Visit(Field("q0", &q0).Required().Angle());
-    if (reference == ReferenceKind::kCsv)
+    if (reference == ReferenceKind::kCsv || reference == ReferenceKind::kLog)
       a->Visit(Field("qf", &qf).Angle());
     else
       a->Visit(Field("qf", &qf).Required().Angle());
@@ -71,6 +73,8 @@ struct TaskSpec {
     a->Visit(Field("amplitude", &amplitude).Angle());
     a->Visit(Field("frequency", &frequency_hz));
     a->Visit(Field("file", &file));
+    a->Visit(Field("log", &log));
+    a->Visit(Field("log_topic", &log_topic));
   }
   bool operator==(const TaskSpec&) const = default;
   std::string Validate() const;

@@ -216,11 +216,12 @@ void WriteIdentifyReport(ReportFolder& out, const ProblemSpec& spec, const ident
       p.uncertainty = UncertaintySpec{};
       p.uncertainty.identified = "report.json";
     }
-    if (p.task.file) {  // a csv reference, found from the new folder
-      namespace fs = std::filesystem;
-      const fs::path file = fs::path(spec.source).parent_path() / *p.task.file;
-      p.task.file = fs::relative(fs::absolute(file), fs::absolute(out.target())).generic_string();
-    }
+    for (std::optional<std::string>* file : {&p.task.file, &p.task.log})
+      if (*file) {  // a csv or log reference, found from the new folder
+        namespace fs = std::filesystem;
+        const fs::path path = fs::path(spec.source).parent_path() / **file;
+        *file = fs::relative(fs::absolute(path), fs::absolute(out.target())).generic_string();
+      }
     p.write_identification = true;
     out.Write("identified.toml", fmt::format("# {} identified from {} by armtune identify (report.json).\n", spec.source,
                                              id.log_source) +

@@ -220,6 +220,62 @@ TEST_F(RobotBag, ADamagedOrWrongRos2BagIsExitTwoNamingTheBagTopicOrJoint) {
   ExpectInputError("nometa", "nometa/metadata.yaml: no such file");
 }
 
+// [task] reference = "log": the logged q(t) is the tracking path. The bag of
+// the PUMA run (joints reordered) and a csv reference file of the same rows,
+// written here from the CSV log, give the same simulation byte for byte.
+TEST_F(RobotBag, ALogReferenceTracksTheLoggedPathAsItsCsvFileDoes) {
+  testing::WriteRos2Bag(dir_ / "p/run1", {Topic(messages_)});
+  fs::create_symlink(kSrc / "problems/arms", dir_ / "p/arms");
+  std::string rows = "t,q1,q2,q3,q4,q5,q6\n";
+  for (long k = 0; k < csv_.samples(); ++k) {
+    rows += fmt::format("{:.17g}", csv_.t[k] - csv_.t[0]);
+    for (int j = 0; j < 6; ++j) rows += fmt::format(",{:.17g}", csv_.q(k, j));
+    rows += "\n";
+  }
+  std::ofstream(dir_ / "p/path.csv") << rows;
+  std::ifstream in(kSrc / "problems/puma560-drives.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  const std::string qf = "qf = [\"pi/3\", \"-pi/6\", \"pi/2\", \"pi/4\", \"-pi/4\", \"pi/6\"]\n";
+  ASSERT_NE(text.find(qf), std::string::npos);
+  auto with = [&](const std::string& task) {
+    std::string t = text;
+    t.replace(t.find(qf), qf.size(), task);
+    return t;
+  };
+  std::ofstream(dir_ / "p/log.toml") << with("reference = \"log\"\nlog = \"run1\"\n");
+  std::ofstream(dir_ / "p/csv.toml") << with("reference = \"csv\"\nfile = \"path.csv\"\n");
+  const auto a = RunArmtune("simulate --problem p/log.toml --json --no-figures --out a", dir_);
+  ASSERT_EQ(a.status, 0) << a.err;
+  const auto b = RunArmtune("simulate --problem p/csv.toml --json --no-figures --out b", dir_);
+  ASSERT_EQ(b.status, 0) << b.err;
+  nlohmann::json ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  EXPECT_EQ(ja["metrics"], jb["metrics"]);
+  EXPECT_EQ(ja["rhs_evals"], jb["rhs_evals"]);
+  auto bytes = [&](const fs::path& f) {
+    std::ifstream i(f, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(i)), {});
+  };
+  int compared = 0;
+  for (const auto& e : fs::directory_iterator(dir_ / "a"))
+    if (e.path().extension() == ".csv") {
+      EXPECT_EQ(bytes(e.path()), bytes(dir_ / "b" / e.path().filename())) << e.path().filename();
+      ++compared;
+    }
+  EXPECT_GT(compared, 0);
+  // The path moves: it is not the step to qf.
+  EXPECT_GT(ja["metrics"]["rms_error"].get<double>(), 0.0);
+  // A log reference's own errors name the key.
+  std::ofstream(dir_ / "p/bad.toml") << with("reference = \"log\"\nlog = \"run1\"\nlog_topic = \"/nothing\"\n");
+  auto r = RunArmtune("simulate --problem p/bad.toml --json --no-figures --out c", dir_);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("[task] log = \"run1\": "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no topic /nothing"), std::string::npos) << r.err;
+  std::ofstream(dir_ / "p/bad2.toml") << with(qf + "log = \"run1\"\n");
+  r = RunArmtune("simulate --problem p/bad2.toml --json --no-figures --out c", dir_);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("log is read only with reference = \"log\""), std::string::npos) << r.err;
+}
+
 // A CDR payload built byte by byte from the rules (OMG CDR, as ROS 2 writes
 // it): a 4-byte encapsulation header, then every primitive aligned to its
 // size counted from the end of the header, strings as a uint32 length that
