@@ -119,6 +119,10 @@ if(ARMTUNE_WITH_NLOPT AND ARMTUNE_WITH_CERES AND ARMTUNE_WITH_PAGMO)
   if(ARMTUNE_WITH_MPI AND MPIEXEC_EXECUTABLE)
     add_executable(armtune_mpi_tests cli/mpi_cli_test.cc)
     target_link_libraries(armtune_mpi_tests PRIVATE GTest::gtest_main)
+    if(ARMTUNE_WITH_ROS2_BAGS)  # a bag read on rank 0 only
+      target_sources(armtune_mpi_tests PRIVATE ident/ros2_bag_writer.cc)
+      target_link_libraries(armtune_mpi_tests PRIVATE armtune_ident SQLite::SQLite3)
+    endif()
     target_include_directories(armtune_mpi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_compile_definitions(armtune_mpi_tests PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                          ARMTUNE_BIN="$<TARGET_FILE:armtune>"

@@ -20,6 +20,10 @@
 
 #include <gtest/gtest.h>
 
+#ifdef ARMTUNE_HAVE_ROS2_BAGS
+#include "ident/bag_writer.h"
+#endif
+
 #include "support/run_cli.h"
 
 namespace {
@@ -139,6 +143,53 @@ TEST_F(MpiCli, OtherRanksReadNoInputFile) {
   ExpectSameFiles(dir / "c-alone", dir / "c-mpi", "compare");
   EXPECT_TRUE(fs::is_empty(dir_ / "empty")) << "a rank other than 0 wrote a file";
 }
+
+#ifdef ARMTUNE_HAVE_ROS2_BAGS
+// A ROS 2 bag is read on rank 0 only: the other ranks run in an empty
+// folder, and the identification equals the plain run's.
+TEST_F(MpiCli, ABagIsReadOnRankZeroOnly) {
+  const fs::path dir = dir_ / "bag";
+  fs::create_directories(dir);
+  fs::create_directories(dir_ / "empty-bag");
+  const std::string src = ARMTUNE_SOURCE_DIR;
+  std::string text = Slurp(src + "/problems/puma560-drives.toml");
+  for (size_t at = 0; (at = text.find("\"arms/", at)) != std::string::npos; at += 6) text.replace(at, 6, "\"" + src + "/problems/arms/");
+  std::ofstream(dir / "puma.toml") << text;
+  // The committed PUMA run as JointStates, joints in reverse order.
+  std::ifstream in(src + "/results/identification-puma560/run1.csv");
+  std::string line;
+  std::getline(in, line);
+  armtune::testing::BagTopic topic;
+  const char* names[] = {"joint6", "joint5", "joint4", "joint3", "joint2", "joint1"};
+  for (long k = 0; std::getline(in, line); ++k) {
+    std::vector<double> v;
+    for (size_t a = 0, b; a <= line.size(); a = b + 1) {
+      b = std::min(line.find(',', a), line.size());
+      v.push_back(std::stod(line.substr(a, b - a)));
+    }
+    armtune::ident::JointStateMessage m;
+    m.sec = 1700000000 + k / 1000;
+    m.nanosec = static_cast<std::uint32_t>((k % 1000) * 1000000);
+    for (int j = 5; j >= 0; --j) {
+      m.name.push_back(names[5 - j]);
+      m.position.push_back(v[static_cast<size_t>(1 + j)]);
+      m.effort.push_back(v[static_cast<size_t>(7 + j)]);
+    }
+    topic.messages.push_back(std::move(m));
+  }
+  armtune::testing::WriteRos2Bag(dir / "run1", {topic});
+  std::ofstream(dir / "rank.sh") << "#!/bin/sh\n[ \"$OMPI_COMM_WORLD_RANK\" = 0 ] || cd '" << (dir_ / "empty-bag").string()
+                                 << "'\nexec '" ARMTUNE_BIN "' \"$@\"\n";
+  fs::permissions(dir / "rank.sh", fs::perms::owner_all);
+  ASSERT_EQ(RunArmtune("identify --problem puma.toml --log run1 --no-figures --out alone", dir).status, 0);
+  const std::string cmd = "cd '" + dir.string() + "' && " + kMpiEnv + " timeout -k 5 300 '" ARMTUNE_MPIEXEC
+                          "' -np 2 --oversubscribe ./rank.sh identify --problem puma.toml --log run1 --no-figures --out mpi"
+                          " >/dev/null 2>'" + (dir / "err.txt").string() + "'";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << Slurp(dir / "err.txt");
+  EXPECT_TRUE(Slurp(dir / "alone/report.json") == Slurp(dir / "mpi/report.json"));
+  EXPECT_TRUE(fs::is_empty(dir_ / "empty-bag")) << "a rank other than 0 wrote a file";
+}
+#endif
 
 TEST_F(MpiCli, ABadProblemFileIsOneMessageAndExitTwo) {
   std::ofstream(dir_ / "bad.toml") << Slurp(dir_ / "p.toml") << "\n[simulation]\nduration = -1\n";
