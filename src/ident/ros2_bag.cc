@@ -174,6 +174,13 @@ JointStateMessage DecodeJointStateCdr(std::span<const unsigned char> payload, co
   } catch (const eprosima::fastcdr::exception::Exception& e) {
     throw InputError(fmt::format("{}: not a sensor_msgs/msg/JointState CDR payload ({})", what, e.what()));
   }
+  // A ROS 2 string is a C string: a NUL inside one (which Fast CDR would
+  // keep on reading and drop on writing) is not a name any robot sends.
+  if (m.frame_id.find('\0') != std::string::npos)
+    throw InputError(fmt::format("{}: header.frame_id holds a NUL character", what));
+  for (size_t i = 0; i < m.name.size(); ++i)
+    if (m.name[i].find('\0') != std::string::npos)
+      throw InputError(fmt::format("{}: joint name {} holds a NUL character", what, i + 1));
   return m;
 }
 

@@ -388,6 +388,15 @@ TEST(JointStateCdr, DamagedPayloadsAreInputErrorsNeverACrash) {
   }
   EXPECT_GT(refused, static_cast<long>(good.size()));
   EXPECT_GT(decoded, 0);
+  // A NUL inside a name (well-formed CDR, but no C string): refused, naming it.
+  JointStateMessage nul = Sample();
+  nul.name[1] = std::string("j\0x", 3);
+  try {
+    DecodeJointStateCdr(CdrBytes::Of(nul, true).b, "p");
+    ADD_FAILURE() << "a name with a NUL decoded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("joint name 2 holds a NUL character"), std::string::npos) << e.what();
+  }
 }
 #endif
 
