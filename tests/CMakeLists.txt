@@ -84,6 +84,21 @@ add_test(NAME Install.SetTwoRunsFromTheInstalledDataFolder
          COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install-test
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 
+# armtune serve in a real headless browser (Debian's chromium and
+# chromedriver, python3-selenium): a slider moved, the page's metrics against
+# simulate --json, the security rules, Ctrl-C. Registered when all are here.
+if(ARMTUNE_WITH_SERVE AND EXISTS /usr/bin/chromium AND EXISTS /usr/bin/chromedriver AND EXISTS /usr/bin/python3)
+  execute_process(COMMAND /usr/bin/python3 -c "import selenium" RESULT_VARIABLE ARMTUNE_NO_SELENIUM OUTPUT_QUIET ERROR_QUIET)
+  if(ARMTUNE_NO_SELENIUM EQUAL 0)
+    add_test(NAME Serve.BrowserSliderMetricsSecurityAndCtrlC
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/serve/browser_test.py $<TARGET_FILE:armtune>
+                     ${CMAKE_CURRENT_BINARY_DIR}/serve-test --screenshot ${CMAKE_CURRENT_BINARY_DIR}/serve-test/serve.png)
+    set_tests_properties(Serve.BrowserSliderMetricsSecurityAndCtrlC PROPERTIES TIMEOUT 300)
+  else()
+    message(STATUS "python3-selenium not found: the browser test of armtune serve is not registered")
+  endif()
+endif()
+
 # Its own binary: it replaces the global operator new to count allocations.
 add_executable(armtune_noalloc_test sim/no_alloc_test.cc)
 target_link_libraries(armtune_noalloc_test PRIVATE armtune_problem GTest::gtest_main)

@@ -16,6 +16,11 @@ constexpr Command kCommands[] = {
     {"export", SetupExport, false},
     {"excite", SetupExcite, false},
     {"identify", SetupIdentify, false},
+#ifdef ARMTUNE_HAVE_SERVE
+    {"serve", SetupServe, false},
+#else
+    {"serve", nullptr, false, "this armtune was built without the web tuner (rebuild with -DARMTUNE_WITH_SERVE=ON and libcpp-httplib-dev)"},
+#endif
 };
 }  // namespace
 

@@ -17,6 +17,7 @@ void SetupPareto(CLI::App& app);
 void SetupExport(CLI::App& app);
 void SetupIdentify(CLI::App& app);
 void SetupExcite(CLI::App& app);
+void SetupServe(CLI::App& app);
 
 // Every subcommand: its name, the function that binds its flags, and its
 // role under mpirun. A distributed command runs on every rank (its batches

@@ -50,6 +50,10 @@ SimulateRun RunOne(const RunCase& c, ControllerKind kind, const ControllerGains&
 }
 }  // namespace
 
+SimulateRun SimulateGains(const ProblemSpec& spec, ControllerKind kind, const ControllerGains& gains, std::string label) {
+  return RunOne(spec.Case(), kind, gains, std::move(label));
+}
+
 SimulateOutcome RunSimulate(const ProblemSpec& spec, const SimulateRequest& rq) {
   SimulateOutcome out;
   RunCase& run_case = out.run_case;

@@ -49,6 +49,9 @@ struct SimulateOutcome {
   size_t main = 0;  // the asked controller's run
 };
 SimulateOutcome RunSimulate(const ProblemSpec& spec, const SimulateRequest& request);
+// One run of `gains` on the problem as it is (serve's redraw): the run that
+// RunSimulate makes of the same gains, to the bit.
+SimulateRun SimulateGains(const ProblemSpec& spec, ControllerKind kind, const ControllerGains& gains, std::string label);
 // --gains FILE: a JSON gains object (the keys of a [gains.*] table) or a
 // tuning report (its tuned gains); *label gets the legend's text.
 ControllerGains ReadGainsFile(const std::string& path, ControllerKind kind, int joints, std::string* label);

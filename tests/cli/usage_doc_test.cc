@@ -55,7 +55,7 @@ std::set<std::string> HelpFlags(const std::string& command) {
 
 TEST(UsageDoc, EverySynopsisListsExactlyTheFlagsTheCommandDefines) {
   const auto synopsis = Synopsis();
-  ASSERT_EQ(synopsis.size(), 8u) << "commands in docs/usage.md's synopsis";
+  ASSERT_EQ(synopsis.size(), 9u) << "commands in docs/usage.md's synopsis";
   for (const auto& [command, documented] : synopsis) {
     const std::set<std::string> defined = HelpFlags(command);
     for (const std::string& f : defined) EXPECT_TRUE(documented.count(f)) << command << " " << f << " is not in docs/usage.md";
