@@ -5,6 +5,7 @@
 // anywhere but this server.
 "use strict";
 const state = { problem: null, controller: null, x: [], charts: [], pending: false, again: false, reference: {},
+                exact: null, best: null, tuneResult: null, saved: null,
                 requests: 0, responses: 0, last: null, redrawMs: [], changeAt: null, ready: false };
 window.armtune = state;
 
@@ -119,7 +120,9 @@ async function simulate() {
   try {
     state.requests++;
     const want = !(state.controller in state.reference);
-    const res = await api("api/simulate", { controller: state.controller, x: state.x, reference: want });
+    const body = { controller: state.controller, reference: want };
+    if (state.exact) body.gains = state.exact; else body.x = state.x;
+    const res = await api("api/simulate", body);
     if (want) state.reference[state.controller] = res.reference;
     state.last = res;
     draw(res);
@@ -134,7 +137,60 @@ async function simulate() {
   if (state.again) { state.again = false; state.changeAt = performance.now(); simulate(); }
 }
 
-function changed() { state.changeAt = performance.now(); simulate(); }
+function changed() { state.exact = null; state.changeAt = performance.now(); simulate(); }
+
+// Tune: started on the server, its progress read from the event stream, the
+// result loaded into the sliders and simulated with its exact gains.
+function setSliders(x) {
+  const c = current();
+  c.names.forEach((name, i) => {
+    state.x[i] = x[i];
+    document.getElementById("slider-" + name).value = x[i];
+    document.getElementById("value-" + name).value = Number(gainValue(c, i, x[i]).toPrecision(6));
+  });
+}
+
+async function tune() {
+  const body = { controller: state.controller, max_evals: Number(document.getElementById("max-evals").value) };
+  const seed = document.getElementById("seed").value;
+  if (seed !== "") body.seed = Number(seed);
+  const status = document.getElementById("tune-status");
+  try {
+    await api("api/tune/start", body);
+  } catch (err) { status.textContent = "error: " + err.message; return; }
+  state.tuneResult = null;
+  state.best.data.datasets[0].data = [];
+  document.getElementById("stop").disabled = false;
+  document.getElementById("save").disabled = true;
+  const events = new EventSource("api/tune/events");
+  events.onmessage = (msg) => {
+    const s = JSON.parse(msg.data);
+    status.textContent = `${s.evaluations} / ${s.budget} evaluations, best feasible cost ` +
+                         (s.best === null ? "none yet" : s.best.toPrecision(6));
+    if (s.best !== null) { state.best.data.datasets[0].data.push({ x: s.evaluations, y: s.best }); state.best.update("none"); }
+    if (s.done) {
+      events.close();
+      document.getElementById("stop").disabled = true;
+      if (s.result.error) { status.textContent = "error: " + s.result.error; return; }
+      state.tuneResult = s.result;
+      status.textContent = `${s.result.evaluations} evaluations, ${s.result.feasible ? "feasible" : "no feasible point"}` +
+                           (s.result.interrupted ? " (stopped: the best so far)" : "") + ": loaded into the sliders";
+      document.getElementById("save").disabled = false;
+      setSliders(s.result.x);
+      state.exact = s.result.gains;
+      state.changeAt = performance.now();
+      simulate();
+    }
+  };
+}
+
+async function save() {
+  try {
+    const r = await api("api/tune/save", {});
+    document.getElementById("tune-status").textContent = "saved " + r.folder;
+    state.saved = r.folder;
+  } catch (err) { document.getElementById("tune-status").textContent = "error: " + err.message; }
+}
 
 async function main() {
   state.problem = await api("api/problem");
@@ -151,6 +207,13 @@ async function main() {
   document.getElementById("reset").addEventListener("click", () => { buildGains(); changed(); });
   buildGains();
   buildCharts();
+  state.best = new Chart(document.getElementById("best"), {
+    type: "line", data: { datasets: [{ label: "best feasible cost", data: [], borderColor: "#2ca02c", pointRadius: 0, stepped: true }] },
+    options: { animation: false, parsing: false, responsive: true, maintainAspectRatio: false,
+               scales: { x: { type: "linear", title: { display: true, text: "evaluations" } } } } });
+  document.getElementById("tune").addEventListener("click", tune);
+  document.getElementById("stop").addEventListener("click", () => api("api/tune/stop", {}));
+  document.getElementById("save").addEventListener("click", save);
   state.changeAt = null;
   await simulate();
   state.ready = true;

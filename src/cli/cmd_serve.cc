@@ -25,6 +25,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -38,9 +39,13 @@
 #include "cli/commands.h"
 #include "common/error.h"
 #include "report/gains_json.h"
+#include "report/report_folder.h"
 #include "report/simulate_report.h"
+#include "report/tune_report.h"
 #include "runs/requests.h"
+#include "runs/tune_runs.h"
 #include "tune/gain_codec.h"
+#include "tune/versions.h"
 
 // Last: it includes <resolv.h>, whose macro _res breaks Eigen's headers after it.
 #include <httplib.h>
@@ -151,12 +156,14 @@ class App {
   }
 
   nlohmann::json Simulate(const nlohmann::json& body) {
-    if (!body.is_object() || !body["controller"].is_string() || !body["x"].is_array())
-      throw InputError("serve: expected {\"controller\": \"pid\" | \"pid-smc\", \"x\": [numbers]}");
-    ControllerKind kind{};
-    if (!EnumFromString(body["controller"].get<std::string>(), &kind) || !codecs_.count(kind))
-      throw InputError("serve: this problem has no such controller");
+    if (!body.is_object() || !body["controller"].is_string() || !(body["x"].is_array() || body["gains"].is_object()))
+      throw InputError("serve: expected {\"controller\": \"pid\" | \"pid-smc\", \"x\": [numbers]} (or \"gains\": {...})");
+    const ControllerKind kind = Kind(body);
     const GainCodec& codec = codecs_.at(kind);
+    if (body["gains"].is_object()) {  // exact gains (a tune's result), as a gains file holds them
+      const ControllerGains gains = GainsFromJson(body["gains"], kind, "serve: gains", spec_.joints());
+      return Respond(body, kind, gains);
+    }
     if (body["x"].size() != static_cast<size_t>(codec.size()))
       throw InputError(fmt::format("serve: x has {} entries; the controller has {} gains", body["x"].size(), codec.size()));
     std::vector<double> x;
@@ -165,7 +172,114 @@ class App {
         throw InputError("serve: every entry of x must be a finite number");
       x.push_back(v.get<double>());
     }
-    const ControllerGains gains = codec.Decode(x.data());
+    return Respond(body, kind, codec.Decode(x.data()));
+  }
+
+  // --- tune: one at a time; its progress read by the event stream.
+  std::string StartTune(const nlohmann::json& body) {
+    const ControllerKind kind = Kind(body);
+    TuneRequest rq;
+    rq.kind = kind;
+    rq.max_evals = body.contains("max_evals") && body["max_evals"].is_number_integer() ? body["max_evals"].get<long>() : -1;
+    rq.seed = body.contains("seed") && body["seed"].is_number_integer() ? body["seed"].get<long long>() : -1;
+    if (rq.max_evals == 0 || rq.max_evals < -1 || rq.max_evals > 1000000)
+      throw InputError("serve: max_evals must be a whole number in [1, 1e6]");
+    std::lock_guard lock(mutex_);
+    if (tune_thread_.joinable()) {
+      if (!tune_done_) return "a tune is running: one at a time per server (stop it first)";
+      tune_thread_.join();
+    }
+    tune_done_ = false;
+    tune_stop_ = false;
+    evaluations_ = 0;
+    best_ = std::numeric_limits<double>::infinity();
+    tune_result_ = nlohmann::json();
+    tune_run_.reset();
+    tune_kind_ = kind;
+    rq.stop = &tune_stop_;
+    tune_thread_ = std::thread([this, rq] {
+      nlohmann::json result;
+      try {
+        Progress progress(this);
+        auto run = std::make_shared<TuneRun>(RunTune(spec_, rq, [&](const TuneOptions& o) {
+          budget_ = PlannedBudget(o);
+          return &progress;
+        }));
+        const TuneResult& r = run->result;
+        result = {{"gains", GainsToJson(r.gains)},
+                  {"x", codecs_.at(rq.kind).EncodeClamped(r.gains)},
+                  {"evaluations", r.evaluations},
+                  {"feasible", r.found_feasible},
+                  {"interrupted", r.interrupted || tune_stop_.load()},
+                  {"controller", ToString(rq.kind)}};
+        std::lock_guard guard(mutex_);
+        tune_run_ = run;
+      } catch (const std::exception& e) {
+        result = {{"error", e.what()}};
+      }
+      std::lock_guard guard(mutex_);
+      tune_result_ = result;
+      tune_done_ = true;
+    });
+    return {};
+  }
+  void StopTune() { tune_stop_ = true; }
+  void JoinTune() {
+    tune_stop_ = true;
+    if (tune_thread_.joinable()) tune_thread_.join();
+  }
+  // One event of the tune's stream.
+  nlohmann::json TuneStatus() {
+    std::lock_guard lock(mutex_);
+    nlohmann::json j = {{"evaluations", evaluations_.load()}, {"budget", budget_.load()}, {"done", tune_done_.load()},
+                        {"running", tune_thread_.joinable() && !tune_done_}};
+    const double best = best_.load();
+    j["best"] = std::isfinite(best) ? nlohmann::json(best) : nlohmann::json(nullptr);
+    if (tune_done_) j["result"] = tune_result_;
+    return j;
+  }
+  // The finished tune's report folder, as `armtune tune` writes it, in the
+  // problem's default output folder (the only place the page writes).
+  std::string SaveTune() {
+    std::shared_ptr<TuneRun> run;
+    {
+      std::lock_guard lock(mutex_);
+      run = tune_run_;
+    }
+    if (!run) throw InputError("serve: no finished tune to save");
+    TuneRun& tr = *run;
+    const bool interrupted = tr.result.interrupted;
+    const std::filesystem::path dir = DefaultOutDir(spec_, TuneFolder(tune_kind_, false));
+    ReportFolder out(interrupted ? dir.string() + ".interrupted" : dir.string());
+    WriteTuneReport(out, tr.ReportInput(spec_, LibraryVersions()), tr.Timing());
+    out.Commit();
+    return out.target().string();
+  }
+
+ private:
+  class Progress final : public TuneProgress {
+   public:
+    explicit Progress(App* app) : app_(app) {}
+    void OnEvaluation(const Evaluation& ev) override {
+      ++app_->evaluations_;
+      if (ev.feasible)
+        for (double b = app_->best_.load(); ev.cost < b && !app_->best_.compare_exchange_weak(b, ev.cost);) {
+        }
+    }
+
+   private:
+    App* app_;
+  };
+
+  ControllerKind Kind(const nlohmann::json& body) const {
+    ControllerKind kind{};
+    if (!body.is_object() || !body["controller"].is_string() || !EnumFromString(body["controller"].get<std::string>(), &kind) ||
+        !codecs_.count(kind))
+      throw InputError("serve: this problem has no such controller");
+    return kind;
+  }
+
+  nlohmann::json Respond(const nlohmann::json& body, ControllerKind kind, const ControllerGains& gains) {
     const SimulateRun run = SimulateGains(spec_, kind, gains, fmt::format("{} (page)", ToString(kind)));
     nlohmann::json out;
     out["gains"] = GainsToJson(gains);
@@ -176,7 +290,6 @@ class App {
     return out;
   }
 
- private:
   // The joint errors and torques, thinned to at most kMaxChartPoints.
   static nlohmann::json Trace(const SimulateRun& run) {
     const auto& rows = run.trajectory.rows();
@@ -214,6 +327,14 @@ class App {
   std::vector<std::string> hosts_, origins_;
   std::mutex mutex_;
   std::map<ControllerKind, nlohmann::json> reference_;
+  // The tune (guarded by mutex_ but for the atomics).
+  std::thread tune_thread_;
+  std::atomic<bool> tune_done_{false}, tune_stop_{false};
+  std::atomic<long> evaluations_{0}, budget_{0};
+  std::atomic<double> best_{std::numeric_limits<double>::infinity()};
+  nlohmann::json tune_result_;
+  std::shared_ptr<TuneRun> tune_run_;
+  ControllerKind tune_kind_ = ControllerKind::kPidSmc;
 };
 
 void OpenBrowser(const std::string& url) {
@@ -245,6 +366,9 @@ void Run(const ServeOptions& o) {
     return httplib::Server::HandlerResponse::Unhandled;
   });
   auto common_headers = [](httplib::Response& res) {
+    // One request per connection: a browser's POST on a kept-alive
+    // connection the server has just timed out fails with no retry.
+    res.set_header("Connection", "close");
     res.set_header("Cache-Control", "no-store");
     res.set_header("X-Content-Type-Options", "nosniff");
     res.set_header("Content-Security-Policy", "default-src 'self'; style-src 'self' 'unsafe-inline'");
@@ -280,6 +404,48 @@ void Run(const ServeOptions& o) {
     }
   });
 
+  auto json_post = [&](const char* path, auto fn) {
+    server.Post(path, [&, fn](const httplib::Request& req, httplib::Response& res) {
+      common_headers(res);
+      try {
+        const nlohmann::json body = req.body.empty() ? nlohmann::json::object() : nlohmann::json::parse(req.body);
+        fn(body, res);
+      } catch (const nlohmann::json::exception&) {
+        res.status = 400;
+        res.set_content(R"({"error":"the body is not JSON"})", "application/json");
+      } catch (const InputError& e) {
+        res.status = 400;
+        res.set_content(nlohmann::json{{"error", e.what()}}.dump(), "application/json");
+      } catch (const OutputError& e) {
+        res.status = 500;
+        res.set_content(nlohmann::json{{"error", e.what()}}.dump(), "application/json");
+      }
+    });
+  };
+  json_post("/api/tune/start", [&](const nlohmann::json& body, httplib::Response& res) {
+    if (const std::string busy = app.StartTune(body); !busy.empty()) {
+      res.status = 409;
+      res.set_content(nlohmann::json{{"error", busy}}.dump(), "application/json");
+    } else {
+      res.set_content(R"({"started":true})", "application/json");
+    }
+  });
+  json_post("/api/tune/stop", [&](const nlohmann::json&, httplib::Response& res) {
+    app.StopTune();
+    res.set_content(R"({"stopping":true})", "application/json");
+  });
+  json_post("/api/tune/save", [&](const nlohmann::json&, httplib::Response& res) {
+    res.set_content(nlohmann::json{{"folder", app.SaveTune()}}.dump(), "application/json");
+  });
+  // Server-sent events: the tune's evaluations and best feasible cost. Each
+  // response is one event and ends (no stream held open, so no worker thread
+  // is tied to a page); its `retry: 200` has the browser's EventSource ask
+  // again 200 ms later, until the page closes it on the event that says done.
+  server.Get("/api/tune/events", [&](const httplib::Request&, httplib::Response& res) {
+    common_headers(res);
+    res.set_content("retry: 200\ndata: " + app.TuneStatus().dump() + "\n\n", "text/event-stream");
+  });
+
   int port = o.port;
   if (port == 0) port = server.bind_to_any_port(o.bind);
   else if (!server.bind_to_port(o.bind, port)) port = -1;
@@ -309,6 +475,7 @@ void Run(const ServeOptions& o) {
   server.listen_after_bind();
   done = true;
   watcher.join();
+  app.JoinTune();  // Ctrl-C stops a tune as the CLI's does; nothing is written unless saved
   std::cerr << "armtune: serve stopped\n";
 }
 

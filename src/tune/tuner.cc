@@ -226,6 +226,9 @@ TuneResult Tune(const Objective& obj, const TuneOptions& o) {
   res.evaluations = static_cast<long>(res.history.size());
   res.x = all[best]->best_x_;
   res.best = all[best]->best_;
+  // Stopped before any evaluation (Ctrl-C at once): the start point, with
+  // no evaluation of it (best stays not ok).
+  if (!all[best]->have_) res.x = starts.front();
   res.gains = obj.codec().Decode(res.x.data());
   res.found_feasible = res.best.feasible;
   res.interrupted = o.stop && o.stop->load();

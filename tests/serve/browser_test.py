@@ -67,6 +67,19 @@ def security(url):
     check(http(base + "/?token=" + "0" * len(token))[0] == 403, "a wrong token: 403")
     check(http(url, headers={"Host": "attacker.example:" + port})[0] == 403, "a foreign Host (DNS rebinding): 403")
     check(http(url, headers={"Origin": "http://attacker.example"})[0] == 403, "a foreign Origin: 403")
+    # One tune at a time: a second start is refused while the first runs; stop ends it.
+    post = lambda path, body: http(base + path + "?token=" + token, data=json.dumps(body).encode(),
+                                   headers={"Content-Type": "application/json"})
+    check(post("/api/tune/start", {"controller": "pid-smc", "max_evals": 100000})[0] == 200, "a tune starts")
+    status, body = post("/api/tune/start", {"controller": "pid-smc", "max_evals": 50})
+    check(status == 409 and b"one at a time" in body, f"a second tune is refused: {status} {body[:80]}")
+    post("/api/tune/stop", {})
+    for _ in range(200):
+        s = json.loads(http(base + "/api/tune/events?token=" + token)[1].decode().strip().split("data: ")[-1])
+        if s["done"]:
+            break
+        time.sleep(0.1)
+    check(s["done"] and s["result"]["interrupted"], "stop ends the tune with its best so far, marked interrupted")
     status, _ = http(base + "/api/simulate?token=" + token, data=b"x" * 200000,
                      headers={"Content-Type": "application/json"})
     check(status == 413, f"a 200 kB body: 413 (got {status})")
@@ -140,6 +153,36 @@ def browser(url):
             v = cli["metrics"][key]
             check(same(text, v), f"{key}: page {text} = simulate --json {v}")
         check(set(shown) == set(cli["metrics"]), "the page shows every metric simulate --json prints")
+        # A 200-evaluation tune started from the page: progress streamed, the
+        # result the CLI's tune with the same seed, loaded into the sliders,
+        # saved as a report folder that verify accepts.
+        max_evals = driver.find_element(By.ID, "max-evals")
+        max_evals.clear()
+        max_evals.send_keys("200")
+        driver.find_element(By.ID, "seed").send_keys("7")
+        driver.find_element(By.ID, "tune").click()
+        try:
+            wait.until(lambda d: d.execute_script("return window.armtune.tuneResult !== null"))
+        except Exception:
+            print("tune status on the page:", driver.find_element(By.ID, "tune-status").text)
+            for entry in driver.get_log("browser"):
+                print("browser:", entry)
+            raise
+        result = driver.execute_script("return window.armtune.tuneResult")
+        status = driver.find_element(By.ID, "tune-status").text
+        check("evaluations" in status, f"the page shows the tune's progress and end: '{status}'")
+        args = [ARMTUNE, "tune", "--controller", controller, "--max-evals", "200", "--seed", "7", "--json", "--out", "cli-tune"] + \
+               (["--problem", PROBLEM] if PROBLEM else ["--set", "2"])
+        cli_tune = json.loads(subprocess.run(args, cwd=WORK, capture_output=True, text=True, check=True).stdout)
+        check(result["gains"] == cli_tune["gains"]["tuned"], "the page's tuned gains equal armtune tune --max-evals 200 --seed 7")
+        check(result["evaluations"] == cli_tune["evaluations"], f"{result['evaluations']} evaluations, as the CLI's")
+        wait.until(lambda d: d.execute_script("return window.armtune.last.gains") == result["gains"])
+        check(True, "the tuned gains are loaded and simulated")
+        driver.find_element(By.ID, "save").click()
+        wait.until(lambda d: d.execute_script("return window.armtune.saved !== null"))
+        folder = driver.execute_script("return window.armtune.saved")
+        v = subprocess.run([ARMTUNE, "verify", os.path.join(folder, "report.json")], cwd=WORK, capture_output=True, text=True)
+        check(v.returncode == 0, f"armtune verify accepts the saved {folder}/report.json: {v.stdout.strip()[:200]}")
         if SCREENSHOT:
             driver.save_screenshot(SCREENSHOT)
             print("screenshot:", SCREENSHOT)
@@ -173,6 +216,25 @@ def main():
     finally:
         if proc.poll() is None:
             proc.kill()
+    # Ctrl-C during a tune: the tune stops, the server ends, and the output
+    # folders are as they were (the page writes a report only when saved).
+    def listing():
+        return sorted(os.path.join(r, f) for r, _, fs in os.walk(os.path.join(WORK, "results")) for f in fs)
+    before = listing()
+    proc, url = start_server()
+    base, token = url.split("/?token=")
+    http(base + "/api/tune/start?token=" + token, data=b'{"controller":"pid-smc","max_evals":100000}',
+         headers={"Content-Type": "application/json"})
+    time.sleep(1.0)
+    t0 = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    try:
+        proc.wait(timeout=30)
+        check(True, f"Ctrl-C during a tune stopped the server in {time.monotonic() - t0:.2f} s")
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        check(False, "Ctrl-C during a tune stopped the server within 30 s")
+    check(listing() == before, "the output folders are as they were")
     if failures:
         sys.exit(f"{len(failures)} checks failed")
 

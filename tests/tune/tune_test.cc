@@ -1,5 +1,7 @@
 // Tune end to end on the arm with small budgets: improvement, determinism
 // under the seed and independence from the thread count.
+#include <atomic>
+
 #include <gtest/gtest.h>
 
 #include "support/problems.h"
@@ -34,6 +36,28 @@ TEST(Tune, DefaultImprovesOnThePaperWithinTheLimits) {
   EXPECT_EQ(r.evaluations, static_cast<long>(r.history.size()));
   // best_feasible is monotone
   for (size_t k = 1; k < r.history.size(); ++k) EXPECT_LE(r.history[k].best_feasible, r.history[k - 1].best_feasible);
+}
+
+// A stop already set when the search starts (Ctrl-C at once, or a page's
+// stop right after its start): no evaluation, the start point's gains, no
+// read of a best point that does not exist.
+TEST(Tune, AStopBeforeTheFirstEvaluationReturnsTheStartPoint) {
+  const Objective obj = ObjectiveOf(Set2(), ControllerKind::kPidSmc);
+  std::atomic<bool> stop{true};
+  for (const char* optimizer : {"default", "nlopt:LN_SBPLX", "ceres"}) {
+    TuneOptions o;
+    o.optimizer = ParseOptimizerName(optimizer, "test");
+    o.max_evals = 200;
+    o.threads = 2;
+    o.stop = &stop;
+    const TuneResult r = Tune(obj, o);
+    EXPECT_TRUE(r.interrupted) << optimizer;
+    EXPECT_EQ(r.x.size(), obj.start().size()) << optimizer;
+    if (std::string(optimizer) == "ceres") continue;  // Ceres makes its first iteration (a few evaluations) first
+    EXPECT_FALSE(r.best.ok) << optimizer;
+    EXPECT_EQ(r.evaluations, 0) << optimizer;
+    EXPECT_EQ(r.x, obj.start()) << optimizer;
+  }
 }
 
 TEST(Tune, SameSeedSameResultAndThreadCountDoesNotMatter) {
