@@ -11,6 +11,7 @@ endif()
 option(ARMTUNE_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(ARMTUNE_NATIVE "Compile for this machine's CPU (-march=native): AVX2 for the metric pass" OFF)
 option(ARMTUNE_BUILD_TESTS "Build the GoogleTest suite and the benchmarks" ON)
+option(ARMTUNE_BUILD_BENCH "Build the benchmarks too (with the tests, when Google Benchmark is found)" ON)
 option(ARMTUNE_FUZZ "Build the libFuzzer harnesses in tests/fuzz (clang; the \"fuzz\" preset)" OFF)
 # The kernels' target_clones variants (AVX-512, AVX2, baseline) compute the
 # same bits (below) and only cost compile time: the sanitizer and fuzz

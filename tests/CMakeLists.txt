@@ -147,7 +147,7 @@ if(ARMTUNE_WITH_NLOPT AND ARMTUNE_WITH_CERES AND ARMTUNE_WITH_PAGMO)
     gtest_discover_tests(armtune_mpi_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS mpi RUN_SERIAL TRUE)
   endif()
 
-  if(benchmark_FOUND)
+  if(benchmark_FOUND AND ARMTUNE_BUILD_BENCH)
     add_executable(armtune_bench bench/bench_main.cc)
     target_link_libraries(armtune_bench PRIVATE armtune_testsupport armtune_problem armtune_ident benchmark::benchmark)
     target_compile_definitions(armtune_bench PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

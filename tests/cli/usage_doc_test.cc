@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <map>
 #include <regex>
+#include <iostream>
 #include <set>
 #include <sstream>
 #include <string>
@@ -57,6 +58,11 @@ TEST(UsageDoc, EverySynopsisListsExactlyTheFlagsTheCommandDefines) {
   const auto synopsis = Synopsis();
   ASSERT_EQ(synopsis.size(), 9u) << "commands in docs/usage.md's synopsis";
   for (const auto& [command, documented] : synopsis) {
+    // A command this build leaves out (its option off) has no flags to compare.
+    if (RunArmtune(command + " --help", fs::temp_directory_path()).err.find("was built without") != std::string::npos) {
+      std::cout << command << ": not in this build, skipped\n";
+      continue;
+    }
     const std::set<std::string> defined = HelpFlags(command);
     for (const std::string& f : defined) EXPECT_TRUE(documented.count(f)) << command << " " << f << " is not in docs/usage.md";
     for (const std::string& f : documented) EXPECT_TRUE(defined.count(f)) << command << " " << f << " is documented but not defined";
