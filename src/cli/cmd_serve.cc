@@ -390,20 +390,7 @@ void Run(const ServeOptions& o) {
     common_headers(res);
     res.set_content(app.Problem().dump(), "application/json");
   });
-  server.Post("/api/simulate", [&](const httplib::Request& req, httplib::Response& res) {
-    common_headers(res);
-    try {
-      const nlohmann::json body = nlohmann::json::parse(req.body);
-      res.set_content(app.Simulate(body).dump(), "application/json");
-    } catch (const nlohmann::json::exception&) {
-      res.status = 400;
-      res.set_content(R"({"error":"the body is not JSON"})", "application/json");
-    } catch (const InputError& e) {
-      res.status = 400;
-      res.set_content(nlohmann::json{{"error", e.what()}}.dump(), "application/json");
-    }
-  });
-
+  // A JSON POST route: the body parsed, input errors 400 and output errors 500, each saying why.
   auto json_post = [&](const char* path, auto fn) {
     server.Post(path, [&, fn](const httplib::Request& req, httplib::Response& res) {
       common_headers(res);
@@ -422,6 +409,9 @@ void Run(const ServeOptions& o) {
       }
     });
   };
+  json_post("/api/simulate", [&](const nlohmann::json& body, httplib::Response& res) {
+    res.set_content(app.Simulate(body).dump(), "application/json");
+  });
   json_post("/api/tune/start", [&](const nlohmann::json& body, httplib::Response& res) {
     if (const std::string busy = app.StartTune(body); !busy.empty()) {
       res.status = 409;
