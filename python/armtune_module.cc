@@ -44,6 +44,7 @@
 #include "tune/versions.h"
 #ifdef ARMTUNE_HAVE_PAGMO
 #include "pareto/pareto.h"
+#include "runs/pareto_runs.h"
 #include "report/pareto_report.h"
 #endif
 
@@ -374,8 +375,7 @@ class Problem {
     ParetoResult r = Interruptible(stop, [&] { return RunPareto(spec.Case(), spec.PaperGains(kind), spec.tuning, ps, o); });
     const nlohmann::json j = ParetoFrontJson(spec, kind, r, LibraryVersions());
     if (folder) {
-      std::optional<PairedRuns> knee;
-      if (r.knee >= 0) knee = SimulatePair(spec, spec.PaperGains(kind), r.front[static_cast<size_t>(r.knee)].gains);
+      const std::optional<PairedRuns> knee = ParetoKneeRun(spec, kind, r);
       WriteParetoReport(*folder, spec, kind, r, knee ? &*knee : nullptr, LibraryVersions(), {{"threads", o.threads}});
       folder->Commit();
     }

@@ -85,15 +85,17 @@ add_test(NAME Install.SetTwoRunsFromTheInstalledDataFolder
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 
 # armtune serve in a real headless browser (Debian's chromium and
-# chromedriver, python3-selenium): a slider moved, the page's metrics against
-# simulate --json, the security rules, Ctrl-C. Registered when all are here.
+# chromedriver, python3-selenium): a slider moved and the page's metrics against
+# simulate --json; a tune, its saved report verified and exported; compare
+# against compare --json; a Pareto point clicked, a front run and saved against
+# armtune pareto; the security rules; Ctrl-C. Registered when all are here.
 if(ARMTUNE_WITH_SERVE AND EXISTS /usr/bin/chromium AND EXISTS /usr/bin/chromedriver AND EXISTS /usr/bin/python3)
   execute_process(COMMAND /usr/bin/python3 -c "import selenium" RESULT_VARIABLE ARMTUNE_NO_SELENIUM OUTPUT_QUIET ERROR_QUIET)
   if(ARMTUNE_NO_SELENIUM EQUAL 0)
-    add_test(NAME Serve.BrowserSliderMetricsSecurityAndCtrlC
+    add_test(NAME Serve.BrowserPageAgainstTheCliSecurityAndCtrlC
              COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/serve/browser_test.py $<TARGET_FILE:armtune>
                      ${CMAKE_CURRENT_BINARY_DIR}/serve-test --screenshot ${CMAKE_CURRENT_BINARY_DIR}/serve-test/serve.png)
-    set_tests_properties(Serve.BrowserSliderMetricsSecurityAndCtrlC PROPERTIES TIMEOUT 300)
+    set_tests_properties(Serve.BrowserPageAgainstTheCliSecurityAndCtrlC PROPERTIES TIMEOUT 300)
   else()
     message(STATUS "python3-selenium not found: the browser test of armtune serve is not registered")
   endif()

@@ -6,6 +6,7 @@
 "use strict";
 const state = { problem: null, controller: null, x: [], charts: [], pending: false, again: false, reference: {},
                 exact: null, best: null, tuneResult: null, saved: null,
+                front: null, frontChart: null, selectedPoint: null, frontSaved: null, compare: null, exported: null,
                 requests: 0, responses: 0, last: null, redrawMs: [], changeAt: null, ready: false };
 window.armtune = state;
 
@@ -189,7 +190,206 @@ async function save() {
     const r = await api("api/tune/save", {});
     document.getElementById("tune-status").textContent = "saved " + r.folder;
     state.saved = r.folder;
+    document.getElementById("export").disabled = false;
   } catch (err) { document.getElementById("tune-status").textContent = "error: " + err.message; }
+}
+
+// Export: the saved report's file for a controller, written beside it by
+// the code `armtune export` runs.
+async function exportSaved() {
+  const status = document.getElementById("export-status");
+  try {
+    const r = await api("api/export", { format: document.getElementById("export-format").value });
+    status.textContent = "wrote " + r.file;
+    state.exported = r;
+  } catch (err) { status.textContent = "error: " + err.message; }
+}
+
+// --- Pareto: a front armtune pareto wrote (listed from the problem's output
+// folder) or one run here; a scatter of two chosen metrics with the knee and
+// the reference gains marked; a click loads a point's exact gains.
+async function listFronts() {
+  const r = await api("api/pareto");
+  const select = document.getElementById("fronts");
+  select.innerHTML = "";
+  for (const f of r.fronts) {
+    const o = document.createElement("option");
+    o.value = f.name;
+    o.textContent = f.error ? f.name + " (cannot load)" : `${f.name} (${f.points} points)`;
+    o.disabled = !!f.error;
+    if (f.error) o.title = f.error;
+    select.append(o);
+  }
+  if (!r.fronts.length) {
+    const o = document.createElement("option");
+    o.textContent = "no front in " + r.folder;
+    o.disabled = true;
+    select.append(o);
+  }
+  document.getElementById("run-front").disabled = !r.can_run;
+}
+
+function frontAxes(front) {
+  const keys = front.objectives.slice();
+  for (const [k, v] of Object.entries(front.points.length ? front.points[0].metrics : {}))
+    if (!Array.isArray(v) && !keys.includes(k)) keys.push(k);
+  return keys;
+}
+
+async function showFront(front) {
+  state.front = front;
+  state.selectedPoint = null;
+  const c = state.problem.controllers.find(x => x.controller === front.controller);
+  if (!(front.controller in state.reference)) {  // the reference gains' metrics mark the scatter
+    const res = await api("api/simulate", { controller: front.controller, gains: c.reference_gains, reference: true });
+    state.reference[front.controller] = res.reference;
+  }
+  for (const [id, pick] of [["front-x", 0], ["front-y", 1]]) {
+    const select = document.getElementById(id);
+    select.innerHTML = "";
+    for (const k of frontAxes(front)) {
+      const o = document.createElement("option");
+      o.value = o.textContent = k;
+      select.append(o);
+    }
+    select.value = front.objectives[pick];
+  }
+  document.getElementById("front-status").textContent =
+    `${front.points.length} points (${front.controller}); click one to load its gains`;
+  drawFront();
+}
+
+function drawFront() {
+  const f = state.front;
+  if (!f) return;
+  const xk = document.getElementById("front-x").value, yk = document.getElementById("front-y").value;
+  const at = (m) => ({ x: m[xk], y: m[yk] });
+  const pts = f.points.map(p => at(p.metrics));
+  const ref = state.reference[f.controller];
+  const chart = state.frontChart;
+  chart.data.datasets[0].data = pts;
+  chart.data.datasets[1].data = f.knee >= 0 ? [pts[f.knee]] : [];
+  chart.data.datasets[2].data = ref ? [at(ref.simulate.metrics)] : [];
+  chart.data.datasets[3].data = state.selectedPoint === null ? [] : [pts[state.selectedPoint]];
+  chart.options.scales.x.title.text = xk;
+  chart.options.scales.y.title.text = yk;
+  chart.update("none");
+}
+
+// Exposed for scripts driving the page (the browser test's screenshot).
+state.loadPoint = (k) => loadPoint(k);
+
+async function loadPoint(k) {
+  const f = state.front, p = f.points[k];
+  if (state.controller !== f.controller) {
+    state.controller = f.controller;
+    document.getElementById("controller").value = f.controller;
+    buildGains();
+  }
+  setSliders(p.x);
+  state.exact = p.gains;
+  state.selectedPoint = k;
+  drawFront();
+  const xk = document.getElementById("front-x").value, yk = document.getElementById("front-y").value;
+  document.getElementById("front-status").textContent =
+    `point ${k}${k === f.knee ? " (the knee)" : ""}, found by ${p.method}: ${xk} ${fmt(p.metrics[xk])}, ` +
+    `${yk} ${fmt(p.metrics[yk])}; its gains are loaded`;
+  state.changeAt = performance.now();
+  await simulate();
+}
+
+async function loadFront() {
+  const name = document.getElementById("fronts").value;
+  try {
+    await showFront(await api("api/pareto/load", { name }));
+  } catch (err) { document.getElementById("front-status").textContent = "error: " + err.message; }
+}
+
+async function runFront() {
+  const status = document.getElementById("front-status");
+  const body = { controller: state.controller, pop: Number(document.getElementById("pareto-pop").value),
+                 gens: Number(document.getElementById("pareto-gens").value),
+                 objectives: document.getElementById("pareto-objectives").value.split(",").map(x => x.trim()) };
+  try {
+    await api("api/pareto/start", body);
+  } catch (err) { status.textContent = "error: " + err.message; return; }
+  document.getElementById("save-front").disabled = true;
+  document.getElementById("stop").disabled = false;  // stops either search
+  const events = new EventSource("api/pareto/events");
+  events.onmessage = async (msg) => {
+    const s = JSON.parse(msg.data);
+    status.textContent = `generation ${s.generation} / ${s.budget}` +
+                         (s.hypervolume === null ? "" : `, hypervolume ${s.hypervolume.toPrecision(6)}`);
+    if (s.done) {
+      events.close();
+      document.getElementById("stop").disabled = true;
+      if (s.result.error) { status.textContent = "error: " + s.result.error; return; }
+      await showFront(s.result.front);
+      document.getElementById("save-front").disabled = false;
+    }
+  };
+}
+
+async function saveFront() {
+  try {
+    const r = await api("api/save", { what: "pareto" });
+    document.getElementById("front-status").textContent = "saved " + r.folder;
+    state.frontSaved = r.folder;
+    await listFronts();
+  } catch (err) { document.getElementById("front-status").textContent = "error: " + err.message; }
+}
+
+// --- compare: every scenario of the problem's [compare] for these gains,
+// beside the problem's own gains (the rows armtune compare starts from).
+const COMPARE_METRICS = ["ise", "settling_time", "overshoot_pct", "peak_torque", "chattering_tv"];
+
+async function compare() {
+  const status = document.getElementById("compare-status");
+  status.textContent = "running";
+  const body = { controller: state.controller };
+  if (state.exact) body.gains = state.exact; else body.x = state.x;
+  try {
+    const r = await api("api/compare", body);
+    state.compare = r;
+    renderCompare(r);
+    status.textContent = `${r.scenarios.length} scenarios` + (state.exact ? " (exact gains)" : "");
+  } catch (err) { status.textContent = "error: " + err.message; }
+}
+
+function renderCompare(r) {
+  const head = document.querySelector("#compare thead"), body = document.querySelector("#compare tbody");
+  head.innerHTML = body.innerHTML = "";
+  const hr = document.createElement("tr");
+  for (const text of ["scenario", "metric", ...r.rows.map(x => x.label)]) {
+    const th = document.createElement("th");
+    th.textContent = text;
+    hr.append(th);
+  }
+  head.append(hr);
+  const page = r.rows.length - 1;
+  const paper = r.rows.findIndex(x => x.source === "paper" && x.controller === r.rows[page].controller);
+  for (const s of r.scenarios) {
+    const value = (e, m) => s.monte_carlo ? (e.median ? e.median[m] : null) : (e.ok ? e.metrics[m] : null);
+    const shown = COMPARE_METRICS.filter(m => s.results.some(e => value(e, m) !== undefined));
+    const lines = shown.map(m => [s.monte_carlo ? m + " (median)" : m, s.results.map(e => value(e, m))]);
+    if (s.monte_carlo) lines.push(["settled share", s.results.map(e => e.settled_share)]);
+    lines.forEach(([label, values], i) => {
+      const tr = document.createElement("tr");
+      tr.dataset.scenario = s.name;
+      tr.dataset.metric = label;
+      const cells = [i === 0 ? s.name : "", label, ...values.map(fmt)];
+      cells.forEach((text, k) => {
+        const td = document.createElement("td");
+        td.textContent = text;
+        const v = values[k - 2];
+        if (k - 2 === page && paper >= 0 && typeof v === "number" && typeof values[paper] === "number" && label !== "settled share")
+          td.className = v < values[paper] ? "better" : v > values[paper] ? "worse" : "";
+        if (i === 0) td.title = s.description;
+        tr.append(td);
+      });
+      body.append(tr);
+    });
+  }
 }
 
 async function main() {
@@ -214,6 +414,28 @@ async function main() {
   document.getElementById("tune").addEventListener("click", tune);
   document.getElementById("stop").addEventListener("click", () => api("api/tune/stop", {}));
   document.getElementById("save").addEventListener("click", save);
+  document.getElementById("export").addEventListener("click", exportSaved);
+  state.frontChart = new Chart(document.getElementById("front"), {
+    type: "scatter",
+    data: { datasets: [
+      { label: "front", data: [], backgroundColor: "#7f7f7f", pointRadius: 3, pointHitRadius: 6 },
+      { label: "knee", data: [], backgroundColor: "#ff7f0e", pointRadius: 7, pointStyle: "rectRot" },
+      { label: "reference gains", data: [], backgroundColor: "#1f77b4", pointRadius: 7, pointStyle: "triangle" },
+      { label: "loaded", data: [], borderColor: "#d62728", backgroundColor: "rgba(0,0,0,0)", pointRadius: 9, borderWidth: 2 } ] },
+    options: { animation: false, responsive: true, maintainAspectRatio: false,
+               interaction: { mode: "nearest", intersect: true },
+               onClick: (event, elements) => {
+                 const e = elements.find(x => x.datasetIndex === 0 || x.datasetIndex === 1);
+                 if (e) loadPoint(e.datasetIndex === 1 ? state.front.knee : e.index);
+               },
+               scales: { x: { type: "linear", title: { display: true, text: "" } },
+                         y: { type: "linear", title: { display: true, text: "" } } } } });
+  for (const id of ["front-x", "front-y"]) document.getElementById(id).addEventListener("change", drawFront);
+  document.getElementById("load-front").addEventListener("click", loadFront);
+  document.getElementById("run-front").addEventListener("click", runFront);
+  document.getElementById("save-front").addEventListener("click", saveFront);
+  document.getElementById("compare-run").addEventListener("click", compare);
+  await listFronts();
   state.changeAt = null;
   await simulate();
   state.ready = true;

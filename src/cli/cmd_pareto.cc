@@ -14,6 +14,7 @@
 #include "common/parallel.h"
 #include "pareto/pareto.h"
 #include "report/pareto_report.h"
+#include "runs/pareto_runs.h"
 #include "runs/requests.h"
 #include "runs/tune_runs.h"
 #include "tune/versions.h"
@@ -95,10 +96,8 @@ void Run(const ParetoCmdOptions& c) {
   o.on_eps_point = [&](int k, int n) {
     PrintStepProgress(k, n, fmt::format("pareto epsilon-constraint point {}/{}, {:.1f} s", k, n, elapsed()));
   };
-  std::string suffix = std::string(ToString(kind));
-  if (ps.objectives != std::vector<MetricKey>{MetricKey::kIse, MetricKey::kPeakTorque})
-    for (MetricKey k : ps.objectives) suffix += "-" + std::string(ToString(k));
-  const std::filesystem::path dir = c.out.empty() ? DefaultOutDir(spec, "pareto-" + suffix) : std::filesystem::path(c.out);
+  const std::filesystem::path dir =
+      c.out.empty() ? DefaultOutDir(spec, ParetoFolder(kind, ps.objectives)) : std::filesystem::path(c.out);
   // Rank 0 writes (common/cluster.h); a bad --out fails now, not after the search.
   std::unique_ptr<ReportFolder> out = cluster::RootOnly<ReportFolder>([&] { return std::make_unique<ReportFolder>(dir); });
   ParetoResult r = RunPareto(spec.Case(), spec.PaperGains(kind), spec.tuning, ps, o);
@@ -108,8 +107,7 @@ void Run(const ParetoCmdOptions& c) {
   if (r.interrupted) r.stopped_by = by_ctrl_c ? "Ctrl-C" : fmt::format("the time budget ({:g} s)", c.time_budget);
   // A time budget is a chosen end: its front is the result. Ctrl-C's goes beside the complete one.
   if (by_ctrl_c) out = std::make_unique<ReportFolder>(dir.string() + ".interrupted");
-  std::optional<PairedRuns> knee;
-  if (r.knee >= 0) knee = SimulatePair(spec, spec.PaperGains(kind), r.front[static_cast<size_t>(r.knee)].gains);
+  const std::optional<PairedRuns> knee = ParetoKneeRun(spec, kind, r);
   const std::string md = WriteParetoReport(*out, spec, kind, r, knee ? &*knee : nullptr, LibraryVersions(),
                                            nlohmann::json{{"wall_seconds", secs}, {"threads", o.threads}, {"ranks", cluster::Size()}, {"mpi_collectives", cluster::Counted().messages}, {"mpi_bytes", cluster::Counted().bytes}});
   out->Commit();

@@ -1,5 +1,12 @@
 #include "runs/requests.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
 #include <algorithm>
 #include <filesystem>
 
@@ -26,6 +33,13 @@ std::filesystem::path DefaultOutDir(const ProblemSpec& spec, std::string_view co
 
 std::string TuneFolder(ControllerKind kind, bool robust) {
   return fmt::format("tune-{}{}", ToString(kind), robust ? "-robust" : "");
+}
+
+std::string ParetoFolder(ControllerKind kind, const std::vector<MetricKey>& objectives) {
+  std::string name = fmt::format("pareto-{}", ToString(kind));
+  if (objectives != std::vector<MetricKey>{MetricKey::kIse, MetricKey::kPeakTorque})
+    for (MetricKey k : objectives) name += fmt::format("-{}", ToString(k));
+  return name;
 }
 
 std::vector<CompareScenario> ParseScenarios(const std::vector<std::string>& names, std::string_view where) {
@@ -133,6 +147,57 @@ std::string RunExport(const std::string& path, ExportFormat format) {
   return ExportGains(parsed, format, path);
 }
 
+namespace {
+// The first line of every file armtune export writes (report/export.cc).
+constexpr std::string_view kExportMarker = "# Written by armtune export";
+}  // namespace
+
+void WriteExportFile(const std::string& path, const std::string& text, std::string_view where) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const auto status = fs::symlink_status(path, ec);
+  if (fs::exists(status)) {
+    if (!fs::is_regular_file(status))
+      throw InputError(fmt::format("{} {}: exists and is not a regular file; name a new file", where, path));
+    std::ifstream in(path, std::ios::binary);
+    std::string first(kExportMarker.size(), '\0');
+    in.read(first.data(), static_cast<std::streamsize>(first.size()));
+    if (!in || first != kExportMarker)
+      throw InputError(fmt::format("{} {}: the file exists and armtune export did not write it; it is left "
+                                   "as it is (name a new file, or remove it yourself)",
+                                   where, path));
+  }
+  // A temporary file of this run's own beside the target: a fresh name that
+  // mkostemp creates with O_EXCL (so it never opens an existing file, nor
+  // follows a symlink planted under that name), renamed over the target.
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::string tmp = (dir / fmt::format(".{}.armtune-XXXXXX", target.filename().string())).string();
+  const int fd = mkostemp(tmp.data(), O_CLOEXEC);
+  if (fd < 0)
+    throw OutputError(fmt::format("{} {}: cannot create a file in {} ({})", where, path, dir.string(), std::strerror(errno)));
+  const mode_t mask = umask(0);
+  umask(mask);
+  bool ok = fchmod(fd, 0666 & ~mask) == 0;
+  for (size_t done = 0; ok && done < text.size();) {
+    const ssize_t n = write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    ok = n > 0;
+    if (ok) done += static_cast<size_t>(n);
+  }
+  ok = (fsync(fd) == 0 || errno == EINVAL) && ok;
+  ok = close(fd) == 0 && ok;
+  if (!ok) {
+    fs::remove(tmp, ec);
+    throw OutputError(fmt::format("{} {}: cannot write the file", where, path));
+  }
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw OutputError(fmt::format("{} {}: cannot write the file ({})", where, path, ec.message()));
+  }
+}
+
 CompareRun ResolveCompare(const ProblemSpec& spec, const CompareRequest& request) {
   std::vector<std::string> reports = request.tuned;
   if (reports.empty() && request.discover_reports) {
@@ -144,6 +209,7 @@ CompareRun ResolveCompare(const ProblemSpec& spec, const CompareRequest& request
   }
   CompareRun run;
   run.rows = CompareRows(spec, reports);
+  run.rows.insert(run.rows.end(), request.given.begin(), request.given.end());
   run.scenarios = request.scenarios ? *request.scenarios : spec.compare.scenarios;
   run.threads = ResolveThreads(request.threads, spec.compare.threads);
   return run;

@@ -28,6 +28,9 @@ namespace armtune {
 std::filesystem::path DefaultOutDir(const ProblemSpec& spec, std::string_view command);
 // The default folder name of `tune`: tune-<controller>[-robust].
 std::string TuneFolder(ControllerKind kind, bool robust);
+// "pareto-<controller>", plus "-<objective>..." unless the objectives are the
+// default ise, peak_torque.
+std::string ParetoFolder(ControllerKind kind, const std::vector<MetricKey>& objectives);
 
 // What `simulate` is asked: the problem's plant model and settings unless
 // overridden (unset / 0 = the problem's).
@@ -75,12 +78,19 @@ VerifyOutcome RunVerify(const std::string& report_path);
 // is refused.
 std::string RunExport(const std::string& report_path, ExportFormat format);
 
+// Writes an export's `text` to `path` through a temporary file of its own
+// and a rename, so that a failed write leaves what was there. An existing
+// file is replaced only if armtune export wrote it (its first line says
+// so); nothing else is overwritten. Errors name `where` ("export --out").
+void WriteExportFile(const std::string& path, const std::string& text, std::string_view where);
+
 // `names` as scenarios; an unknown one is an InputError "<where> NAME:
 // unknown scenario (expected ...)".
 std::vector<CompareScenario> ParseScenarios(const std::vector<std::string>& names, std::string_view where);
 
 struct CompareRequest {
   std::vector<std::string> tuned;  // tuning reports whose gains join the rows
+  std::vector<GainSet> given;      // gain sets as they are (the web page's), after the report rows
   // No `tuned`: the reports the problem's own tunes wrote, where they exist
   // (results/<problem>/tune-{pid,pid-smc}[-robust]/report.json), as the
   // command line does.

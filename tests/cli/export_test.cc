@@ -34,7 +34,7 @@ const std::string kSrc = ARMTUNE_SOURCE_DIR;
 nlohmann::json Report(const std::string& rel) { return ReadJsonFile(kSrc + "/" + rel, "test"); }
 
 // Where the commands of these tests run: not the source tree, which must
-// stay as it is (RunArmtune leaves its stderr.txt in the folder it runs in).
+// stay as it is.
 fs::path RunDir() {
   const fs::path d = fs::temp_directory_path() / ("armtune_export_" + std::to_string(getpid()));
   fs::create_directories(d);
@@ -423,9 +423,7 @@ TEST(ExportFiles, OutWritesThroughATemporaryFileOfItsOwnAndFollowsNoSymlink) {
   EXPECT_EQ(armtune::testing::Slurp(dir / "other.yaml.armtune-tmp"), "mine\n");
   EXPECT_TRUE(fs::is_symlink(dir / "gains.yaml.armtune-tmp"));
   // Nothing else was left behind.
-  size_t files = 0;
-  for (const auto& e : fs::directory_iterator(dir)) files += e.path().filename().string() != "stderr.txt";
-  EXPECT_EQ(files, 5u);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 5);
   // A symlink as --out is refused, its target untouched.
   fs::create_symlink(dir / "victim", dir / "link.yaml");
   r = RunArmtune("export '" + report + "' --format yaml --out link.yaml", dir);

@@ -12,11 +12,17 @@ Security: a request without the token, with a wrong token, a foreign Host,
 a foreign Origin, an oversized body, a path outside the page's files, and
 1000 connections held open at once: each refused or served, and the server
 keeps serving. Ctrl-C (SIGINT) ends the server within seconds.
+Pareto: loads the committed set-2 front, clicks a point in the scatter and
+checks its gains and metrics load; runs a small front from the page and
+checks the saved front.json equals `armtune pareto` with the same settings.
+Compare: the page's table for the tuned gains equals `armtune compare --json`
+with the saved report. Export: the page's file equals `armtune export`.
 With --bench N it measures, in the browser, the time from a slider change to
 the redrawn charts over N changes and prints the median (no bound asserted).
 """
 import json
 import os
+import shutil
 import signal
 import socket
 import statistics
@@ -26,13 +32,17 @@ import time
 import urllib.error
 import urllib.request
 
+import serve_page
+
 ARMTUNE = sys.argv[1]
 WORK = sys.argv[2]
 SCREENSHOT = sys.argv[sys.argv.index("--screenshot") + 1] if "--screenshot" in sys.argv else None
 BENCH = int(sys.argv[sys.argv.index("--bench") + 1]) if "--bench" in sys.argv else 0
 PROBLEM = sys.argv[sys.argv.index("--problem") + 1] if "--problem" in sys.argv else None
+SOURCE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 os.makedirs(WORK, exist_ok=True)
 failures = []
+PROBLEM_ARGS = ["--problem", PROBLEM] if PROBLEM else ["--set", "2"]
 
 
 def check(ok, what):
@@ -42,13 +52,7 @@ def check(ok, what):
 
 
 def start_server():
-    args = [ARMTUNE, "serve", "--port", "0"] + (["--problem", PROBLEM] if PROBLEM else ["--set", "2"])
-    proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=WORK)
-    url = proc.stdout.readline().strip()
-    if not url.startswith("http://"):
-        print(proc.stderr.read())
-        sys.exit("armtune serve printed no URL")
-    return proc, url
+    return serve_page.start_server(ARMTUNE, WORK, PROBLEM_ARGS)
 
 
 def http(url, data=None, headers=None):
@@ -72,7 +76,9 @@ def security(url):
                                    headers={"Content-Type": "application/json"})
     check(post("/api/tune/start", {"controller": "pid-smc", "max_evals": 100000})[0] == 200, "a tune starts")
     status, body = post("/api/tune/start", {"controller": "pid-smc", "max_evals": 50})
-    check(status == 409 and b"one at a time" in body, f"a second tune is refused: {status} {body[:80]}")
+    check(status == 409 and b"at a time" in body, f"a second tune is refused: {status} {body[:80]}")
+    status, body = post("/api/pareto/start", {"controller": "pid-smc", "pop": 8, "gens": 2})
+    check(status == 409 and b"at a time" in body, f"a Pareto search beside the tune is refused: {status} {body[:80]}")
     post("/api/tune/stop", {})
     for _ in range(200):
         s = json.loads(http(base + "/api/tune/events?token=" + token)[1].decode().strip().split("data: ")[-1])
@@ -86,6 +92,14 @@ def security(url):
     for path in ["/../../../etc/passwd", "/%2e%2e/%2e%2e/etc/passwd", "/share/armtune/problems/set2.toml", "/index.html/.."]:
         status, body = http(base + path + ("&" if "?" in path else "?") + "token=" + token)
         check(status == 404 and b"root:" not in body, f"{path}: 404 (got {status})")
+    # The page names fronts by their folder; a path is not a name.
+    for name in ["../../../etc/passwd", "/etc/passwd", "pareto-pid-smc/../../..", "pareto-pid-smc/front.json"]:
+        status, body = post("/api/pareto/load", {"name": name})
+        check(status == 400 and b"no front named" in body, f"a front named {name!r}: 400 (got {status})")
+    status, body = post("/api/export", {"format": "yaml"})
+    check(status == 400 and b"save the tune" in body, f"an export before a saved report: 400 saying why (got {status})")
+    status, body = post("/api/pareto/start", {"controller": "pid-smc", "objectives": ["ise", "ise"]})
+    check(status == 400 and b"named twice" in body, f"a Pareto search with an objective twice: the CLI's rule (got {status} {body[:80]})")
     status, body = http(base + "/api/simulate?token=" + token, data=b'{"controller":"pid","x":[1]}',
                         headers={"Content-Type": "application/json"})
     check(status == 400 and b"entries" in body, "a gain vector of the wrong length: 400 saying why")
@@ -107,22 +121,13 @@ def security(url):
 
 
 def browser(url):
-    from selenium import webdriver
-    from selenium.webdriver.chrome.service import Service
     from selenium.webdriver.common.by import By
     from selenium.webdriver.common.keys import Keys
-    from selenium.webdriver.support.ui import WebDriverWait
+    from selenium.webdriver.support.ui import Select
 
-    opts = webdriver.ChromeOptions()
-    opts.binary_location = "/usr/bin/chromium"
-    for a in ["--headless=new", "--no-sandbox", "--disable-dev-shm-usage", "--disable-gpu", "--window-size=1500,1000",
-              f"--user-data-dir={WORK}/chromium-profile", "--no-first-run", "--disable-extensions"]:
-        opts.add_argument(a)
-    driver = webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=opts)
+    driver = serve_page.chromium(WORK)
     try:
-        driver.get(url)
-        wait = WebDriverWait(driver, 60)
-        wait.until(lambda d: d.execute_script("return window.armtune && window.armtune.ready"))
+        wait = serve_page.open_page(driver, url)
         check(driver.execute_script("return document.cookie") == "", "the token cookie is HttpOnly")
         controller = driver.execute_script("return window.armtune.controller")
         names = driver.execute_script("return window.armtune.problem.controllers.find(c => c.controller === window.armtune.controller).names")
@@ -144,14 +149,9 @@ def browser(url):
         args = [ARMTUNE, "simulate", "--controller", controller, "--gains", "page-gains.json", "--json", "--no-figures",
                 "--out", "sim"] + (["--problem", PROBLEM] if PROBLEM else ["--set", "2"])
         cli = json.loads(subprocess.run(args, cwd=WORK, capture_output=True, text=True, check=True).stdout)
-        def same(text, v):
-            if isinstance(v, list):
-                parts = text.split(" ")
-                return len(parts) == len(v) and all(same(p, x) for p, x in zip(parts, v))
-            return text == "-" if v is None else float(text) == float(f"{v:.6g}")
         for key, text in shown.items():
             v = cli["metrics"][key]
-            check(same(text, v), f"{key}: page {text} = simulate --json {v}")
+            check(same_printed(text, v), f"{key}: page {text} = simulate --json {v}")
         check(set(shown) == set(cli["metrics"]), "the page shows every metric simulate --json prints")
         # A 200-evaluation tune started from the page: progress streamed, the
         # result the CLI's tune with the same seed, loaded into the sliders,
@@ -183,24 +183,180 @@ def browser(url):
         folder = driver.execute_script("return window.armtune.saved")
         v = subprocess.run([ARMTUNE, "verify", os.path.join(folder, "report.json")], cwd=WORK, capture_output=True, text=True)
         check(v.returncode == 0, f"armtune verify accepts the saved {folder}/report.json: {v.stdout.strip()[:200]}")
-        if SCREENSHOT:
+        export_compare(driver, wait, folder)
+        if not PROBLEM:
+            pareto(driver, wait, controller)
+            pareto_run(driver, wait, controller)
+        if SCREENSHOT:  # the whole page, with the committed front, a point of it loaded, and its compare
+            if not PROBLEM:
+                Select(driver.find_element(By.ID, "fronts")).select_by_value("pareto-" + controller)
+                driver.execute_script("window.armtune.front = null")
+                driver.find_element(By.ID, "load-front").click()
+                wait.until(lambda d: d.execute_script("return window.armtune.front !== null"))
+                driver.execute_script("return window.armtune.loadPoint(Math.floor(window.armtune.front.points.length / 4))")
+                wait.until(lambda d: d.execute_script("return window.armtune.selectedPoint !== null && !window.armtune.pending"))
+            driver.execute_script("window.armtune.compare = null")
+            driver.find_element(By.ID, "compare-run").click()
+            wait.until(lambda d: d.execute_script("return window.armtune.compare !== null"))
+            height = driver.execute_script("return document.documentElement.scrollHeight")
+            driver.set_window_size(1500, height + 140)
+            driver.execute_script("window.scrollTo(0, 0)")
+            time.sleep(0.5)
             driver.save_screenshot(SCREENSHOT)
             print("screenshot:", SCREENSHOT)
         if BENCH:
-            driver.execute_script("window.armtune.redrawMs = []")
-            for k in range(BENCH):
-                n = driver.execute_script("return window.armtune.responses")
-                slider.send_keys(Keys.ARROW_LEFT if k % 2 else Keys.ARROW_RIGHT)
-                wait.until(lambda d: d.execute_script(
-                    "return window.armtune.responses > arguments[0] && !window.armtune.pending", n))
-            ms = driver.execute_script("return window.armtune.redrawMs")
+            ms = serve_page.slider_latencies(driver, wait, BENCH)
             print(f"latency from a slider change to the redrawn charts: median {statistics.median(ms):.1f} ms over "
                   f"{len(ms)} changes (min {min(ms):.1f}, max {max(ms):.1f})")
     finally:
         driver.quit()
 
 
+def same_printed(text, v):
+    """The page's text (6 significant digits, per-joint values space-separated) shows v."""
+    if isinstance(v, list):
+        parts = text.split(" ")
+        return len(parts) == len(v) and all(same_printed(p, x) for p, x in zip(parts, v))
+    return text == "-" if v is None else text != "-" and float(text) == float(f"{v:.6g}")
+
+
+def export_compare(driver, wait, folder):
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.support.ui import Select
+    # Export: the file the page writes beside the saved report is armtune export's output.
+    Select(driver.find_element(By.ID, "export-format")).select_by_value("yaml")
+    driver.find_element(By.ID, "export").click()
+    wait.until(lambda d: d.execute_script("return window.armtune.exported !== null"))
+    exported = driver.execute_script("return window.armtune.exported")
+    cli = subprocess.run([ARMTUNE, "export", os.path.join(folder, "report.json"), "--format", "yaml"], cwd=WORK,
+                         capture_output=True, text=True, check=True).stdout
+    with open(os.path.join(WORK, exported["file"])) as f:
+        check(f.read() == cli, f"the page's {exported['file']} equals armtune export --format yaml")
+    # A format the report cannot be exported to: the CLI's message on the page.
+    controller = driver.execute_script("return window.armtune.controller")
+    if controller == "pid-smc":
+        Select(driver.find_element(By.ID, "export-format")).select_by_value("ros2_control")
+        driver.find_element(By.ID, "export").click()
+        wait.until(lambda d: d.find_element(By.ID, "export-status").text.startswith("error"))
+        err = subprocess.run([ARMTUNE, "export", os.path.join(folder, "report.json"), "--format", "ros2_control"], cwd=WORK,
+                             capture_output=True, text=True)
+        shown = driver.find_element(By.ID, "export-status").text
+        check(err.returncode == 2 and err.stderr.strip().split("\n")[-1].replace("armtune: ", "") in shown,
+              f"a refused export shows the CLI's reason: '{shown[:100]}'")
+    # Compare: the page's table for the loaded (tuned) gains equals compare --json with the saved report.
+    driver.find_element(By.ID, "compare-run").click()
+    wait.until(lambda d: d.execute_script("return window.armtune.compare !== null"))
+    cli = json.loads(subprocess.run([ARMTUNE, "compare", "--tuned", os.path.join(folder, "report.json"), "--json",
+                                     "--no-figures", "--out", "cli-compare"] + PROBLEM_ARGS,
+                                    cwd=WORK, capture_output=True, text=True, check=True).stdout)
+    page = driver.execute_script("return window.armtune.compare")
+    check([r["gains"] for r in page["rows"]] == [r["gains"] for r in cli["rows"]],
+          "the page compares the reference gains and the tuned ones, as compare --tuned does")
+    checked = 0
+    scenario = None
+    for row in driver.find_elements(By.CSS_SELECTOR, "#compare tbody tr"):
+        cells = [c.text for c in row.find_elements(By.TAG_NAME, "td")]
+        scenario = row.get_attribute("data-scenario")
+        metric = row.get_attribute("data-metric")
+        s = next(x for x in cli["scenarios"] if x["name"] == scenario)
+        for k, result in enumerate(s["results"]):
+            if metric == "settled share":
+                v = result["settled_share"]
+            elif s["monte_carlo"]:
+                v = result["median"][metric.replace(" (median)", "")]
+            else:
+                v = result["metrics"][metric] if result["ok"] else None
+            ok = same_printed(cells[2 + k], v)
+            checked += 1
+            if not ok:
+                check(False, f"compare {scenario} {metric} row {k}: page {cells[2 + k]} = compare --json {v}")
+    check(checked >= 40 and len({x["name"] for x in cli["scenarios"]}) >= 5,
+          f"the page's compare table: {checked} values over {len(cli['scenarios'])} scenarios = compare --json")
+
+
+def pareto_run(driver, wait, controller):
+    from selenium.webdriver.common.by import By
+    # A small front run from the page, saved: front.json as armtune pareto writes it.
+    for box, value in [("pareto-pop", "8"), ("pareto-gens", "3"), ("pareto-objectives", "ise, settling_time")]:
+        e = driver.find_element(By.ID, box)
+        e.clear()
+        e.send_keys(value)
+    driver.execute_script("window.armtune.front = null")
+    driver.find_element(By.ID, "run-front").click()
+    wait.until(lambda d: d.execute_script("return window.armtune.front !== null"))
+    check(driver.execute_script("return window.armtune.front.points.length") > 0, "a front run from the page is drawn")
+    wait.until(lambda d: d.find_element(By.ID, "save-front").is_enabled())
+    driver.find_element(By.ID, "save-front").click()
+    try:
+        wait.until(lambda d: d.execute_script("return window.armtune.frontSaved !== null"))
+    except Exception:
+        print("front status on the page:", driver.find_element(By.ID, "front-status").text)
+        raise
+    saved = driver.execute_script("return window.armtune.frontSaved")
+    check(saved.endswith("pareto-" + controller + "-ise-settling_time"), f"saved in the folder armtune pareto names: {saved}")
+    subprocess.run([ARMTUNE, "pareto", "--controller", controller, "--pop", "8", "--gens", "3", "--objectives",
+                    "ise,settling_time", "--out",
+                    "cli-pareto"] + PROBLEM_ARGS, cwd=WORK, capture_output=True, text=True, check=True)
+    with open(os.path.join(WORK, saved, "front.json")) as a, open(os.path.join(WORK, "cli-pareto", "front.json")) as b:
+        page_front, cli_front = json.load(a), json.load(b)
+    check(page_front == cli_front, f"the page's saved {saved}/front.json equals armtune pareto --pop 8 --gens 3's")
+    with open(os.path.join(WORK, saved, "pareto.md")) as a, open(os.path.join(WORK, "cli-pareto", "pareto.md")) as b:
+        strip = lambda t: [l for l in t.splitlines() if "wall" not in l and " s " not in l]
+        check(strip(a.read()) == strip(b.read()), "and its pareto.md equals the CLI's but for wall times")
+
+
+def pareto(driver, wait, controller):
+    from selenium.webdriver.common.action_chains import ActionChains
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.support.ui import Select
+    # The committed front, listed from the problem's output folder and loaded.
+    Select(driver.find_element(By.ID, "fronts")).select_by_value("pareto-" + controller)
+    driver.find_element(By.ID, "load-front").click()
+    wait.until(lambda d: d.execute_script("return window.armtune.front !== null"))
+    front = driver.execute_script("return window.armtune.front")
+    with open(os.path.join(SOURCE, "results/set2/pareto-" + controller, "front.json")) as f:
+        committed = json.load(f)
+    check(len(front["points"]) == len(committed["front"]) and front["knee"] == committed["knee"],
+          f"the page loads the committed front: {len(front['points'])} points, knee {front['knee']}")
+    # Click a point of the scatter where the chart drew it.
+    k = len(front["points"]) // 4
+    canvas = driver.find_element(By.ID, "front")
+    driver.execute_script("arguments[0].scrollIntoView({block: 'center'})", canvas)
+    time.sleep(0.3)
+    x, y, w, h = driver.execute_script(
+        "const c = window.armtune.frontChart, p = c.getDatasetMeta(0).data[arguments[0]];"
+        "const r = c.canvas.getBoundingClientRect(); return [p.x, p.y, r.width, r.height];", k)
+    ActionChains(driver).move_to_element_with_offset(canvas, int(round(x - w / 2)), int(round(y - h / 2))).click().perform()
+    wait.until(lambda d: d.execute_script("return window.armtune.selectedPoint !== null"))
+    picked = driver.execute_script("return window.armtune.selectedPoint")
+    point = committed["front"][picked]
+    check(abs(picked - k) <= 2, f"the click picked point {picked} (aimed at {k})")
+    wait.until(lambda d: d.execute_script("return window.armtune.last.gains") == point["gains"])
+    check(True, "the clicked point's exact gains are loaded and simulated")
+    shown = {}
+    for row in driver.find_elements(By.CSS_SELECTOR, "#metrics tbody tr"):
+        cells = row.find_elements(By.TAG_NAME, "td")
+        shown[cells[0].text] = cells[1].text
+    bad = [m for m, text in shown.items() if m in point["metrics"] and not same_printed(text, point["metrics"][m])]
+    check(not bad and len(shown) >= 5, f"the page's metrics for the point equal front.json's ({len(shown)} metrics; differ: {bad})")
+    names = driver.execute_script("return window.armtune.problem.controllers.find(c => c.controller === arguments[0]).names",
+                                  controller)
+    fields = [driver.find_element(By.ID, "value-" + n).get_attribute("value") for n in names]
+    # Names as the page shows them: Kp1, Kd2, Ksal, sigma (a vector's entry by its joint's number).
+    def gain_of(name):
+        stem = name.rstrip("0123456789")
+        v = point["gains"][{"ksal": "k_sal"}.get(stem.lower(), stem.lower())]
+        return v[int(name[len(stem):]) - 1] if isinstance(v, list) else v
+    flat = [gain_of(n) for n in names]
+    check(len(fields) == len(flat) and all(float(a) == float(f"{b:.6g}") for a, b in zip(fields, flat)),
+          f"the sliders' fields show the point's gains: {fields}")
+
+
 def main():
+    if not PROBLEM:  # the committed front the page lists and loads
+        dest = os.path.join(WORK, "results/set2/pareto-pid-smc")
+        shutil.rmtree(dest, ignore_errors=True)
+        shutil.copytree(os.path.join(SOURCE, "results/set2/pareto-pid-smc"), dest)
     proc, url = start_server()
     try:
         security(url)
@@ -209,8 +365,9 @@ def main():
         t0 = time.monotonic()
         proc.send_signal(signal.SIGINT)
         try:
-            proc.wait(timeout=20)
-            check(True, f"Ctrl-C stopped the server in {time.monotonic() - t0:.2f} s")
+            code = proc.wait(timeout=20)
+            check(code == 0, f"Ctrl-C stopped the server in {time.monotonic() - t0:.2f} s, exit status {code} "
+                             "(it was not killed earlier, e.g. by SIGPIPE from a closed connection)")
         except subprocess.TimeoutExpired:
             check(False, "Ctrl-C stopped the server within 20 s")
     finally:

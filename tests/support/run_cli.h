@@ -22,9 +22,13 @@ struct CliResult {
 };
 
 // `armtune <args>` in `cwd` (args are passed through the shell as written).
+// stderr goes through a private temporary file, so a run leaves nothing in
+// `cwd` (a run in the source tree once left a file there that a commit took).
 inline CliResult RunArmtune(const std::string& args, const std::filesystem::path& cwd) {
-  const std::filesystem::path err_file = cwd / "stderr.txt";
-  const std::string cmd = "cd '" + cwd.string() + "' && '" ARMTUNE_BIN "' " + args + " 2>'" + err_file.string() + "'";
+  std::string err_name = (std::filesystem::temp_directory_path() / "armtune-test-stderr-XXXXXX").string();
+  const int err_fd = mkstemp(err_name.data());
+  if (err_fd >= 0) close(err_fd);
+  const std::string cmd = "cd '" + cwd.string() + "' && '" ARMTUNE_BIN "' " + args + " 2>'" + err_name + "'";
   CliResult r;
   FILE* pipe = popen(cmd.c_str(), "r");
   std::array<char, 4096> buf;
@@ -32,8 +36,11 @@ inline CliResult RunArmtune(const std::string& args, const std::filesystem::path
   while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
   const int raw = pclose(pipe);
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
-  std::ifstream in(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(in), {});
+  {
+    std::ifstream in(err_name);
+    r.err.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  std::filesystem::remove(err_name);
   return r;
 }
 
