@@ -94,6 +94,7 @@ add_library(armtune_core STATIC
   src/model/arm.cc
   src/model/uncertainty.cc
   src/control/reference.cc
+  src/control/control_options.cc
   src/control/controller.cc
   src/control/pid_controller.cc
   src/control/pid_smc_controller.cc

@@ -20,6 +20,7 @@ add_executable(armtune_core_tests
   common/fast_math_test.cc
   common/cluster_test.cc
   common/input_file_test.cc
+  model/arm_test.cc
   model/two_link_arm_test.cc
   model/chain_arm_test.cc
   model/rigid_chain_test.cc
@@ -28,7 +29,7 @@ add_executable(armtune_core_tests
   sim/simulator_test.cc
   sim/urdf_equivalence_test.cc
   sim/fast_dynamics_runs_test.cc
-  sim/drives_test.cc
+  model/drives_test.cc
   sim/paper_cases_test.cc
   control/tracking_test.cc
   problem/problem_file_test.cc
@@ -125,6 +126,7 @@ if(ARMTUNE_WITH_NLOPT AND ARMTUNE_WITH_CERES AND ARMTUNE_WITH_PAGMO)
     cli/tour_test.cc
     compare/compare_test.cc
     pareto/pareto_test.cc
+    runs/requests_test.cc
   )
   target_link_libraries(armtune_tests PRIVATE armtune_testsupport armtune_runs GTest::gtest_main)
   target_compile_definitions(armtune_tests PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

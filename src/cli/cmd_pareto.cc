@@ -32,6 +32,32 @@ struct ParetoCmdOptions {
   bool no_check = false;
 };
 
+// A watchdog thread that turns Ctrl-C or the end of a time budget (0: none)
+// into one flag, which the search polls between evaluations.
+class SearchStop {
+ public:
+  SearchStop(const std::atomic<bool>* sigint, double budget_s, std::chrono::steady_clock::time_point t0)
+      : thread_([this, sigint, budget_s, t0] {
+          while (!done_.load()) {
+            if (sigint->load() ||
+                (budget_s > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= budget_s))
+              halt_.store(true);
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+          }
+        }) {}
+  ~SearchStop() {
+    done_.store(true);
+    thread_.join();
+  }
+  SearchStop(const SearchStop&) = delete;
+  SearchStop& operator=(const SearchStop&) = delete;
+  const std::atomic<bool>* flag() const { return &halt_; }
+
+ private:
+  std::atomic<bool> halt_{false}, done_{false};
+  std::thread thread_;  // last: started once the flags exist
+};
+
 void Run(const ParetoCmdOptions& c) {
   ProblemSpec spec = LoadProblem(c.problem);
   ControllerKind kind;
@@ -63,32 +89,12 @@ void Run(const ParetoCmdOptions& c) {
     PrintStepProgress(g, ps.gens,
                       fmt::format("pareto gen {}/{}: hypervolume {:.6g}, front {} points, {:.1f} s", g, ps.gens, hv, n, elapsed()));
   };
-  // Ctrl-C and the time budget both stop the search within one evaluation;
-  // a watchdog turns either into one flag.
+  // Ctrl-C and the time budget both stop the search within one evaluation.
   const std::atomic<bool>* sigint = CatchInterrupt();
-  std::atomic<bool> halt{false}, time_up{false}, done{false};
-  struct Watchdog {
-    std::thread t;
-    std::atomic<bool>* done;
-    ~Watchdog() {
-      done->store(true);
-      if (t.joinable()) t.join();
-    }
-  } watchdog{std::thread([&] {
-               while (!done.load()) {
-                 if (sigint->load()) halt.store(true);
-                 if (c.time_budget > 0 &&
-                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= c.time_budget) {
-                   time_up.store(true);
-                   halt.store(true);
-                 }
-                 std::this_thread::sleep_for(std::chrono::milliseconds(20));
-               }
-             }),
-             &done};
+  const SearchStop halt(sigint, c.time_budget, t0);
   // Across ranks the stop must be the ranks' common verdict (common/cluster.h),
   // which the watchdog's copy would not be; no time budget runs there.
-  o.stop = cluster::Size() > 1 ? sigint : &halt;
+  o.stop = cluster::Size() > 1 ? sigint : halt.flag();
   o.on_initial = [&](long k, long n) {
     PrintStepProgress(static_cast<int>(k), static_cast<int>(n),
                       fmt::format("pareto: initial population {}/{} evaluated, {:.1f} s", k, n, elapsed()));

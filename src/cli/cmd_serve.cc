@@ -368,8 +368,10 @@ class App {
   }
 
   // The saved tune report's export file (the text `armtune export` prints),
-  // written beside its report.json as ros2_control.yaml,
-  // joint_trajectory_controller.yaml or gains.yaml.
+  // written as results/<problem>/export/<report folder>-<format>.yaml
+  // (ros2_control, joint_trajectory_controller, or gains for yaml). Not into
+  // the report folder: a file there that its manifest does not list would
+  // stop the next tune from replacing the folder.
   nlohmann::json Export(const nlohmann::json& body) {
     fs::path folder;
     {
@@ -380,7 +382,11 @@ class App {
     const ExportFormat format =
         ParseExportFormat(body.is_object() && At(body, "format").is_string() ? At(body, "format").get<std::string>() : "");
     const std::string text = RunExport((folder / "report.json").string(), format);
-    const fs::path file = folder / (format == ExportFormat::kYaml ? std::string("gains.yaml") : std::string(EnumToString(format)) + ".yaml");
+    const std::string base = format == ExportFormat::kYaml ? "gains" : std::string(EnumToString(format));
+    const fs::path file = DefaultOutDir(spec_, "export") / fmt::format("{}-{}.yaml", folder.filename().string(), base);
+    std::error_code ec;
+    fs::create_directories(file.parent_path(), ec);
+    if (ec) throw OutputError(fmt::format("serve: export: cannot create {} ({})", file.parent_path().string(), ec.message()));
     WriteExportFile(file.string(), text, "serve: export");
     return {{"file", file.string()}, {"text", text}};
   }

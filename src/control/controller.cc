@@ -291,11 +291,6 @@ void Controller::TorqueBatch(PointBatch& b, Nominal& nominal) const {
   SaturateBatch(b);
 }
 
-void Controller::TorqueBatch(PointBatch& b) const {
-  TwoLinkNominal nominal{*nominal_.two_link()};
-  TorqueBatch(b, nominal);
-}
-
 template Vec2 Controller::Torque(const TwoLinkNominal&, double, const Vec2&, const Vec2&, const Vec2&, Vec2*,
                                  Vec2*) const;
 template JVec Controller::Torque(const ChainNominal&, double, const JVec&, const JVec&, const JVec&, JVec*, JVec*) const;

@@ -31,6 +31,7 @@
 #include "common/point_batch.h"
 #include "common/vec.h"
 #include "control/gains.h"
+#include "control/control_options.h"
 #include "control/reference.h"
 #include "model/arm.h"
 #include "model/chain_arm.h"
@@ -184,7 +185,6 @@ class Controller {
   // moved At each point's q.
   template <class Nominal>
   void TorqueBatch(PointBatch& b, Nominal& nominal) const;
-  void TorqueBatch(PointBatch& b) const;  // the built-in arm (tests)
 
   // The final value of the reference (qf for a step).
   const JVec& target() const { return ref_.final_value(); }

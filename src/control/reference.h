@@ -1,5 +1,5 @@
-// Reference trajectories q_d(t) and the control options that use them
-// (SPEC section 9).
+// Reference trajectories q_d(t) (SPEC section 9); the control options that
+// use them are in control/control_options.h.
 //
 //   step     q_d = qf from t = 0 (the paper's experiments)
 //   quintic  q_d = q0 + (qf - q0)(10u^3 - 15u^4 + 6u^5), u = min(t / T_move, 1):
@@ -82,49 +82,6 @@ class Reference {
   double move_time_ = 1;  // quintic
   JVec amp_ = JVec::Zero(2), omega_ = JVec::Zero(2);  // sine: amplitude, 2 pi frequency
   std::shared_ptr<const CubicSplinePath> path_;
-};
-
-// How the control law uses the reference and the nominal model ([controller]).
-enum class Compensation { kNone, kGravity, kFull };
-std::span<const EnumName<Compensation>> EnumNames(Compensation);
-std::string_view ToString(Compensation c);
-
-// SPEC section 11. The law: the paper's computed torque tau = B^(q)(f + ddq_d)
-// + compensation, or independent joint control tau = f + compensation
-// (+ B^(q) ddq_d with feedforward), f then in torque units.
-enum class ControlLaw { kPaper, kJoint };
-std::span<const EnumName<ControlLaw>> EnumNames(ControlLaw);
-std::string_view ToString(ControlLaw c);
-// What the error integrals do while the drive saturates.
-enum class AntiWindup { kNone, kClamp, kBackCalculation };
-std::span<const EnumName<AntiWindup>> EnumNames(AntiWindup);
-std::string_view ToString(AntiWindup c);
-
-struct ControlOptions {
-  bool feedforward = true;                       // f += ddq_d
-  Compensation compensation = Compensation::kNone;  // tau += G^ (gravity) or C^ + G^ (+ friction^) (full)
-  // SPEC section 11; unset keys are the defaults (paper, none) and are not
-  // written back, so a problem without them reads and dumps as before.
-  std::optional<ControlLaw> law;
-  std::optional<AntiWindup> antiwindup;
-  std::optional<double> tracking_time_constant_s;  // Tt [s], > 0: required with back_calculation
-  std::optional<JVec> integral_limit;              // |Ki x| bound per joint, > 0, the law's units
-
-  ControlLaw control_law() const { return law.value_or(ControlLaw::kPaper); }
-  AntiWindup anti_windup() const { return antiwindup.value_or(AntiWindup::kNone); }
-
-  template <class Archive>
-  void Serialize(Archive* a) {
-    a->Visit(Field("feedforward", &feedforward));
-    a->Visit(Field("compensation", &compensation));
-    a->Visit(Field("law", &law));
-    a->Visit(Field("antiwindup", &antiwindup));
-    a->Visit(Field("tracking_time_constant", &tracking_time_constant_s));
-    a->Visit(Field("integral_limit", &integral_limit));
-  }
-  bool operator==(const ControlOptions&) const = default;
-  // Empty if valid, else a sentence beginning with the key at fault.
-  std::string Validate() const;
 };
 
 }  // namespace armtune

@@ -78,6 +78,22 @@ void CheckJoints(const ChainArm& arm, const RobotLog& log) {
     throw InputError(fmt::format("{}: the log is for {} joints, the arm has {}", log.source, log.q.cols(), arm.joints()));
 }
 
+// The measured and predicted torques the report draws: samples [a, b) of ps,
+// thinned to at most 4000, timed from t0 at `rate`.
+void FillTorquePlot(const RigidChain& chain, double vf, const SampleSet& ps, long a, long b, double t0, double rate,
+                    long joints, Identification* id) {
+  const long stride = std::max<long>(1, (b - a + 3999) / 4000);
+  id->plot_identified = PredictTorque(chain, vf, id->base, ps, a, b, stride, id->fit.beta);
+  id->plot_prior = PredictTorque(chain, vf, id->base, ps, a, b, stride, id->prior);
+  const long rows = id->plot_identified.rows();
+  id->plot_t.resize(rows);
+  id->plot_measured.resize(rows, joints);
+  for (long i = 0; i < rows; ++i) {
+    id->plot_t[i] = t0 + static_cast<double>(a + i * stride) / rate;
+    id->plot_measured.row(i) = ps.tau.row(a + i * stride);
+  }
+}
+
 }  // namespace
 
 Identification Identify(const ChainArm& arm, const RobotLog& log, const RobotLog* validate, const IdentifySpec& spec) {
@@ -136,22 +152,9 @@ Identification Identify(const ChainArm& arm, const RobotLog& log, const RobotLog
     id.consistent_validation_rms = PredictionRms(v, consistent_beta);
 #endif
   }
-  {
-    const SampleSet& ps = val ? *val : train.samples;
-    const long a = val ? val_begin : 0, b = val ? val_end : train_end;
-    const long stride = std::max<long>(1, (b - a + 3999) / 4000);
-    const double t0 = (val && other ? other->t0 : train.t0), rate = val && other ? other->rate_hz : id.rate_hz;
-    id.plot_source = val ? id.validation_source : log.source;
-    id.plot_identified = PredictTorque(chain, vf, id.base, ps, a, b, stride, id.fit.beta);
-    id.plot_prior = PredictTorque(chain, vf, id.base, ps, a, b, stride, id.prior);
-    const long rows = id.plot_identified.rows();
-    id.plot_t.resize(rows);
-    id.plot_measured.resize(rows, joints);
-    for (long i = 0; i < rows; ++i) {
-      id.plot_t[i] = t0 + static_cast<double>(a + i * stride) / rate;
-      id.plot_measured.row(i) = ps.tau.row(a + i * stride);
-    }
-  }
+  id.plot_source = val ? id.validation_source : log.source;
+  FillTorquePlot(chain, vf, val ? *val : train.samples, val ? val_begin : 0, val ? val_end : train_end,
+                 val && other ? other->t0 : train.t0, val && other ? other->rate_hz : id.rate_hz, joints, &id);
   id.relative_std.resize(p_base);
   for (long i = 0; i < p_base; ++i) {
     const double scale = std::max(std::abs(id.fit.beta[i]), std::abs(id.prior[i]));

@@ -61,6 +61,39 @@ std::optional<Column> ColumnOf(std::string_view name, const std::vector<std::str
 
 const char* KindName(Column::Kind k) { return k == Column::kQ ? "q" : k == Column::kDq ? "dq" : "tau"; }
 
+// The header line's columns: t, and q and tau per joint (dq for all joints
+// or none), each named once. InputError naming the line otherwise.
+std::vector<Column> HeaderColumns(const std::vector<std::string_view>& fields, const std::string& source, long line_no,
+                                  const std::vector<std::string>& joints) {
+  const int n = static_cast<int>(joints.size());
+  std::vector<Column> columns;
+  std::map<std::pair<int, int>, std::string> seen;
+  for (std::string_view f : fields) {
+    const std::optional<Column> c = ColumnOf(f, joints);
+    if (!c)
+      throw InputError(fmt::format("{}: line {}: unknown column '{}' (expected t, and per joint q, tau and optionally dq, "
+                                   "by index 1..{} as q1 or by name as q_{})",
+                                   source, line_no, f, n, joints.empty() ? "joint" : joints.front()));
+    const auto key = std::pair{static_cast<int>(c->kind), c->joint};
+    if (seen.count(key))
+      throw InputError(fmt::format("{}: line {}: columns '{}' and '{}' name the same quantity", source, line_no, seen[key], f));
+    seen[key] = std::string(f);
+    columns.push_back(*c);
+  }
+  if (!seen.count({Column::kTime, -1})) throw InputError(fmt::format("{}: line {}: the header has no column 't'", source, line_no));
+  int dq_count = 0;
+  for (int j = 0; j < n; ++j) {
+    for (Column::Kind k : {Column::kQ, Column::kTau})
+      if (!seen.count({k, j}))
+        throw InputError(fmt::format("{}: line {}: the header has no {} column for joint {} ('{}')", source, line_no,
+                                     KindName(k), j + 1, joints[static_cast<size_t>(j)]));
+    dq_count += static_cast<int>(seen.count({Column::kDq, j}));
+  }
+  if (dq_count != 0 && dq_count != n)
+    throw InputError(fmt::format("{}: line {}: dq columns for {} of {} joints (give all or none)", source, line_no, dq_count, n));
+  return columns;
+}
+
 }  // namespace
 
 RobotLog ParseLogCsv(std::string_view text, const std::string& source, const std::vector<std::string>& joints) {
@@ -82,30 +115,7 @@ RobotLog ParseLogCsv(std::string_view text, const std::string& source, const std
     if (line.empty() || line.front() == '#') continue;
     const std::vector<std::string_view> fields = Fields(line);
     if (columns.empty()) {  // the header
-      std::map<std::pair<int, int>, std::string> seen;
-      for (std::string_view f : fields) {
-        const std::optional<Column> c = ColumnOf(f, joints);
-        if (!c)
-          throw InputError(fmt::format("{}: line {}: unknown column '{}' (expected t, and per joint q, tau and optionally dq, "
-                                       "by index 1..{} as q1 or by name as q_{})",
-                                       source, line_no, f, n, joints.empty() ? "joint" : joints.front()));
-        const auto key = std::pair{static_cast<int>(c->kind), c->joint};
-        if (seen.count(key))
-          throw InputError(fmt::format("{}: line {}: columns '{}' and '{}' name the same quantity", source, line_no, seen[key], f));
-        seen[key] = std::string(f);
-        columns.push_back(*c);
-      }
-      if (!seen.count({Column::kTime, -1})) throw InputError(fmt::format("{}: line {}: the header has no column 't'", source, line_no));
-      int dq_count = 0;
-      for (int j = 0; j < n; ++j) {
-        for (Column::Kind k : {Column::kQ, Column::kTau})
-          if (!seen.count({k, j}))
-            throw InputError(fmt::format("{}: line {}: the header has no {} column for joint {} ('{}')", source, line_no,
-                                         KindName(k), j + 1, joints[static_cast<size_t>(j)]));
-        dq_count += static_cast<int>(seen.count({Column::kDq, j}));
-      }
-      if (dq_count != 0 && dq_count != n)
-        throw InputError(fmt::format("{}: line {}: dq columns for {} of {} joints (give all or none)", source, line_no, dq_count, n));
+      columns = HeaderColumns(fields, source, line_no, joints);
       values.resize(columns.size());
       continue;
     }

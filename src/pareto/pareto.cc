@@ -273,6 +273,24 @@ pagmo::algorithm MakeAlgorithm(const ParetoSpec& ps, const ParetoOptions& o) {
 }
 
 // Phase 1: evolution, with an external archive of every non-dominated point.
+// The points of a population that were evaluated (a stop skips the rest of a
+// batch; those carry NaN objectives), feasible unless penalized (the first
+// objective at kFailFactor x the paper gains' or more).
+std::vector<FrontPoint> EvaluatedPoints(const pagmo::population& p, double paper_first) {
+  std::vector<FrontPoint> pts;
+  const auto xs = p.get_x();
+  const auto fs = p.get_f();
+  for (size_t i = 0; i < fs.size(); ++i) {
+    if (std::isnan(fs[i][0])) continue;
+    FrontPoint q;
+    q.x = xs[i];
+    q.f = fs[i];
+    q.feasible = fs[i][0] < kFailFactor * paper_first;
+    pts.push_back(q);
+  }
+  return pts;
+}
+
 void Evolve(Run& run) {
   const ParetoSpec& ps = run.ps;
   const ParetoOptions& o = run.o;
@@ -290,22 +308,7 @@ void Evolve(Run& run) {
   pop.push_back(obj.start());  // the paper's gains join the initial population
   state->on_evaluation = nullptr;
   if (o.on_initial) o.on_initial(ps.pop, ps.pop);
-  // The points of a population that were evaluated (a stop skips the rest
-  // of a batch; those carry NaN objectives), feasible unless penalized.
-  auto evaluated = [&res](const pagmo::population& p) {
-    std::vector<FrontPoint> pts;
-    const auto xs = p.get_x();
-    const auto fs = p.get_f();
-    for (size_t i = 0; i < fs.size(); ++i) {
-      if (std::isnan(fs[i][0])) continue;
-      FrontPoint q;
-      q.x = xs[i];
-      q.f = fs[i];
-      q.feasible = fs[i][0] < kFailFactor * res.paper[0];
-      pts.push_back(q);
-    }
-    return pts;
-  };
+  auto evaluated = [&res](const pagmo::population& p) { return EvaluatedPoints(p, res.paper[0]); };
   // NSGA-II's crowding truncation drops front points once the front fills
   // the population; the archive never does (its hypervolume is monotone).
   std::vector<FrontPoint> archive;

@@ -273,6 +273,36 @@ void LoadLogReference(ProblemSpec* spec, bool qf_given, const std::optional<std:
   LoadCsvPath(spec, qf_given, text, where);
 }
 
+// A reference CSV line's fields, from its first non-blank character `first`:
+// separated by commas or semicolons (each one separator, so an empty field
+// is an error naming the line), or else by blanks.
+std::vector<std::string> CsvFields(const std::string& line, size_t first, const std::string& where, long line_no) {
+  std::vector<std::string> fields;
+  const std::string rest = line.substr(first);
+  if (rest.find_first_of(",;") != std::string::npos) {
+    size_t start = 0;
+    for (int k = 1;; ++k) {
+      const size_t sep = rest.find_first_of(",;", start);
+      std::string f = rest.substr(start, sep == std::string::npos ? std::string::npos : sep - start);
+      const size_t a = f.find_first_not_of(" \t"), b = f.find_last_not_of(" \t");
+      f = a == std::string::npos ? std::string() : f.substr(a, b - a + 1);
+      if (f.empty())
+        throw InputError(fmt::format("{}: line {}: field {} is empty (a trailing or doubled separator?): \"{}\"", where,
+                                     line_no, k, line.substr(0, 80)));
+      fields.push_back(f);
+      if (sep == std::string::npos) break;
+      start = sep + 1;
+    }
+  } else {
+    std::string flat = rest;
+    for (char& ch : flat)
+      if (ch == '\t') ch = ' ';
+    std::istringstream fs(flat);
+    for (std::string f; fs >> f;) fields.push_back(f);
+  }
+  return fields;
+}
+
 // The rows of a csv path, `where` naming them in errors.
 void LoadCsvPath(ProblemSpec* spec, bool qf_given, const std::string& bytes, const std::string& where) {
   const int nj = spec->joints();
@@ -293,33 +323,7 @@ void LoadCsvPath(ProblemSpec* spec, bool qf_given, const std::string& bytes, con
     if (first == std::string::npos || line[first] == '#') continue;
     if (line.find('\0') != std::string::npos)
       throw InputError(fmt::format("{}: line {}: holds a NUL byte; a reference CSV is text", where, line_no));
-    // Fields are separated by commas or semicolons (each one separator, so an
-    // empty field is an error), or else by blanks.
-    std::vector<std::string> fields;
-    {
-      const std::string rest = line.substr(first);
-      if (rest.find_first_of(",;") != std::string::npos) {
-        size_t start = 0;
-        for (int k = 1;; ++k) {
-          const size_t sep = rest.find_first_of(",;", start);
-          std::string f = rest.substr(start, sep == std::string::npos ? std::string::npos : sep - start);
-          const size_t a = f.find_first_not_of(" \t"), b = f.find_last_not_of(" \t");
-          f = a == std::string::npos ? std::string() : f.substr(a, b - a + 1);
-          if (f.empty())
-            throw InputError(fmt::format("{}: line {}: field {} is empty (a trailing or doubled separator?): \"{}\"", where,
-                                         line_no, k, line.substr(0, 80)));
-          fields.push_back(f);
-          if (sep == std::string::npos) break;
-          start = sep + 1;
-        }
-      } else {
-        std::string flat = rest;
-        for (char& ch : flat)
-          if (ch == '\t') ch = ' ';
-        std::istringstream fs(flat);
-        for (std::string f; fs >> f;) fields.push_back(f);
-      }
-    }
+    const std::vector<std::string> fields = CsvFields(line, first, where, line_no);
     std::vector<double> v;
     bool numeric = true, any_numeric = false;
     for (const std::string& f : fields) {

@@ -36,6 +36,7 @@
 #include "ident/excitation.h"
 #include "ident/identify.h"
 #include "control/gains.h"
+#include "control/control_options.h"
 #include "control/reference.h"
 #include "model/arm_params.h"
 #include "pareto/pareto_spec.h"

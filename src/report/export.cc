@@ -9,6 +9,7 @@
 #include <fmt/ranges.h>
 
 #include "common/error.h"
+#include "control/control_options.h"
 
 namespace armtune {
 

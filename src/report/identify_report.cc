@@ -28,6 +28,42 @@ std::string Cell(double v, const char* fmt_spec = "{:.6g}") {
   return std::isfinite(v) ? fmt::format(fmt::runtime(fmt_spec), v) : "—";
 }
 
+// A matrix as a list of its rows.
+nlohmann::json RowsJson(const Eigen::MatrixXd& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (long r = 0; r < m.rows(); ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (long c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// The physically consistent fit's part of the report.
+nlohmann::json ConsistentJson(const ident::Identification& id, const std::vector<std::string>& joints) {
+  const ident::ConsistentFit& c = *id.consistent;
+  // The coordinates the fit searched and their covariance: what
+  // [uncertainty] identified draws from (model/uncertainty.h).
+  const nlohmann::json theta_cov = c.theta_covariance.size() > 0 ? RowsJson(c.theta_covariance) : nlohmann::json(nullptr);
+  nlohmann::json params = nlohmann::json::array();
+  for (size_t k = 0; k < id.names.size(); ++k)
+    params.push_back({{"name", id.names[k]},
+                      {"value", c.pi[static_cast<long>(k)]},
+                      {"std_error", Number(c.std_error[static_cast<long>(k)])},
+                      {"problem_value", id.prior_pi[static_cast<long>(k)]}});
+  return {{"parameters", params},
+          {"data_cost", c.data_cost},
+          {"prior_cost", c.prior_cost},
+          {"iterations", c.iterations},
+          {"converged", c.converged},
+          {"solver", c.message},
+          {"prior_weight", id.spec.prior_weight},
+          {"theta", std::vector<double>(c.theta.data(), c.theta.data() + c.theta.size())},
+          {"theta_covariance", theta_cov},
+          {"residual_rms", PerJoint(joints, id.consistent_train_rms)},
+          {"validation_rms", PerJoint(joints, id.consistent_validation_rms)}};
+}
+
 }  // namespace
 
 nlohmann::json IdentifyJson(const ProblemSpec& spec, const ident::Identification& id, const nlohmann::json& versions) {
@@ -73,46 +109,8 @@ nlohmann::json IdentifyJson(const ProblemSpec& spec, const ident::Identification
     proj.push_back(row);
   }
   j["projection"] = proj;
-  nlohmann::json cov = nlohmann::json::array();
-  for (long r = 0; r < id.fit.covariance.rows(); ++r) {
-    nlohmann::json row = nlohmann::json::array();
-    for (long c = 0; c < id.fit.covariance.cols(); ++c) row.push_back(id.fit.covariance(r, c));
-    cov.push_back(row);
-  }
-  j["covariance"] = cov;
-  if (id.consistent) {
-    const ident::ConsistentFit& c = *id.consistent;
-    // The coordinates the fit searched and their covariance: what
-    // [uncertainty] identified draws from (model/uncertainty.h).
-    nlohmann::json theta_cov = nullptr;
-    if (c.theta_covariance.size() > 0) {
-      theta_cov = nlohmann::json::array();
-      for (long r = 0; r < c.theta_covariance.rows(); ++r) {
-        nlohmann::json row = nlohmann::json::array();
-        for (long k = 0; k < c.theta_covariance.cols(); ++k) row.push_back(c.theta_covariance(r, k));
-        theta_cov.push_back(row);
-      }
-    }
-    nlohmann::json params = nlohmann::json::array();
-    for (size_t k = 0; k < id.names.size(); ++k)
-      params.push_back({{"name", id.names[k]},
-                        {"value", c.pi[static_cast<long>(k)]},
-                        {"std_error", Number(c.std_error[static_cast<long>(k)])},
-                        {"problem_value", id.prior_pi[static_cast<long>(k)]}});
-    j["consistent"] = {{"parameters", params},
-                       {"data_cost", c.data_cost},
-                       {"prior_cost", c.prior_cost},
-                       {"iterations", c.iterations},
-                       {"converged", c.converged},
-                       {"solver", c.message},
-                       {"prior_weight", id.spec.prior_weight},
-                       {"theta", std::vector<double>(c.theta.data(), c.theta.data() + c.theta.size())},
-                       {"theta_covariance", theta_cov},
-                       {"residual_rms", PerJoint(joints, id.consistent_train_rms)},
-                       {"validation_rms", PerJoint(joints, id.consistent_validation_rms)}};
-  } else {
-    j["consistent"] = nullptr;
-  }
+  j["covariance"] = RowsJson(id.fit.covariance);
+  j["consistent"] = id.consistent ? ConsistentJson(id, joints) : nlohmann::json(nullptr);
   j["condition_number"] = Number(id.fit.condition);
   j["noise_std"] = PerJoint(joints, id.fit.noise_std);
   j["residual_rms"] = {{"fit", PerJoint(joints, id.train_rms)}, {"problem_model", PerJoint(joints, id.prior_train_rms)}};

@@ -123,48 +123,11 @@ nlohmann::json ParetoFrontJson(const ProblemSpec& spec, ControllerKind kind, con
   return j;
 }
 
-std::string WriteParetoReport(ReportFolder& out, const ProblemSpec& spec, ControllerKind kind, const ParetoResult& r,
-                              const PairedRuns* knee, const nlohmann::json& libraries, const nlohmann::json& timing) {
+namespace {
+// pareto.md before its figure notes: the run, each method's share of the
+// front, and the decision support (the reference gains, the knee, best_under).
+std::string ParetoMarkdown(const ProblemSpec& spec, ControllerKind kind, const ParetoResult& r) {
   const ParetoSpec& ps = spec.pareto;
-  const GainCodec codec(spec.PaperGains(kind), spec.tuning);
-  std::string header;
-  for (const auto& n : codec.names()) header += n + ",";
-  for (MetricKey k : ps.objectives) header += "objective_" + std::string(ToString(k)) + ",";
-  for (MetricKey k : AllMetricKeys()) header += std::string(ToString(k)) + ",";
-  header += "rank,feasible,on_front,method\n";
-  auto on_front = [&](const FrontPoint& p) {
-    return std::any_of(r.front.begin(), r.front.end(), [&](const FrontPoint& q) { return q.x == p.x; });
-  };
-  auto file = [&](const std::vector<FrontPoint>& pts) {
-    std::string csv = header;
-    for (const auto& p : pts) csv += Row(p, codec, on_front(p));
-    return csv;
-  };
-  const nlohmann::json j = ParetoFrontJson(spec, kind, r, libraries);
-  out.Write("front.csv", file(r.front));
-  out.Write("population.csv", file(r.population));
-  if (!r.evolution_front.empty()) out.Write(EvolutionCsv(r), file(r.evolution_front));
-  if (!r.eps_front.empty()) out.Write("front-eps.csv", file(r.eps_front));
-  std::string hv = "generation,hypervolume,front_size\n";
-  for (size_t g = 0; g < r.hv_history.size(); ++g) hv += fmt::format("{},{:.10g},{}\n", g + 1, r.hv_history[g], r.front_size_history[g]);
-  out.Write("hypervolume.csv", hv);
-  const std::string title = fmt::format("{}: {} Pareto front (inside the hypervolume reference box)", spec.name, ToString(kind));
-  out.Figure(FrontFigure(r, title, codec.names(), spec.reference_label()));
-  if (!r.hv_history.empty()) {
-    GnuplotScript hvs("hypervolume.png", 900, 500);
-    hvs << "set grid\nset xlabel 'generation'\nset ylabel 'hypervolume'\n"
-        << "set title " + GnuplotScript::Str(title + ": hypervolume per generation") + "\n"
-        << "plot 'hypervolume.csv' using 1:2 every ::1 with lines lw 2 notitle\n";
-    out.Figure(hvs);
-  }
-  if (knee) {
-    out.Write("trajectory-paper.csv", knee->paper_trajectory.ToCsv());
-    out.Write("trajectory-knee.csv", knee->other_trajectory.ToCsv());
-    out.Figure(ResponseFigure({{"trajectory-paper.csv", spec.reference_label() + " gains"}, {"trajectory-knee.csv", "knee point"}}, "response.png",
-                              title + ": response of the knee point", spec.task.reference != ReferenceKind::kStep,
-                              spec.joints()));
-  }
-  // pareto.md
   std::vector<std::string> on;
   for (MetricKey k : ps.objectives) on.emplace_back(ToString(k));
   std::string md = fmt::format("# Pareto front: {} — {}\n\nObjectives {} (all minimized), algorithm `{}`, pop {}, gens {}, seed {}, "
@@ -211,7 +174,52 @@ std::string WriteParetoReport(ReportFolder& out, const ProblemSpec& spec, Contro
   md += "\n## Figures\n\n![front](front.png)\n";
   md += r.hv_history.empty() ? "\n*(no hypervolume figure: no generation ran)*\n" : "\n![hypervolume](hypervolume.png)\n";
   md += r.knee >= 0 ? "\n![knee response](response.png)\n" : "\n*(no knee response figure: the front has no knee point)*\n";
-  md = out.WithFigureNotes(md);
+  return md;
+}
+}  // namespace
+
+std::string WriteParetoReport(ReportFolder& out, const ProblemSpec& spec, ControllerKind kind, const ParetoResult& r,
+                              const PairedRuns* knee, const nlohmann::json& libraries, const nlohmann::json& timing) {
+  const ParetoSpec& ps = spec.pareto;
+  const GainCodec codec(spec.PaperGains(kind), spec.tuning);
+  std::string header;
+  for (const auto& n : codec.names()) header += n + ",";
+  for (MetricKey k : ps.objectives) header += "objective_" + std::string(ToString(k)) + ",";
+  for (MetricKey k : AllMetricKeys()) header += std::string(ToString(k)) + ",";
+  header += "rank,feasible,on_front,method\n";
+  auto on_front = [&](const FrontPoint& p) {
+    return std::any_of(r.front.begin(), r.front.end(), [&](const FrontPoint& q) { return q.x == p.x; });
+  };
+  auto file = [&](const std::vector<FrontPoint>& pts) {
+    std::string csv = header;
+    for (const auto& p : pts) csv += Row(p, codec, on_front(p));
+    return csv;
+  };
+  const nlohmann::json j = ParetoFrontJson(spec, kind, r, libraries);
+  out.Write("front.csv", file(r.front));
+  out.Write("population.csv", file(r.population));
+  if (!r.evolution_front.empty()) out.Write(EvolutionCsv(r), file(r.evolution_front));
+  if (!r.eps_front.empty()) out.Write("front-eps.csv", file(r.eps_front));
+  std::string hv = "generation,hypervolume,front_size\n";
+  for (size_t g = 0; g < r.hv_history.size(); ++g) hv += fmt::format("{},{:.10g},{}\n", g + 1, r.hv_history[g], r.front_size_history[g]);
+  out.Write("hypervolume.csv", hv);
+  const std::string title = fmt::format("{}: {} Pareto front (inside the hypervolume reference box)", spec.name, ToString(kind));
+  out.Figure(FrontFigure(r, title, codec.names(), spec.reference_label()));
+  if (!r.hv_history.empty()) {
+    GnuplotScript hvs("hypervolume.png", 900, 500);
+    hvs << "set grid\nset xlabel 'generation'\nset ylabel 'hypervolume'\n"
+        << "set title " + GnuplotScript::Str(title + ": hypervolume per generation") + "\n"
+        << "plot 'hypervolume.csv' using 1:2 every ::1 with lines lw 2 notitle\n";
+    out.Figure(hvs);
+  }
+  if (knee) {
+    out.Write("trajectory-paper.csv", knee->paper_trajectory.ToCsv());
+    out.Write("trajectory-knee.csv", knee->other_trajectory.ToCsv());
+    out.Figure(ResponseFigure({{"trajectory-paper.csv", spec.reference_label() + " gains"}, {"trajectory-knee.csv", "knee point"}}, "response.png",
+                              title + ": response of the knee point", spec.task.reference != ReferenceKind::kStep,
+                              spec.joints()));
+  }
+  const std::string md = out.WithFigureNotes(ParetoMarkdown(spec, kind, r));
   out.Write("pareto.md", md);
   out.Write("timing.json", DumpJson(timing, 2) + "\n");
   out.Write("front.json", DumpJson(j, 2) + "\n");

@@ -160,18 +160,27 @@ std::string StopSummary(const std::vector<StopReason>& restarts) {
   return out;
 }
 
-TuneResult Tune(const Objective& obj, const TuneOptions& o) {
-  const Plan plan = MakePlan(o);
+namespace {
+// Restart 0 starts at o.start (else the objective's start, the reference
+// gains); the others uniform in the bounds, drawn from o.seed before any
+// thread starts.
+std::vector<std::vector<double>> StartPoints(const Objective& obj, const TuneOptions& o, int restarts) {
   const int n = obj.num_params();
-  // Start points, all drawn before any thread starts.
   std::mt19937_64 rng(o.seed);
   std::vector<std::vector<double>> starts{o.start.empty() ? obj.start() : o.start};
-  for (int r = 1; r < plan.restarts; ++r) {
+  for (int r = 1; r < restarts; ++r) {
     std::vector<double> x(n);
     for (int i = 0; i < n; ++i)
       x[i] = std::uniform_real_distribution<double>(obj.codec().lower()[i], obj.codec().upper()[i])(rng);
     starts.push_back(x);
   }
+  return starts;
+}
+}  // namespace
+
+TuneResult Tune(const Objective& obj, const TuneOptions& o) {
+  const Plan plan = MakePlan(o);
+  const std::vector<std::vector<double>> starts = StartPoints(obj, o, plan.restarts);
   // The budget is honoured exactly: restarts never get fewer than one
   // evaluation each (so a tiny budget means fewer restarts), and the
   // adapters stop every run at its share.

@@ -179,7 +179,11 @@ def browser(url):
         wait.until(lambda d: d.execute_script("return window.armtune.last.gains") == result["gains"])
         check(True, "the tuned gains are loaded and simulated")
         driver.find_element(By.ID, "save").click()
-        wait.until(lambda d: d.execute_script("return window.armtune.saved !== null"))
+        try:
+            wait.until(lambda d: d.execute_script("return window.armtune.saved !== null"))
+        except Exception:
+            print("tune status on the page:", driver.find_element(By.ID, "tune-status").text)
+            raise
         folder = driver.execute_script("return window.armtune.saved")
         v = subprocess.run([ARMTUNE, "verify", os.path.join(folder, "report.json")], cwd=WORK, capture_output=True, text=True)
         check(v.returncode == 0, f"armtune verify accepts the saved {folder}/report.json: {v.stdout.strip()[:200]}")
@@ -232,6 +236,13 @@ def export_compare(driver, wait, folder):
                          capture_output=True, text=True, check=True).stdout
     with open(os.path.join(WORK, exported["file"])) as f:
         check(f.read() == cli, f"the page's {exported['file']} equals armtune export --format yaml")
+    # The export left the report folder as armtune wrote it: saving it again works.
+    driver.execute_script("window.armtune.saved = null")
+    driver.find_element(By.ID, "save").click()
+    wait.until(lambda d: d.execute_script("return window.armtune.saved !== null") or
+               d.find_element(By.ID, "tune-status").text.startswith("error"))
+    check(driver.execute_script("return window.armtune.saved") == folder,
+          f"the report folder saves again after an export: {driver.find_element(By.ID, 'tune-status').text[:120]}")
     # A format the report cannot be exported to: the CLI's message on the page.
     controller = driver.execute_script("return window.armtune.controller")
     if controller == "pid-smc":
@@ -353,6 +364,8 @@ def pareto(driver, wait, controller):
 
 
 def main():
+    # The test's own folder: its output folders start empty on every run.
+    shutil.rmtree(os.path.join(WORK, "results"), ignore_errors=True)
     if not PROBLEM:  # the committed front the page lists and loads
         dest = os.path.join(WORK, "results/set2/pareto-pid-smc")
         shutil.rmtree(dest, ignore_errors=True)

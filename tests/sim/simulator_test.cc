@@ -146,7 +146,8 @@ TEST(ControllerContract, EveryKindGivesZeroCommandAtRestOnTargetAndFiniteTorque)
       b.x[0][k] = 0.1;
       b.x[1][k] = 0.2 * k;
     }
-    ctrl->TorqueBatch(b);
+    TwoLinkNominal nominal{arm};
+    ctrl->TorqueBatch(b, nominal);
     for (int k = 0; k < 3; ++k) {
       const Vec2 t = ctrl->Torque(0.0, Vec2(b.q[0][k], b.q[1][k]), Vec2(4.0, -1.0), Vec2(0.1, 0.2 * k), &e);
       EXPECT_NEAR(b.tau[0][k], t[0], 1e-12 * (1 + std::abs(t[0])));
