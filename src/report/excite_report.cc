@@ -4,19 +4,10 @@
 
 #include "io/json_file.h"
 #include "report/gnuplot.h"
+#include "report/matrix_json.h"
 
 namespace armtune {
 namespace {
-
-nlohmann::json Rows(const Eigen::MatrixXd& m) {
-  nlohmann::json out = nlohmann::json::array();
-  for (long i = 0; i < m.rows(); ++i) {
-    nlohmann::json row = nlohmann::json::array();
-    for (long j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
-    out.push_back(row);
-  }
-  return out;
-}
 
 std::vector<double> Std(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
 
@@ -33,7 +24,7 @@ nlohmann::json ExcitationJson(const ProblemSpec& spec, const ident::Excitation& 
   j["settings"] = {{"harmonics", e.spec.harmonics},   {"base_frequency", e.spec.base_frequency},
                    {"duration", e.spec.Duration()},   {"rate_hz", e.spec.rate_hz},
                    {"max_evals", e.spec.max_evals},   {"seed", e.spec.seed}};
-  j["fourier"] = {{"base_hz", e.trajectory.base_hz}, {"a", Rows(e.trajectory.a)}, {"b", Rows(e.trajectory.b)},
+  j["fourier"] = {{"base_hz", e.trajectory.base_hz}, {"a", MatrixRowsJson(e.trajectory.a)}, {"b", MatrixRowsJson(e.trajectory.b)},
                   {"q0", Std(e.trajectory.q0)}};
   j["limits"] = {{"lower", Std(e.lower)}, {"upper", Std(e.upper)}, {"max_velocity", Std(e.max_velocity)},
                  {"max_acceleration", Std(e.max_acceleration)}};

@@ -10,6 +10,7 @@
 #include "io/toml_archive.h"
 #include "model/chain_arm.h"
 #include "report/gnuplot.h"
+#include "report/matrix_json.h"
 #include "report/tune_report.h"
 
 namespace armtune {
@@ -28,23 +29,12 @@ std::string Cell(double v, const char* fmt_spec = "{:.6g}") {
   return std::isfinite(v) ? fmt::format(fmt::runtime(fmt_spec), v) : "—";
 }
 
-// A matrix as a list of its rows.
-nlohmann::json RowsJson(const Eigen::MatrixXd& m) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (long r = 0; r < m.rows(); ++r) {
-    nlohmann::json row = nlohmann::json::array();
-    for (long c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
 // The physically consistent fit's part of the report.
 nlohmann::json ConsistentJson(const ident::Identification& id, const std::vector<std::string>& joints) {
   const ident::ConsistentFit& c = *id.consistent;
   // The coordinates the fit searched and their covariance: what
   // [uncertainty] identified draws from (model/uncertainty.h).
-  const nlohmann::json theta_cov = c.theta_covariance.size() > 0 ? RowsJson(c.theta_covariance) : nlohmann::json(nullptr);
+  const nlohmann::json theta_cov = c.theta_covariance.size() > 0 ? MatrixRowsJson(c.theta_covariance) : nlohmann::json(nullptr);
   nlohmann::json params = nlohmann::json::array();
   for (size_t k = 0; k < id.names.size(); ++k)
     params.push_back({{"name", id.names[k]},
@@ -109,7 +99,7 @@ nlohmann::json IdentifyJson(const ProblemSpec& spec, const ident::Identification
     proj.push_back(row);
   }
   j["projection"] = proj;
-  j["covariance"] = RowsJson(id.fit.covariance);
+  j["covariance"] = MatrixRowsJson(id.fit.covariance);
   j["consistent"] = id.consistent ? ConsistentJson(id, joints) : nlohmann::json(nullptr);
   j["condition_number"] = Number(id.fit.condition);
   j["noise_std"] = PerJoint(joints, id.fit.noise_std);
