@@ -161,13 +161,7 @@ def browser(url):
         max_evals.send_keys("200")
         driver.find_element(By.ID, "seed").send_keys("7")
         driver.find_element(By.ID, "tune").click()
-        try:
-            wait.until(lambda d: d.execute_script("return window.armtune.tuneResult !== null"))
-        except Exception:
-            print("tune status on the page:", driver.find_element(By.ID, "tune-status").text)
-            for entry in driver.get_log("browser"):
-                print("browser:", entry)
-            raise
+        wait_for(driver, wait, "window.armtune.tuneResult !== null", "tune-status")
         result = driver.execute_script("return window.armtune.tuneResult")
         status = driver.find_element(By.ID, "tune-status").text
         check("evaluations" in status, f"the page shows the tune's progress and end: '{status}'")
@@ -179,11 +173,7 @@ def browser(url):
         wait.until(lambda d: d.execute_script("return window.armtune.last.gains") == result["gains"])
         check(True, "the tuned gains are loaded and simulated")
         driver.find_element(By.ID, "save").click()
-        try:
-            wait.until(lambda d: d.execute_script("return window.armtune.saved !== null"))
-        except Exception:
-            print("tune status on the page:", driver.find_element(By.ID, "tune-status").text)
-            raise
+        wait_for(driver, wait, "window.armtune.saved !== null", "tune-status")
         folder = driver.execute_script("return window.armtune.saved")
         v = subprocess.run([ARMTUNE, "verify", os.path.join(folder, "report.json")], cwd=WORK, capture_output=True, text=True)
         check(v.returncode == 0, f"armtune verify accepts the saved {folder}/report.json: {v.stdout.strip()[:200]}")
@@ -214,6 +204,19 @@ def browser(url):
                   f"{len(ms)} changes (min {min(ms):.1f}, max {max(ms):.1f})")
     finally:
         driver.quit()
+
+
+def wait_for(driver, wait, condition, status_id):
+    """Waits until the page's JavaScript `condition` holds; on a timeout prints
+    the page's status line `status_id` and the browser's log, then fails."""
+    from selenium.webdriver.common.by import By
+    try:
+        wait.until(lambda d: d.execute_script("return " + condition))
+    except Exception:
+        print(f"{status_id} on the page:", driver.find_element(By.ID, status_id).text)
+        for entry in driver.get_log("browser"):
+            print("browser:", entry)
+        raise
 
 
 def same_printed(text, v):
@@ -298,11 +301,7 @@ def pareto_run(driver, wait, controller):
     check(driver.execute_script("return window.armtune.front.points.length") > 0, "a front run from the page is drawn")
     wait.until(lambda d: d.find_element(By.ID, "save-front").is_enabled())
     driver.find_element(By.ID, "save-front").click()
-    try:
-        wait.until(lambda d: d.execute_script("return window.armtune.frontSaved !== null"))
-    except Exception:
-        print("front status on the page:", driver.find_element(By.ID, "front-status").text)
-        raise
+    wait_for(driver, wait, "window.armtune.frontSaved !== null", "front-status")
     saved = driver.execute_script("return window.armtune.frontSaved")
     check(saved.endswith("pareto-" + controller + "-ise-settling_time"), f"saved in the folder armtune pareto names: {saved}")
     subprocess.run([ARMTUNE, "pareto", "--controller", controller, "--pop", "8", "--gens", "3", "--objectives",
