@@ -187,7 +187,7 @@ async function tune() {
 
 async function save() {
   try {
-    const r = await api("api/tune/save", {});
+    const r = await api("api/save", { what: "tune" });
     document.getElementById("tune-status").textContent = "saved " + r.folder;
     state.saved = r.folder;
     document.getElementById("export").disabled = false;

@@ -446,8 +446,8 @@ class App {
 
   static long long Integer(const nlohmann::json& body, const char* key, long long absent) {
     if (!body.is_object() || !body.contains(key)) return absent;
-    if (!body[key].is_number_integer()) throw InputError(fmt::format("serve: {} must be a whole number", key));
-    return body[key].get<long long>();
+    if (!At(body, key).is_number_integer()) throw InputError(fmt::format("serve: {} must be a whole number", key));
+    return At(body, key).get<long long>();
   }
 
   // The gains a body names: "gains", exact (a tune's result or a front's
@@ -689,9 +689,6 @@ void AddApiRoutes(httplib::Server& server, App& app, const std::atomic<bool>* in
   JsonPost(server, "/api/export", [&app](const Json& body, Res& res) { res.set_content(app.Export(body).dump(), "application/json"); });
   JsonPost(server, "/api/save", [&app](const Json& body, Res& res) {
     res.set_content(Json{{"folder", app.Save(body)}}.dump(), "application/json");
-  });
-  JsonPost(server, "/api/tune/save", [&app](const Json&, Res& res) {
-    res.set_content(Json{{"folder", app.Save({{"what", "tune"}})}}.dump(), "application/json");
   });
   // A search started: 409 with the reason when one runs.
   auto started = [](const std::string& busy, Res& res) {
