@@ -34,6 +34,10 @@ include(cmake/ArmtuneWarnings.cmake)
 # loops keep the scalar order). Every target of this tree gets it: the
 # library, the tests, the Python module and the fuzzers.
 add_compile_options(-ffp-contract=off)
+# common/lanes.h passes four-double vectors between always-inlined functions
+# only; GCC's note that such a parameter would change the ABI between the
+# baseline and the AVX variants does not apply to code that is never called.
+add_compile_options(-Wno-psabi)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
@@ -104,6 +108,7 @@ add_library(armtune_core STATIC
   src/sim/simulator.cc
   src/sim/trajectory_recorder.cc
   src/sim/run_case.cc
+  src/sim/lane_plant.cc
 )
 target_include_directories(armtune_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # KDL and urdfdom are private: only model/chain_arm.cc includes them.

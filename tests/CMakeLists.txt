@@ -27,6 +27,7 @@ add_executable(armtune_core_tests
   cost/metrics_test.cc
   sim/dopri5_test.cc
   sim/simulator_test.cc
+  sim/lanes_test.cc
   sim/urdf_equivalence_test.cc
   sim/fast_dynamics_runs_test.cc
   model/drives_test.cc

@@ -4,15 +4,7 @@
 #include <cmath>
 
 #include "common/fast_math.h"
-
-// Function multi-versioning needs x86-64 and the loader's ifunc support (ELF
-// with glibc); elsewhere, or when the build targets the host CPU anyway
-// (ARMTUNE_NATIVE), each kernel is compiled once for the target.
-#if defined(__x86_64__) && defined(__ELF__) && defined(__GLIBC__) && !defined(ARMTUNE_NO_CLONES)
-#define ARMTUNE_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define ARMTUNE_CLONES
-#endif
+#include "common/control_laws.h"
 
 namespace armtune::kernels {
 
@@ -44,15 +36,14 @@ ARMTUNE_CLONES void Quartic(const double* __restrict theta, int n, double a0, do
 ARMTUNE_CLONES void PidSurface(const double* __restrict e, const double* __restrict dq,
                                const double* __restrict x, int n, double kp, double kd, double ki,
                                double* __restrict s) {
-  for (int k = 0; k < n; ++k) s[k] = kp * e[k] - kd * dq[k] + ki * x[k];
+  for (int k = 0; k < n; ++k) s[k] = laws::PidSurface(kp, kd, ki, e[k], dq[k], x[k]);
 }
 
 ARMTUNE_CLONES void PidSmcCommand(const double* __restrict e, const double* __restrict dq,
                                   const double* __restrict x, int n, double kp, double kd, double ki,
                                   double k_sal, double sigma, double* __restrict f) {
   for (int k = 0; k < n; ++k) {
-    const double s = kp * e[k] - kd * dq[k] + ki * x[k];
-    f[k] = s + k_sal * std::copysign(FastPowNonNeg(std::abs(s), sigma), s);
+    f[k] = laws::SmcCommand(laws::PidSurface(kp, kd, ki, e[k], dq[k], x[k]), k_sal, sigma);
   }
 }
 

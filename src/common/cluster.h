@@ -201,6 +201,22 @@ std::vector<T> DistributedMap(long n, int threads, Fn fn) {
 // the calling thread, nothing after that first one run. Across ranks: the
 // items spread as by DistributedMap (one thread each), the vector then cut
 // at the same point, so the result is the same either way.
+// The same, where the process runs alone, by `alone()` instead of item by
+// item: it must return what the loop above returns (items 0.. in order, up
+// to and including the first done one), by whatever grouping of the work
+// is faster on one process (the simulator's SIMD lanes).
+template <class T, class Fn, class Done, class Alone>
+std::vector<T> DistributedUntil(long n, Fn fn, Done done, Alone alone) {
+  if (n <= 1 || !Distributed()) return alone();
+  std::vector<T> out = DistributedMap<T>(n, 1, fn);
+  for (size_t k = 0; k < out.size(); ++k)
+    if (done(out[k])) {
+      out.resize(k + 1);
+      break;
+    }
+  return out;
+}
+
 template <class T, class Fn, class Done>
 std::vector<T> DistributedUntil(long n, Fn fn, Done done) {
   std::vector<T> out;

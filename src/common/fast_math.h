@@ -30,6 +30,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "common/lanes.h"
+
 namespace armtune {
 
 namespace fast_math_detail {
@@ -45,79 +47,100 @@ inline constexpr double kPio2_2 = 6.07710050630396597660e-11;
 inline constexpr double kPio2_3 = 2.02226624871116645580e-21;
 }  // namespace fast_math_detail
 
+// The bodies below are templates over T = double or Lane4 (common/lanes.h):
+// the scalar functions are their double instances, and a lane computes the
+// same operations as the scalar call on its own argument, bit for bit.
+namespace fast_math_detail {
+
 // Natural log of x > 0 (finite, normal); x = 2^e m, m in [sqrt(1/2), sqrt(2)),
 // ln m = 2 atanh(z) with z = (m - 1)/(m + 1), |z| <= 0.1716 (series to z^21).
-inline double FastLog(double x) {
-  using namespace fast_math_detail;
-  const std::uint64_t bits = std::bit_cast<std::uint64_t>(x);
-  double e = std::bit_cast<double>((bits >> 52) | 0x4330000000000000ULL) - (4503599627370496.0 + 1023.0);
-  double m = std::bit_cast<double>((bits & 0x000fffffffffffffULL) | 0x3ff0000000000000ULL);
-  const double big = static_cast<double>(m > kSqrt2);  // 0 or 1, no branch
+template <class T>
+ARMTUNE_LANE_INLINE T Log(T x) {
+  using O = LaneOps<T>;
+  const typename O::Bits bits = O::ToBits(x);
+  T e = O::FromBits((bits >> 52) | 0x4330000000000000ULL) - (4503599627370496.0 + 1023.0);
+  T m = O::FromBits((bits & 0x000fffffffffffffULL) | 0x3ff0000000000000ULL);
+  const T big = O::OneIfGreater(m, O::Splat(kSqrt2));  // 0 or 1, no branch
   m *= 1.0 - 0.5 * big;
   e += big;
-  const double z = (m - 1.0) / (m + 1.0);
-  const double w = z * z;
+  const T z = (m - 1.0) / (m + 1.0);
+  const T w = z * z;
   // 1 + w/3 + w^2/5 + ... + w^10/21 by Estrin's scheme (short dependency chains).
-  const double w2 = w * w, w4 = w2 * w2, w8 = w4 * w4;
-  const double series = ((1.0 + w * (1.0 / 3)) + w2 * ((1.0 / 5) + w * (1.0 / 7))) +
-                        w4 * (((1.0 / 9) + w * (1.0 / 11)) + w2 * ((1.0 / 13) + w * (1.0 / 15))) +
-                        w8 * (((1.0 / 17) + w * (1.0 / 19)) + w2 * (1.0 / 21));
+  const T w2 = w * w, w4 = w2 * w2, w8 = w4 * w4;
+  const T series = ((1.0 + w * (1.0 / 3)) + w2 * ((1.0 / 5) + w * (1.0 / 7))) +
+                   w4 * (((1.0 / 9) + w * (1.0 / 11)) + w2 * ((1.0 / 13) + w * (1.0 / 15))) +
+                   w8 * (((1.0 / 17) + w * (1.0 / 19)) + w2 * (1.0 / 21));
   return e * kLn2Hi + (e * kLn2Lo + 2.0 * z * series);
 }
 
 // e^y for y in [-1500, 709]; below -708 the result is 0 (no subnormals).
-inline double FastExp(double y) {
-  using namespace fast_math_detail;
-  const double shifted = y * kInvLn2 + kRound;
-  const double k = shifted - kRound;  // nearest integer to y / ln 2
-  const double r = (y - k * kLn2Hi) - k * kLn2Lo;  // |r| <= ln2 / 2
+template <class T>
+ARMTUNE_LANE_INLINE T Exp(T y) {
+  using O = LaneOps<T>;
+  const T shifted = y * kInvLn2 + kRound;
+  const T k = shifted - kRound;  // nearest integer to y / ln 2
+  const T r = (y - k * kLn2Hi) - k * kLn2Lo;  // |r| <= ln2 / 2
   // Taylor series to r^13 by Estrin's scheme: sum_k r^k / k!.
-  const double r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
-  const double p = ((1.0 + r) + r2 * ((1.0 / 2) + r * (1.0 / 6))) +
-                   r4 * (((1.0 / 24) + r * (1.0 / 120)) + r2 * ((1.0 / 720) + r * (1.0 / 5040))) +
-                   r8 * (((1.0 / 40320) + r * (1.0 / 362880)) +
-                         r2 * ((1.0 / 3628800) + r * (1.0 / 39916800)) +
-                         r4 * ((1.0 / 479001600) + r * (1.0 / 6227020800.0)));
+  const T r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
+  const T p = ((1.0 + r) + r2 * ((1.0 / 2) + r * (1.0 / 6))) +
+              r4 * (((1.0 / 24) + r * (1.0 / 120)) + r2 * ((1.0 / 720) + r * (1.0 / 5040))) +
+              r8 * (((1.0 / 40320) + r * (1.0 / 362880)) + r2 * ((1.0 / 3628800) + r * (1.0 / 39916800)) +
+                    r4 * ((1.0 / 479001600) + r * (1.0 / 6227020800.0)));
   // 2^k from the integer in the low bits of `shifted`; zero below 2^-1022.
-  const std::uint64_t kbits = std::bit_cast<std::uint64_t>(shifted);
-  const double scale = std::bit_cast<double>((kbits + 1023) << 52);
-  return p * scale * static_cast<double>(k >= -1022.0);
+  const typename O::Bits kbits = O::ToBits(shifted);
+  const T scale = O::FromBits((kbits + 1023) << 52);
+  return p * scale * O::OneIfAtLeast(k, O::Splat(-1022.0));
 }
 
-// x^a for x >= 0 and a > 0 (0^a = 0).
-inline double FastPowNonNeg(double x, double a) {
+// x^a for x >= 0 and a > 0 (0^a = 0); A is T or double.
+template <class T, class A>
+ARMTUNE_LANE_INLINE T PowNonNeg(T x, A a) {
+  using O = LaneOps<T>;
   constexpr double kTiny = 2.2250738585072014e-308;  // smallest normal double
-  const double positive = static_cast<double>(x >= kTiny);
-  return FastExp(a * FastLog(x >= kTiny ? x : 1.0)) * positive;
+  const T tiny = O::Splat(kTiny);
+  const T positive = O::OneIfAtLeast(x, tiny);
+  return Exp(a * Log(O::SelectAtLeast(x, tiny, x, O::Splat(1.0)))) * positive;
 }
 
 // sin x and cos x together, |x| <= 1e5.
-inline void FastSinCos(double x, double* s, double* c) {
-  using namespace fast_math_detail;
-  const double shifted = x * kTwoOverPi + kRound;
-  const double j = shifted - kRound;
-  const double r = ((x - j * kPio2_1) - j * kPio2_2) - j * kPio2_3;  // |r| <= pi/4
-  const double w = r * r;
+template <class T>
+ARMTUNE_LANE_INLINE void SinCos(T x, T* s, T* c) {
+  using O = LaneOps<T>;
+  using Bits = typename O::Bits;
+  const T shifted = x * kTwoOverPi + kRound;
+  const T j = shifted - kRound;
+  const T r = ((x - j * kPio2_1) - j * kPio2_2) - j * kPio2_3;  // |r| <= pi/4
+  const T w = r * r;
   // Taylor series of sin to r^17 and cos to r^18 by Estrin's scheme in w = r^2.
-  const double w2 = w * w, w4 = w2 * w2, w8 = w4 * w4;
-  const double sr = r * (((1.0 - w * (1.0 / 6)) + w2 * ((1.0 / 120) - w * (1.0 / 5040))) +
-                         w4 * (((1.0 / 362880) - w * (1.0 / 39916800)) +
-                               w2 * ((1.0 / 6227020800.0) - w * (1.0 / 1307674368000.0))) +
-                         w8 * (1.0 / 355687428096000.0));
-  const double cr = ((1.0 - w * 0.5) + w2 * ((1.0 / 24) - w * (1.0 / 720))) +
-                    w4 * (((1.0 / 40320) - w * (1.0 / 3628800)) +
-                          w2 * ((1.0 / 479001600) - w * (1.0 / 87178291200.0))) +
-                    w8 * ((1.0 / 20922789888000.0) - w * (1.0 / 6402373705728000.0));
+  const T w2 = w * w, w4 = w2 * w2, w8 = w4 * w4;
+  const T sr = r * (((1.0 - w * (1.0 / 6)) + w2 * ((1.0 / 120) - w * (1.0 / 5040))) +
+                    w4 * (((1.0 / 362880) - w * (1.0 / 39916800)) +
+                          w2 * ((1.0 / 6227020800.0) - w * (1.0 / 1307674368000.0))) +
+                    w8 * (1.0 / 355687428096000.0));
+  const T cr = ((1.0 - w * 0.5) + w2 * ((1.0 / 24) - w * (1.0 / 720))) +
+               w4 * (((1.0 / 40320) - w * (1.0 / 3628800)) + w2 * ((1.0 / 479001600) - w * (1.0 / 87178291200.0))) +
+               w8 * ((1.0 / 20922789888000.0) - w * (1.0 / 6402373705728000.0));
   // Quadrant from the integer in the low bits of `shifted`; selections and
   // sign flips as bit operations so that loops over this stay branch-free.
-  const std::uint64_t q = std::bit_cast<std::uint64_t>(shifted) & 3;
-  const std::uint64_t odd = 0 - (q & 1);
-  const std::uint64_t sb = std::bit_cast<std::uint64_t>(sr), cb = std::bit_cast<std::uint64_t>(cr);
-  const std::uint64_t sv = (cb & odd) | (sb & ~odd);
-  const std::uint64_t cv = (sb & odd) | (cb & ~odd);
-  *s = std::bit_cast<double>(sv ^ ((q & 2) << 62));
-  *c = std::bit_cast<double>(cv ^ (((q + 1) & 2) << 62));
+  const Bits q = O::ToBits(shifted) & 3;
+  const Bits odd = 0 - (q & 1);
+  const Bits sb = O::ToBits(sr), cb = O::ToBits(cr);
+  const Bits sv = (cb & odd) | (sb & ~odd);
+  const Bits cv = (sb & odd) | (cb & ~odd);
+  *s = O::FromBits(sv ^ ((q & 2) << 62));
+  *c = O::FromBits(cv ^ (((q + 1) & 2) << 62));
 }
+
+}  // namespace fast_math_detail
+
+inline double FastLog(double x) { return fast_math_detail::Log(x); }
+inline double FastExp(double y) { return fast_math_detail::Exp(y); }
+inline double FastPowNonNeg(double x, double a) { return fast_math_detail::PowNonNeg(x, a); }
+inline void FastSinCos(double x, double* s, double* c) { fast_math_detail::SinCos(x, s, c); }
+
+// The same on four lanes.
+ARMTUNE_LANE_INLINE Lane4 FastPowNonNeg(Lane4 x, Lane4 a) { return fast_math_detail::PowNonNeg(x, a); }
+ARMTUNE_LANE_INLINE void FastSinCos(Lane4 x, Lane4* s, Lane4* c) { fast_math_detail::SinCos(x, s, c); }
 
 inline double FastCos(double x) {
   double s, c;

@@ -8,6 +8,7 @@
 
 #include "common/error.h"
 #include "common/cluster.h"
+#include "common/lanes.h"
 #include "common/parallel.h"
 #include "common/random.h"
 #include "cost/metric_key.h"
@@ -22,14 +23,15 @@ struct Scenario {
   std::function<RunCase(long draw)> make;
 };
 
-RunOutcome RunOne(const GainSet& row, const RunCase& c, GridObserver* obs) {
+RunOutcome Outcome(const SimResult& r) {
   RunOutcome out;
-  const SimResult r = SimulateCase(c, row.gains, obs);
   out.ok = r.status.ok();
   out.reason = r.status.reason;
   out.metrics = r.metrics;
   return out;
 }
+
+RunOutcome RunOne(const GainSet& row, const RunCase& c, GridObserver* obs) { return Outcome(SimulateCase(c, row.gains, obs)); }
 
 
 std::vector<Scenario> MakeScenarios(const RunCase& base, const CompareSpec& cs, const UncertaintySpec& uncertainty,
@@ -168,21 +170,33 @@ CompareResult RunCompare(const RunCase& base, const CompareSpec& spec, const Unc
   // trajectories) on this process's threads, on every rank alike; the Monte
   // Carlo draws as the batch (common/cluster.h: spread over the ranks under
   // MPI), gathered in task order.
+  // A batch item is kLanes consecutive draws of one row and scenario, which
+  // SimulateCases runs in SIMD lanes where it can (the same numbers as one
+  // by one).
   std::vector<size_t> fixed, mc_tasks;
-  for (size_t i = 0; i < tasks.size(); ++i) (tasks[i].draw < 0 ? fixed : mc_tasks).push_back(i);
+  for (size_t i = 0; i < tasks.size(); ++i)
+    if (tasks[i].draw < 0) fixed.push_back(i);
+    else if (tasks[i].draw % kLanes == 0) mc_tasks.push_back(i);  // the first draw of an item
   ParallelFor(static_cast<long>(fixed.size()), threads, [&](long k) {
     if (stop && stop->load()) return;
     run_fixed(tasks[fixed[static_cast<size_t>(k)]]);
   });
-  std::vector<RunOutcome> drawn =
-      cluster::DistributedMap<RunOutcome>(static_cast<long>(mc_tasks.size()), threads, [&](long k) {
-        if (stop && stop->load()) return RunOutcome{};
+  auto item_size = [&](const Task& t) { return std::min<long>(kLanes, scen[t.s].draws - t.draw); };
+  std::vector<std::vector<RunOutcome>> drawn =
+      cluster::DistributedMap<std::vector<RunOutcome>>(static_cast<long>(mc_tasks.size()), threads, [&](long k) {
         const Task& t = tasks[mc_tasks[static_cast<size_t>(k)]];
-        return RunOne(rows[t.row], scen[t.s].make(t.draw), nullptr);
+        std::vector<RunOutcome> outcomes(static_cast<size_t>(item_size(t)));
+        if (stop && stop->load()) return outcomes;
+        std::vector<RunCase> cases;
+        for (long d = t.draw; d < t.draw + item_size(t); ++d) cases.push_back(scen[t.s].make(d));
+        const std::vector<SimResult> runs = SimulateCases(cases, rows[t.row].gains);
+        for (size_t j = 0; j < runs.size(); ++j) outcomes[j] = Outcome(runs[j]);
+        return outcomes;
       });
   for (size_t k = 0; k < mc_tasks.size(); ++k) {
     const Task& t = tasks[mc_tasks[k]];
-    res.scenarios[t.s].samples[t.row][static_cast<size_t>(t.draw)] = std::move(drawn[k]);
+    for (size_t j = 0; j < drawn[k].size(); ++j)
+      res.scenarios[t.s].samples[t.row][static_cast<size_t>(t.draw) + j] = std::move(drawn[k][j]);
   }
   if (stop && stop->load()) {
     res.interrupted = true;

@@ -190,6 +190,7 @@ class Controller {
   const JVec& target() const { return ref_.final_value(); }
   const Reference& reference() const { return ref_; }
   const ControlOptions& options() const { return opt_; }
+  const TorqueLimits& limits() const { return limits_; }
   // The controller's own model of the arm.
   const Arm& nominal() const { return nominal_; }
 

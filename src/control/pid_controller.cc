@@ -1,5 +1,7 @@
 #include "control/pid_controller.h"
 
+#include "common/control_laws.h"
+
 #include <fmt/format.h>
 
 #include "common/batch_kernels.h"
@@ -23,7 +25,7 @@ PidController::PidController(const Arm& nominal, const Reference& reference, con
 template <class V>
 V PidController::CommandT(const V& e, const V& v, const V& x) const {
   V f(e.size());
-  for (int i = 0; i < static_cast<int>(e.size()); ++i) f[i] = g_.kp[i] * e[i] - g_.kd[i] * v[i] + g_.ki[i] * x[i];
+  for (int i = 0; i < static_cast<int>(e.size()); ++i) f[i] = laws::PidSurface(g_.kp[i], g_.kd[i], g_.ki[i], e[i], v[i], x[i]);
   return f;
 }
 template Vec2 PidController::CommandT(const Vec2&, const Vec2&, const Vec2&) const;

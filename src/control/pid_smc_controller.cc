@@ -5,6 +5,7 @@
 #include "common/batch_kernels.h"
 #include "common/error.h"
 #include "common/fast_math.h"
+#include "common/control_laws.h"
 
 namespace armtune {
 
@@ -25,8 +26,8 @@ template <class V>
 V PidSmcController::CommandT(const V& e, const V& v, const V& x) const {
   V f(e.size());
   for (int i = 0; i < static_cast<int>(e.size()); ++i) {
-    const double s = g_.pid.kp[i] * e[i] - g_.pid.kd[i] * v[i] + g_.pid.ki[i] * x[i];
-    f[i] = s + g_.k_sal[i] * std::copysign(FastPowNonNeg(std::abs(s), g_.sigma[i]), s);
+    const double s = laws::PidSurface(g_.pid.kp[i], g_.pid.kd[i], g_.pid.ki[i], e[i], v[i], x[i]);
+    f[i] = laws::SmcCommand(s, g_.k_sal[i], g_.sigma[i]);
   }
   return f;
 }

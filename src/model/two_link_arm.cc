@@ -63,9 +63,7 @@ std::string ArmParams::Validate() const {
 
 ArmTrig ArmTrig::Of(const Vec2& q) {
   ArmTrig t;
-  FastSinCos(q[0], &t.s1, &t.c1);
-  FastSinCos(q[1], &t.s2, &t.c2);
-  t.s12 = t.s1 * t.c2 + t.c1 * t.s2;
+  two_link::Trig(q[0], q[1], &t.s1, &t.c1, &t.s2, &t.c2, &t.s12);
   return t;
 }
 
@@ -73,41 +71,43 @@ TwoLinkArm::TwoLinkArm(const ArmParams& params) : p_(params), drives_(params.Dri
   if (std::string err = p_.Validate(); !err.empty()) throw InputError(err);
   const double m1 = p_.m[0], m2 = p_.m[1], l1 = p_.l[0], l2 = p_.l[1];
   // The armature adds to the diagonal of B only (adding 0 changes no bit).
-  b11_const_ = (m1 + m2) * l1 * l1 + m2 * l2 * l2 + drives_.armature_at(0);
-  b22_ = m2 * l2 * l2;
-  b22_diag_ = b22_ + drives_.armature_at(1);
+  k_.b11_const = (m1 + m2) * l1 * l1 + m2 * l2 * l2 + drives_.armature_at(0);
+  k_.b22 = m2 * l2 * l2;
+  k_.b22_diag = k_.b22 + drives_.armature_at(1);
   has_friction_ = drives_.has_friction();
-  m2l1l2_ = m2 * l1 * l2;
-  g1_ = (m1 + m2) * p_.g * l1;
-  g2_ = m2 * p_.g * l2;
+  k_.m2l1l2 = m2 * l1 * l2;
+  k_.g1 = (m1 + m2) * p_.g * l1;
+  k_.g2 = m2 * p_.g * l2;
 }
 
 Mat2 TwoLinkArm::MassMatrixFromCos(double c2) const {
   Mat2 b;
-  b(0, 0) = b11_const_ + 2.0 * m2l1l2_ * c2;
-  b(0, 1) = b(1, 0) = b22_ + m2l1l2_ * c2;
-  b(1, 1) = b22_diag_;
+  two_link::Mass(k_, c2, &b(0, 0), &b(0, 1), &b(1, 1));
+  b(1, 0) = b(0, 1);
   return b;
 }
 
 Vec2 TwoLinkArm::CoriolisTerm(const ArmTrig& trig, const Vec2& dq) const {
-  const double h = m2l1l2_ * trig.s2;
+  const double h = k_.m2l1l2 * trig.s2;
   const double c1 = -h * (2.0 * dq[0] * dq[1] + dq[1] * dq[1]);
   const double c2 = p_.model == DynamicsModel::kLagrange ? h * dq[0] * dq[0] : -h * dq[0] * dq[1];
   return {c1, c2};
 }
 
 Vec2 TwoLinkArm::GravityTerm(const ArmTrig& trig) const {
-  return {-g1_ * trig.s1 - g2_ * trig.s12, -g2_ * trig.s12};
+  return {-k_.g1 * trig.s1 - k_.g2 * trig.s12, -k_.g2 * trig.s12};
 }
 
 template <bool kFriction>
 Vec2 TwoLinkArm::ForwardDynamicsOf(const ArmTrig& trig, const Vec2& dq, const Vec2& tau) const {
-  const Mat2 b = MassMatrixFromCos(trig.c2);
-  Vec2 r = tau - CoriolisTerm(trig, dq) - GravityTerm(trig);
-  if constexpr (kFriction) r -= drives_.FrictionTorque(dq);
-  const double det = b(0, 0) * b(1, 1) - b(0, 1) * b(1, 0);
-  return {(b(1, 1) * r[0] - b(0, 1) * r[1]) / det, (b(0, 0) * r[1] - b(1, 0) * r[0]) / det};
+  double r0, r1, ddq0, ddq1;
+  two_link::RigidResidual(k_, lagrange(), trig.s1, trig.s2, trig.s12, dq[0], dq[1], tau[0], tau[1], &r0, &r1);
+  if constexpr (kFriction) {
+    r0 -= drives_.FrictionTorque(0, dq[0]);
+    r1 -= drives_.FrictionTorque(1, dq[1]);
+  }
+  two_link::Solve(k_, trig.c2, r0, r1, &ddq0, &ddq1);
+  return {ddq0, ddq1};
 }
 template Vec2 TwoLinkArm::ForwardDynamicsOf<false>(const ArmTrig&, const Vec2&, const Vec2&) const;
 template Vec2 TwoLinkArm::ForwardDynamicsOf<true>(const ArmTrig&, const Vec2&, const Vec2&) const;

@@ -6,11 +6,66 @@
 // built from validated ArmParams. Angles in rad, rates in rad/s, torques in N*m.
 #pragma once
 
+#include <type_traits>
+
 #include "common/fast_math.h"
+#include "common/lanes.h"
 #include "common/vec.h"
 #include "model/arm_params.h"
 
 namespace armtune {
+
+// The constant groups of the equations, precomputed once per arm; K is
+// double for one arm, Lane4 for four (one per lane).
+template <class K>
+struct TwoLinkConstants {
+  K b11_const;  // (m1+m2) l1^2 + m2 l2^2 + J1
+  K b22;        // m2 l2^2
+  K b22_diag;   // m2 l2^2 + J2
+  K m2l1l2;     // m2 l1 l2
+  K g1;         // (m1+m2) g l1
+  K g2;         // m2 g l2
+};
+
+// The closed-form terms, written once for T = double and T = Lane4 (K is
+// double or T): the scalar members of TwoLinkArm call them, and the lane
+// simulator calls them on four arms at once with the same operations.
+namespace two_link {
+// sin and cos of q1 and q2, and sin(q1 + q2) by the addition theorem.
+template <class T>
+ARMTUNE_LANE_INLINE void Trig(T q1, T q2, T* s1, T* c1, T* s2, T* c2, T* s12) {
+  fast_math_detail::SinCos(q1, s1, c1);
+  fast_math_detail::SinCos(q2, s2, c2);
+  *s12 = *s1 * *c2 + *c1 * *s2;
+}
+// B(q) from cos q2: b00, b01 = b10, b11.
+template <class K, class T>
+ARMTUNE_LANE_INLINE void Mass(const TwoLinkConstants<K>& k, T c2, T* b00, T* b01, T* b11) {
+  *b00 = k.b11_const + 2.0 * k.m2l1l2 * c2;
+  *b01 = k.b22 + k.m2l1l2 * c2;
+  if constexpr (std::is_same_v<K, T>) *b11 = k.b22_diag;
+  else *b11 = LaneOps<T>::Splat(k.b22_diag);
+}
+// r = tau - C(q, dq) - G(q).
+template <class K, class T>
+ARMTUNE_LANE_INLINE void RigidResidual(const TwoLinkConstants<K>& k, bool lagrange, T s1, T s2, T s12, T dq0, T dq1,
+                                       T tau0, T tau1, T* r0, T* r1) {
+  const T h = k.m2l1l2 * s2;
+  const T cor0 = -h * (2.0 * dq0 * dq1 + dq1 * dq1);
+  const T cor1 = lagrange ? h * dq0 * dq0 : -h * dq0 * dq1;
+  *r0 = (tau0 - cor0) - (-k.g1 * s1 - k.g2 * s12);
+  *r1 = (tau1 - cor1) - (-k.g2 * s12);
+}
+// ddq = B(q)^-1 r by the closed-form 2x2 solve.
+template <class K, class T>
+ARMTUNE_LANE_INLINE void Solve(const TwoLinkConstants<K>& k, T c2, T r0, T r1, T* ddq0, T* ddq1) {
+  T b00, b01, b11;
+  Mass(k, c2, &b00, &b01, &b11);
+  const T det = b00 * b11 - b01 * b01;
+  *ddq0 = (b11 * r0 - b01 * r1) / det;
+  *ddq1 = (b00 * r1 - b01 * r0) / det;
+}
+}  // namespace two_link
 
 // The sines and cosines the equations need, computed once per state (two
 // sincos evaluations; sin(q1+q2) by the addition theorem).
@@ -28,6 +83,8 @@ class TwoLinkArm {
   // Armature, damping, friction (SPEC section 11); B includes the armature.
   const JointDrives& drives() const { return drives_; }
   bool has_friction() const { return has_friction_; }
+  const TwoLinkConstants<double>& constants() const { return k_; }
+  bool lagrange() const { return p_.model == DynamicsModel::kLagrange; }
 
   // Mass (inertia) matrix B(q) [kg m^2], symmetric positive definite:
   //   B11 = (m1+m2) l1^2 + m2 l2^2 + 2 m2 l1 l2 cos q2
@@ -77,13 +134,7 @@ class TwoLinkArm {
   ArmParams p_;
   JointDrives drives_;
   bool has_friction_ = false;
-  // Constant groups of the equations, precomputed once.
-  double b11_const_;  // (m1+m2) l1^2 + m2 l2^2
-  double b22_;        // m2 l2^2
-  double b22_diag_;   // m2 l2^2 + J2
-  double m2l1l2_;     // m2 l1 l2
-  double g1_;         // (m1+m2) g l1
-  double g2_;         // m2 g l2
+  TwoLinkConstants<double> k_;  // constant groups of the equations, precomputed once
 };
 
 }  // namespace armtune

@@ -22,6 +22,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "common/fast_math.h"
 
@@ -96,10 +97,209 @@ inline double Eps(double t) {
 }
 }  // namespace dopri5_detail
 
+// One integration as a state machine, so that several integrations can
+// advance together (the simulator's lanes: one plant each, their right-hand
+// sides evaluated at once) while each takes exactly the steps, and computes
+// exactly the numbers, it would take alone (IntegrateDopri5 below). A
+// driver calls the members of each in this order:
+//   construct (on a Dopri5Work); rhs(t0, y) into k(1); Start();
+//   while (!finished()) {
+//     if (!BeginAttempt()) break;                 // RHS budget exhausted
+//     for S = 2..7: StageInput<S>(&t, &y); rhs(t, y) into k(S);
+//     if (EndAttempt()) Advance(sink(dense()));   // accepted
+//   }
+// The stage derivatives, stage states and the interpolant of one
+// integration: apart from the stepper's scalars, because the right-hand
+// side receives pointers into these, and the stepper's own state (in
+// registers) should not be seen to escape with them.
+template <int N>
+struct Dopri5Work {
+  std::array<std::array<double, N>, 7> k{};
+  std::array<double, N> ytmp{}, ynew{};
+  DenseStep<N> dense;
+};
+
+template <int N>
+class Dopri5Stepper {
+ public:
+  using State = std::array<double, N>;
+  Dopri5Stepper(Dopri5Work<N>& work, State& y, double t0, double tf, const Dopri5Options& opt)
+      : k_(work.k), ytmp_(work.ytmp), ynew_(work.ynew), dense_(work.dense), y_(y), opt_(opt), t_(t0), tf_(tf), span_(tf - t0),
+        h_max_(opt.h_max > 0 ? std::min(opt.h_max, span_) : 0.1 * span_), threshold_(opt.atol / opt.rtol) {
+    res_.rhs_evals = 1;  // k(1) at t0, the caller's
+  }
+
+  double* k(int stage) { return k_[stage - 1].data(); }
+  double t() const { return t_; }
+  bool finished() const { return finished_; }
+  const Dopri5Result& result() const { return res_; }
+  const DenseStep<N>& dense() const { return dense_; }
+
+  // The first step size, from k(1) (ode45's guess unless opt.h_initial).
+  [[gnu::always_inline]] void Start() {
+    absh_ = std::min(h_max_, span_);
+    if (opt_.h_initial > 0) {
+      absh_ = std::min(absh_, opt_.h_initial);
+    } else {
+      double rh = 0.0;
+      for (int i = 0; i < N; ++i) rh = std::max(rh, std::abs(k_[0][i]) / std::max(std::abs(y_[i]), threshold_));
+      rh /= 0.8 * FastPowNonNeg(opt_.rtol, kPow);
+      if (absh_ * rh > 1.0) absh_ = 1.0 / rh;
+    }
+    absh_ = std::max(absh_, 16.0 * dopri5_detail::Eps(t_));
+    new_step_ = true;
+  }
+
+  // Sets up an attempt; false (and finished) when the RHS budget would be exceeded.
+  [[gnu::always_inline]] bool BeginAttempt() {
+    if (new_step_) {
+      h_min_ = 16.0 * dopri5_detail::Eps(t_);
+      absh_ = std::min(h_max_, std::max(h_min_, absh_));
+      h_ = absh_;
+      if (1.1 * absh_ >= std::abs(tf_ - t_)) {
+        h_ = tf_ - t_;
+        absh_ = std::abs(h_);
+        done_ = true;
+      }
+      no_failed_ = true;
+      new_step_ = false;
+    }
+    if (opt_.max_rhs_evals > 0 && res_.rhs_evals + 6 > opt_.max_rhs_evals) {
+      res_.outcome = Dopri5Outcome::kRhsBudget;
+      res_.t = t_;
+      finished_ = true;
+      return false;
+    }
+    return true;
+  }
+
+  // The time and state at which stage S (2..7) evaluates the right-hand side.
+  template <int S>
+  [[gnu::always_inline]] void StageInput(double* ts, const double** ys) {
+    using namespace dopri5_detail;
+    static_assert(S >= 2 && S <= 7);
+    const State &k1 = k_[0], &k2 = k_[1], &k3 = k_[2], &k4 = k_[3], &k5 = k_[4], &k6 = k_[5];
+    const double h = h_;
+    *ys = ytmp_.data();
+    if constexpr (S == 2) {
+      for (int i = 0; i < N; ++i) ytmp_[i] = y_[i] + h * (a21 * k1[i]);
+      *ts = t_ + c2 * h;
+    } else if constexpr (S == 3) {
+      for (int i = 0; i < N; ++i) ytmp_[i] = y_[i] + h * (a31 * k1[i] + a32 * k2[i]);
+      *ts = t_ + c3 * h;
+    } else if constexpr (S == 4) {
+      for (int i = 0; i < N; ++i) ytmp_[i] = y_[i] + h * (a41 * k1[i] + a42 * k2[i] + a43 * k3[i]);
+      *ts = t_ + c4 * h;
+    } else if constexpr (S == 5) {
+      for (int i = 0; i < N; ++i) ytmp_[i] = y_[i] + h * (a51 * k1[i] + a52 * k2[i] + a53 * k3[i] + a54 * k4[i]);
+      *ts = t_ + c5 * h;
+    } else if constexpr (S == 6) {
+      for (int i = 0; i < N; ++i)
+        ytmp_[i] = y_[i] + h * (a61 * k1[i] + a62 * k2[i] + a63 * k3[i] + a64 * k4[i] + a65 * k5[i]);
+      tnew_ = done_ ? tf_ : t_ + h;
+      h_ = tnew_ - t_;
+      *ts = tnew_;
+    } else {  // the new state, at which k7 (the next step's k1) is evaluated
+      for (int i = 0; i < N; ++i)
+        ynew_[i] = y_[i] + h * (a71 * k1[i] + a73 * k3[i] + a74 * k4[i] + a75 * k5[i] + a76 * k6[i]);
+      *ts = tnew_;
+      *ys = ynew_.data();
+    }
+  }
+
+  // After k(7): true if the step is accepted (dense() is then its
+  // interpolant); false if rejected (retry: BeginAttempt again) or failed
+  // (finished()).
+  [[gnu::always_inline]] bool EndAttempt() {
+    using namespace dopri5_detail;
+    res_.rhs_evals += 6;
+    const State &k1 = k_[0], &k3 = k_[2], &k4 = k_[3], &k5 = k_[4], &k6 = k_[5], &k7 = k_[6];
+    bool finite = true;
+    double num = 0.0;
+    for (int i = 0; i < N; ++i) {
+      const double ei = e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] + e6 * k6[i] + e7 * k7[i];
+      const double scale = std::max(std::max(std::abs(y_[i]), std::abs(ynew_[i])), threshold_);
+      num = std::max(num, std::abs(ei) / scale);
+      finite = finite && std::isfinite(ynew_[i]) && std::isfinite(k7[i]);
+    }
+    err_ = absh_ * num;
+    if (finite && err_ <= opt_.rtol) {
+      ++res_.steps;
+      const double h = h_;
+      dense_.t0 = t_;
+      dense_.h = h;
+      dense_.y0 = y_;
+      for (int m = 0; m < 4; ++m)
+        for (int i = 0; i < N; ++i)
+          dense_.p[m][i] = h * (bi[0][m] * k1[i] + bi[2][m] * k3[i] + bi[3][m] * k4[i] + bi[4][m] * k5[i] +
+                                bi[5][m] * k6[i] + bi[6][m] * k7[i]);
+      if (no_failed_) {
+        const double temp = 1.25 * FastPowNonNeg(err_ / opt_.rtol, kPow);
+        absh_ = temp > 0.2 ? absh_ / temp : 5.0 * absh_;
+      }
+      t_ = tnew_;
+      y_ = ynew_;
+      k_[0] = k7;
+      return true;
+    }
+    ++res_.rejected;
+    if (absh_ <= h_min_) {
+      res_.outcome = finite ? Dopri5Outcome::kStepSizeUnderflow : Dopri5Outcome::kNonFinite;
+      res_.t = t_;
+      finished_ = true;
+      return false;
+    }
+    if (no_failed_ && finite) {
+      no_failed_ = false;
+      absh_ = std::max(h_min_, absh_ * std::max(0.1, 0.8 * FastPowNonNeg(opt_.rtol / err_, kPow)));
+    } else {
+      no_failed_ = false;
+      absh_ = std::max(h_min_, (finite ? 0.5 : 0.1) * absh_);
+    }
+    h_ = absh_;
+    done_ = false;
+    return false;
+  }
+
+  // After an accepted step, with the sink's answer for it.
+  [[gnu::always_inline]] void Advance(bool sink_ok) {
+    new_step_ = true;
+    if (!sink_ok) {
+      res_.outcome = Dopri5Outcome::kStoppedBySink;
+      res_.t = t_;
+      res_.next_h = absh_;
+      finished_ = true;
+    } else if (done_) {
+      res_.t = t_;
+      res_.next_h = absh_;
+      finished_ = true;
+    }
+  }
+
+ private:
+  static constexpr double kPow = 1.0 / 5;
+  std::array<State, 7>& k_;
+  State &ytmp_, &ynew_;
+  DenseStep<N>& dense_;
+  State& y_;
+  const Dopri5Options& opt_;
+  double t_, tf_, span_, h_max_, threshold_;
+  double absh_ = 0.0, h_ = 0.0, h_min_ = 0.0, tnew_ = 0.0, err_ = 0.0;
+  bool done_ = false, no_failed_ = true, new_step_ = true, finished_ = false;
+  Dopri5Result res_;
+};
+
 // Integrates dy/dt = rhs(t, y) from t0 to tf (tf > t0), updating y in place.
 //   rhs(double t, const double* y, double* dydt)
 //   sink(const DenseStep<N>&) -> bool   called after every accepted step;
 //                                       false stops the integration.
+// The same steps and numbers as Dopri5Stepper driven alone (the lane tests,
+// tests/sim/lanes_test.cc, compare the two bit for bit, rejections, budget
+// stops and divergence included). One integration keeps this loop rather
+// than driving the stepper because it is faster: its state lives in locals
+// that no store through the right-hand side's output can alias, while the
+// stepper's members must be reloaded after every right-hand side (measured:
+// the stepper made BM_EvaluateSet2PidSmc about 7 % slower).
 template <int N, class Rhs, class Sink>
 Dopri5Result IntegrateDopri5(Rhs&& rhs, std::array<double, N>& y, double t0, double tf,
                              const Dopri5Options& opt, Sink&& sink) {

@@ -5,6 +5,9 @@
 // settings, and the objective of tuning evaluates gains on it.
 #pragma once
 
+#include <span>
+#include <vector>
+
 #include "control/controller.h"
 #include "control/gains.h"
 #include "model/arm.h"
@@ -34,5 +37,14 @@ RunCase DrawCase(const RunCase& c, const UncertaintySpec& u, std::uint64_t seed,
 // One run of `gains` on `c`. Throws InputError for invalid gains or settings;
 // divergence is a status in the result.
 SimResult SimulateCase(const RunCase& c, const ControllerGains& gains, GridObserver* observer = nullptr);
+
+// Runs of `gains` on the cases in order: element k equals
+// SimulateCase(cases[k], gains) bit for bit. Consecutive cases that differ
+// in their plant only share one controller and go through SimulateEach
+// (built-in arms four at a time, in SIMD lanes).
+std::vector<SimResult> SimulateCases(std::span<const RunCase> cases, const ControllerGains& gains);
+// The same up to and including the first run that does not complete (the
+// rest are not run).
+std::vector<SimResult> SimulateCasesUntilFailure(std::span<const RunCase> cases, const ControllerGains& gains);
 
 }  // namespace armtune

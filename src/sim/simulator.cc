@@ -10,6 +10,7 @@
 #include "common/error.h"
 #include "common/random.h"
 #include "sim/dopri5.h"
+#include "sim/lane_plant.h"
 
 namespace armtune {
 
@@ -414,6 +415,100 @@ SimResult Run(P& plant, const Controller& controller, const typename P::V& q0, c
                                              : SimulateSampled(plant, q0, config, grid, controller, observer);
 }
 
+// Up to kLanes built-in arms under one controller with the paper's step law,
+// continuous mode, their right-hand sides in lanes (sim/lane_plant.h). Each
+// arm keeps its own integration (Dopri5Stepper: its own steps, rejections
+// and end), its own grid and metrics; the lanes only share the right-hand
+// side's arithmetic, so every result equals SimulateContinuous's on its arm
+// bit for bit. A lane whose run has ended idles until the others end.
+struct ContinuousLane {
+  using P = BuiltinPlant<true, false>;
+  ContinuousLane(const TwoLinkArm& arm, const Controller& ctrl, const Vec2& q0, const MetricGrid& grid,
+                 const Dopri5Options& opt, double tf)
+      : plant(arm, ctrl), acc(grid), feeder(grid, ctrl, plant, acc, nullptr), stepper(work, y, 0.0, tf, opt), tf_(tf) {
+    y[2] = q0[0];
+    y[3] = q0[1];
+  }
+  bool Sink() {
+    if (!StateSane(&y[2], &y[4], 2, &why)) return false;
+    const DenseStep<6>& s = stepper.dense();
+    feeder.FromContinuousStep(s, s.t0 + s.h >= tf_);
+    return true;
+  }
+  SimResult Finish() {
+    feeder.Flush(true);
+    const Dopri5Result& r = stepper.result();
+    SimResult out;
+    out.status = StatusFrom(r, why);
+    out.rhs_evals = r.rhs_evals;
+    out.steps = r.steps;
+    out.rejected = r.rejected;
+    if (out.status.ok()) out.metrics = acc.Finish();
+    return out;
+  }
+  P plant;
+  MetricAccumulator acc;
+  GridFeeder<2, P> feeder;
+  std::array<double, 6> y{};  // before stepper, which refers to it
+  Dopri5Work<6> work;
+  Dopri5Stepper<6> stepper;
+  std::string why;
+  double tf_;
+};
+
+void SimulateContinuousLanes(const TwoLinkArm* const* arms, int n, const Controller& ctrl, const Vec2& q0,
+                             const SimConfig& cfg, SimResult* out) {
+  const MetricGrid grid = MetricGrid::For(JVec(q0), ctrl.reference(), cfg.duration_s, cfg.metric_step_s);
+  Dopri5Options opt;
+  opt.rtol = cfg.rtol;
+  opt.atol = cfg.atol;
+  opt.h_max = cfg.max_step_s;
+  opt.max_rhs_evals = cfg.max_rhs_evals;
+  const PaperLawLanes law = PaperLawLanes::Of(ctrl, arms, n);
+  std::optional<ContinuousLane> lane[kLanes];
+  for (int k = 0; k < n; ++k) lane[k].emplace(*arms[k], ctrl, q0, grid, opt, cfg.duration_s);
+  alignas(32) double yin[6][kLanes], kout[6][kLanes];
+  for (int k = 0; k < kLanes; ++k)
+    for (int i = 0; i < 6; ++i) yin[i][k] = lane[k < n ? k : 0]->y[i];
+  PaperLawRhsLanes(law, yin, kout);
+  for (int k = 0; k < n; ++k) {
+    for (int i = 0; i < 6; ++i) lane[k]->stepper.k(1)[i] = kout[i][k];
+    lane[k]->stepper.Start();
+  }
+  bool active[kLanes] = {};
+  auto stage = [&](auto s) {
+    for (int k = 0; k < n; ++k) {
+      if (!active[k]) continue;
+      double ts;
+      const double* ys;
+      lane[k]->stepper.template StageInput<s()>(&ts, &ys);
+      for (int i = 0; i < 6; ++i) yin[i][k] = ys[i];
+    }
+    PaperLawRhsLanes(law, yin, kout);  // an idle lane recomputes its last input, unused
+    for (int k = 0; k < n; ++k)
+      if (active[k])
+        for (int i = 0; i < 6; ++i) lane[k]->stepper.k(s())[i] = kout[i][k];
+  };
+  for (;;) {
+    bool any = false;
+    for (int k = 0; k < n; ++k) {
+      Dopri5Stepper<6>& st = lane[k]->stepper;
+      active[k] = !st.finished() && st.BeginAttempt();
+      any = any || active[k];
+    }
+    if (!any) break;
+    stage(std::integral_constant<int, 2>{});
+    stage(std::integral_constant<int, 3>{});
+    stage(std::integral_constant<int, 4>{});
+    stage(std::integral_constant<int, 5>{});
+    stage(std::integral_constant<int, 6>{});
+    stage(std::integral_constant<int, 7>{});
+    for (int k = 0; k < n; ++k)
+      if (active[k] && lane[k]->stepper.EndAttempt()) lane[k]->stepper.Advance(lane[k]->Sink());
+  }
+  for (int k = 0; k < n; ++k) out[k] = lane[k]->Finish();
+}
+
 template <int NJ>
 SimResult RunChain(const Arm& plant, const Controller& controller, const JVec& q0, const SimConfig& config,
                    GridObserver* observer) {
@@ -422,6 +517,35 @@ SimResult RunChain(const Arm& plant, const Controller& controller, const JVec& q
 }
 
 }  // namespace
+
+std::vector<SimResult> SimulateEach(std::span<const Arm* const> plants, const Controller& controller, const JVec& q0,
+                                    const SimConfig& config) {
+  std::vector<SimResult> out(plants.size());
+  const TwoLinkArm* group[kLanes];
+  int n = 0;
+  size_t first = 0;  // index of group[0]
+  auto flush = [&] {
+    if (n == 1) out[first] = Simulate(*plants[first], controller, q0, config);
+    else if (n > 1) SimulateContinuousLanes(group, n, controller, Vec2(q0), config, &out[first]);
+    n = 0;
+  };
+  if (std::string err = config.Validate(); !err.empty()) throw InputError("[simulation] " + err);
+  for (size_t k = 0; k < plants.size(); ++k) {
+    const TwoLinkArm* two = plants[k]->two_link();
+    const bool fits = two != nullptr && config.mode == SimMode::kContinuous && q0.size() == 2 &&
+                      PaperLawLanes::Fits(controller, *two, n > 0 ? *group[0] : *two);
+    if (!fits) {
+      flush();
+      out[k] = Simulate(*plants[k], controller, q0, config);
+      continue;
+    }
+    if (n == 0) first = k;
+    group[n++] = two;
+    if (n == kLanes) flush();
+  }
+  flush();
+  return out;
+}
 
 // The one place that picks the plant policy by the kind of arm.
 SimResult Simulate(const Arm& plant, const Controller& controller, const JVec& q0, const SimConfig& config,

@@ -17,7 +17,9 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "common/name_value.h"
 #include "common/vec.h"
@@ -106,5 +108,13 @@ class GridObserver {
 // config is invalid. No heap allocation happens after setup unless the run fails.
 SimResult Simulate(const Arm& plant, const Controller& controller, const JVec& q0, const SimConfig& config,
                    GridObserver* observer = nullptr);
+
+// The same controller on several plants from the same q0 with the same
+// settings: result k equals Simulate(*plants[k], ...), bit for bit. Built-in
+// arms without friction under the paper's step law, in continuous mode, run
+// four at a time in SIMD lanes (one arm per lane, each with its own steps);
+// any other run goes through Simulate.
+std::vector<SimResult> SimulateEach(std::span<const Arm* const> plants, const Controller& controller, const JVec& q0,
+                                    const SimConfig& config);
 
 }  // namespace armtune

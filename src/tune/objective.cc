@@ -194,9 +194,11 @@ Evaluation Objective::EvaluateGains(const ControllerGains& gains) const {
   // the rest are skipped). When every rank of an MPI job evaluates the same
   // candidate at once (the polish stage, which every rank runs in step) the
   // plants are spread over the ranks and the vector cut at the same point.
+  // Alone, the plants go four at a time through the SIMD lanes where they
+  // can (the same numbers as one by one).
   std::vector<SimResult> runs = cluster::DistributedUntil<SimResult>(
       static_cast<long>(set_.cases.size()), [&](long k) { return SimulateCase(set_.cases[static_cast<size_t>(k)], gains); },
-      [](const SimResult& r) { return !r.status.ok(); });
+      [](const SimResult& r) { return !r.status.ok(); }, [&] { return SimulateCasesUntilFailure(set_.cases, gains); });
   return Finish(std::move(runs));
 }
 
