@@ -238,8 +238,10 @@ void BM_TuneObjectiveThroughput(benchmark::State& state) {
 BENCHMARK(BM_TuneObjectiveThroughput)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // One robust candidate as `tune --set 2 --robust` evaluates it: the paper's
-// PID-SMC gains on the 32 + 1 training plants, cvar aggregate. Required by
-// issue 9: at most 1.1 x 33 single evaluations (BM_EvaluateSet2PidSmc).
+// PID-SMC gains on the 32 + 1 training plants, cvar aggregate, the plants
+// four at a time in SIMD lanes. Goal: at most 0.5 x 33 single evaluations
+// (BM_EvaluateSet2PidSmc); BM_RobustPlantsAsSingleRunsSet2 below is the same
+// work one plant at a time, run beside it.
 void BM_RobustCandidateSet2(benchmark::State& state) {
   const ProblemSpec& spec = Set2();
   const Objective obj(TrainingPlantSet(spec.Case(), spec.uncertainty, spec.tuning.robust),
