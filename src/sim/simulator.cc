@@ -304,6 +304,27 @@ SimStatus StatusFrom(const Dopri5Result& r, const std::string& sink_reason) {
   return st;
 }
 
+// The integrator's settings for a continuous run.
+Dopri5Options ContinuousOptions(const SimConfig& cfg) {
+  Dopri5Options opt;
+  opt.rtol = cfg.rtol;
+  opt.atol = cfg.atol;
+  opt.h_max = cfg.max_step_s;
+  opt.max_rhs_evals = cfg.max_rhs_evals;
+  return opt;
+}
+
+// A continuous run's result from its integration and its metrics (grid flushed).
+SimResult ContinuousResult(const Dopri5Result& r, const std::string& why, const MetricAccumulator& acc) {
+  SimResult out;
+  out.status = StatusFrom(r, why);
+  out.rhs_evals = r.rhs_evals;
+  out.steps = r.steps;
+  out.rejected = r.rejected;
+  if (out.status.ok()) out.metrics = acc.Finish();
+  return out;
+}
+
 template <class P>
 SimResult SimulateContinuous(P& plant, const Controller& ctrl, const typename P::V& q0, const SimConfig& cfg,
                              const MetricGrid& grid, GridObserver* obs) {
@@ -320,20 +341,9 @@ SimResult SimulateContinuous(P& plant, const Controller& ctrl, const typename P:
     feeder.FromContinuousStep(s, s.t0 + s.h >= tf);
     return true;
   };
-  Dopri5Options opt;
-  opt.rtol = cfg.rtol;
-  opt.atol = cfg.atol;
-  opt.h_max = cfg.max_step_s;
-  opt.max_rhs_evals = cfg.max_rhs_evals;
-  const Dopri5Result r = IntegrateDopri5<3 * NJ>(rhs, y, 0.0, tf, opt, sink);
+  const Dopri5Result r = IntegrateDopri5<3 * NJ>(rhs, y, 0.0, tf, ContinuousOptions(cfg), sink);
   feeder.Flush(true);
-  SimResult out;
-  out.status = StatusFrom(r, why);
-  out.rhs_evals = r.rhs_evals;
-  out.steps = r.steps;
-  out.rejected = r.rejected;
-  if (out.status.ok()) out.metrics = acc.Finish();
-  return out;
+  return ContinuousResult(r, why, acc);
 }
 
 template <class P>
@@ -437,14 +447,7 @@ struct ContinuousLane {
   }
   SimResult Finish() {
     feeder.Flush(true);
-    const Dopri5Result& r = stepper.result();
-    SimResult out;
-    out.status = StatusFrom(r, why);
-    out.rhs_evals = r.rhs_evals;
-    out.steps = r.steps;
-    out.rejected = r.rejected;
-    if (out.status.ok()) out.metrics = acc.Finish();
-    return out;
+    return ContinuousResult(stepper.result(), why, acc);
   }
   P plant;
   MetricAccumulator acc;
@@ -459,11 +462,7 @@ struct ContinuousLane {
 void SimulateContinuousLanes(const TwoLinkArm* const* arms, int n, const Controller& ctrl, const Vec2& q0,
                              const SimConfig& cfg, SimResult* out) {
   const MetricGrid grid = MetricGrid::For(JVec(q0), ctrl.reference(), cfg.duration_s, cfg.metric_step_s);
-  Dopri5Options opt;
-  opt.rtol = cfg.rtol;
-  opt.atol = cfg.atol;
-  opt.h_max = cfg.max_step_s;
-  opt.max_rhs_evals = cfg.max_rhs_evals;
+  const Dopri5Options opt = ContinuousOptions(cfg);
   const PaperLawLanes law = PaperLawLanes::Of(ctrl, arms, n);
   std::optional<ContinuousLane> lane[kLanes];
   for (int k = 0; k < n; ++k) lane[k].emplace(*arms[k], ctrl, q0, grid, opt, cfg.duration_s);
