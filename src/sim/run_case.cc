@@ -17,8 +17,6 @@ SimResult SimulateCase(const RunCase& c, const ControllerGains& gains, GridObser
 }
 
 namespace {
-std::vector<SimResult> RunCases(std::span<const RunCase> cases, const ControllerGains& gains, bool until_failure);
-
 // Whether a controller built for a would be the same for b: conservative
 // (a tracking reference, or a chain arm not shared, counts as different).
 bool SameButPlant(const RunCase& a, const RunCase& b) {
@@ -29,16 +27,8 @@ bool SameButPlant(const RunCase& a, const RunCase& b) {
          a.control == b.control && a.reference.is_step() && b.reference.is_step() &&
          same_vec(a.reference.final_value(), b.reference.final_value());
 }
-}  // namespace
 
-std::vector<SimResult> SimulateCases(std::span<const RunCase> cases, const ControllerGains& gains) {
-  return RunCases(cases, gains, false);
-}
-std::vector<SimResult> SimulateCasesUntilFailure(std::span<const RunCase> cases, const ControllerGains& gains) {
-  return RunCases(cases, gains, true);
-}
-
-namespace {
+// SimulateCases, optionally cut after the first run that does not complete.
 std::vector<SimResult> RunCases(std::span<const RunCase> cases, const ControllerGains& gains, bool until_failure) {
   std::vector<SimResult> out;
   out.reserve(cases.size());
@@ -68,5 +58,12 @@ std::vector<SimResult> RunCases(std::span<const RunCase> cases, const Controller
   return out;
 }
 }  // namespace
+
+std::vector<SimResult> SimulateCases(std::span<const RunCase> cases, const ControllerGains& gains) {
+  return RunCases(cases, gains, false);
+}
+std::vector<SimResult> SimulateCasesUntilFailure(std::span<const RunCase> cases, const ControllerGains& gains) {
+  return RunCases(cases, gains, true);
+}
 
 }  // namespace armtune
