@@ -60,6 +60,7 @@ struct LaneOps<double> {
   // std::max and std::min: (a < b) ? b : a and (b < a) ? b : a, NaN and signed zeros included.
   ARMTUNE_LANE_INLINE static double Max(double a, double b) { return (a < b) ? b : a; }
   ARMTUNE_LANE_INLINE static double Min(double a, double b) { return (b < a) ? b : a; }
+  ARMTUNE_LANE_INLINE static double Sqrt(double x) { return std::sqrt(x); }
 };
 
 template <>
@@ -84,6 +85,8 @@ struct LaneOps<Lane4> {
   }
   ARMTUNE_LANE_INLINE static Lane4 Max(Lane4 a, Lane4 b) { return Select(a < b, b, a); }
   ARMTUNE_LANE_INLINE static Lane4 Min(Lane4 a, Lane4 b) { return Select(b < a, b, a); }
+  // Correctly rounded in IEEE arithmetic, so lane by lane it is the scalar's.
+  ARMTUNE_LANE_INLINE static Lane4 Sqrt(Lane4 x) { return Lane4{std::sqrt(x[0]), std::sqrt(x[1]), std::sqrt(x[2]), std::sqrt(x[3])}; }
 };
 
 // The four doubles at p (any alignment), and back.

@@ -40,31 +40,46 @@ namespace {
 // these (Newton-Euler: no difference); GCC keeps fewer temporaries of these
 // chains of 3-element products in memory. The tests check both the KDL path
 // and an independent Euler-Lagrange model against these.
-inline V3 operator+(const V3& a, const V3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-inline V3 operator-(const V3& a, const V3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-inline V3 operator*(double s, const V3& a) { return {s * a.x, s * a.y, s * a.z}; }
-inline V3& operator+=(V3& a, const V3& b) { return a = a + b; }
-inline double Dot(const V3& a, const V3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-inline V3 Cross(const V3& a, const V3& b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+// Templates over T = double and Lane4 (common/lanes.h): the lanes of
+// ForwardDynamicsLanes run these same bodies, one chain per lane.
+template <class T>
+ARMTUNE_LANE_INLINE V3T<T> operator+(const V3T<T>& a, const V3T<T>& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+template <class T>
+ARMTUNE_LANE_INLINE V3T<T> operator-(const V3T<T>& a, const V3T<T>& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+template <class T>
+ARMTUNE_LANE_INLINE V3T<T> operator*(T s, const V3T<T>& a) { return {s * a.x, s * a.y, s * a.z}; }
+template <class T>
+ARMTUNE_LANE_INLINE V3T<T>& operator+=(V3T<T>& a, const V3T<T>& b) { return a = a + b; }
+template <class T>
+ARMTUNE_LANE_INLINE T Dot(const V3T<T>& a, const V3T<T>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+template <class T>
+ARMTUNE_LANE_INLINE V3T<T> Cross(const V3T<T>& a, const V3T<T>& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
 
-inline V3 operator*(const M3& a, const V3& v) {
+template <class T>
+ARMTUNE_LANE_INLINE V3T<T> operator*(const M3T<T>& a, const V3T<T>& v) {
   return {a.m[0] * v.x + a.m[1] * v.y + a.m[2] * v.z, a.m[3] * v.x + a.m[4] * v.y + a.m[5] * v.z,
           a.m[6] * v.x + a.m[7] * v.y + a.m[8] * v.z};
 }
 // a^T v
-inline V3 TMul(const M3& a, const V3& v) {
+template <class T>
+ARMTUNE_LANE_INLINE V3T<T> TMul(const M3T<T>& a, const V3T<T>& v) {
   return {a.m[0] * v.x + a.m[3] * v.y + a.m[6] * v.z, a.m[1] * v.x + a.m[4] * v.y + a.m[7] * v.z,
           a.m[2] * v.x + a.m[5] * v.y + a.m[8] * v.z};
 }
-inline M3 operator+(const M3& a, const M3& b) {
-  M3 r;
+template <class T>
+ARMTUNE_LANE_INLINE M3T<T> operator+(const M3T<T>& a, const M3T<T>& b) {
+  M3T<T> r;
   for (int k = 0; k < 9; ++k) r.m[k] = a.m[k] + b.m[k];
   return r;
 }
-inline M3& operator+=(M3& a, const M3& b) { return a = a + b; }
+template <class T>
+ARMTUNE_LANE_INLINE M3T<T>& operator+=(M3T<T>& a, const M3T<T>& b) { return a = a + b; }
 // a b
-inline M3 Mul(const M3& a, const M3& b) {
-  M3 r;
+template <class T>
+ARMTUNE_LANE_INLINE M3T<T> Mul(const M3T<T>& a, const M3T<T>& b) {
+  M3T<T> r;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) r.m[3 * i + j] = a(i, 0) * b(0, j) + a(i, 1) * b(1, j) + a(i, 2) * b(2, j);
   return r;
@@ -77,9 +92,10 @@ inline M3 MulT(const M3& a, const M3& b) {
   return r;
 }
 // r s r^T for a symmetric s: symmetric, 6 entries computed.
-inline M3 Congruence(const M3& r, const M3& s) {
-  const M3 t = Mul(r, s);
-  M3 out;
+template <class T>
+ARMTUNE_LANE_INLINE M3T<T> Congruence(const M3T<T>& r, const M3T<T>& s) {
+  const M3T<T> t = Mul(r, s);
+  M3T<T> out;
   for (int i = 0; i < 3; ++i)
     for (int j = i; j < 3; ++j) out.m[3 * i + j] = out.m[3 * j + i] = t(i, 0) * r(j, 0) + t(i, 1) * r(j, 1) + t(i, 2) * r(j, 2);
   return out;
@@ -118,18 +134,20 @@ using Body = PackedBody;
 // a x (0, 0, s)
 inline V3 CrossZ(const V3& a, double s) { return {a.y * s, -a.x * s, 0.0}; }
 // a += a' x (0, 0, s), the z entry unchanged
-inline void AddCrossZ(V3& a, const V3& b, double s) {
+template <class T>
+ARMTUNE_LANE_INLINE void AddCrossZ(V3T<T>& a, const V3T<T>& b, T s) {
   a.x += b.y * s;
   a.y -= b.x * s;
 }
 
 // A body's orientation in its parent's frame at angle q: R0 Rz(q), 12 flops.
-inline M3 Rotation(const Body& b, double q) {
-  double s, c;
+template <class T>
+ARMTUNE_LANE_INLINE M3T<T> Rotation(const PackedBodyT<T>& b, T q) {
+  T s, c;
   FastSinCos(q, &s, &c);
-  M3 r;
+  M3T<T> r;
   for (int i = 0; i < 3; ++i) {
-    const double r0 = b.r0.m[3 * i], r1 = b.r0.m[3 * i + 1];
+    const T r0 = b.r0.m[3 * i], r1 = b.r0.m[3 * i + 1];
     r.m[3 * i] = c * r0 + s * r1;
     r.m[3 * i + 1] = c * r1 - s * r0;
     r.m[3 * i + 2] = b.r0.m[3 * i + 2];
@@ -178,21 +196,22 @@ struct Inertia6 {
 // parent's frame (pose R, p): h' = R h + m p and, with u = R h,
 //   I' = R I R^T - (p u^T + u p^T) + 2 (u.p) 1 - m (p p^T - (p.p) 1).
 // CRBA's composite inertias stay rigid, so this costs a third of ToParent.
+template <class T>
 struct Rigid {
-  double m;
-  V3 h;
-  M3 i;
-  Rigid ToParent(const M3& r, const V3& p) const {
-    const V3 u = r * h;
+  T m;
+  V3T<T> h;
+  M3T<T> i;
+  ARMTUNE_LANE_INLINE Rigid ToParent(const M3T<T>& r, const V3T<T>& p) const {
+    const V3T<T> u = r * h;
     Rigid out;
     out.m = m;
     out.h = u + m * p;
     out.i = Congruence(r, i);
-    const double d = 2 * Dot(u, p) + m * Dot(p, p);
-    const double pv[3] = {p.x, p.y, p.z}, uv[3] = {u.x, u.y, u.z};
+    const T d = 2.0 * Dot(u, p) + m * Dot(p, p);
+    const T pv[3] = {p.x, p.y, p.z}, uv[3] = {u.x, u.y, u.z};
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b)
-        out.i.m[3 * a + b] += -(pv[a] * uv[b] + uv[a] * pv[b]) - m * pv[a] * pv[b] + (a == b ? d : 0.0);
+        out.i.m[3 * a + b] += -(pv[a] * uv[b] + uv[a] * pv[b]) - m * pv[a] * pv[b] + (a == b ? d : T{});
     return out;
   }
 };
@@ -200,26 +219,27 @@ struct Rigid {
 // kVel: dq is nonzero (else every velocity term vanishes: the controller's
 // B^ f and G^, and the metric grid's torques, take that cheaper pass).
 // The bodies' orientations R_i(q_i) in their parents' frames.
-template <int N>
-inline std::array<M3, N> Rotations(const RigidChain& c, const double* q) {
-  std::array<M3, N> r;
+// C is RigidChain (T = double) or ChainLanes (T = Lane4).
+template <int N, class C, class T>
+ARMTUNE_LANE_INLINE std::array<M3T<T>, N> Rotations(const C& c, const T* q) {
+  std::array<M3T<T>, N> r;
   #pragma GCC unroll 7
   for (int i = 0; i < N; ++i) r[i] = Rotation(c.packed[static_cast<size_t>(i)], q[i]);
   return r;
 }
 
-template <int N, bool kVel>
-inline void RneaAt(const RigidChain& c, const std::array<M3, N>& r, const double* dq, const double* ddq, bool gravity,
-                   double* tau) {
-  const Body* bd = c.packed.data();
-  std::array<V3, N> n, f;
-  V3 w{0, 0, 0}, v{0, 0, 0}, aw{0, 0, 0}, av{0, 0, gravity ? c.g : 0.0};
+template <int N, bool kVel, class C, class T>
+ARMTUNE_LANE_INLINE void RneaAt(const C& c, const std::array<M3T<T>, N>& r, const T* dq, const T* ddq, bool gravity,
+                                T* tau) {
+  const PackedBodyT<T>* bd = c.packed.data();
+  std::array<V3T<T>, N> n, f;
+  V3T<T> w{T{}, T{}, T{}}, v{T{}, T{}, T{}}, aw{T{}, T{}, T{}}, av{T{}, T{}, gravity ? c.g : T{}};
   #pragma GCC unroll 7
   for (int i = 0; i < N; ++i) {
-    const Body& b = bd[i];
-    const double qdd = ddq ? ddq[i] : 0.0;
+    const PackedBodyT<T>& b = bd[i];
+    const T qdd = ddq ? ddq[i] : T{};
     // v_i = X v_{i-1} + s dq; a_i = X a_{i-1} + s ddq + v_i x s dq.
-    const V3 avn = TMul(r[i], av + Cross(aw, b.p0));
+    const V3T<T> avn = TMul(r[i], av + Cross(aw, b.p0));
     aw = TMul(r[i], aw);
     aw.z += qdd;
     av = avn;
@@ -234,7 +254,7 @@ inline void RneaAt(const RigidChain& c, const std::array<M3, N>& r, const double
     n[i] = b.i_o * aw + Cross(b.h, av);
     f[i] = b.m * av - Cross(b.h, aw);
     if constexpr (kVel) {
-      const V3 ln = b.i_o * w + Cross(b.h, v), lf = b.m * v - Cross(b.h, w);
+      const V3T<T> ln = b.i_o * w + Cross(b.h, v), lf = b.m * v - Cross(b.h, w);
       n[i] += Cross(w, ln) + Cross(v, lf);
       f[i] += Cross(w, lf);
     }
@@ -243,7 +263,7 @@ inline void RneaAt(const RigidChain& c, const std::array<M3, N>& r, const double
   for (int i = N - 1; i >= 0; --i) {
     tau[i] = n[i].z;
     if (i > 0) {
-      const V3 fp = r[i] * f[i];
+      const V3T<T> fp = r[i] * f[i];
       n[i - 1] += r[i] * n[i] + Cross(bd[i].p0, fp);
       f[i - 1] += fp;
     }
@@ -339,15 +359,15 @@ inline void AbaImpl(const RigidChain& c, const double* q, const double* dq, cons
 }
 
 // B(q) by the composite-rigid-body algorithm (Featherstone, table 6.2).
-template <int N>
-inline void MassMatrixAt(const RigidChain& c, const std::array<M3, N>& r, double* bm) {
-  const Body* bd = c.packed.data();
-  std::array<Rigid, N> ic;
+template <int N, class C, class T>
+ARMTUNE_LANE_INLINE void MassMatrixAt(const C& c, const std::array<M3T<T>, N>& r, T* bm) {
+  const PackedBodyT<T>* bd = c.packed.data();
+  std::array<Rigid<T>, N> ic;
   #pragma GCC unroll 7
   for (int i = 0; i < N; ++i) ic[i] = {bd[i].m, bd[i].h, bd[i].i_o};
   #pragma GCC unroll 7
   for (int i = N - 1; i > 0; --i) {
-    const Rigid up = ic[i].ToParent(r[i], bd[i].p0);
+    const Rigid<T> up = ic[i].ToParent(r[i], bd[i].p0);
     ic[i - 1].m += up.m;
     ic[i - 1].h += up.h;
     ic[i - 1].i += up.i;
@@ -355,15 +375,15 @@ inline void MassMatrixAt(const RigidChain& c, const std::array<M3, N>& r, double
   #pragma GCC unroll 7
   for (int i = 0; i < N; ++i) {
     // F = Ic S, a force in body i: (I e_z; e_z x h).
-    const M3& ii = ic[i].i;
-    V3 fn{ii(0, 2), ii(1, 2), ii(2, 2)}, ff{-ic[i].h.y, ic[i].h.x, 0.0};
+    const M3T<T>& ii = ic[i].i;
+    V3T<T> fn{ii(0, 2), ii(1, 2), ii(2, 2)}, ff{-ic[i].h.y, ic[i].h.x, T{}};
     bm[i + N * i] = fn.z + bd[i].armature;
     #pragma GCC unroll 7
     for (int j = i; j > 0; --j) {
-      const V3 fp = r[j] * ff;
+      const V3T<T> fp = r[j] * ff;
       fn = r[j] * fn + Cross(bd[j].p0, fp);
       ff = fp;
-      const double hij = fn.z;
+      const T hij = fn.z;
       bm[i + N * (j - 1)] = hij;
       bm[(j - 1) + N * i] = hij;
     }
@@ -376,27 +396,27 @@ inline void MassMatrixImpl(const RigidChain& c, const double* q, double* bm) {
 }
 
 // B(q) and C(q, dq) + G(q) at one state, the orientations computed once.
-template <int N>
-inline void MassMatrixAndBiasImpl(const RigidChain& c, const double* q, const double* dq, double* bm, double* bias) {
-  const std::array<M3, N> r = Rotations<N>(c, q);
+template <int N, class C, class T>
+ARMTUNE_LANE_INLINE void MassMatrixAndBiasImpl(const C& c, const T* q, const T* dq, T* bm, T* bias) {
+  const std::array<M3T<T>, N> r = Rotations<N>(c, q);
   MassMatrixAt<N>(c, r, bm);
-  RneaAt<N, true>(c, r, dq, nullptr, true, bias);
+  RneaAt<N, true>(c, r, dq, static_cast<const T*>(nullptr), true, bias);
 }
 
-template <int N>
-inline void CholeskyFactorImpl(const double* b, double* l, double* inv_diag) {
+template <int N, class T>
+ARMTUNE_LANE_INLINE void CholeskyFactorImpl(const T* b, T* l, T* inv_diag) {
   #pragma GCC unroll 7
   for (int j = 0; j < N; ++j) {
-    double d = b[j + N * j];
+    T d = b[j + N * j];
     #pragma GCC unroll 7
     for (int k = 0; k < j; ++k) d -= l[j + N * k] * l[j + N * k];
-    const double ljj = std::sqrt(d);  // NaN unless positive definite
-    const double inv = 1.0 / ljj;
+    const T ljj = LaneOps<T>::Sqrt(d);  // NaN unless positive definite
+    const T inv = 1.0 / ljj;
     l[j + N * j] = ljj;
     inv_diag[j] = inv;
     #pragma GCC unroll 7
     for (int i = j + 1; i < N; ++i) {
-      double s = b[i + N * j];
+      T s = b[i + N * j];
       #pragma GCC unroll 7
       for (int k = 0; k < j; ++k) s -= l[i + N * k] * l[j + N * k];
       l[i + N * j] = s * inv;
@@ -404,19 +424,19 @@ inline void CholeskyFactorImpl(const double* b, double* l, double* inv_diag) {
   }
 }
 
-template <int N>
-inline void CholeskySolveImpl(const double* l, const double* inv_diag, const double* rhs, double* x) {
-  double y[N];
+template <int N, class T>
+ARMTUNE_LANE_INLINE void CholeskySolveImpl(const T* l, const T* inv_diag, const T* rhs, T* x) {
+  T y[N];
   #pragma GCC unroll 7
   for (int i = 0; i < N; ++i) {  // L y = rhs
-    double s = rhs[i];
+    T s = rhs[i];
     #pragma GCC unroll 7
     for (int k = 0; k < i; ++k) s -= l[i + N * k] * y[k];
     y[i] = s * inv_diag[i];
   }
   #pragma GCC unroll 7
   for (int i = N - 1; i >= 0; --i) {  // L^T x = y
-    double s = y[i];
+    T s = y[i];
     #pragma GCC unroll 7
     for (int k = i + 1; k < N; ++k) s -= l[k + N * i] * y[k];
     y[i] = s * inv_diag[i];
@@ -463,6 +483,33 @@ inline void CrbaImpl(const RigidChain& c, const double* q, const double* dq, con
                                                            double* x) {                                          \
     CholeskySolveImpl<N>(l, inv, rhs, x);                                                                        \
   }
+// ForwardDynamics (CrbaImpl, and ChainDynamics' shared path: B and C + G in
+// one pass, then L L^T = B and the two triangular solves) on lanes.
+template <int N>
+inline void CrbaLanesImpl(const ChainLanes& c, const double (*q)[kLanes], const double (*dq)[kLanes],
+                          const double (*tau)[kLanes], double (*ddq)[kLanes]) {
+  Lane4 ql[N], dql[N], b[N * N], bias[N], t[N], l[N * N], inv[N], x[N];
+  for (int i = 0; i < N; ++i) ql[i] = LoadLanes(q[i]), dql[i] = LoadLanes(dq[i]);
+  MassMatrixAndBiasImpl<N>(c, ql, dql, b, bias);
+  for (int i = 0; i < N; ++i) t[i] = LoadLanes(tau[i]) - bias[i];
+  CholeskyFactorImpl<N>(b, l, inv);
+  CholeskySolveImpl<N>(l, inv, t, x);
+  for (int i = 0; i < N; ++i) StoreLanes(x[i], ddq[i]);
+}
+#define ARMTUNE_RIGID_LANE_ENTRY(N)                                                                            \
+  ARMTUNE_RIGID_CLONES ARMTUNE_RIGID_FLATTEN void CrbaLanes##N(const ChainLanes& c, const double (*q)[kLanes],  \
+                                                               const double (*dq)[kLanes],                      \
+                                                               const double (*tau)[kLanes], double (*ddq)[kLanes]) { \
+    CrbaLanesImpl<N>(c, q, dq, tau, ddq);                                                                      \
+  }
+ARMTUNE_RIGID_LANE_ENTRY(1)
+ARMTUNE_RIGID_LANE_ENTRY(2)
+ARMTUNE_RIGID_LANE_ENTRY(3)
+ARMTUNE_RIGID_LANE_ENTRY(4)
+ARMTUNE_RIGID_LANE_ENTRY(5)
+ARMTUNE_RIGID_LANE_ENTRY(6)
+ARMTUNE_RIGID_LANE_ENTRY(7)
+#undef ARMTUNE_RIGID_LANE_ENTRY
 ARMTUNE_RIGID_ENTRIES(1)
 ARMTUNE_RIGID_ENTRIES(2)
 ARMTUNE_RIGID_ENTRIES(3)
@@ -521,14 +568,14 @@ void CholeskySolve(const double* l, const double* inv_diag, const double* rhs, d
 //
 // The metric pass needs the controller's torque at every point of the 1 ms
 // grid (10 001 a run): there the states are all known at once, so the pass
-// runs over kLanes points side by side, each line of the scalar recursion a
+// runs over kGridLanes points side by side, each line of the scalar recursion a
 // loop over the lanes that the compiler vectorizes (4 doubles with AVX2, 8
 // with AVX-512; the cloned variants below are picked when the program loads,
 // like the metric kernels of common/batch_kernels.cc). FastSinCos is
 // branch-free for this reason.
 
 namespace {
-constexpr int kLanes = 8;
+constexpr int kGridLanes = 8;
 
 // out += a x b, on one lane's arrays.
 inline void CrossAdd(const double* a, const double* b, double* out) {
@@ -549,17 +596,17 @@ inline void ApplyInertia(const Body& b, const double* w, const double* v, double
 }
 
 template <int N, bool kVel>
-inline void RneaLanes(const RigidChain& c, const double (&q)[N][kLanes], const double (&dq)[N][kLanes],
-                      const double (&ddq)[N][kLanes], bool gravity, double (&tau)[N][kLanes]) {
+inline void RneaLanes(const RigidChain& c, const double (&q)[N][kGridLanes], const double (&dq)[N][kGridLanes],
+                      const double (&ddq)[N][kGridLanes], bool gravity, double (&tau)[N][kGridLanes]) {
   const Body* bd = c.packed.data();
-  double r[N][9][kLanes];
-  double n[N][3][kLanes], f[N][3][kLanes];
-  double w[3][kLanes] = {}, v[3][kLanes] = {}, aw[3][kLanes] = {}, av[3][kLanes] = {};
+  double r[N][9][kGridLanes];
+  double n[N][3][kGridLanes], f[N][3][kGridLanes];
+  double w[3][kGridLanes] = {}, v[3][kGridLanes] = {}, aw[3][kGridLanes] = {}, av[3][kGridLanes] = {};
   const double g = gravity ? c.g : 0.0;
-  for (int k = 0; k < kLanes; ++k) av[2][k] = g;
+  for (int k = 0; k < kGridLanes; ++k) av[2][k] = g;
   for (int i = 0; i < N; ++i) {
     const Body& b = bd[i];
-    for (int k = 0; k < kLanes; ++k) {
+    for (int k = 0; k < kGridLanes; ++k) {
       double sn, cs;
       FastSinCos(q[i][k], &sn, &cs);
       double rr[9];  // R0 Rz(q), as Rotation()
@@ -615,7 +662,7 @@ inline void RneaLanes(const RigidChain& c, const double (&q)[N][kLanes], const d
   for (int i = N - 1; i >= 0; --i) {
     const Body& b = bd[i];
     const double p[3] = {b.p0.x, b.p0.y, b.p0.z};
-    for (int k = 0; k < kLanes; ++k) {
+    for (int k = 0; k < kGridLanes; ++k) {
       tau[i][k] = n[i][2][k];
       if (i > 0) {
         double fp[3], rn[3];
@@ -632,15 +679,15 @@ inline void RneaLanes(const RigidChain& c, const double (&q)[N][kLanes], const d
   }
   if (c.has_armature)
     for (int i = 0; i < N; ++i)
-      for (int k = 0; k < kLanes; ++k) tau[i][k] += bd[i].armature * ddq[i][k];
+      for (int k = 0; k < kGridLanes; ++k) tau[i][k] += bd[i].armature * ddq[i][k];
 }
 
 template <int N, bool kVel>
 inline void RneaBatch(const RigidChain& c, const double* const q[], const double* const dq[],
                       const double* const ddq[], bool gravity, double* const tau[], int npts) {
-  for (int off = 0; off < npts; off += kLanes) {
-    const int cnt = std::min(kLanes, npts - off);
-    double ql[N][kLanes] = {}, dql[N][kLanes] = {}, ddql[N][kLanes] = {}, tl[N][kLanes];
+  for (int off = 0; off < npts; off += kGridLanes) {
+    const int cnt = std::min(kGridLanes, npts - off);
+    double ql[N][kGridLanes] = {}, dql[N][kGridLanes] = {}, ddql[N][kGridLanes] = {}, tl[N][kGridLanes];
     for (int i = 0; i < N; ++i)
       for (int k = 0; k < cnt; ++k) {
         ql[i][k] = q[i][off + k];
@@ -733,6 +780,43 @@ void InverseDynamics(const RigidChain& c, const JVec& q, const JVec* dq, const J
 void ForwardDynamics(const RigidChain& c, const JVec& q, const JVec& dq, const JVec& tau, JVec* ddq) {
   ddq->resize(c.n);
   Dispatch(c.n, [&](auto n) { ForwardDynamics<n()>(c, q.data(), dq.data(), tau.data(), ddq->data()); });
+}
+
+ChainLanes ChainLanes::Of(const RigidChain* const* chains, int count) {
+  if (count < 1 || count > kLanes) throw std::logic_error("ChainLanes::Of: 1 to kLanes chains");
+  ChainLanes out;
+  out.n = chains[0]->n;
+  out.g_scalar = chains[0]->g;
+  for (int k = 0; k < kLanes; ++k) {
+    const RigidChain& c = *chains[k < count ? k : 0];
+    if (c.n != out.n || c.g != out.g_scalar) throw std::logic_error("ChainLanes::Of: chains differ in n or g");
+    out.g[k] = c.g;
+    out.has_armature = out.has_armature || c.has_armature;
+    for (int i = 0; i < c.n; ++i) {
+      const PackedBody& b = c.packed[static_cast<size_t>(i)];
+      PackedBodyT<Lane4>& l = out.packed[static_cast<size_t>(i)];
+      for (int e = 0; e < 9; ++e) l.r0.m[e][k] = b.r0.m[e], l.i_o.m[e][k] = b.i_o.m[e];
+      l.p0.x[k] = b.p0.x, l.p0.y[k] = b.p0.y, l.p0.z[k] = b.p0.z;
+      l.h.x[k] = b.h.x, l.h.y[k] = b.h.y, l.h.z[k] = b.h.z;
+      l.m[k] = b.m;
+      l.armature[k] = b.armature;
+    }
+  }
+  return out;
+}
+
+void ForwardDynamicsLanes(const ChainLanes& c, const double (*q)[kLanes], const double (*dq)[kLanes],
+                          const double (*tau)[kLanes], double (*ddq)[kLanes]) {
+  switch (c.n) {
+    case 1: return CrbaLanes1(c, q, dq, tau, ddq);
+    case 2: return CrbaLanes2(c, q, dq, tau, ddq);
+    case 3: return CrbaLanes3(c, q, dq, tau, ddq);
+    case 4: return CrbaLanes4(c, q, dq, tau, ddq);
+    case 5: return CrbaLanes5(c, q, dq, tau, ddq);
+    case 6: return CrbaLanes6(c, q, dq, tau, ddq);
+    case 7: return CrbaLanes7(c, q, dq, tau, ddq);
+  }
+  throw std::logic_error("ForwardDynamicsLanes: unsupported joint count");
 }
 
 void ForwardDynamicsAba(const RigidChain& c, const JVec& q, const JVec& dq, const JVec& tau, JVec* ddq) {

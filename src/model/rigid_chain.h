@@ -39,6 +39,7 @@
 
 #include <Eigen/Core>
 
+#include "common/lanes.h"
 #include "common/vec.h"
 
 namespace armtune {
@@ -59,19 +60,26 @@ namespace rigid {
 // The recursions' own copy of a body, in plain doubles (rigid_chain.cc says
 // why): row-major 3 x 3 matrices and 3-vectors, in a frame whose z axis is
 // the joint's axis (RigidChain::Prepare), so there is no axis to store.
-struct M3 {
-  double m[9];
-  double operator()(int i, int j) const { return m[3 * i + j]; }
+template <class T>
+struct M3T {
+  T m[9];
+  T operator()(int i, int j) const { return m[3 * i + j]; }
 };
-struct V3 {
-  double x, y, z;
+template <class T>
+struct V3T {
+  T x, y, z;
 };
-struct PackedBody {
-  M3 r0, i_o;
-  V3 p0, h;
-  double m;
-  double armature;  // J of the joint's drive [kg m^2] (SPEC section 11)
+// T = double; the lanes (sim/chain_lanes.h) hold one body per lane of a Lane4.
+template <class T>
+struct PackedBodyT {
+  M3T<T> r0, i_o;
+  V3T<T> p0, h;
+  T m;
+  T armature;  // J of the joint's drive [kg m^2] (SPEC section 11)
 };
+using M3 = M3T<double>;
+using V3 = V3T<double>;
+using PackedBody = PackedBodyT<double>;
 }  // namespace rigid
 
 struct RigidChain {
@@ -86,6 +94,26 @@ struct RigidChain {
 };
 
 namespace rigid {
+
+// Up to kLanes chains of the same joint count side by side, one per lane of
+// common/lanes.h (robust training and validation run one controller on
+// several plants; sim/simulator.cc advances them together). The lanes run
+// the very template bodies of the scalar recursions, operation for
+// operation, so lane k's numbers are chain k's alone, bit for bit.
+struct ChainLanes {
+  int n = 0;
+  double g_scalar = 0;  // lane 0's; every lane's g must be this
+  Lane4 g{};
+  bool has_armature = false;
+  std::array<PackedBodyT<Lane4>, kMaxJoints> packed{};
+  // Chains chains[0..count) (count in 1..kLanes, the same n and g); a lane
+  // without a chain repeats chain 0.
+  static ChainLanes Of(const RigidChain* const* chains, int count);
+};
+// ForwardDynamics in lanes: ddq[i][k] for chain k at q[i][k], dq[i][k],
+// tau[i][k] (joint i, lane k; i < c.n).
+void ForwardDynamicsLanes(const ChainLanes& c, const double (*q)[kLanes], const double (*dq)[kLanes],
+                          const double (*tau)[kLanes], double (*ddq)[kLanes]);
 
 // tau = B(q) ddq + C(q, dq) + G(q). dq or ddq may be null (zero); with
 // `gravity` false, G is left out.

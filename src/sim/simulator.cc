@@ -101,7 +101,7 @@ class GridFeeder {
   // Sampled mode: grid points of sample k up to t1 (all of sample k's if
   // final) from the 2 NJ-state plant interpolant, with the held torque.
   template <class SampleOf>
-  void FromSampledStep(const DenseStep<2 * NJ>& s, bool final, long k, SampleOf sample_of, const V& x, const V& tau) {
+  [[gnu::always_inline]] void FromSampledStep(const DenseStep<2 * NJ>& s, bool final, long k, SampleOf sample_of, const V& x, const V& tau) {
     const double t1 = s.t0 + s.h, tol = 1e-9 * grid_.h;
     while (!done() && sample_of(next_) == k && (final || time(next_) <= t1 + tol)) {
       const int j = b_.n;
@@ -346,6 +346,55 @@ SimResult SimulateContinuous(P& plant, const Controller& ctrl, const typename P:
   return ContinuousResult(r, why, acc);
 }
 
+// Sampled mode, shared by the single run and the lanes. What the controller
+// reads at sample k: the state y = [q dq], with the configured noise.
+template <int NJ, class V>
+[[gnu::always_inline]] inline void MeasuredState(const std::array<double, 2 * NJ>& y, const SimConfig& cfg, long k, V* qm, V* dqm) {
+  for (int i = 0; i < NJ; ++i) (*qm)[i] = y[i], (*dqm)[i] = y[NJ + i];
+  if (cfg.noise_q_std > 0 || cfg.noise_dq_std > 0) {
+    for (int i = 0; i < NJ; ++i) {
+      (*qm)[i] += cfg.noise_q_std * Gaussian(cfg.noise_seed, k, i);
+      (*dqm)[i] += cfg.noise_dq_std * Gaussian(cfg.noise_seed, k, NJ + i);
+    }
+  }
+}
+// The integrator's settings for the sample [tk, te], its first step the
+// last sample's next one, its budget what the run has left.
+Dopri5Options SampleOptions(const SimConfig& cfg, double tk, double te, double next_h, long rhs_used) {
+  Dopri5Options opt;
+  opt.rtol = cfg.rtol;
+  opt.atol = cfg.atol;
+  opt.h_max = cfg.max_step_s > 0 ? std::min(cfg.max_step_s, te - tk) : te - tk;
+  opt.h_initial = next_h;
+  opt.max_rhs_evals = cfg.max_rhs_evals - rhs_used;
+  return opt;
+}
+// The latest sample instant at or before grid point j.
+struct SampleOf {
+  double h, ts;
+  long operator()(long j) const { return static_cast<long>(std::floor(static_cast<double>(j) * h / ts + 1e-9)); }
+};
+// SPEC section 11: I_{k+1} from the values at t_k.
+template <class V>
+void IntegralAfterSample(const Controller& ctrl, const V& e, const V& dx, double ts, V* x) {
+  if (ctrl.shapes_integral())
+    ctrl.StepIntegral(x, dx, ts);
+  else
+    *x += ts * e;
+}
+// The horizon ends on a sample instant: its grid points are at y.
+template <size_t N>
+DenseStep<static_cast<int>(N)> AtInstant(double tk, const std::array<double, N>& y) {
+  DenseStep<static_cast<int>(N)> here;
+  here.t0 = tk;
+  here.h = 1.0;
+  here.y0 = y;
+  return here;
+}
+long LastSample(const SimConfig& cfg) {
+  return static_cast<long>(std::floor(cfg.duration_s / cfg.sample_time_s + 1e-9));
+}
+
 template <class P>
 SimResult SimulateSampled(P& plant, const typename P::V& q0, const SimConfig& cfg, const MetricGrid& grid,
                           const Controller& ctrl, GridObserver* obs) {
@@ -354,11 +403,8 @@ SimResult SimulateSampled(P& plant, const typename P::V& q0, const SimConfig& cf
   MetricAccumulator acc(grid);
   GridFeeder<NJ, P> feeder(grid, ctrl, plant, acc, obs);
   const double ts = cfg.sample_time_s, tf = cfg.duration_s;
-  const long last_sample = static_cast<long>(std::floor(tf / ts + 1e-9));
-  // The latest sample instant at or before grid point j.
-  auto sample_of = [&](long j) {
-    return static_cast<long>(std::floor(static_cast<double>(j) * grid.h / ts + 1e-9));
-  };
+  const long last_sample = LastSample(cfg);
+  const SampleOf sample_of{grid.h, ts};
   std::array<double, 2 * NJ> y{};
   for (int i = 0; i < NJ; ++i) y[i] = q0[i];
   V x = V::Zero(NJ), tau = V::Zero(NJ), e = V::Zero(NJ), dx = V::Zero(NJ), qm = V::Zero(NJ), dqm = V::Zero(NJ);
@@ -369,29 +415,13 @@ SimResult SimulateSampled(P& plant, const typename P::V& q0, const SimConfig& cf
   for (long k = 0; k <= last_sample && !feeder.done(); ++k) {
     const double tk = static_cast<double>(k) * ts;
     const double te = std::min(static_cast<double>(k + 1) * ts, tf);
-    for (int i = 0; i < NJ; ++i) qm[i] = y[i], dqm[i] = y[NJ + i];
-    if (cfg.noise_q_std > 0 || cfg.noise_dq_std > 0) {
-      for (int i = 0; i < NJ; ++i) {
-        qm[i] += cfg.noise_q_std * Gaussian(cfg.noise_seed, k, i);
-        dqm[i] += cfg.noise_dq_std * Gaussian(cfg.noise_seed, k, NJ + i);
-      }
-    }
+    MeasuredState<NJ>(y, cfg, k, &qm, &dqm);
     tau = plant.Torque(tk, qm, dqm, x, &e, &dx);  // q_d, dq_d, ddq_d read at t_k, held with tau
     if (te - tk <= 1e-12 * tf) {
-      // The horizon ends on this sample instant: its grid points are at y.
-      DenseStep<2 * NJ> here;
-      here.t0 = tk;
-      here.h = 1.0;
-      here.y0 = y;
-      feeder.FromSampledStep(here, true, k, sample_of, x, tau);
+      feeder.FromSampledStep(AtInstant(tk, y), true, k, sample_of, x, tau);
       break;
     }
-    Dopri5Options opt;
-    opt.rtol = cfg.rtol;
-    opt.atol = cfg.atol;
-    opt.h_max = cfg.max_step_s > 0 ? std::min(cfg.max_step_s, te - tk) : te - tk;
-    opt.h_initial = next_h;
-    opt.max_rhs_evals = cfg.max_rhs_evals - out.rhs_evals;
+    const Dopri5Options opt = SampleOptions(cfg, tk, te, next_h, out.rhs_evals);
     auto sink = [&](const DenseStep<2 * NJ>& s) {
       if (!StateSane(&y[0], &y[NJ], NJ, &why)) return false;
       feeder.FromSampledStep(s, s.t0 + s.h >= te, k, sample_of, x, tau);
@@ -406,10 +436,7 @@ SimResult SimulateSampled(P& plant, const typename P::V& q0, const SimConfig& cf
       out.status = StatusFrom(r, why);
       return out;
     }
-    if (ctrl.shapes_integral())
-      ctrl.StepIntegral(&x, dx, ts);  // SPEC section 11: I_{k+1} from the values at t_k
-    else
-      x += ts * e;
+    IntegralAfterSample(ctrl, e, dx, ts, &x);
   }
   feeder.Flush(false);
   out.status.t = tf;
@@ -508,6 +535,170 @@ void SimulateContinuousLanes(const TwoLinkArm* const* arms, int n, const Control
   for (int k = 0; k < n; ++k) out[k] = lane[k]->Finish();
 }
 
+// Up to kLanes chain arms of NJ joints under one controller, sampled mode.
+// Each arm runs SimulateSampled's loop on its own (its samples, controller
+// output, Dormand-Prince steps and rejections, grid and metrics), as a
+// state machine that asks for one right-hand side at a time; the lanes
+// share the forward dynamics' arithmetic (rigid::ForwardDynamicsLanes), so
+// every result equals SimulateSampled's on its arm bit for bit.
+template <int NJ>
+class SampledChainLane {
+ public:
+  static constexpr int N = 2 * NJ;
+  SampledChainLane(const Arm& arm, const Controller& ctrl, const JVec& q0, const MetricGrid& grid, const SimConfig& cfg)
+      : plant_(arm, ctrl), ctrl_(ctrl), cfg_(cfg), acc_(grid), feeder_(grid, ctrl, plant_, acc_, nullptr),
+        sample_of_{grid.h, cfg.sample_time_s}, last_sample_(LastSample(cfg)) {
+    for (int i = 0; i < NJ; ++i) y_[i] = q0[i];
+    BeginSample();
+  }
+  // Whether the lane waits for a right-hand side (else its run has ended).
+  bool wants() const { return out_ != nullptr; }
+  // Its input into lane k: the state and the net torque (the drives' friction at dq taken off, as
+  // ChainDynamics::ForwardDynamics does).
+  void Input(int k, double (*q)[kLanes], double (*dq)[kLanes], double (*tau)[kLanes]) const {
+    const JointDrives& drives = plant_.dyn.arm().drives();
+    for (int i = 0; i < NJ; ++i) {
+      q[i][k] = in_[i];
+      dq[i][k] = in_[NJ + i];
+      tau[i][k] = plant_.dyn.friction() ? tau_[i] - drives.FrictionTorque(i, in_[NJ + i]) : tau_[i];
+    }
+  }
+  // The right-hand side for that input, from lane k of ddq.
+  void Deliver(int k, const double (*ddq)[kLanes]) {
+    for (int i = 0; i < NJ; ++i) out_[i] = in_[NJ + i], out_[NJ + i] = ddq[i][k];
+    Dopri5Stepper<N>& st = *stepper_;
+    if (stage_ == 1) {
+      st.Start();
+      Attempt();
+      return;
+    }
+    if (stage_ < 7) {
+      Stage(stage_ + 1);
+      return;
+    }
+    if (st.EndAttempt()) {
+      const DenseStep<N>& s = st.dense();
+      const bool ok = StateSane(&y_[0], &y_[NJ], NJ, &why_);
+      if (ok) feeder_.FromSampledStep(s, s.t0 + s.h >= te_, k_, sample_of_, x_, tau_);
+      st.Advance(ok);
+    }
+    if (st.finished())
+      EndSample();
+    else
+      Attempt();
+  }
+  SimResult result() && { return std::move(res_); }
+
+ private:
+  // Sample k_'s controller output and integration, or the run's end.
+  void BeginSample() {
+    out_ = nullptr;
+    const double ts = cfg_.sample_time_s, tf = cfg_.duration_s;
+    if (k_ > last_sample_ || feeder_.done()) return Complete();
+    const double tk = static_cast<double>(k_) * ts;
+    te_ = std::min(static_cast<double>(k_ + 1) * ts, tf);
+    MeasuredState<NJ>(y_, cfg_, k_, &qm_, &dqm_);
+    tau_ = plant_.Torque(tk, qm_, dqm_, x_, &e_, &dx_);
+    if (te_ - tk <= 1e-12 * tf) {
+      feeder_.FromSampledStep(AtInstant(tk, y_), true, k_, sample_of_, x_, tau_);
+      return Complete();
+    }
+    opt_ = SampleOptions(cfg_, tk, te_, next_h_, res_.rhs_evals);
+    stepper_.emplace(work_, y_, tk, te_, opt_);
+    stage_ = 1;
+    in_ = y_.data();
+    out_ = stepper_->k(1);
+  }
+  void Attempt() {
+    if (stepper_->BeginAttempt())
+      Stage(2);
+    else
+      EndSample();
+  }
+  void Stage(int s) {
+    double t;
+    Dopri5Stepper<N>& st = *stepper_;
+    switch (s) {
+      case 2: st.template StageInput<2>(&t, &in_); break;
+      case 3: st.template StageInput<3>(&t, &in_); break;
+      case 4: st.template StageInput<4>(&t, &in_); break;
+      case 5: st.template StageInput<5>(&t, &in_); break;
+      case 6: st.template StageInput<6>(&t, &in_); break;
+      default: st.template StageInput<7>(&t, &in_); break;
+    }
+    stage_ = s;
+    out_ = st.k(s);
+  }
+  void EndSample() {
+    const Dopri5Result& r = stepper_->result();
+    res_.rhs_evals += r.rhs_evals;
+    res_.steps += r.steps;
+    res_.rejected += r.rejected;
+    next_h_ = r.next_h;
+    if (r.outcome != Dopri5Outcome::kCompleted) {
+      res_.status = StatusFrom(r, why_);
+      out_ = nullptr;
+      return;
+    }
+    IntegralAfterSample(ctrl_, e_, dx_, cfg_.sample_time_s, &x_);
+    ++k_;
+    BeginSample();
+  }
+  void Complete() {
+    feeder_.Flush(false);
+    res_.status.t = cfg_.duration_s;
+    res_.metrics = acc_.Finish();
+    out_ = nullptr;
+  }
+
+  ChainPlant<NJ> plant_;
+  const Controller& ctrl_;
+  const SimConfig& cfg_;
+  MetricAccumulator acc_;
+  GridFeeder<NJ, ChainPlant<NJ>> feeder_;
+  SampleOf sample_of_;
+  long last_sample_, k_ = 0;
+  std::array<double, N> y_{};
+  JVec x_ = JVec::Zero(NJ), tau_ = JVec::Zero(NJ), e_ = JVec::Zero(NJ), dx_ = JVec::Zero(NJ), qm_ = JVec::Zero(NJ),
+       dqm_ = JVec::Zero(NJ);
+  double te_ = 0, next_h_ = 0;
+  Dopri5Options opt_;
+  Dopri5Work<N> work_;
+  std::optional<Dopri5Stepper<N>> stepper_;
+  int stage_ = 0;
+  const double* in_ = nullptr;
+  double* out_ = nullptr;  // where the awaited right-hand side goes; null once the run has ended
+  std::string why_;
+  SimResult res_;
+};
+
+template <int NJ>
+void SimulateSampledChainLanes(const Arm* const* arms, int n, const Controller& ctrl, const JVec& q0,
+                               const SimConfig& cfg, SimResult* out) {
+  const MetricGrid grid = MetricGrid::For(q0, ctrl.reference(), cfg.duration_s, cfg.metric_step_s);
+  const RigidChain* chains[kLanes];
+  for (int k = 0; k < n; ++k) chains[k] = &arms[k]->chain()->rigid();
+  const rigid::ChainLanes lanes = rigid::ChainLanes::Of(chains, n);
+  std::optional<SampledChainLane<NJ>> lane[kLanes];
+  for (int k = 0; k < n; ++k) lane[k].emplace(*arms[k], ctrl, q0, grid, cfg);
+  // A lane without a run (k >= n, or ended) computes its last input again, unused.
+  alignas(32) double q[NJ][kLanes] = {}, dq[NJ][kLanes] = {}, tau[NJ][kLanes] = {}, ddq[NJ][kLanes];
+  bool wants[kLanes] = {};
+  for (;;) {
+    bool any = false;
+    for (int k = 0; k < n; ++k) {
+      wants[k] = lane[k]->wants();
+      if (wants[k]) lane[k]->Input(k, q, dq, tau);
+      any = any || wants[k];
+    }
+    if (!any) break;
+    rigid::ForwardDynamicsLanes(lanes, q, dq, tau, ddq);
+    for (int k = 0; k < n; ++k)
+      if (wants[k]) lane[k]->Deliver(k, ddq);
+  }
+  for (int k = 0; k < n; ++k) out[k] = std::move(*lane[k]).result();
+}
+
 template <int NJ>
 SimResult RunChain(const Arm& plant, const Controller& controller, const JVec& q0, const SimConfig& config,
                    GridObserver* observer) {
@@ -519,27 +710,61 @@ SimResult RunChain(const Arm& plant, const Controller& controller, const JVec& q
 
 std::vector<SimResult> SimulateEach(std::span<const Arm* const> plants, const Controller& controller, const JVec& q0,
                                     const SimConfig& config) {
+  if (std::string err = config.Validate(); !err.empty()) throw InputError("[simulation] " + err);
+  // Which lanes can run a plant (under this controller), or none.
+  enum class Lanes { kNone, kPaperContinuous, kChainSampled };
+  auto lanes_for = [&](const Arm& a) {
+    if (const TwoLinkArm* two = a.two_link())
+      return config.mode == SimMode::kContinuous && q0.size() == 2 && PaperLawLanes::Fits(controller, *two, *two)
+                 ? Lanes::kPaperContinuous
+                 : Lanes::kNone;
+    const ChainArm* chain = a.chain();
+    return chain && !chain->kdl_solvers() && config.mode == SimMode::kSampled && q0.size() == a.joints() &&
+                   controller.joints() == a.joints() && controller.nominal().chain() != nullptr
+               ? Lanes::kChainSampled
+               : Lanes::kNone;
+  };
+  // Whether b can share a group with a (the lanes' own conditions).
+  auto joins = [&](const Arm& a, const Arm& b, Lanes kind) {
+    if (kind == Lanes::kPaperContinuous) return PaperLawLanes::Fits(controller, *b.two_link(), *a.two_link());
+    return a.joints() == b.joints() && a.chain()->rigid().g == b.chain()->rigid().g;
+  };
   std::vector<SimResult> out(plants.size());
-  const TwoLinkArm* group[kLanes];
+  const Arm* group[kLanes];
   int n = 0;
+  Lanes kind = Lanes::kNone;
   size_t first = 0;  // index of group[0]
   auto flush = [&] {
-    if (n == 1) out[first] = Simulate(*plants[first], controller, q0, config);
-    else if (n > 1) SimulateContinuousLanes(group, n, controller, Vec2(q0), config, &out[first]);
+    if (n == 1) {
+      out[first] = Simulate(*group[0], controller, q0, config);
+    } else if (n > 1 && kind == Lanes::kPaperContinuous) {
+      const TwoLinkArm* two[kLanes];
+      for (int k = 0; k < n; ++k) two[k] = group[k]->two_link();
+      SimulateContinuousLanes(two, n, controller, Vec2(q0), config, &out[first]);
+    } else if (n > 1) {
+      auto run = [&](auto nj) { SimulateSampledChainLanes<nj()>(group, n, controller, q0, config, &out[first]); };
+      switch (group[0]->joints()) {
+        case 1: run(std::integral_constant<int, 1>{}); break;
+        case 2: run(std::integral_constant<int, 2>{}); break;
+        case 3: run(std::integral_constant<int, 3>{}); break;
+        case 4: run(std::integral_constant<int, 4>{}); break;
+        case 5: run(std::integral_constant<int, 5>{}); break;
+        case 6: run(std::integral_constant<int, 6>{}); break;
+        case 7: run(std::integral_constant<int, 7>{}); break;
+        default: throw std::logic_error("SimulateEach: unsupported joint count");
+      }
+    }
     n = 0;
   };
-  if (std::string err = config.Validate(); !err.empty()) throw InputError("[simulation] " + err);
   for (size_t k = 0; k < plants.size(); ++k) {
-    const TwoLinkArm* two = plants[k]->two_link();
-    const bool fits = two != nullptr && config.mode == SimMode::kContinuous && q0.size() == 2 &&
-                      PaperLawLanes::Fits(controller, *two, n > 0 ? *group[0] : *two);
-    if (!fits) {
-      flush();
+    const Lanes own = lanes_for(*plants[k]);
+    if (n > 0 && (own != kind || !joins(*group[0], *plants[k], kind))) flush();
+    if (own == Lanes::kNone) {
       out[k] = Simulate(*plants[k], controller, q0, config);
       continue;
     }
-    if (n == 0) first = k;
-    group[n++] = two;
+    if (n == 0) first = k, kind = own;
+    group[n++] = plants[k];
     if (n == kLanes) flush();
   }
   flush();

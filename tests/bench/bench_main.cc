@@ -97,6 +97,7 @@ BENCHMARK_CAPTURE(BM_EvaluateUrdf, set2_urdf, "set2-urdf")->Unit(benchmark::kMil
 BENCHMARK_CAPTURE(BM_EvaluateUrdf, planar3, "planar3")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EvaluateUrdf, puma560, "puma560")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EvaluateUrdf, panda, "panda")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_EvaluateUrdf, puma560_drives, "puma560-drives")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EvaluateUrdfKdl, set2_urdf, "set2-urdf")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EvaluateUrdfKdl, planar3, "planar3")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EvaluateUrdfKdl, puma560, "puma560")->Unit(benchmark::kMillisecond);
@@ -271,6 +272,39 @@ void BM_RobustPlantsAsSingleRunsSet2(benchmark::State& state) {
     for (const RunCase& c : set.cases) benchmark::DoNotOptimize(SimulateCase(c, gains).metrics.ise);
 }
 BENCHMARK(BM_RobustPlantsAsSingleRunsSet2)->Unit(benchmark::kMillisecond);
+
+// The same two on the PUMA 560 with its drives, sampled at 1 kHz: its
+// robust training set (the nominal arm and 8 draws, the committed problem's
+// [tuning.robust]) under the reference PID gains, the chains' forward
+// dynamics four arms at a time in lanes, against the 9 arms one by one.
+const ProblemSpec& PumaDrives() {
+  static const ProblemSpec spec = LoadProblemFile(ARMTUNE_SOURCE_DIR "/problems/puma560-drives.toml");
+  return spec;
+}
+void BM_RobustCandidatePumaDrives(benchmark::State& state) {
+  const ProblemSpec& spec = PumaDrives();
+  const Objective obj(TrainingPlantSet(spec.Case(), spec.uncertainty, spec.tuning.robust),
+                      spec.PaperGains(ControllerKind::kPid), spec.tuning);
+  const std::vector<double> x = obj.start();
+  long rhs = 0;
+  for (auto _ : state) {
+    const Evaluation ev = obj.Evaluate(x.data());
+    benchmark::DoNotOptimize(ev.cost);
+    rhs = ev.rhs_evals;
+  }
+  state.counters["plants"] = static_cast<double>(obj.plant_set().cases.size());
+  state.counters["rhs_evals"] = static_cast<double>(rhs);
+}
+BENCHMARK(BM_RobustCandidatePumaDrives)->Unit(benchmark::kMillisecond);
+void BM_RobustPlantsAsSingleRunsPumaDrives(benchmark::State& state) {
+  const ProblemSpec& spec = PumaDrives();
+  PlantSet set = TrainingPlantSet(spec.Case(), spec.uncertainty, spec.tuning.robust);
+  for (RunCase& c : set.cases) c.sim.max_rhs_evals = spec.tuning.max_rhs_evals_per_candidate;
+  const ControllerGains gains = spec.PaperGains(ControllerKind::kPid);
+  for (auto _ : state)
+    for (const RunCase& c : set.cases) benchmark::DoNotOptimize(SimulateCase(c, gains).metrics.ise);
+}
+BENCHMARK(BM_RobustPlantsAsSingleRunsPumaDrives)->Unit(benchmark::kMillisecond);
 
 #ifdef ARMTUNE_MPIEXEC
 // The MPI layer's overhead: a robust set-2 tune (33 training plants, 1000

@@ -16,6 +16,8 @@
 #include "control/factory.h"
 #include "problem/problem_file.h"
 #include "sim/run_case.h"
+#include "model/chain_arm.h"
+#include "model/rigid_chain.h"
 #include "sim/simulator.h"
 #include "tune/objective.h"
 
@@ -142,6 +144,93 @@ TEST(Lanes, RunsTheLanesCannotTakeGoThroughSimulate) {
   sampled.mode = SimMode::kSampled;
   CheckDrawn(spec, spec.PaperGains(ControllerKind::kPidSmc), spec.Case().limits, sampled, nominal, 5, UncertaintySpec{},
              "sampled");
+}
+
+// Chain arms in sampled mode: every drawn arm through SimulateEach (lanes of
+// rigid::ForwardDynamicsLanes) against Simulate alone, byte for byte.
+ProblemSpec Problem(const std::string& name) {
+  return LoadProblemFile(std::string(ARMTUNE_SOURCE_DIR) + "/problems/" + name + ".toml");
+}
+// Returns how many runs completed.
+int CheckChainDrawn(const ProblemSpec& spec, const ControllerGains& gains, const SimConfig& cfg, int count,
+                    const std::string& what) {
+  const RunCase base = spec.Case();
+  const auto ctrl = MakeController(base.nominal, base.reference, base.control, base.limits, gains);
+  std::vector<Arm> arms;
+  for (int k = 0; k < count; ++k) arms.push_back(base.plant.Perturbed(spec.uncertainty, 3, PlantStream::kTraining, k));
+  std::vector<const Arm*> ptrs;
+  for (const Arm& a : arms) ptrs.push_back(&a);
+  const std::vector<SimResult> each = SimulateEach(ptrs, *ctrl, base.q0, cfg);
+  EXPECT_EQ(each.size(), arms.size());
+  int completed = 0;
+  for (int k = 0; k < count && k < static_cast<int>(each.size()); ++k) {
+    const SimResult alone = Simulate(arms[k], *ctrl, base.q0, cfg);
+    ExpectSameResult(each[k], alone, what + ", arm " + std::to_string(k));
+    completed += alone.status.ok();
+  }
+  return completed;
+}
+
+TEST(Lanes, SampledChainArmsInLanesEqualTheirSingleRunsBitForBit) {
+  // The PUMA with its drives (friction, armature, torque limits that bind,
+  // back-calculation anti-windup), both controllers, a shortened move.
+  const ProblemSpec puma = Problem("puma560-drives");
+  SimConfig cfg = puma.sim;
+  cfg.duration_s = 1.5;
+  for (ControllerKind kind : AllControllerKinds())
+    EXPECT_EQ(CheckChainDrawn(puma, puma.PaperGains(kind), cfg, 6, "puma " + std::string(ToString(kind))), 6);
+  // Measurement noise, and a budget that stops some lanes mid-sample.
+  SimConfig noisy = cfg;
+  noisy.noise_q_std = 1e-4;
+  noisy.noise_dq_std = 1e-3;
+  EXPECT_EQ(CheckChainDrawn(puma, puma.PaperGains(ControllerKind::kPid), noisy, 5, "puma noisy"), 5);
+  SimConfig budget = cfg;
+  budget.max_rhs_evals = 17200;
+  const int within = CheckChainDrawn(puma, puma.PaperGains(ControllerKind::kPid), budget, 5, "puma budget");
+  EXPECT_GT(within, 0) << "the budget should let some arms finish";
+  EXPECT_LT(within, 5) << "the budget should stop some arms";
+  // Gains that make the sampled loop unstable (kd Ts / J well past 2) on
+  // drives without torque limits: the arms diverge, at different samples.
+  const ProblemSpec unlimited = Problem("puma560-unlimited");
+  PidGains wild = std::get<PidGains>(unlimited.PaperGains(ControllerKind::kPid));
+  wild.kd *= 300.0;
+  EXPECT_EQ(CheckChainDrawn(unlimited, wild, cfg, 5, "puma diverging"), 0) << "these gains should make the arms diverge";
+  // Three and seven joints, a sampled controller on arms without drives.
+  for (const char* name : {"planar3", "panda"}) {
+    const ProblemSpec spec = Problem(name);
+    SimConfig s = spec.sim;
+    s.mode = SimMode::kSampled;
+    s.sample_time_s = 0.002;
+    s.duration_s = 1.0;
+    EXPECT_EQ(CheckChainDrawn(spec, spec.PaperGains(ControllerKind::kPidSmc), s, 5, name), 5);
+  }
+}
+
+TEST(Lanes, ChainForwardDynamicsOnLanesEqualsTheScalarPassBitForBit) {
+  // Four different arms (drawn PUMAs with drives' armature) at random states.
+  const ProblemSpec puma = Problem("puma560-drives");
+  const RunCase base = puma.Case();
+  std::vector<Arm> arms;
+  for (int k = 0; k < kLanes; ++k) arms.push_back(base.plant.Perturbed(puma.uncertainty, 9, PlantStream::kTraining, k));
+  const RigidChain* chains[kLanes];
+  for (int k = 0; k < kLanes; ++k) chains[k] = &arms[k].chain()->rigid();
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<double> u(-3, 3);
+  for (int count = 1; count <= kLanes; ++count) {
+    const rigid::ChainLanes lanes = rigid::ChainLanes::Of(chains, count);
+    for (int trial = 0; trial < 200; ++trial) {
+      double q[6][kLanes], dq[6][kLanes], tau[6][kLanes], ddq[6][kLanes];
+      for (int i = 0; i < 6; ++i)
+        for (int k = 0; k < kLanes; ++k) q[i][k] = u(rng), dq[i][k] = 4 * u(rng), tau[i][k] = 50 * u(rng);
+      rigid::ForwardDynamicsLanes(lanes, q, dq, tau, ddq);
+      for (int k = 0; k < count; ++k) {
+        JVec qk(6), dqk(6), tk(6), out;
+        for (int i = 0; i < 6; ++i) qk[i] = q[i][k], dqk[i] = dq[i][k], tk[i] = tau[i][k];
+        rigid::ForwardDynamics(*chains[k], qk, dqk, tk, &out);
+        for (int i = 0; i < 6; ++i) ASSERT_TRUE(SameBits(ddq[i][k], out[i])) << "lane " << k << " joint " << i;
+      }
+    }
+  }
 }
 
 }  // namespace
