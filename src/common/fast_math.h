@@ -148,27 +148,48 @@ inline double FastCos(double x) {
   return c;
 }
 
-// e^y - 1 without the cancellation of FastExp(y) - 1 near 0.
-inline double FastExpm1(double y) {
-  if (std::abs(y) >= 0.34657359027997264) return FastExp(y) - 1.0;  // |y| >= ln2 / 2: no cancellation
-  // Taylor series r + r^2/2! + ... + r^15/15! (next term < 1e-19 |y|).
-  const double r = y, r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
-  const double p = (((1.0 / 2) + r * (1.0 / 6)) + r2 * ((1.0 / 24) + r * (1.0 / 120))) +
-                   r4 * (((1.0 / 720) + r * (1.0 / 5040)) + r2 * ((1.0 / 40320) + r * (1.0 / 362880))) +
-                   r8 * (((1.0 / 3628800) + r * (1.0 / 39916800)) +
-                         r2 * ((1.0 / 479001600) + r * (1.0 / 6227020800.0)) + r4 * (1.0 / 87178291200.0) +
-                         r4 * r * (1.0 / 1307674368000.0));
+namespace fast_math_detail {
+
+// e^y - 1 without the cancellation of e^y - 1 near 0: for |y| >= ln2 / 2,
+// Exp(y) - 1; below, the Taylor series r + r^2/2! + ... + r^15/15! (next
+// term < 1e-19 |y|). The lanes compute both and keep each lane's own.
+template <class T>
+ARMTUNE_LANE_INLINE T Expm1Series(T y) {
+  const T r = y, r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
+  const T p = (((1.0 / 2) + r * (1.0 / 6)) + r2 * ((1.0 / 24) + r * (1.0 / 120))) +
+              r4 * (((1.0 / 720) + r * (1.0 / 5040)) + r2 * ((1.0 / 40320) + r * (1.0 / 362880))) +
+              r8 * (((1.0 / 3628800) + r * (1.0 / 39916800)) + r2 * ((1.0 / 479001600) + r * (1.0 / 6227020800.0)) +
+                    r4 * (1.0 / 87178291200.0) + r4 * r * (1.0 / 1307674368000.0));
   return r + r2 * p;
 }
+inline constexpr double kExpm1Switch = 0.34657359027997264;  // ln2 / 2
 
 // tanh x = -expm1(-2|x|) / (2 + expm1(-2|x|)) with the sign of x; 1 past
-// |x| = 19.1, where tanh rounds to 1.
+// |x| = 19.1, where tanh rounds to 1; NaN stays NaN.
+ARMTUNE_LANE_INLINE Lane4 Tanh(Lane4 x) {
+  using O = LaneOps<Lane4>;
+  const Lane4 a = O::Abs(x), y = -2.0 * a;
+  const Lane4 t = O::Select(O::Abs(y) >= kExpm1Switch, Exp(y) - 1.0, Expm1Series(y));
+  const Lane4 inside = O::CopySign(-t / (2.0 + t), x);
+  const Lane4 outside = O::Select(x != x, x, O::CopySign(O::Splat(1.0), x));
+  return O::Select(a < 19.1, inside, outside);
+}
+
+}  // namespace fast_math_detail
+
+inline double FastExpm1(double y) {
+  if (std::abs(y) >= fast_math_detail::kExpm1Switch) return FastExp(y) - 1.0;  // no cancellation
+  return fast_math_detail::Expm1Series(y);
+}
+
 inline double FastTanh(double x) {
   const double a = std::abs(x);
   if (!(a < 19.1)) return std::isnan(x) ? x : std::copysign(1.0, x);
   const double t = FastExpm1(-2.0 * a);
   return std::copysign(-t / (2.0 + t), x);
 }
+// The same on four lanes, each lane the scalar's operations on its argument.
+ARMTUNE_LANE_INLINE Lane4 FastTanh(Lane4 x) { return fast_math_detail::Tanh(x); }
 
 // log10 x and 10^y through FastLog and FastExp.
 inline double FastLog10(double x) { return FastLog(x) * 0.43429448190325182765; }

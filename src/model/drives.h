@@ -22,6 +22,12 @@
 
 namespace armtune {
 
+// b dq + fc tanh(dq / v_f) for T = double or Lane4 (one drive per lane).
+template <class T>
+ARMTUNE_LANE_INLINE T DriveFriction(T b, T fc, T v_f, T dq) {
+  return b * dq + fc * FastTanh(dq / v_f);
+}
+
 struct JointDrives {
   JVec armature;  // J [kg m^2] per joint, >= 0; empty = none
   JVec damping;   // b [N m s/rad], >= 0; empty = none
@@ -37,7 +43,7 @@ struct JointDrives {
   double friction_at(int i) const { return friction.size() > i ? friction[i] : 0.0; }
   // The friction torque of joint i at rate dq: b dq + fc tanh(dq / v_f).
   double FrictionTorque(int i, double dq) const {
-    return damping_at(i) * dq + friction_at(i) * FastTanh(dq / friction_velocity);
+    return DriveFriction(damping_at(i), friction_at(i), friction_velocity, dq);
   }
   // The same values (an empty array equals zeros).
   bool SameArmature(const JointDrives& o) const {

@@ -1,6 +1,7 @@
 #include "model/rigid_chain.h"
 
 #include "common/fast_math.h"
+#include "model/drives.h"
 
 #include <algorithm>
 #include <cmath>
@@ -488,10 +489,13 @@ inline void CrbaImpl(const RigidChain& c, const double* q, const double* dq, con
 template <int N>
 inline void CrbaLanesImpl(const ChainLanes& c, const double (*q)[kLanes], const double (*dq)[kLanes],
                           const double (*tau)[kLanes], double (*ddq)[kLanes]) {
-  Lane4 ql[N], dql[N], b[N * N], bias[N], t[N], l[N * N], inv[N], x[N];
-  for (int i = 0; i < N; ++i) ql[i] = LoadLanes(q[i]), dql[i] = LoadLanes(dq[i]);
+  Lane4 ql[N], dql[N], tl[N], b[N * N], bias[N], t[N], l[N * N], inv[N], x[N];
+  for (int i = 0; i < N; ++i) ql[i] = LoadLanes(q[i]), dql[i] = LoadLanes(dq[i]), tl[i] = LoadLanes(tau[i]);
+  if (c.any_friction)  // tau - F(dq) where the arm has friction, tau itself elsewhere
+    for (int i = 0; i < N; ++i)
+      tl[i] = LaneOps<Lane4>::Select(c.friction, tl[i] - DriveFriction(c.damping[i], c.coulomb[i], c.v_f, dql[i]), tl[i]);
   MassMatrixAndBiasImpl<N>(c, ql, dql, b, bias);
-  for (int i = 0; i < N; ++i) t[i] = LoadLanes(tau[i]) - bias[i];
+  for (int i = 0; i < N; ++i) t[i] = tl[i] - bias[i];
   CholeskyFactorImpl<N>(b, l, inv);
   CholeskySolveImpl<N>(l, inv, t, x);
   for (int i = 0; i < N; ++i) StoreLanes(x[i], ddq[i]);
@@ -782,7 +786,7 @@ void ForwardDynamics(const RigidChain& c, const JVec& q, const JVec& dq, const J
   Dispatch(c.n, [&](auto n) { ForwardDynamics<n()>(c, q.data(), dq.data(), tau.data(), ddq->data()); });
 }
 
-ChainLanes ChainLanes::Of(const RigidChain* const* chains, int count) {
+ChainLanes ChainLanes::Of(const RigidChain* const* chains, const JointDrives* const* drives, int count) {
   if (count < 1 || count > kLanes) throw std::logic_error("ChainLanes::Of: 1 to kLanes chains");
   ChainLanes out;
   out.n = chains[0]->n;
@@ -792,6 +796,11 @@ ChainLanes ChainLanes::Of(const RigidChain* const* chains, int count) {
     if (c.n != out.n || c.g != out.g_scalar) throw std::logic_error("ChainLanes::Of: chains differ in n or g");
     out.g[k] = c.g;
     out.has_armature = out.has_armature || c.has_armature;
+    const JointDrives& d = *drives[k < count ? k : 0];
+    out.friction[k] = d.has_friction() ? -1 : 0;
+    out.any_friction = out.any_friction || d.has_friction();
+    out.v_f[k] = d.friction_velocity;
+    for (int i = 0; i < c.n; ++i) out.damping[i][k] = d.damping_at(i), out.coulomb[i][k] = d.friction_at(i);
     for (int i = 0; i < c.n; ++i) {
       const PackedBody& b = c.packed[static_cast<size_t>(i)];
       PackedBodyT<Lane4>& l = out.packed[static_cast<size_t>(i)];

@@ -82,6 +82,8 @@ using V3 = V3T<double>;
 using PackedBody = PackedBodyT<double>;
 }  // namespace rigid
 
+struct JointDrives;
+
 struct RigidChain {
   int n = 0;
   double g = 9.81;
@@ -106,11 +108,17 @@ struct ChainLanes {
   Lane4 g{};
   bool has_armature = false;
   std::array<PackedBodyT<Lane4>, kMaxJoints> packed{};
-  // Chains chains[0..count) (count in 1..kLanes, the same n and g); a lane
-  // without a chain repeats chain 0.
-  static ChainLanes Of(const RigidChain* const* chains, int count);
+  // The drives' friction (model/drives.h) where a lane's arm has some.
+  bool any_friction = false;
+  LaneMask4 friction{};
+  Lane4 v_f{};
+  std::array<Lane4, kMaxJoints> damping{}, coulomb{};
+  // Chains chains[0..count) with their drives (count in 1..kLanes, the same
+  // n and g); a lane without a chain repeats chain 0.
+  static ChainLanes Of(const RigidChain* const* chains, const JointDrives* const* drives, int count);
 };
-// ForwardDynamics in lanes: ddq[i][k] for chain k at q[i][k], dq[i][k],
+// ChainDynamics::ForwardDynamics in lanes, the drives' friction included
+// (B ddq = tau - C - G - F(dq)): ddq[i][k] for chain k at q[i][k], dq[i][k],
 // tau[i][k] (joint i, lane k; i < c.n).
 void ForwardDynamicsLanes(const ChainLanes& c, const double (*q)[kLanes], const double (*dq)[kLanes],
                           const double (*tau)[kLanes], double (*ddq)[kLanes]);

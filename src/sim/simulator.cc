@@ -553,15 +553,9 @@ class SampledChainLane {
   }
   // Whether the lane waits for a right-hand side (else its run has ended).
   bool wants() const { return out_ != nullptr; }
-  // Its input into lane k: the state and the net torque (the drives' friction at dq taken off, as
-  // ChainDynamics::ForwardDynamics does).
+  // Its input into lane k: the state and the held torque.
   void Input(int k, double (*q)[kLanes], double (*dq)[kLanes], double (*tau)[kLanes]) const {
-    const JointDrives& drives = plant_.dyn.arm().drives();
-    for (int i = 0; i < NJ; ++i) {
-      q[i][k] = in_[i];
-      dq[i][k] = in_[NJ + i];
-      tau[i][k] = plant_.dyn.friction() ? tau_[i] - drives.FrictionTorque(i, in_[NJ + i]) : tau_[i];
-    }
+    for (int i = 0; i < NJ; ++i) q[i][k] = in_[i], dq[i][k] = in_[NJ + i], tau[i][k] = tau_[i];
   }
   // The right-hand side for that input, from lane k of ddq.
   void Deliver(int k, const double (*ddq)[kLanes]) {
@@ -677,8 +671,9 @@ void SimulateSampledChainLanes(const Arm* const* arms, int n, const Controller& 
                                const SimConfig& cfg, SimResult* out) {
   const MetricGrid grid = MetricGrid::For(q0, ctrl.reference(), cfg.duration_s, cfg.metric_step_s);
   const RigidChain* chains[kLanes];
-  for (int k = 0; k < n; ++k) chains[k] = &arms[k]->chain()->rigid();
-  const rigid::ChainLanes lanes = rigid::ChainLanes::Of(chains, n);
+  const JointDrives* drives[kLanes];
+  for (int k = 0; k < n; ++k) chains[k] = &arms[k]->chain()->rigid(), drives[k] = &arms[k]->chain()->drives();
+  const rigid::ChainLanes lanes = rigid::ChainLanes::Of(chains, drives, n);
   std::optional<SampledChainLane<NJ>> lane[kLanes];
   for (int k = 0; k < n; ++k) lane[k].emplace(*arms[k], ctrl, q0, grid, cfg);
   // A lane without a run (k >= n, or ended) computes its last input again, unused.

@@ -17,6 +17,7 @@
 #include "problem/problem_file.h"
 #include "sim/run_case.h"
 #include "model/chain_arm.h"
+#include "model/drives.h"
 #include "model/rigid_chain.h"
 #include "sim/simulator.h"
 #include "tune/objective.h"
@@ -48,6 +49,31 @@ TEST(Lanes, PowAndSinCosOnLanesEqualTheScalarFunctionsBitForBit) {
       ASSERT_TRUE(SameBits(p[l], FastPowNonNeg(x[l], a[l]))) << x[l] << "^" << a[l];
       ASSERT_TRUE(SameBits(s[l], ss)) << q[l];
       ASSERT_TRUE(SameBits(c[l], cc)) << q[l];
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 80000);
+}
+
+TEST(Lanes, TanhOnLanesEqualsTheScalarFunctionBitForBit) {
+  // Both sides of expm1's switch (|2x| = ln2 / 2) and of tanh's 19.1, zeros,
+  // infinities and NaN, and the drives' friction law built on it.
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> expo(-12, 3), unit(-1, 1);
+  const double special[] = {0.0, -0.0, INFINITY, -INFINITY, std::nan(""), 19.1, -19.1, 0.17328679513998632,
+                            -0.17328679513998632, 1e-310};
+  int checked = 0;
+  for (int k = 0; k < 20000; ++k) {
+    Lane4 x, b, fc, vf;
+    for (int l = 0; l < kLanes; ++l) {
+      x[l] = std::copysign(std::pow(10.0, expo(rng)), unit(rng));
+      if (k % 50 == 0) x[l] = special[(k / 50 + l) % 10];
+      b[l] = 5 + unit(rng), fc[l] = 20 + unit(rng), vf[l] = 0.01 * (1.5 + unit(rng));
+    }
+    const Lane4 t = FastTanh(x), f = DriveFriction(b, fc, vf, x);
+    for (int l = 0; l < kLanes; ++l) {
+      ASSERT_TRUE(SameBits(t[l], FastTanh(x[l]))) << x[l];
+      ASSERT_TRUE(SameBits(f[l], DriveFriction(b[l], fc[l], vf[l], x[l]))) << x[l];
       ++checked;
     }
   }
@@ -212,21 +238,31 @@ TEST(Lanes, ChainForwardDynamicsOnLanesEqualsTheScalarPassBitForBit) {
   const RunCase base = puma.Case();
   std::vector<Arm> arms;
   for (int k = 0; k < kLanes; ++k) arms.push_back(base.plant.Perturbed(puma.uncertainty, 9, PlantStream::kTraining, k));
+  // Lane 2's arm without drives' friction: tau goes in as it is there.
+  arms[2] = arms[2].WithDrives(JointDrives{arms[2].chain()->drives().armature, {}, {}, 0.01});
+  ASSERT_FALSE(arms[2].chain()->drives().has_friction());
   const RigidChain* chains[kLanes];
-  for (int k = 0; k < kLanes; ++k) chains[k] = &arms[k].chain()->rigid();
+  const JointDrives* drives[kLanes];
+  for (int k = 0; k < kLanes; ++k) chains[k] = &arms[k].chain()->rigid(), drives[k] = &arms[k].chain()->drives();
   std::mt19937_64 rng(2);
   std::uniform_real_distribution<double> u(-3, 3);
   for (int count = 1; count <= kLanes; ++count) {
-    const rigid::ChainLanes lanes = rigid::ChainLanes::Of(chains, count);
+    const rigid::ChainLanes lanes = rigid::ChainLanes::Of(chains, drives, count);
     for (int trial = 0; trial < 200; ++trial) {
       double q[6][kLanes], dq[6][kLanes], tau[6][kLanes], ddq[6][kLanes];
       for (int i = 0; i < 6; ++i)
-        for (int k = 0; k < kLanes; ++k) q[i][k] = u(rng), dq[i][k] = 4 * u(rng), tau[i][k] = 50 * u(rng);
+        for (int k = 0; k < kLanes; ++k) {
+          q[i][k] = u(rng), tau[i][k] = 50 * u(rng);
+          // rates across the friction's tanh: inside v_f, near it, far past it, zeros of both signs
+          dq[i][k] = trial % 4 == 0 ? 0.01 * u(rng) : trial % 4 == 1 ? 4 * u(rng) : trial % 4 == 2 ? 60 * u(rng) : 0.0;
+          if (trial % 8 == 3) dq[i][k] = -0.0;
+        }
       rigid::ForwardDynamicsLanes(lanes, q, dq, tau, ddq);
       for (int k = 0; k < count; ++k) {
         JVec qk(6), dqk(6), tk(6), out;
         for (int i = 0; i < 6; ++i) qk[i] = q[i][k], dqk[i] = dq[i][k], tk[i] = tau[i][k];
-        rigid::ForwardDynamics(*chains[k], qk, dqk, tk, &out);
+        ChainDynamics dyn(*arms[k].chain());
+        dyn.ForwardDynamics(qk, dqk, tk, &out);
         for (int i = 0; i < 6; ++i) ASSERT_TRUE(SameBits(ddq[i][k], out[i])) << "lane " << k << " joint " << i;
       }
     }
