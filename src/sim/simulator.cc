@@ -391,6 +391,18 @@ DenseStep<static_cast<int>(N)> AtInstant(double tk, const std::array<double, N>&
   here.y0 = y;
   return here;
 }
+// One sample's integration into the run's counts; false (and the run's
+// status set) unless it completed.
+[[gnu::always_inline]] inline bool AddSample(const Dopri5Result& r, const std::string& why, SimResult* out,
+                                             double* next_h) {
+  out->rhs_evals += r.rhs_evals;
+  out->steps += r.steps;
+  out->rejected += r.rejected;
+  *next_h = r.next_h;
+  if (r.outcome == Dopri5Outcome::kCompleted) return true;
+  out->status = StatusFrom(r, why);
+  return false;
+}
 long LastSample(const SimConfig& cfg) {
   return static_cast<long>(std::floor(cfg.duration_s / cfg.sample_time_s + 1e-9));
 }
@@ -428,14 +440,7 @@ SimResult SimulateSampled(P& plant, const typename P::V& q0, const SimConfig& cf
       return true;
     };
     const Dopri5Result r = IntegrateDopri5<2 * NJ>(rhs, y, tk, te, opt, sink);
-    out.rhs_evals += r.rhs_evals;
-    out.steps += r.steps;
-    out.rejected += r.rejected;
-    next_h = r.next_h;
-    if (r.outcome != Dopri5Outcome::kCompleted) {
-      out.status = StatusFrom(r, why);
-      return out;
-    }
+    if (!AddSample(r, why, &out, &next_h)) return out;
     IntegralAfterSample(ctrl, e, dx, ts, &x);
   }
   feeder.Flush(false);
@@ -624,13 +629,7 @@ class SampledChainLane {
     out_ = st.k(s);
   }
   void EndSample() {
-    const Dopri5Result& r = stepper_->result();
-    res_.rhs_evals += r.rhs_evals;
-    res_.steps += r.steps;
-    res_.rejected += r.rejected;
-    next_h_ = r.next_h;
-    if (r.outcome != Dopri5Outcome::kCompleted) {
-      res_.status = StatusFrom(r, why_);
+    if (!AddSample(stepper_->result(), why_, &res_, &next_h_)) {
       out_ = nullptr;
       return;
     }

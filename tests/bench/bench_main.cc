@@ -238,15 +238,11 @@ void BM_TuneObjectiveThroughput(benchmark::State& state) {
 }
 BENCHMARK(BM_TuneObjectiveThroughput)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// One robust candidate as `tune --set 2 --robust` evaluates it: the paper's
-// PID-SMC gains on the 32 + 1 training plants, cvar aggregate, the plants
-// four at a time in SIMD lanes. Goal: at most 0.5 x 33 single evaluations
-// (BM_EvaluateSet2PidSmc); BM_RobustPlantsAsSingleRunsSet2 below is the same
-// work one plant at a time, run beside it.
-void BM_RobustCandidateSet2(benchmark::State& state) {
-  const ProblemSpec& spec = Set2();
-  const Objective obj(TrainingPlantSet(spec.Case(), spec.uncertainty, spec.tuning.robust),
-                      spec.PaperGains(ControllerKind::kPidSmc), spec.tuning);
+// One robust candidate as `tune --robust` evaluates it: the problem's gains
+// of `kind` on its training plants, the plants four at a time in SIMD lanes.
+void RobustCandidate(benchmark::State& state, const ProblemSpec& spec, ControllerKind kind) {
+  const Objective obj(TrainingPlantSet(spec.Case(), spec.uncertainty, spec.tuning.robust), spec.PaperGains(kind),
+                      spec.tuning);
   const std::vector<double> x = obj.start();
   long rhs = 0;
   for (auto _ : state) {
@@ -257,52 +253,39 @@ void BM_RobustCandidateSet2(benchmark::State& state) {
   state.counters["plants"] = static_cast<double>(obj.plant_set().cases.size());
   state.counters["rhs_evals"] = static_cast<double>(rhs);
 }
-BENCHMARK(BM_RobustCandidateSet2)->Unit(benchmark::kMillisecond);
-
-// The same 33 plants as 33 separate single evaluations (SimulateCase each):
-// the baseline for the robust objective's own overhead. The perturbed plants
-// need more integrator steps than the nominal one, so 33 x BM_EvaluateSet2PidSmc
-// understates this work.
-void BM_RobustPlantsAsSingleRunsSet2(benchmark::State& state) {
-  const ProblemSpec& spec = Set2();
+// The same plants as separate single evaluations (SimulateCase each): the
+// baseline for the robust objective's own overhead and for the lanes.
+void PlantsAsSingleRuns(benchmark::State& state, const ProblemSpec& spec, ControllerKind kind) {
   PlantSet set = TrainingPlantSet(spec.Case(), spec.uncertainty, spec.tuning.robust);
   for (RunCase& c : set.cases) c.sim.max_rhs_evals = spec.tuning.max_rhs_evals_per_candidate;
-  const ControllerGains gains = spec.PaperGains(ControllerKind::kPidSmc);
+  const ControllerGains gains = spec.PaperGains(kind);
   for (auto _ : state)
     for (const RunCase& c : set.cases) benchmark::DoNotOptimize(SimulateCase(c, gains).metrics.ise);
 }
+
+// Set 2: the paper's PID-SMC gains on the 32 + 1 training plants, cvar
+// aggregate. Goal: at most 0.5 x 33 single evaluations
+// (BM_EvaluateSet2PidSmc); BM_RobustPlantsAsSingleRunsSet2 is the same work
+// one plant at a time, run beside it. The perturbed plants need more
+// integrator steps than the nominal one, so 33 x BM_EvaluateSet2PidSmc
+// understates that work.
+void BM_RobustCandidateSet2(benchmark::State& state) { RobustCandidate(state, Set2(), ControllerKind::kPidSmc); }
+BENCHMARK(BM_RobustCandidateSet2)->Unit(benchmark::kMillisecond);
+void BM_RobustPlantsAsSingleRunsSet2(benchmark::State& state) { PlantsAsSingleRuns(state, Set2(), ControllerKind::kPidSmc); }
 BENCHMARK(BM_RobustPlantsAsSingleRunsSet2)->Unit(benchmark::kMillisecond);
 
-// The same two on the PUMA 560 with its drives, sampled at 1 kHz: its
-// robust training set (the nominal arm and 8 draws, the committed problem's
-// [tuning.robust]) under the reference PID gains, the chains' forward
-// dynamics four arms at a time in lanes, against the 9 arms one by one.
+// The PUMA 560 with its drives, sampled at 1 kHz: its robust training set
+// (the nominal arm and 8 draws, the committed problem's [tuning.robust])
+// under the reference PID gains, the chains' forward dynamics four arms at a
+// time in lanes, against the 9 arms one by one.
 const ProblemSpec& PumaDrives() {
   static const ProblemSpec spec = LoadProblemFile(ARMTUNE_SOURCE_DIR "/problems/puma560-drives.toml");
   return spec;
 }
-void BM_RobustCandidatePumaDrives(benchmark::State& state) {
-  const ProblemSpec& spec = PumaDrives();
-  const Objective obj(TrainingPlantSet(spec.Case(), spec.uncertainty, spec.tuning.robust),
-                      spec.PaperGains(ControllerKind::kPid), spec.tuning);
-  const std::vector<double> x = obj.start();
-  long rhs = 0;
-  for (auto _ : state) {
-    const Evaluation ev = obj.Evaluate(x.data());
-    benchmark::DoNotOptimize(ev.cost);
-    rhs = ev.rhs_evals;
-  }
-  state.counters["plants"] = static_cast<double>(obj.plant_set().cases.size());
-  state.counters["rhs_evals"] = static_cast<double>(rhs);
-}
+void BM_RobustCandidatePumaDrives(benchmark::State& state) { RobustCandidate(state, PumaDrives(), ControllerKind::kPid); }
 BENCHMARK(BM_RobustCandidatePumaDrives)->Unit(benchmark::kMillisecond);
 void BM_RobustPlantsAsSingleRunsPumaDrives(benchmark::State& state) {
-  const ProblemSpec& spec = PumaDrives();
-  PlantSet set = TrainingPlantSet(spec.Case(), spec.uncertainty, spec.tuning.robust);
-  for (RunCase& c : set.cases) c.sim.max_rhs_evals = spec.tuning.max_rhs_evals_per_candidate;
-  const ControllerGains gains = spec.PaperGains(ControllerKind::kPid);
-  for (auto _ : state)
-    for (const RunCase& c : set.cases) benchmark::DoNotOptimize(SimulateCase(c, gains).metrics.ise);
+  PlantsAsSingleRuns(state, PumaDrives(), ControllerKind::kPid);
 }
 BENCHMARK(BM_RobustPlantsAsSingleRunsPumaDrives)->Unit(benchmark::kMillisecond);
 
