@@ -58,8 +58,9 @@ struct RigidBody {
 
 namespace rigid {
 // The recursions' own copy of a body, in plain doubles (rigid_chain.cc says
-// why): row-major 3 x 3 matrices and 3-vectors, in a frame whose z axis is
-// the joint's axis (RigidChain::Prepare), so there is no axis to store.
+// why; T = Lane4 holds four bodies, one per lane): row-major 3 x 3 matrices
+// and 3-vectors, in a frame whose z axis is the joint's axis
+// (RigidChain::Prepare), so there is no axis to store.
 template <class T>
 struct M3T {
   T m[9];
