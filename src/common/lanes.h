@@ -86,7 +86,9 @@ struct LaneOps<Lane4> {
   ARMTUNE_LANE_INLINE static Lane4 Max(Lane4 a, Lane4 b) { return Select(a < b, b, a); }
   ARMTUNE_LANE_INLINE static Lane4 Min(Lane4 a, Lane4 b) { return Select(b < a, b, a); }
   // Correctly rounded in IEEE arithmetic, so lane by lane it is the scalar's.
-  ARMTUNE_LANE_INLINE static Lane4 Sqrt(Lane4 x) { return Lane4{std::sqrt(x[0]), std::sqrt(x[1]), std::sqrt(x[2]), std::sqrt(x[3])}; }
+  ARMTUNE_LANE_INLINE static Lane4 Sqrt(Lane4 x) {
+    return Lane4{std::sqrt(x[0]), std::sqrt(x[1]), std::sqrt(x[2]), std::sqrt(x[3])};
+  }
 };
 
 // The four doubles at p (any alignment), and back.

@@ -493,7 +493,8 @@ inline void CrbaLanesImpl(const ChainLanes& c, const double (*q)[kLanes], const 
   for (int i = 0; i < N; ++i) ql[i] = LoadLanes(q[i]), dql[i] = LoadLanes(dq[i]), tl[i] = LoadLanes(tau[i]);
   if (c.any_friction)  // tau - F(dq) where the arm has friction, tau itself elsewhere
     for (int i = 0; i < N; ++i)
-      tl[i] = LaneOps<Lane4>::Select(c.friction, tl[i] - DriveFriction(c.damping[i], c.coulomb[i], c.v_f, dql[i]), tl[i]);
+      tl[i] = LaneOps<Lane4>::Select(c.friction, tl[i] - DriveFriction(c.damping[i], c.coulomb[i], c.v_f, dql[i]),
+                                     tl[i]);
   MassMatrixAndBiasImpl<N>(c, ql, dql, b, bias);
   for (int i = 0; i < N; ++i) t[i] = tl[i] - bias[i];
   CholeskyFactorImpl<N>(b, l, inv);

@@ -101,7 +101,8 @@ class GridFeeder {
   // Sampled mode: grid points of sample k up to t1 (all of sample k's if
   // final) from the 2 NJ-state plant interpolant, with the held torque.
   template <class SampleOf>
-  [[gnu::always_inline]] void FromSampledStep(const DenseStep<2 * NJ>& s, bool final, long k, SampleOf sample_of, const V& x, const V& tau) {
+  [[gnu::always_inline]] void FromSampledStep(const DenseStep<2 * NJ>& s, bool final, long k, SampleOf sample_of,
+                                              const V& x, const V& tau) {
     const double t1 = s.t0 + s.h, tol = 1e-9 * grid_.h;
     while (!done() && sample_of(next_) == k && (final || time(next_) <= t1 + tol)) {
       const int j = b_.n;
@@ -349,7 +350,8 @@ SimResult SimulateContinuous(P& plant, const Controller& ctrl, const typename P:
 // Sampled mode, shared by the single run and the lanes. What the controller
 // reads at sample k: the state y = [q dq], with the configured noise.
 template <int NJ, class V>
-[[gnu::always_inline]] inline void MeasuredState(const std::array<double, 2 * NJ>& y, const SimConfig& cfg, long k, V* qm, V* dqm) {
+[[gnu::always_inline]] inline void MeasuredState(const std::array<double, 2 * NJ>& y, const SimConfig& cfg, long k,
+                                                 V* qm, V* dqm) {
   for (int i = 0; i < NJ; ++i) (*qm)[i] = y[i], (*dqm)[i] = y[NJ + i];
   if (cfg.noise_q_std > 0 || cfg.noise_dq_std > 0) {
     for (int i = 0; i < NJ; ++i) {

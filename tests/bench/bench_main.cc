@@ -271,7 +271,9 @@ void PlantsAsSingleRuns(benchmark::State& state, const ProblemSpec& spec, Contro
 // understates that work.
 void BM_RobustCandidateSet2(benchmark::State& state) { RobustCandidate(state, Set2(), ControllerKind::kPidSmc); }
 BENCHMARK(BM_RobustCandidateSet2)->Unit(benchmark::kMillisecond);
-void BM_RobustPlantsAsSingleRunsSet2(benchmark::State& state) { PlantsAsSingleRuns(state, Set2(), ControllerKind::kPidSmc); }
+void BM_RobustPlantsAsSingleRunsSet2(benchmark::State& state) {
+  PlantsAsSingleRuns(state, Set2(), ControllerKind::kPidSmc);
+}
 BENCHMARK(BM_RobustPlantsAsSingleRunsSet2)->Unit(benchmark::kMillisecond);
 
 // The PUMA 560 with its drives, sampled at 1 kHz: its robust training set
@@ -282,7 +284,9 @@ const ProblemSpec& PumaDrives() {
   static const ProblemSpec spec = LoadProblemFile(ARMTUNE_SOURCE_DIR "/problems/puma560-drives.toml");
   return spec;
 }
-void BM_RobustCandidatePumaDrives(benchmark::State& state) { RobustCandidate(state, PumaDrives(), ControllerKind::kPid); }
+void BM_RobustCandidatePumaDrives(benchmark::State& state) {
+  RobustCandidate(state, PumaDrives(), ControllerKind::kPid);
+}
 BENCHMARK(BM_RobustCandidatePumaDrives)->Unit(benchmark::kMillisecond);
 void BM_RobustPlantsAsSingleRunsPumaDrives(benchmark::State& state) {
   PlantsAsSingleRuns(state, PumaDrives(), ControllerKind::kPid);

@@ -220,7 +220,8 @@ TEST(Lanes, SampledChainArmsInLanesEqualTheirSingleRunsBitForBit) {
   const ProblemSpec unlimited = Problem("puma560-unlimited");
   PidGains wild = std::get<PidGains>(unlimited.PaperGains(ControllerKind::kPid));
   wild.kd *= 300.0;
-  EXPECT_EQ(CheckChainDrawn(unlimited, wild, cfg, 5, "puma diverging"), 0) << "these gains should make the arms diverge";
+  EXPECT_EQ(CheckChainDrawn(unlimited, wild, cfg, 5, "puma diverging"), 0)
+      << "these gains should make the arms diverge";
   // Three and seven joints, a sampled controller on arms without drives.
   for (const char* name : {"planar3", "panda"}) {
     const ProblemSpec spec = Problem(name);
