@@ -791,10 +791,9 @@ ChainLanes ChainLanes::Of(const RigidChain* const* chains, const JointDrives* co
   if (count < 1 || count > kLanes) throw std::logic_error("ChainLanes::Of: 1 to kLanes chains");
   ChainLanes out;
   out.n = chains[0]->n;
-  out.g_scalar = chains[0]->g;
   for (int k = 0; k < kLanes; ++k) {
     const RigidChain& c = *chains[k < count ? k : 0];
-    if (c.n != out.n || c.g != out.g_scalar) throw std::logic_error("ChainLanes::Of: chains differ in n or g");
+    if (c.n != out.n || c.g != chains[0]->g) throw std::logic_error("ChainLanes::Of: chains differ in n or g");
     out.g[k] = c.g;
     out.has_armature = out.has_armature || c.has_armature;
     const JointDrives& d = *drives[k < count ? k : 0];

@@ -105,7 +105,6 @@ namespace rigid {
 // operation, so lane k's numbers are chain k's alone, bit for bit.
 struct ChainLanes {
   int n = 0;
-  double g_scalar = 0;  // lane 0's; every lane's g must be this
   Lane4 g{};
   bool has_armature = false;
   std::array<PackedBodyT<Lane4>, kMaxJoints> packed{};
