@@ -22,6 +22,7 @@
 #include "problem/problem_file.h"
 #include "report/export.h"
 #include "support/run_cli.h"
+#include "support/scratch_dir.h"
 
 namespace armtune {
 namespace {
@@ -36,9 +37,8 @@ nlohmann::json Report(const std::string& rel) { return ReadJsonFile(kSrc + "/" +
 // Where the commands of these tests run: not the source tree, which must
 // stay as it is.
 fs::path RunDir() {
-  const fs::path d = fs::temp_directory_path() / ("armtune_export_" + std::to_string(getpid()));
-  fs::create_directories(d);
-  return d;
+  static const armtune::testing::ScratchDir dir("export");
+  return dir.path();
 }
 
 TEST(Export, Ros2ControlParametersParseAndCarryTheTunedGains) {

@@ -24,6 +24,7 @@
 #include "report/gains_json.h"
 #include "sim/run_case.h"
 #include "support/run_cli.h"
+#include "support/scratch_dir.h"
 
 namespace armtune {
 namespace {
@@ -194,7 +195,8 @@ TEST(CommittedResults, ParetoFrontPointsResimulateToTheirObjectives) {
 TEST(CommittedResults, OnlyCheckableFilesAreCommittedAndTheyStayUnder12MiB) {
   const std::string cmd = "git -C '" + kSrc.string() + "' ls-files results > /dev/null 2>&1";
   if (std::system(cmd.c_str()) != 0) GTEST_SKIP() << "not a git checkout";
-  const fs::path list = fs::temp_directory_path() / "armtune_results_files.txt";
+  const testing::ScratchDir scratch("results_files");
+  const fs::path list = scratch / "files.txt";
   ASSERT_EQ(std::system(("git -C '" + kSrc.string() + "' ls-files results > '" + list.string() + "'").c_str()), 0);
   std::ifstream in(list);
   std::uintmax_t bytes = 0;
@@ -222,9 +224,8 @@ TEST(CommittedResults, OnlyCheckableFilesAreCommittedAndTheyStayUnder12MiB) {
 // figures must still be drawn.
 TEST(Figures, EveryCommandDrawsItsFiguresWhateverTheProblemName) {
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot is not installed";
-  const fs::path d = fs::temp_directory_path() / "armtune_figures_name";
-  fs::remove_all(d);
-  fs::create_directories(d);
+  const testing::ScratchDir scratch("figures_name");
+  const fs::path& d = scratch.path();
   std::ifstream in(kSrc / "problems/set2.toml");
   std::string text((std::istreambuf_iterator<char>(in)), {});
   text.replace(0, text.find('\n'), R"(name = "O'Brien \"arm\" \\ 'test' \\\"")");

@@ -17,6 +17,7 @@
 #include "model/chain_arm.h"
 #include "problem/problem_file.h"
 #include "support/run_cli.h"
+#include "support/scratch_dir.h"
 
 namespace armtune::ident {
 namespace {
@@ -74,13 +75,13 @@ TEST(WorkedExample, TheSecondExcitationIsPredictedToTheNoiseAndEveryLinkIsConsis
 // real arm itself.
 TEST(WorkedExample, GainsTunedOnTheIdentifiedArmDoOnTheRealArmWhatGainsTunedOnItDo) {
   auto ise = [](const std::string& gains) {
+    const armtune::testing::ScratchDir out("worked_" + gains);
     const auto r = armtune::testing::RunArmtune(
         "simulate --problem results/identification-puma560/real/real.toml --controller pid --gains "
         "results/identification-puma560/" + gains + "/report.json --json --no-figures --out " +
-            (fs::temp_directory_path() / ("armtune-worked-" + gains)).string(),
+            (out / "sim").string(),
         ARMTUNE_SOURCE_DIR);
     EXPECT_EQ(r.status, 0) << r.err;
-    fs::remove_all(fs::temp_directory_path() / ("armtune-worked-" + gains));
     return nlohmann::json::parse(r.out)["metrics"]["ise"].get<double>();
   };
   const double identified = ise("tune-identified"), real = ise("tune-real");

@@ -24,6 +24,7 @@
 #include "model/chain_arm.h"
 #include "model/rigid_chain.h"
 #include "support/lagrange_model.h"
+#include "support/scratch_dir.h"
 
 namespace armtune {
 namespace {
@@ -161,13 +162,13 @@ TEST(RigidChain, AnArmWithTiltedAxesAgreesWithKdlAndWithTheEulerLagrangeModel) {
   }
   xml += "  <link name=\"tool\"/>\n  <joint name=\"flange\" type=\"fixed\"><parent link=\"" + parent +
          "\"/><child link=\"tool\"/><origin xyz=\"0 0 0.1\" rpy=\"0 0 0\"/></joint>\n</robot>\n";
-  const std::filesystem::path path = std::filesystem::temp_directory_path() / "armtune_tilted_arm.urdf";
+  const armtune::testing::ScratchDir scratch("tilted_arm");
+  const std::filesystem::path path = scratch / "tilted.urdf";
   {
     std::ofstream out(path);
     out << xml;
   }
   RecordProperty("tilted", CheckAgainstOracles(path.string(), "tilted"));
-  std::filesystem::remove(path);
 }
 
 // A workspace shared by the plant and the controller's model (what the

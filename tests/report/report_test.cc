@@ -14,18 +14,13 @@
 #include "report/gnuplot.h"
 #include "report/report_folder.h"
 #include "support/run_cli.h"
+#include "support/scratch_dir.h"
 
 namespace armtune {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path Fresh(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("armtune_report_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 std::string Read(const fs::path& p) {
   std::ifstream in(p);
@@ -42,7 +37,8 @@ std::vector<std::string> Entries(const fs::path& d) {
 bool HaveGnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
 TEST(ReportFolder, CommitReplacesTheWholeSetAndLeavesNoStaging) {
-  const fs::path d = Fresh("commit");
+  const testing::ScratchDir scratch("report_commit");
+  const fs::path& d = scratch.path();
   {
     ReportFolder a(d / "out");
     a.Write("one.txt", "1");
@@ -61,7 +57,8 @@ TEST(ReportFolder, CommitReplacesTheWholeSetAndLeavesNoStaging) {
 }
 
 TEST(ReportFolder, AnUncommittedFolderChangesNothing) {
-  const fs::path d = Fresh("uncommitted");
+  const testing::ScratchDir scratch("report_uncommitted");
+  const fs::path& d = scratch.path();
   {
     ReportFolder a(d / "out");
     a.Write("f.txt", "complete");
@@ -76,7 +73,8 @@ TEST(ReportFolder, AnUncommittedFolderChangesNothing) {
 }
 
 TEST(ReportFolder, ASecondWriterOfTheSameTargetIsRefusedNamingTheLock) {
-  const fs::path d = Fresh("lock");
+  const testing::ScratchDir scratch("report_lock");
+  const fs::path& d = scratch.path();
   ReportFolder a(d / "out");
   try {
     ReportFolder b(d / "out");
@@ -89,14 +87,16 @@ TEST(ReportFolder, ASecondWriterOfTheSameTargetIsRefusedNamingTheLock) {
 }
 
 TEST(ReportFolder, StagingLeftByADeadProcessIsRemovedByTheNextRun) {
-  const fs::path d = Fresh("stale");
+  const testing::ScratchDir scratch("report_stale");
+  const fs::path& d = scratch.path();
   fs::create_directories(d / ".out.staging-999999999");  // no such process
   ReportFolder a(d / "out");
   EXPECT_FALSE(fs::exists(d / ".out.staging-999999999"));
 }
 
 TEST(ReportFolder, AnUnwritableTargetIsAnOutputErrorNamingThePath) {
-  const fs::path d = Fresh("unwritable");
+  const testing::ScratchDir scratch("report_unwritable");
+  const fs::path& d = scratch.path();
   std::ofstream(d / "file") << "x";
   try {
     ReportFolder a(d / "file");
@@ -117,7 +117,8 @@ TEST(Gnuplot, StringsAreSingleQuotedForGnuplot) {
 // A problem name with ', " and \ gives a figure (gnuplot parses the script).
 TEST(Gnuplot, SimulateDrawsItsFigureWhateverTheProblemName) {
   if (!HaveGnuplot()) GTEST_SKIP() << "gnuplot is not installed";
-  const fs::path d = Fresh("name");
+  const testing::ScratchDir scratch("report_name");
+  const fs::path& d = scratch.path();
   std::ifstream in(std::string(ARMTUNE_SOURCE_DIR) + "/problems/set2.toml");
   std::string text((std::istreambuf_iterator<char>(in)), {});
   text.replace(0, text.find('\n'), R"(name = "O'Brien \"arm\" \\ 'test'")");
