@@ -23,7 +23,9 @@ namespace armtune::ident {
 
 namespace {
 
-constexpr double kRangeUse = 0.98;  // the share of each joint's position range the trajectory may use
+constexpr double kRangeUse = 0.98;
+constexpr int kStarts = 3;  // the search's starts: the best of the random trajectories
+constexpr int kMaxBase = ParamCount(kMaxJoints);  // at most every standard parameter  // the share of each joint's position range the trajectory may use
 
 // The search's decision vector: per joint the harmonics 2..L of a and b
 // (in [-1, 1]), then per joint its centre (a fraction of its range).
@@ -60,59 +62,124 @@ class Problem {
     FourierTrajectory f;
     f.base_hz = spec_.base_frequency;
     f.a = Eigen::MatrixXd::Zero(n_, l_), f.b = Eigen::MatrixXd::Zero(n_, l_);
-    size_t k = 0;
-    for (int j = 0; j < n_; ++j) {
-      double sa = 0, sb = 0;
-      for (int l = 2; l <= l_; ++l) {
-        f.a(j, l - 1) = x[k++];
-        f.b(j, l - 1) = x[k++];
-        sa += f.a(j, l - 1), sb += l * f.b(j, l - 1);
-      }
-      f.a(j, 0) = -sa, f.b(j, 0) = -sb;
-    }
-    // The shapes' extremes over the grid: the series with no offset.
     f.q0 = Eigen::VectorXd::Zero(n_);
-    std::vector<double> smax(static_cast<size_t>(n_), 0.0), smin = smax, vm = smax, am = smax;
-    for (long i = 0; i < samples_; ++i) {
-      double s[kMaxJoints], ds[kMaxJoints], dds[kMaxJoints];
-      f.AtPhases(&sin_(i, 0), &cos_(i, 0), s, ds, dds);
-      for (size_t j = 0; j < static_cast<size_t>(n_); ++j)
-        smax[j] = std::max(smax[j], s[j]), smin[j] = std::min(smin[j], s[j]), vm[j] = std::max(vm[j], std::abs(ds[j])),
-        am[j] = std::max(am[j], std::abs(dds[j]));
-    }
-    for (int j = 0; j < n_; ++j) {
-      const double c = lower_[j] + x[k++] * (upper_[j] - lower_[j]);
-      const size_t u = static_cast<size_t>(j);
-      const double smax_j = smax[u], smin_j = smin[u], vm_j = vm[u], am_j = am[u];
-      double scale = std::numeric_limits<double>::infinity();
-      if (vm_j > 0) scale = std::min(scale, vmax_[j] / vm_j);
-      if (am_j > 0) scale = std::min(scale, amax_[j] / am_j);
-      if (smax_j > 0) scale = std::min(scale, (upper_[j] - c) / smax_j);
-      if (smin_j < 0) scale = std::min(scale, (c - lower_[j]) / -smin_j);
-      // A hair inside, so that the rounding of the scaled series cannot put
-      // the binding sample a last bit beyond its limit.
-      scale = std::isfinite(scale) ? scale * (1 - 1e-9) : 0;
-      f.a.row(j) *= scale, f.b.row(j) *= scale;
-      f.q0[j] = c;
-    }
+    for (int j = 0; j < n_; ++j) SetJoint(x, j, &f);
     return f;
   }
 
-  double Condition(const FourierTrajectory& f) const {
+  // Joint j's row of f from x: its series brought to rest at the ends, then
+  // scaled to the largest amplitude its limits allow about its centre. A
+  // joint's row depends on its own coordinates only, so a change of one
+  // coordinate redoes one row (what the gradient does).
+  void SetJoint(const std::vector<double>& x, int j, FourierTrajectory* f) const {
+    size_t k = static_cast<size_t>(j) * static_cast<size_t>(2 * (l_ - 1));
+    double sa = 0, sb = 0;
+    for (int l = 2; l <= l_; ++l) {
+      f->a(j, l - 1) = x[k++];
+      f->b(j, l - 1) = x[k++];
+      sa += f->a(j, l - 1), sb += l * f->b(j, l - 1);
+    }
+    f->a(j, 0) = -sa, f->b(j, 0) = -sb;
+    // The shape's extremes over the grid: the series with no offset.
+    const double w = 2 * std::numbers::pi * spec_.base_frequency;
+    double smax_j = 0, smin_j = 0, vm_j = 0, am_j = 0;
+    for (long i = 0; i < samples_; ++i) {
+      double s = 0, ds = 0, dds = 0;
+      for (int l = 1; l <= l_; ++l) {
+        const double wl = w * l, aj = f->a(j, l - 1), bj = f->b(j, l - 1), sn = sin_(i, l - 1), cs = cos_(i, l - 1);
+        s += aj / wl * sn - bj / wl * cs;
+        ds += aj * cs + bj * sn;
+        dds += -aj * wl * sn + bj * wl * cs;
+      }
+      smax_j = std::max(smax_j, s), smin_j = std::min(smin_j, s), vm_j = std::max(vm_j, std::abs(ds)),
+      am_j = std::max(am_j, std::abs(dds));
+    }
+    const double c = lower_[j] + x[static_cast<size_t>(dims() - n_ + j)] * (upper_[j] - lower_[j]);
+    double scale = std::numeric_limits<double>::infinity();
+    if (vm_j > 0) scale = std::min(scale, vmax_[j] / vm_j);
+    if (am_j > 0) scale = std::min(scale, amax_[j] / am_j);
+    if (smax_j > 0) scale = std::min(scale, (upper_[j] - c) / smax_j);
+    if (smin_j < 0) scale = std::min(scale, (c - lower_[j]) / -smin_j);
+    // A hair inside, so that the rounding of the scaled series cannot put
+    // the binding sample a last bit beyond its limit.
+    scale = std::isfinite(scale) ? scale * (1 - 1e-9) : 0;
+    f->a.row(j) *= scale, f->b.row(j) *= scale;
+    f->q0[j] = c;
+  }
+
+  // fn(row, base regressor row) for each row of the base regressor along f
+  // at the condition number's samples.
+  template <class Fn>
+  void ForEachRow(const FourierTrajectory& f, Fn&& fn) const {
     const long r = base_.rank();
-    Eigen::MatrixXd w(static_cast<long>(cond_rows_.size()) * n_, r);
-    Eigen::MatrixXd y(n_, ParamCount(n_));
+    Eigen::MatrixXd ycol(n_, ParamCount(n_));
+    double row[kMaxBase];
     for (size_t s = 0; s < cond_rows_.size(); ++s) {
       const long i = cond_rows_[s];
       double q[kMaxJoints], dq[kMaxJoints], ddq[kMaxJoints];
       f.AtPhases(&sin_(i, 0), &cos_(i, 0), q, dq, ddq);
-      Regressor(arm_.rigid(), arm_.drives().friction_velocity, q, dq, ddq, y);
-      for (int j = 0; j < n_; ++j)
-        for (long c = 0; c < r; ++c) w(static_cast<long>(s) * n_ + j, c) = y(j, base_.independent[static_cast<size_t>(c)]);
+      Regressor(arm_.rigid(), arm_.drives().friction_velocity, q, dq, ddq, ycol);
+      for (int j = 0; j < n_; ++j) {
+        for (long c = 0; c < r; ++c) row[c] = ycol(j, base_.independent[static_cast<size_t>(c)]);
+        fn(static_cast<long>(s) * n_ + j, row);
+      }
     }
-    const Eigen::MatrixXd rr = HouseholderR(w);
+  }
+
+  // The base regressor along f at the condition number's samples.
+  Eigen::MatrixXd BaseRegressor(const FourierTrajectory& f) const {
+    Eigen::MatrixXd w(static_cast<long>(cond_rows_.size()) * n_, base_.rank());
+    ForEachRow(f, [&](long row, const double* y_row) {
+      for (long c = 0; c < w.cols(); ++c) w(row, c) = y_row[c];
+    });
+    return w;
+  }
+
+  double Condition(const FourierTrajectory& f) const {
+    const Eigen::MatrixXd rr = HouseholderR(BaseRegressor(f));
     const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(rr).singularValues();
     return sv[sv.size() - 1] > 0 ? sv[0] / sv[sv.size() - 1] : std::numeric_limits<double>::infinity();
+  }
+
+  // log(cond) at x and, when asked, its gradient: d sigma_i = u_i^T dW v_i
+  // (u_i = W v_i / sigma_i), with dW v_i from a forward difference of W
+  // along each coordinate. A coordinate moves one joint's row of the
+  // trajectory, its amplitude rule included, so only that row is redone; W
+  // itself is formed once.
+  double LogCondition(const std::vector<double>& x, std::vector<double>* grad) const {
+    const FourierTrajectory f = Trajectory(x);
+    const Eigen::MatrixXd w = BaseRegressor(f);
+    const Eigen::MatrixXd rr = HouseholderR(w);
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(rr, Eigen::ComputeFullV);
+    const Eigen::VectorXd sv = svd.singularValues();
+    const long last = sv.size() - 1;
+    if (!(sv[last] > 0)) {
+      if (grad) std::fill(grad->begin(), grad->end(), 0.0);
+      return 1e300;
+    }
+    if (grad) {
+      const Eigen::VectorXd v0 = svd.matrixV().col(0), v1 = svd.matrixV().col(last);
+      const Eigen::VectorXd u0 = w * v0 / sv[0], u1 = w * v1 / sv[last];
+      const size_t per_joint = static_cast<size_t>(2 * (l_ - 1));
+      for (size_t k = 0; k < x.size(); ++k) {
+        std::vector<double> xk = x;
+        const double h = xk[k] + 1e-6 <= 1.0 ? 1e-6 : -1e-6;  // every coordinate's upper bound is 1
+        xk[k] += h;
+        const int j = k < per_joint * static_cast<size_t>(n_) ? static_cast<int>(k / per_joint)
+                                                             : static_cast<int>(k - per_joint * static_cast<size_t>(n_));
+        FourierTrajectory fk = f;
+        SetJoint(xk, j, &fk);
+        // u^T W' v at the moved point, row by row (W' itself is not formed).
+        double p0 = 0, p1 = 0;
+        ForEachRow(fk, [&](long row, const double* y_row) {
+          double r0 = 0, r1 = 0;
+          for (long c = 0; c < v0.size(); ++c) r0 += y_row[c] * v0[c], r1 += y_row[c] * v1[c];
+          p0 += u0[row] * r0, p1 += u1[row] * r1;
+        });
+        (*grad)[k] = (p0 - sv[0]) / (h * sv[0]) - (p1 - sv[last]) / (h * sv[last]);
+      }
+    }
+    return std::log(sv[0] / sv[last]);
   }
 
   std::vector<double> Random(std::uint64_t seed, long index) const {
@@ -155,57 +222,64 @@ Excitation Excite(const ChainArm& arm, const ExcitationSpec& spec) {
   e.base_parameters = p.rank();
   // Ten random feasible trajectories: the comparison, and the best of them the start.
   std::vector<double> conds;
-  std::vector<double> start;
-  double best = std::numeric_limits<double>::infinity();
+  std::vector<std::vector<double>> randoms;
   for (long k = 0; k < 10; ++k) {
-    const std::vector<double> x = p.Random(spec.seed, k);
-    const double c = p.Condition(p.Trajectory(x));
-    conds.push_back(c);
-    if (c < best) best = c, start = x;
+    randoms.push_back(p.Random(spec.seed, k));
+    conds.push_back(p.Condition(p.Trajectory(randoms.back())));
   }
   std::vector<double> sorted = conds;
   std::sort(sorted.begin(), sorted.end());
   e.random_condition = (sorted[4] + sorted[5]) / 2;
-  e.start_condition = best;
-  // Subplex on log(cond) from the best of the random trajectories:
-  // derivative-free and deterministic. (Measured on the PUMA 560 and the
-  // Panda: restarting it in rounds, BOBYQA, COBYLA, Nelder-Mead, PRAXIS, CRS2
-  // and ESCH did no better over seeds; docs/identification.md.)
+  e.start_condition = sorted[0];
+  std::vector<size_t> order(conds.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](size_t i, size_t j) { return conds[i] < conds[j]; });
   std::vector<double> lo(static_cast<size_t>(p.dims()), -1.0), hi(static_cast<size_t>(p.dims()), 1.0);
   for (int j = 0; j < arm.joints(); ++j) lo[lo.size() - 1 - static_cast<size_t>(j)] = 0.0, hi[hi.size() - 1 - static_cast<size_t>(j)] = 1.0;
   struct Data {
     const Problem* p;
     int evals = 0;
   } data{&p};
-  auto objective = [](const std::vector<double>& x, std::vector<double>&, void* d) {
+  auto objective = [](const std::vector<double>& x, std::vector<double>& g, void* d) {
     auto* state = static_cast<Data*>(d);
     ++state->evals;
-    const double c = state->p->Condition(state->p->Trajectory(x));
-    return std::isfinite(c) ? std::log(c) : 1e300;
+    return state->p->LogCondition(x, g.empty() ? nullptr : &g);
   };
-  std::vector<double> x = start;
-  double fx = std::log(best);
-  nlopt::opt opt(nlopt::LN_SBPLX, static_cast<unsigned>(p.dims()));
-  opt.set_lower_bounds(lo);
-  opt.set_upper_bounds(hi);
-  opt.set_maxeval(spec.max_evals);
-  opt.set_xtol_rel(1e-6);
-  opt.set_initial_step(0.2);
-  opt.set_min_objective(objective, &data);
-  std::vector<double> y = x;
-  double fy = fx;
-  try {
-    opt.optimize(y, fy);
-  } catch (const nlopt::roundoff_limited&) {
-    fy = opt.last_optimum_value();
+  // SLSQP on log(cond) with its gradient, from each of the best kStarts
+  // random trajectories in turn with an equal share of the budget; the best
+  // end wins. Measured on the PUMA 560 and the Panda (docs/identification.md):
+  // Subplex from the best start (what this replaced; restarts of it, BOBYQA,
+  // COBYLA, Nelder-Mead, PRAXIS, CRS2 and ESCH did no better) and MMA and
+  // L-BFGS with the same gradient all stopped higher. The local optima SLSQP
+  // reaches from different starts lie up to 20 % apart, so a few starts
+  // matter more than a longer single run.
+  std::vector<double> x = randoms[order[0]];
+  double fx = std::log(sorted[0]);
+  for (int s = 0; s < kStarts; ++s) {
+    const size_t k = order[static_cast<size_t>(s)];
+    nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(p.dims()));
+    opt.set_lower_bounds(lo);
+    opt.set_upper_bounds(hi);
+    const int share = spec.max_evals / kStarts + (s < spec.max_evals % kStarts ? 1 : 0);
+    if (share < 1) break;
+    opt.set_maxeval(share);
+    opt.set_xtol_rel(1e-6);
+    opt.set_min_objective(objective, &data);
+    std::vector<double> y = randoms[k];
+    double fy = std::log(conds[k]);
+    try {
+      opt.optimize(y, fy);
+    } catch (const nlopt::roundoff_limited&) {
+      fy = opt.last_optimum_value();
+    }
+    if (fy < fx) x = y, fx = fy;
   }
-  if (fy < fx) x = y;
   e.evaluations = data.evals;
   e.trajectory = p.Trajectory(x);
   e.condition = p.Condition(e.trajectory);
-  if (!(e.condition <= best)) {  // never worse than the start
-    e.trajectory = p.Trajectory(start);
-    e.condition = best;
+  if (!(e.condition <= sorted[0])) {  // never worse than the start
+    e.trajectory = p.Trajectory(randoms[order[0]]);
+    e.condition = sorted[0];
   }
   e.t = p.t();
   const int n = arm.joints();

@@ -36,7 +36,7 @@ struct ExcitationSpec {
   double max_velocity = 1.0;     // [rad/s] per joint, also capped by the URDF's <limit velocity>
   double max_acceleration = 5.0; // [rad/s^2] per joint
   double rate_hz = 1000;         // the trajectory's sample rate [Hz]
-  int max_evals = 2000;          // condition-number evaluations of the search
+  int max_evals = 900;           // evaluations of the search's objective, each with its gradient
   std::uint64_t seed = 1;        // the search's start and the random trajectories it is compared with
 
   template <class Archive>

@@ -2,6 +2,7 @@
 // sample, at rest at both ends, better conditioned than the random
 // trajectories it is compared with, and the same bits run after run.
 #include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -18,11 +19,11 @@ std::string Problem(const std::string& name) { return std::string(ARMTUNE_SOURCE
 
 class ExciteArm : public ::testing::TestWithParam<const char*> {};
 
+// With the default settings (the search's default budget too).
 TEST_P(ExciteArm, HoldsEveryLimitAtEverySampleAndStartsAndEndsAtRest) {
   const ProblemSpec spec = LoadProblemFile(Problem(GetParam()));
   const ChainArm& arm = *spec.Plant().chain();
-  ExcitationSpec s;
-  s.max_evals = 300;
+  const ExcitationSpec s;
   const Excitation e = Excite(arm, s);
   const int n = arm.joints();
   ASSERT_EQ(e.q.rows(), 10001);
@@ -45,13 +46,26 @@ TEST_P(ExciteArm, HoldsEveryLimitAtEverySampleAndStartsAndEndsAtRest) {
     }
     EXPECT_NEAR(e.q(0, j), e.q(e.q.rows() - 1, j), 1e-12);
   }
-  EXPECT_LT(e.condition, e.random_condition);
+  // At most a third of the condition number of a random feasible trajectory
+  // of the same harmonics (the median of ten) on the PUMA 560 and the Panda.
+  // The planar arm's few base parameters leave less to gain (0.46 of it).
+  const bool spatial = std::string(GetParam()) != "planar3.toml";
+  EXPECT_LE(e.condition, e.random_condition / (spatial ? 3 : 1.5)) << e.condition << " against " << e.random_condition;
   EXPECT_LE(e.condition, e.start_condition);
-  EXPECT_EQ(e.evaluations, 300);
-  // Deterministic.
-  const Excitation again = Excite(arm, s);
+  EXPECT_LE(e.evaluations, s.max_evals);
+  EXPECT_GT(e.evaluations, 10);
+}
+
+// The same bits run after run, on a smaller budget.
+TEST(Excite, IsDeterministic) {
+  const ProblemSpec spec = LoadProblemFile(Problem("planar3.toml"));
+  const ChainArm& arm = *spec.Plant().chain();
+  ExcitationSpec s;
+  s.max_evals = 60;
+  const Excitation e = Excite(arm, s), again = Excite(arm, s);
   EXPECT_EQ(again.q, e.q);
   EXPECT_EQ(again.condition, e.condition);
+  EXPECT_EQ(again.evaluations, e.evaluations);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shipped, ExciteArm, ::testing::Values("puma560-drives.toml", "panda.toml", "planar3.toml"));
