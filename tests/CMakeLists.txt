@@ -180,24 +180,22 @@ foreach(cpu qemu64 Haswell)
   set(nominal_reports "")
   set(robust_nominal "")
   foreach(report ${armtune_committed_reports})
-    if(report MATCHES "robust" AND NOT cpu STREQUAL "qemu64")
-      # Robust training and validation re-run emulated cost about 100 s a report: on the baseline
-      # CPU level only, whose arithmetic (no FMA) and libm builds differ most from this machine's;
-      # here the robust reports' nominal runs.
+    if(report MATCHES "robust" AND (NOT cpu STREQUAL "qemu64" OR NOT report MATCHES "^results/set2/"))
+      # Robust training and validation re-run emulated cost 30 to 140 s a report: on the baseline
+      # CPU level only, whose arithmetic (no FMA) and libm builds differ most from this machine's,
+      # and for set 2's two reports only: set 1's run the same code (the built-in arm's lanes) on
+      # other numbers, and the PUMA 560 with drives (200 validation plants of 0.13 s each) would
+      # take about 13 minutes emulated. Every other robust report's nominal runs.
       list(APPEND robust_nominal ${PROJECT_SOURCE_DIR}/${report})
     elseif(report MATCHES "robust")
-      # A robust report re-runs its training and validation plants: a test of its own. The PUMA 560
-      # with drives (200 validation plants of 0.13 s each) would take about 13 minutes emulated: only
-      # its nominal runs are checked under emulation.
+      # A robust report re-runs its training and validation plants: a test of its own.
       string(REGEX REPLACE "^results/([^/]+)/([^/]+)/report.json$" "\\1.\\2" name ${report})
-      set(check verify)
-      if(report MATCHES "puma560")
-        set(check verify-nominal)
-      endif()
       add_test(NAME CpuLevels.Verify.${cpu}.${name}
                COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cpu_levels/check.sh $<TARGET_FILE:armtune> ${PROJECT_SOURCE_DIR} ${cpu}
-                       ${check} ${PROJECT_SOURCE_DIR}/${report})
-      set_tests_properties(CpuLevels.Verify.${cpu}.${name} PROPERTIES SKIP_RETURN_CODE 77 LABELS cpu-levels)
+                       verify ${PROJECT_SOURCE_DIR}/${report})
+      # COST: ctest starts the costliest tests first (on a fresh clone, with no timings recorded yet,
+      # from this property), so that the emulated runs do not come last and leave a core idle.
+      set_tests_properties(CpuLevels.Verify.${cpu}.${name} PROPERTIES SKIP_RETURN_CODE 77 LABELS cpu-levels COST 100)
     else()
       list(APPEND nominal_reports ${PROJECT_SOURCE_DIR}/${report})
     endif()
@@ -206,11 +204,13 @@ foreach(cpu qemu64 Haswell)
     add_test(NAME CpuLevels.Verify.${cpu}.RobustReportsNominalRuns
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cpu_levels/check.sh $<TARGET_FILE:armtune> ${PROJECT_SOURCE_DIR} ${cpu}
                      verify-nominal ${robust_nominal})
-    set_tests_properties(CpuLevels.Verify.${cpu}.RobustReportsNominalRuns PROPERTIES SKIP_RETURN_CODE 77 LABELS cpu-levels)
+    set_tests_properties(CpuLevels.Verify.${cpu}.RobustReportsNominalRuns
+                         PROPERTIES SKIP_RETURN_CODE 77 LABELS cpu-levels COST 100)
   endif()
   add_test(NAME CpuLevels.Verify.${cpu}.NominalReports
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cpu_levels/check.sh $<TARGET_FILE:armtune> ${PROJECT_SOURCE_DIR} ${cpu}
                    verify ${nominal_reports})
   set_tests_properties(CpuLevels.SimulateJson.${cpu} CpuLevels.Verify.${cpu}.NominalReports
-                       PROPERTIES SKIP_RETURN_CODE 77 LABELS cpu-levels)
+                       PROPERTIES SKIP_RETURN_CODE 77 LABELS cpu-levels COST 150)
 endforeach()
+
