@@ -344,7 +344,7 @@ class Problem {
     return ToPy(IdentifyJson(*spec_, id, LibraryVersions()));
   }
   py::object Excite(const std::string& out) const {
-    const ident::Excitation e = RunExcite(*spec_);
+    const ident::Excitation e = RunExcite(*spec_, 0);
     if (!out.empty()) {
       ReportFolder folder(out);
       WriteExciteReport(folder, *spec_, e);

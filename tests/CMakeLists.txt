@@ -214,3 +214,16 @@ foreach(cpu qemu64 Haswell)
                        PROPERTIES SKIP_RETURN_CODE 77 LABELS cpu-levels COST 150)
 endforeach()
 
+# Extra compile flags for the test programs' own sources: not for the library they test, nor for the
+# support library (whose reference integrators and models compute). The sanitizer preset sets -O0:
+# test sources are most of that build, they compile about 2.5 times faster unoptimized under
+# AddressSanitizer (docs/testing.md), and the work they check runs in the library, still at -O1.
+set(ARMTUNE_TEST_CODE_FLAGS "" CACHE STRING "Extra compile flags for the test programs' own sources")
+if(ARMTUNE_TEST_CODE_FLAGS)
+  separate_arguments(armtune_test_code_flags NATIVE_COMMAND "${ARMTUNE_TEST_CODE_FLAGS}")
+  foreach(t armtune_core_tests armtune_ident_tests armtune_tests armtune_mpi_tests)
+    if(TARGET ${t})
+      target_compile_options(${t} PRIVATE ${armtune_test_code_flags})
+    endif()
+  endforeach()
+endif()

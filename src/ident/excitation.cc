@@ -13,6 +13,7 @@
 
 #include "common/error.h"
 #include "common/fast_math.h"
+#include "common/parallel.h"
 #include "common/random.h"
 #include "ident/base_parameters.h"
 #include "ident/householder.h"
@@ -31,7 +32,8 @@ constexpr int kMaxBase = ParamCount(kMaxJoints);  // at most every standard para
 // (in [-1, 1]), then per joint its centre (a fraction of its range).
 class Problem {
  public:
-  Problem(const ChainArm& arm, const ExcitationSpec& spec) : arm_(arm), spec_(spec), n_(arm.joints()), l_(spec.harmonics) {
+  Problem(const ChainArm& arm, const ExcitationSpec& spec, int threads)
+      : arm_(arm), spec_(spec), n_(arm.joints()), l_(spec.harmonics), threads_(threads) {
     const double w = 2 * std::numbers::pi * spec.base_frequency;
     samples_ = static_cast<long>(std::llround(spec.Duration() * spec.rate_hz)) + 1;
     t_.resize(samples_);
@@ -161,7 +163,10 @@ class Problem {
       const Eigen::VectorXd v0 = svd.matrixV().col(0), v1 = svd.matrixV().col(last);
       const Eigen::VectorXd u0 = w * v0 / sv[0], u1 = w * v1 / sv[last];
       const size_t per_joint = static_cast<size_t>(2 * (l_ - 1));
-      for (size_t k = 0; k < x.size(); ++k) {
+      // Each coordinate's entry is computed alone and stored by index, so the
+      // thread count changes no bit.
+      ParallelFor(static_cast<long>(x.size()), threads_, [&](long kk) {
+        const size_t k = static_cast<size_t>(kk);
         std::vector<double> xk = x;
         const double h = xk[k] + 1e-6 <= 1.0 ? 1e-6 : -1e-6;  // every coordinate's upper bound is 1
         xk[k] += h;
@@ -177,7 +182,7 @@ class Problem {
           p0 += u0[row] * r0, p1 += u1[row] * r1;
         });
         (*grad)[k] = (p0 - sv[0]) / (h * sv[0]) - (p1 - sv[last]) / (h * sv[last]);
-      }
+      });
     }
     return std::log(sv[0] / sv[last]);
   }
@@ -204,6 +209,7 @@ class Problem {
   const ChainArm& arm_;
   const ExcitationSpec& spec_;
   int n_, l_;
+  int threads_;
   long samples_ = 0;
   Eigen::VectorXd t_, lower_, upper_, vmax_, amax_;
   // sin and cos of w l t per sample (row) and harmonic, row-major: a row is what AtPhases reads.
@@ -215,8 +221,8 @@ class Problem {
 
 }  // namespace
 
-Excitation Excite(const ChainArm& arm, const ExcitationSpec& spec) {
-  const Problem p(arm, spec);
+Excitation Excite(const ChainArm& arm, const ExcitationSpec& spec, int threads) {
+  const Problem p(arm, spec, std::max(1, threads));
   Excitation e;
   e.spec = spec;
   e.base_parameters = p.rank();

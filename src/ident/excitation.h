@@ -69,6 +69,7 @@ struct Excitation {
 };
 
 // Throws InputError when the arm has a joint whose limits leave no room.
-Excitation Excite(const ChainArm& arm, const ExcitationSpec& spec);
+// `threads` share each gradient's coordinates; the result does not depend on it.
+Excitation Excite(const ChainArm& arm, const ExcitationSpec& spec, int threads);
 
 }  // namespace armtune::ident

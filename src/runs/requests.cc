@@ -265,13 +265,13 @@ const ChainArm& ChainOf(const ProblemSpec& spec, const Arm& plant, std::string_v
 }
 }  // namespace
 
-ident::Excitation RunExcite(const ProblemSpec& spec) {
+ident::Excitation RunExcite(const ProblemSpec& spec, int threads) {
   const Arm plant = spec.Plant();
   const ChainArm& chain = ChainOf(spec, plant, "excite");
 #ifdef ARMTUNE_HAVE_EXCITE
-  return ident::Excite(chain, spec.excitation);
+  return ident::Excite(chain, spec.excitation, ResolveThreads(threads, 0));
 #else
-  (void)chain;
+  (void)chain, (void)threads;
   throw InputError("excite: this armtune was built without NLopt (rebuild with -DARMTUNE_WITH_NLOPT=ON)");
 #endif
 }

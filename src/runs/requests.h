@@ -139,6 +139,7 @@ ident::Identification RunIdentify(const ProblemSpec& spec, const IdentifyRequest
 
 // `excite` (SPEC section 14): the problem's [excitation] on its arm (a
 // chain arm, as for identify). InputError in a build without NLopt.
-ident::Excitation RunExcite(const ProblemSpec& spec);
+// threads: 0 = every core; the result does not depend on it.
+ident::Excitation RunExcite(const ProblemSpec& spec, int threads);
 
 }  // namespace armtune

@@ -24,7 +24,7 @@ TEST_P(ExciteArm, HoldsEveryLimitAtEverySampleAndStartsAndEndsAtRest) {
   const ProblemSpec spec = LoadProblemFile(Problem(GetParam()));
   const ChainArm& arm = *spec.Plant().chain();
   const ExcitationSpec s;
-  const Excitation e = Excite(arm, s);
+  const Excitation e = Excite(arm, s, 2);
   const int n = arm.joints();
   ASSERT_EQ(e.q.rows(), 10001);
   for (int j = 0; j < n; ++j) {
@@ -56,16 +56,18 @@ TEST_P(ExciteArm, HoldsEveryLimitAtEverySampleAndStartsAndEndsAtRest) {
   EXPECT_GT(e.evaluations, 10);
 }
 
-// The same bits run after run, on a smaller budget.
+// The same bits run after run and for any thread count, on a smaller budget.
 TEST(Excite, IsDeterministic) {
   const ProblemSpec spec = LoadProblemFile(Problem("planar3.toml"));
   const ChainArm& arm = *spec.Plant().chain();
   ExcitationSpec s;
   s.max_evals = 60;
-  const Excitation e = Excite(arm, s), again = Excite(arm, s);
+  const Excitation e = Excite(arm, s, 1), again = Excite(arm, s, 1), two = Excite(arm, s, 2);
   EXPECT_EQ(again.q, e.q);
   EXPECT_EQ(again.condition, e.condition);
   EXPECT_EQ(again.evaluations, e.evaluations);
+  EXPECT_EQ(two.q, e.q) << "two threads";
+  EXPECT_EQ(two.condition, e.condition);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shipped, ExciteArm, ::testing::Values("puma560-drives.toml", "panda.toml", "planar3.toml"));
@@ -76,7 +78,7 @@ TEST(Excite, TheTrajectoryFeedsIdentification) {
   const ChainArm& arm = *spec.Plant().chain();
   ExcitationSpec s;
   s.max_evals = 200;
-  const Excitation e = Excite(arm, s);
+  const Excitation e = Excite(arm, s, 2);
   const RobotLog log = armtune::testing::SyntheticLog(arm, e.trajectory, 10, 1000, {0.05, 2.4e-5, 3});
   const Identification id = Identify(arm, log, nullptr, IdentifySpec{});
   EXPECT_LT(id.validation_rms.maxCoeff(), 1.2 * 0.05);
