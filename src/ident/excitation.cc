@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
 #include <vector>
 
 #include <Eigen/QR>
@@ -24,9 +25,9 @@ namespace armtune::ident {
 
 namespace {
 
-constexpr double kRangeUse = 0.98;
-constexpr int kStarts = 3;  // the search's starts: the best of the random trajectories
-constexpr int kMaxBase = ParamCount(kMaxJoints);  // at most every standard parameter  // the share of each joint's position range the trajectory may use
+constexpr double kRangeUse = 0.98;  // the share of each joint's position range the trajectory may use
+constexpr int kStarts = 3;           // the search's starts: the best of the random trajectories
+constexpr int kMaxBase = ParamCount(kMaxJoints);  // at most every standard parameter
 
 // The search's decision vector: per joint the harmonics 2..L of a and b
 // (in [-1, 1]), then per joint its centre (a fraction of its range).
@@ -276,7 +277,11 @@ Excitation Excite(const ChainArm& arm, const ExcitationSpec& spec, int threads) 
     try {
       opt.optimize(y, fy);
     } catch (const nlopt::roundoff_limited&) {
-      fy = opt.last_optimum_value();
+      fy = p.LogCondition(y, nullptr);
+    } catch (const std::runtime_error&) {
+      // NLOPT_FAILURE: SLSQP's line search or subproblem gave up. NLopt has
+      // left in y the point it reached; that start ends there.
+      fy = p.LogCondition(y, nullptr);
     }
     if (fy < fx) x = y, fx = fy;
   }
