@@ -84,16 +84,10 @@ class Problem {
     }
     f->a(j, 0) = -sa, f->b(j, 0) = -sb;
     // The shape's extremes over the grid: the series with no offset.
-    const double w = 2 * std::numbers::pi * spec_.base_frequency;
     double smax_j = 0, smin_j = 0, vm_j = 0, am_j = 0;
     for (long i = 0; i < samples_; ++i) {
-      double s = 0, ds = 0, dds = 0;
-      for (int l = 1; l <= l_; ++l) {
-        const double wl = w * l, aj = f->a(j, l - 1), bj = f->b(j, l - 1), sn = sin_(i, l - 1), cs = cos_(i, l - 1);
-        s += aj / wl * sn - bj / wl * cs;
-        ds += aj * cs + bj * sn;
-        dds += -aj * wl * sn + bj * wl * cs;
-      }
+      double s, ds, dds;
+      f->JointAtPhases(j, &sin_(i, 0), &cos_(i, 0), 0.0, &s, &ds, &dds);
       smax_j = std::max(smax_j, s), smin_j = std::min(smin_j, s), vm_j = std::max(vm_j, std::abs(ds)),
       am_j = std::max(am_j, std::abs(dds));
     }

@@ -23,6 +23,9 @@ struct FourierTrajectory {
   // The same from sin(w l t) and cos(w l t), l = 1..harmonics(), already
   // computed (a caller that evaluates one grid many times tabulates them).
   void AtPhases(const double* sin_l, const double* cos_l, double* q, double* dq, double* ddq) const;
+  // Joint j's series alone, from `offset` instead of q0[j] (0: its shape).
+  void JointAtPhases(int j, const double* sin_l, const double* cos_l, double offset, double* q, double* dq,
+                     double* ddq) const;
 };
 
 }  // namespace armtune::ident
