@@ -165,8 +165,8 @@ class Problem {
         std::vector<double> xk = x;
         const double h = xk[k] + 1e-6 <= 1.0 ? 1e-6 : -1e-6;  // every coordinate's upper bound is 1
         xk[k] += h;
-        const int j = k < per_joint * static_cast<size_t>(n_) ? static_cast<int>(k / per_joint)
-                                                             : static_cast<int>(k - per_joint * static_cast<size_t>(n_));
+        const size_t coeffs = per_joint * static_cast<size_t>(n_);  // then the joints' centres
+        const int j = static_cast<int>(k < coeffs ? k / per_joint : k - coeffs);
         FourierTrajectory fk = f;
         SetJoint(xk, j, &fk);
         // u^T W' v at the moved point, row by row (W' itself is not formed).
