@@ -288,7 +288,7 @@ if(ARMTUNE_WITH_PAGMO)
 endif()
 armtune_set_warnings(armtune_report)
 
-add_library(armtune_runs STATIC src/runs/tune_runs.cc src/runs/requests.cc)
+add_library(armtune_runs STATIC src/runs/tune_runs.cc src/runs/requests.cc src/runs/replay.cc)
 target_link_libraries(armtune_runs PUBLIC armtune_report)
 armtune_set_warnings(armtune_runs)
 

@@ -59,6 +59,20 @@ struct ProcessedLog {
 };
 ProcessedLog Preprocess(const RobotLog& log, const IdentifySpec& spec);
 
+// The closed-loop replay (SPEC section 14): the run a log states (its
+// controller, gains and commanded positions, robot_log.h) simulated on the
+// identified arm and on the problem's own model, each from the logged first
+// q at rest, and compared with the logged q at every sample.
+struct Replay {
+  std::string source;              // which log: "validation" (LOG2) or "log"
+  std::string controller;          // as the log states it
+  long samples = 0;                // log samples compared
+  double duration_s = 0;
+  Eigen::VectorXd rms_identified, rms_problem;  // RMS of q_sim - q_log per joint [rad]
+  Eigen::VectorXd max_identified, max_problem;  // the largest |q_sim - q_log| per joint [rad]
+  std::string stop_identified, stop_problem;    // empty, or why the simulated run stopped early
+};
+
 struct Identification {
   IdentifySpec spec;               // as run
   std::string log_source;          // LOG
@@ -86,6 +100,9 @@ struct Identification {
   Eigen::VectorXd prior_pi;
   std::optional<ConsistentFit> consistent;
   Eigen::VectorXd consistent_train_rms, consistent_validation_rms;
+  // The validation log's stated run (LOG2, else LOG), replayed; set by the
+  // caller that holds the problem (runs/replay.h), in a build with Ceres.
+  std::optional<Replay> replay;
 };
 
 // `log` (and `validate`, when given) on the arm of the problem; the arm's

@@ -31,16 +31,17 @@ std::vector<std::string_view> Fields(std::string_view line) {
   }
 }
 
-// What a header column holds: time, or joint j's q, dq or tau.
+// What a header column holds: time, or joint j's q, dq, tau or commanded q.
 struct Column {
-  enum Kind { kTime, kQ, kDq, kTau } kind;
+  enum Kind { kTime, kQ, kDq, kTau, kQref } kind;
   int joint = -1;
 };
 
 std::optional<Column> ColumnOf(std::string_view name, const std::vector<std::string>& joints) {
   if (name == "t") return Column{Column::kTime};
   const int n = static_cast<int>(joints.size());
-  for (auto [prefix, kind] : {std::pair{"tau", Column::kTau}, std::pair{"dq", Column::kDq}, std::pair{"q", Column::kQ}}) {
+  for (auto [prefix, kind] : {std::pair{"tau", Column::kTau}, std::pair{"dq", Column::kDq}, std::pair{"qref", Column::kQref},
+                              std::pair{"q", Column::kQ}}) {
     const std::string_view p(prefix);
     if (!name.starts_with(p)) continue;
     std::string_view rest = name.substr(p.size());
@@ -59,7 +60,9 @@ std::optional<Column> ColumnOf(std::string_view name, const std::vector<std::str
   return std::nullopt;
 }
 
-const char* KindName(Column::Kind k) { return k == Column::kQ ? "q" : k == Column::kDq ? "dq" : "tau"; }
+const char* KindName(Column::Kind k) {
+  return k == Column::kQ ? "q" : k == Column::kDq ? "dq" : k == Column::kQref ? "qref" : "tau";
+}
 
 // The header line's columns: t, and q and tau per joint (dq for all joints
 // or none), each named once. InputError naming the line otherwise.
@@ -71,8 +74,8 @@ std::vector<Column> HeaderColumns(const std::vector<std::string_view>& fields, c
   for (std::string_view f : fields) {
     const std::optional<Column> c = ColumnOf(f, joints);
     if (!c)
-      throw InputError(fmt::format("{}: line {}: unknown column '{}' (expected t, and per joint q, tau and optionally dq, "
-                                   "by index 1..{} as q1 or by name as q_{})",
+      throw InputError(fmt::format("{}: line {}: unknown column '{}' (expected t, and per joint q, tau and optionally dq "
+                                   "and qref, by index 1..{} as q1 or by name as q_{})",
                                    source, line_no, f, n, joints.empty() ? "joint" : joints.front()));
     const auto key = std::pair{static_cast<int>(c->kind), c->joint};
     if (seen.count(key))
@@ -81,17 +84,40 @@ std::vector<Column> HeaderColumns(const std::vector<std::string_view>& fields, c
     columns.push_back(*c);
   }
   if (!seen.count({Column::kTime, -1})) throw InputError(fmt::format("{}: line {}: the header has no column 't'", source, line_no));
-  int dq_count = 0;
+  int dq_count = 0, qref_count = 0;
   for (int j = 0; j < n; ++j) {
     for (Column::Kind k : {Column::kQ, Column::kTau})
       if (!seen.count({k, j}))
         throw InputError(fmt::format("{}: line {}: the header has no {} column for joint {} ('{}')", source, line_no,
                                      KindName(k), j + 1, joints[static_cast<size_t>(j)]));
     dq_count += static_cast<int>(seen.count({Column::kDq, j}));
+    qref_count += static_cast<int>(seen.count({Column::kQref, j}));
   }
-  if (dq_count != 0 && dq_count != n)
-    throw InputError(fmt::format("{}: line {}: dq columns for {} of {} joints (give all or none)", source, line_no, dq_count, n));
+  for (auto [count, what] : {std::pair{dq_count, "dq"}, std::pair{qref_count, "qref"}})
+    if (count != 0 && count != n)
+      throw InputError(fmt::format("{}: line {}: {} columns for {} of {} joints (give all or none)", source, line_no, what,
+                                   count, n));
   return columns;
+}
+
+// A `# replay key = value` comment line: the run the log states. Other
+// comment lines, `# replay` ones without an `=` among them, are free text.
+void ReadReplayLine(std::string_view comment, const std::string& source, long line_no, RobotLog* log) {
+  constexpr std::string_view kPrefix = "replay ";
+  comment = Trim(comment);
+  const size_t eq = comment.find('=');
+  if (!comment.starts_with(kPrefix) || eq == std::string_view::npos) return;
+  const std::string_view key = Trim(comment.substr(kPrefix.size(), eq - kPrefix.size())), value = Trim(comment.substr(eq + 1));
+  std::string* slot = key == "controller" ? &log->replay_controller : key == "gains" ? &log->replay_gains : nullptr;
+  if (!slot || value.empty())
+    throw InputError(fmt::format("{}: line {}: '# {}': expected '# replay controller = pid' (or pid-smc) or "
+                                 "'# replay gains = {{...}}' (JSON)",
+                                 source, line_no, comment));
+  if (!slot->empty()) throw InputError(fmt::format("{}: line {}: a second '# replay {}' line", source, line_no, key));
+  if (key == "controller" && value != "pid" && value != "pid-smc")
+    throw InputError(fmt::format("{}: line {}: # replay controller = {}: expected pid or pid-smc", source, line_no, value));
+  *slot = std::string(value);
+  if (key == "gains") log->replay_gains_line = line_no;
 }
 
 }  // namespace
@@ -112,7 +138,11 @@ RobotLog ParseLogCsv(std::string_view text, const std::string& source, const std
     pos = nl == std::string_view::npos ? text.size() : nl + 1;
     ++line_no;
     const std::string_view line = Trim(raw);
-    if (line.empty() || line.front() == '#') continue;
+    if (line.empty()) continue;
+    if (line.front() == '#') {
+      ReadReplayLine(line.substr(1), source, line_no, &log);
+      continue;
+    }
     const std::vector<std::string_view> fields = Fields(line);
     if (columns.empty()) {  // the header
       columns = HeaderColumns(fields, source, line_no, joints);
@@ -141,9 +171,18 @@ RobotLog ParseLogCsv(std::string_view text, const std::string& source, const std
   log.t.resize(rows);
   log.q.resize(rows, n);
   log.tau.resize(rows, n);
-  bool rates = false;
-  for (const Column& c : columns) rates = rates || c.kind == Column::kDq;
+  bool rates = false, commanded = false;
+  for (const Column& c : columns) rates = rates || c.kind == Column::kDq, commanded = commanded || c.kind == Column::kQref;
   if (rates) log.dq.resize(rows, n);
+  if (commanded) log.qref.resize(rows, n);
+  const int stated = static_cast<int>(commanded) + !log.replay_controller.empty() + !log.replay_gains.empty();
+  if (stated != 0 && stated != 3)
+    throw InputError(fmt::format("{}: the log states part of the run that made it: {}; a replay needs the commanded "
+                                 "positions (qref columns), '# replay controller = ...' and '# replay gains = {{...}}'",
+                                 source,
+                                 !commanded                         ? "no qref columns"
+                                 : log.replay_controller.empty() ? "no '# replay controller' line"
+                                                                 : "no '# replay gains' line"));
   for (size_t c = 0; c < columns.size(); ++c) {
     const Eigen::Map<const Eigen::VectorXd> v(values[c].data(), rows);
     switch (columns[c].kind) {
@@ -151,6 +190,7 @@ RobotLog ParseLogCsv(std::string_view text, const std::string& source, const std
       case Column::kQ: log.q.col(columns[c].joint) = v; break;
       case Column::kDq: log.dq.col(columns[c].joint) = v; break;
       case Column::kTau: log.tau.col(columns[c].joint) = v; break;
+      case Column::kQref: log.qref.col(columns[c].joint) = v; break;
     }
   }
   return log;
@@ -165,11 +205,16 @@ RobotLog ReadLogCsv(const std::filesystem::path& path, const std::vector<std::st
 
 std::string FormatLogCsv(const RobotLog& log) {
   const long n = log.q.cols();
-  std::string out = "t";
+  std::string out;
+  if (log.states_run())
+    out += fmt::format("# replay controller = {}\n# replay gains = {}\n", log.replay_controller, log.replay_gains);
+  out += "t";
   for (long j = 1; j <= n; ++j) out += fmt::format(",q{}", j);
   if (log.has_rates())
     for (long j = 1; j <= n; ++j) out += fmt::format(",dq{}", j);
   for (long j = 1; j <= n; ++j) out += fmt::format(",tau{}", j);
+  if (log.states_run())
+    for (long j = 1; j <= n; ++j) out += fmt::format(",qref{}", j);
   out += '\n';
   for (long i = 0; i < log.samples(); ++i) {
     out += fmt::format("{:.17g}", log.t[i]);
@@ -177,6 +222,8 @@ std::string FormatLogCsv(const RobotLog& log) {
     if (log.has_rates())
       for (long j = 0; j < n; ++j) out += fmt::format(",{:.17g}", log.dq(i, j));
     for (long j = 0; j < n; ++j) out += fmt::format(",{:.17g}", log.tau(i, j));
+    if (log.states_run())
+      for (long j = 0; j < n; ++j) out += fmt::format(",{:.17g}", log.qref(i, j));
     out += '\n';
   }
   return out;

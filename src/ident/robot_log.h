@@ -10,6 +10,13 @@
 // skipped. Input errors name the file and the line: a column the header
 // does not know or names twice, a row with another number of fields, a
 // field that is not a finite number, a time not after the one before.
+//
+// What ran, for the closed-loop replay (SPEC section 14): the commanded
+// positions as columns `qref1`..`qrefN` (or `qref_<name>`; all or none),
+// and two comment lines, `# replay controller = pid` (or pid-smc) and
+// `# replay gains = {...}` (a JSON object with the keys of a [gains.*]
+// table). The log states a run when it has all three; some but not all of
+// them is an input error naming what is missing.
 #pragma once
 
 #include <cstdint>
@@ -27,8 +34,14 @@ struct RobotLog {
   std::vector<std::string> joints;  // the problem's joint names, in order
   Eigen::VectorXd t;                // [s], increasing
   Eigen::MatrixXd q, tau, dq;       // samples x joints; dq empty when the log has none
+  // The run the log states (see above); all empty when it states none.
+  Eigen::MatrixXd qref;             // the commanded q, samples x joints
+  std::string replay_controller;    // as written: "pid" or "pid-smc"
+  std::string replay_gains;         // the JSON text as written
+  long replay_gains_line = 0;       // its line, for messages
   long samples() const { return t.size(); }
   bool has_rates() const { return dq.size() > 0; }
+  bool states_run() const { return qref.size() > 0; }
 };
 
 // The largest log read: 1 GiB (an hour of a seven-joint arm at 1 kHz with
@@ -40,9 +53,9 @@ RobotLog ReadLogCsv(const std::filesystem::path& path, const std::vector<std::st
 // The same from the file's text; `source` names it in messages.
 RobotLog ParseLogCsv(std::string_view text, const std::string& source, const std::vector<std::string>& joints);
 
-// Writes a log as CSV (by index: t, q1.., dq1.. when present, tau1..),
-// every number with 17 significant digits, so ParseLogCsv reads it back
-// bit for bit.
+// Writes a log as CSV (by index: t, q1.., dq1.. when present, tau1..,
+// qref1.. and the replay lines when it states a run), every number with 17
+// significant digits, so ParseLogCsv reads it back bit for bit.
 std::string FormatLogCsv(const RobotLog& log);
 
 }  // namespace armtune::ident

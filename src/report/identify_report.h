@@ -17,6 +17,7 @@
 //                          damping and friction in [robot], no [nominal]
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -31,6 +32,14 @@ nlohmann::json IdentifyJson(const ProblemSpec& spec, const ident::Identification
 std::string IdentifyMarkdown(const ProblemSpec& spec, const ident::Identification& id);
 // The console's summary: fit and validation RMS per joint beside the problem's model's.
 std::string IdentifySummary(const ProblemSpec& spec, const ident::Identification& id);
+// The identified arm as a problem (a build with Ceres, a URDF arm): what
+// identified.toml says (its csv or log reference still relative to the
+// problem's folder) and the text identified.urdf holds; nullopt otherwise.
+struct IdentifiedModel {
+  ProblemConfig config;
+  std::string urdf;
+};
+std::optional<IdentifiedModel> IdentifiedProblem(const ProblemSpec& spec, const ident::Identification& id);
 void WriteIdentifyReport(ReportFolder& out, const ProblemSpec& spec, const ident::Identification& id,
                          const nlohmann::json& versions);
 

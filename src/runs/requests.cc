@@ -24,6 +24,7 @@
 #include "io/sha256.h"
 #include "model/chain_arm.h"
 #include "report/gains_json.h"
+#include "runs/replay.h"
 
 namespace armtune {
 
@@ -292,6 +293,14 @@ ident::Identification RunIdentify(const ProblemSpec& spec, const IdentifyRequest
   const bool bag = ident::LogFormatOf(request.log) != ident::LogFormat::kCsv ||
                    (!request.validate.empty() && ident::LogFormatOf(request.validate) != ident::LogFormat::kCsv);
   if (bag) id.log_topic = request.topic;
+  // The closed-loop replay of the run a log states: the validation log's,
+  // else the fitted log's (a build with Ceres: it needs the whole arm).
+  const ident::RobotLog* stated = validate && validate->states_run() ? &*validate : log.states_run() ? &log : nullptr;
+  if (stated)
+    if (const std::optional<IdentifiedModel> model = IdentifiedProblem(spec, id)) {
+      id.replay = ReplayLog(spec, *model, *stated);
+      id.replay->source = stated == &log ? "log" : "validation";
+    }
   return id;
 }
 
