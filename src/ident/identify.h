@@ -64,9 +64,9 @@ ProcessedLog Preprocess(const RobotLog& log, const IdentifySpec& spec);
 // identified arm and on the problem's own model, each from the logged first
 // q at rest, and compared with the logged q at every sample.
 struct Replay {
-  std::string source;              // which log: "validation" (LOG2) or "log"
-  std::string controller;          // as the log states it
-  long samples = 0;                // log samples compared
+  std::string source;      // which log: "validation" (LOG2) or "log"
+  std::string controller;  // as the log states it
+  long samples = 0;        // log samples compared
   double duration_s = 0;
   Eigen::VectorXd rms_identified, rms_problem;  // RMS of q_sim - q_log per joint [rad]
   Eigen::VectorXd max_identified, max_problem;  // the largest |q_sim - q_log| per joint [rad]

@@ -40,8 +40,8 @@ struct Column {
 std::optional<Column> ColumnOf(std::string_view name, const std::vector<std::string>& joints) {
   if (name == "t") return Column{Column::kTime};
   const int n = static_cast<int>(joints.size());
-  for (auto [prefix, kind] : {std::pair{"tau", Column::kTau}, std::pair{"dq", Column::kDq}, std::pair{"qref", Column::kQref},
-                              std::pair{"q", Column::kQ}}) {
+  for (auto [prefix, kind] : {std::pair{"tau", Column::kTau}, std::pair{"dq", Column::kDq},
+                              std::pair{"qref", Column::kQref}, std::pair{"q", Column::kQ}}) {
     const std::string_view p(prefix);
     if (!name.starts_with(p)) continue;
     std::string_view rest = name.substr(p.size());
@@ -74,9 +74,10 @@ std::vector<Column> HeaderColumns(const std::vector<std::string_view>& fields, c
   for (std::string_view f : fields) {
     const std::optional<Column> c = ColumnOf(f, joints);
     if (!c)
-      throw InputError(fmt::format("{}: line {}: unknown column '{}' (expected t, and per joint q, tau and optionally dq "
-                                   "and qref, by index 1..{} as q1 or by name as q_{})",
-                                   source, line_no, f, n, joints.empty() ? "joint" : joints.front()));
+      throw InputError(
+          fmt::format("{}: line {}: unknown column '{}' (expected t, and per joint q, tau and optionally dq "
+                      "and qref, by index 1..{} as q1 or by name as q_{})",
+                      source, line_no, f, n, joints.empty() ? "joint" : joints.front()));
     const auto key = std::pair{static_cast<int>(c->kind), c->joint};
     if (seen.count(key))
       throw InputError(fmt::format("{}: line {}: columns '{}' and '{}' name the same quantity", source, line_no, seen[key], f));
@@ -95,8 +96,8 @@ std::vector<Column> HeaderColumns(const std::vector<std::string_view>& fields, c
   }
   for (auto [count, what] : {std::pair{dq_count, "dq"}, std::pair{qref_count, "qref"}})
     if (count != 0 && count != n)
-      throw InputError(fmt::format("{}: line {}: {} columns for {} of {} joints (give all or none)", source, line_no, what,
-                                   count, n));
+      throw InputError(fmt::format("{}: line {}: {} columns for {} of {} joints (give all or none)", source, line_no,
+                                   what, count, n));
   return columns;
 }
 
@@ -107,15 +108,18 @@ void ReadReplayLine(std::string_view comment, const std::string& source, long li
   comment = Trim(comment);
   const size_t eq = comment.find('=');
   if (!comment.starts_with(kPrefix) || eq == std::string_view::npos) return;
-  const std::string_view key = Trim(comment.substr(kPrefix.size(), eq - kPrefix.size())), value = Trim(comment.substr(eq + 1));
+  const std::string_view key = Trim(comment.substr(kPrefix.size(), eq - kPrefix.size())),
+                         value = Trim(comment.substr(eq + 1));
   std::string* slot = key == "controller" ? &log->replay_controller : key == "gains" ? &log->replay_gains : nullptr;
   if (!slot || value.empty())
-    throw InputError(fmt::format("{}: line {}: '# {}': expected '# replay controller = pid' (or pid-smc) or "
-                                 "'# replay gains = {{...}}' (JSON)",
-                                 source, line_no, comment));
+    throw InputError(
+        fmt::format("{}: line {}: '# {}': expected '# replay controller = pid' (or pid-smc) or "
+                    "'# replay gains = {{...}}' (JSON)",
+                    source, line_no, comment));
   if (!slot->empty()) throw InputError(fmt::format("{}: line {}: a second '# replay {}' line", source, line_no, key));
   if (key == "controller" && value != "pid" && value != "pid-smc")
-    throw InputError(fmt::format("{}: line {}: # replay controller = {}: expected pid or pid-smc", source, line_no, value));
+    throw InputError(
+        fmt::format("{}: line {}: # replay controller = {}: expected pid or pid-smc", source, line_no, value));
   *slot = std::string(value);
   if (key == "gains") log->replay_gains_line = line_no;
 }
@@ -172,17 +176,19 @@ RobotLog ParseLogCsv(std::string_view text, const std::string& source, const std
   log.q.resize(rows, n);
   log.tau.resize(rows, n);
   bool rates = false, commanded = false;
-  for (const Column& c : columns) rates = rates || c.kind == Column::kDq, commanded = commanded || c.kind == Column::kQref;
+  for (const Column& c : columns)
+    rates = rates || c.kind == Column::kDq, commanded = commanded || c.kind == Column::kQref;
   if (rates) log.dq.resize(rows, n);
   if (commanded) log.qref.resize(rows, n);
   const int stated = static_cast<int>(commanded) + !log.replay_controller.empty() + !log.replay_gains.empty();
   if (stated != 0 && stated != 3)
-    throw InputError(fmt::format("{}: the log states part of the run that made it: {}; a replay needs the commanded "
-                                 "positions (qref columns), '# replay controller = ...' and '# replay gains = {{...}}'",
-                                 source,
-                                 !commanded                         ? "no qref columns"
-                                 : log.replay_controller.empty() ? "no '# replay controller' line"
-                                                                 : "no '# replay gains' line"));
+    throw InputError(
+        fmt::format("{}: the log states part of the run that made it: {}; a replay needs the commanded "
+                    "positions (qref columns), '# replay controller = ...' and '# replay gains = {{...}}'",
+                    source,
+                    !commanded                      ? "no qref columns"
+                    : log.replay_controller.empty() ? "no '# replay controller' line"
+                                                    : "no '# replay gains' line"));
   for (size_t c = 0; c < columns.size(); ++c) {
     const Eigen::Map<const Eigen::VectorXd> v(values[c].data(), rows);
     switch (columns[c].kind) {
@@ -190,7 +196,9 @@ RobotLog ParseLogCsv(std::string_view text, const std::string& source, const std
       case Column::kQ: log.q.col(columns[c].joint) = v; break;
       case Column::kDq: log.dq.col(columns[c].joint) = v; break;
       case Column::kTau: log.tau.col(columns[c].joint) = v; break;
-      case Column::kQref: log.qref.col(columns[c].joint) = v; break;
+      case Column::kQref:
+        log.qref.col(columns[c].joint) = v;
+        break;
     }
   }
   return log;

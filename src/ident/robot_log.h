@@ -35,10 +35,10 @@ struct RobotLog {
   Eigen::VectorXd t;                // [s], increasing
   Eigen::MatrixXd q, tau, dq;       // samples x joints; dq empty when the log has none
   // The run the log states (see above); all empty when it states none.
-  Eigen::MatrixXd qref;             // the commanded q, samples x joints
-  std::string replay_controller;    // as written: "pid" or "pid-smc"
-  std::string replay_gains;         // the JSON text as written
-  long replay_gains_line = 0;       // its line, for messages
+  Eigen::MatrixXd qref;           // the commanded q, samples x joints
+  std::string replay_controller;  // as written: "pid" or "pid-smc"
+  std::string replay_gains;       // the JSON text as written
+  long replay_gains_line = 0;     // its line, for messages
   long samples() const { return t.size(); }
   bool has_rates() const { return dq.size() > 0; }
   bool states_run() const { return qref.size() > 0; }

@@ -109,13 +109,16 @@ nlohmann::json IdentifyJson(const ProblemSpec& spec, const ident::Identification
   if (id.replay) {  // only then: reports of logs that state no run keep their bytes
     const ident::Replay& r = *id.replay;
     auto stop = [](const std::string& s) { return s.empty() ? nlohmann::json(nullptr) : nlohmann::json(s); };
-    j["replay"] = {{"log", r.source},
-                   {"controller", r.controller},
-                   {"samples", r.samples},
-                   {"duration_s", r.duration_s},
-                   {"q_rms", {{"identified", PerJoint(joints, r.rms_identified)}, {"problem_model", PerJoint(joints, r.rms_problem)}}},
-                   {"q_max", {{"identified", PerJoint(joints, r.max_identified)}, {"problem_model", PerJoint(joints, r.max_problem)}}},
-                   {"stopped_early", {{"identified", stop(r.stop_identified)}, {"problem_model", stop(r.stop_problem)}}}};
+    j["replay"] = {
+        {"log", r.source},
+        {"controller", r.controller},
+        {"samples", r.samples},
+        {"duration_s", r.duration_s},
+        {"q_rms",
+         {{"identified", PerJoint(joints, r.rms_identified)}, {"problem_model", PerJoint(joints, r.rms_problem)}}},
+        {"q_max",
+         {{"identified", PerJoint(joints, r.max_identified)}, {"problem_model", PerJoint(joints, r.max_problem)}}},
+        {"stopped_early", {{"identified", stop(r.stop_identified)}, {"problem_model", stop(r.stop_problem)}}}};
   }
   return j;
 }
@@ -140,16 +143,18 @@ std::string IdentifySummary(const ProblemSpec& spec, const ident::Identification
   if (val) s += fmt::format("(validation on {})\n", id.validation_source);
   if (id.replay) {
     const ident::Replay& r = *id.replay;
-    s += fmt::format("\nclosed-loop replay of the {} log's run ({}, {:.6g} s): q error [mrad]\n", r.source, r.controller,
-                     r.duration_s);
-    s += fmt::format("{:<16} {:>12} {:>12} {:>14} {:>14}\n", "joint", "RMS, fit", "max, fit", "RMS, problem", "max, problem");
+    s += fmt::format("\nclosed-loop replay of the {} log's run ({}, {:.6g} s): q error [mrad]\n", r.source,
+                     r.controller, r.duration_s);
+    s += fmt::format("{:<16} {:>12} {:>12} {:>14} {:>14}\n", "joint", "RMS, fit", "max, fit", "RMS, problem",
+                     "max, problem");
     for (size_t k = 0; k < joints.size(); ++k) {
       const long j = static_cast<long>(k);
       s += fmt::format("{:<16} {:>12} {:>12} {:>14} {:>14}\n", joints[k], Cell(1e3 * r.rms_identified[j], "{:.4g}"),
                        Cell(1e3 * r.max_identified[j], "{:.4g}"), Cell(1e3 * r.rms_problem[j], "{:.4g}"),
                        Cell(1e3 * r.max_problem[j], "{:.4g}"));
     }
-    for (auto [stop, model] : {std::pair{&r.stop_identified, "identified arm"}, std::pair{&r.stop_problem, "problem model"}})
+    for (auto [stop, model] :
+         {std::pair{&r.stop_identified, "identified arm"}, std::pair{&r.stop_problem, "problem model"}})
       if (!stop->empty()) s += fmt::format("(the {}'s run stopped early, {})\n", model, *stop);
   }
   return s;
@@ -163,10 +168,11 @@ std::string IdentifyMarkdown(const ProblemSpec& spec, const ident::Identificatio
                     id.spec.cutoff_hz, id.spec.filter_order);
   md += "## Torque residuals\n\n```\n" + IdentifySummary(spec, id) + "```\n\n";
   if (id.replay)
-    md += fmt::format("The closed-loop replay above runs the {} log's stated controller and gains on the commanded positions "
-                      "it recorded, from its first q at rest, on the physically consistent identified arm and on the "
-                      "problem's model, and compares q with the logged q at each of its {} samples.\n\n",
-                      id.replay->source, id.replay->samples);
+    md += fmt::format(
+        "The closed-loop replay above runs the {} log's stated controller and gains on the commanded positions "
+        "it recorded, from its first q at rest, on the physically consistent identified arm and on the "
+        "problem's model, and compares q with the logged q at each of its {} samples.\n\n",
+        id.replay->source, id.replay->samples);
   md += fmt::format("## Base parameters\n\n{} identifiable combinations of the {} standard parameters; condition number "
                     "of the base regressor over the log {}. Relative std = std error / max(|value|, |problem value|); "
                     "above {:g} a parameter is named poorly excited.\n\n",
@@ -218,7 +224,8 @@ std::optional<IdentifiedModel> IdentifiedProblem(const ProblemSpec& spec, const 
     for (int i = 0; i < 10; ++i) bodies[static_cast<size_t>(k)][static_cast<size_t>(i)] = c.pi[10 * k + i];
   const JVec armature = c.pi.segment(10 * n, n), damping = c.pi.segment(11 * n, n), friction = c.pi.segment(12 * n, n);
   IdentifiedModel m;
-  m.urdf = UrdfWithDynamics(spec.urdf_text, *spec.robot.urdf, *spec.robot.base, *spec.robot.tip, bodies, damping, friction);
+  m.urdf =
+      UrdfWithDynamics(spec.urdf_text, *spec.robot.urdf, *spec.robot.base, *spec.robot.tip, bodies, damping, friction);
   ProblemConfig& p = m.config;
   p = spec;
   p.name = spec.name + " (identified)";

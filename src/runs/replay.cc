@@ -55,7 +55,8 @@ ProblemSpec ReplayProblem(ProblemConfig config, ProblemAttachments files, const 
 void Compare(const ProblemSpec& spec, ControllerKind kind, const ControllerGains& gains, const ident::RobotLog& log,
              Eigen::VectorXd* rms, Eigen::VectorXd* max, std::string* stop) {
   const SimulateRun run = SimulateGains(spec, kind, gains, "replay");
-  if (!run.result.status.ok()) *stop = fmt::format("at t = {:.6g} s: {}", run.result.status.t, run.result.status.reason);
+  if (!run.result.status.ok())
+    *stop = fmt::format("at t = {:.6g} s: {}", run.result.status.t, run.result.status.reason);
   const std::vector<TrajectoryRecorder::Row>& rows = run.trajectory.rows();
   const int n = static_cast<int>(log.q.cols());
   rms->setZero(n);

@@ -294,10 +294,10 @@ ident::Identification RunIdentify(const ProblemSpec& spec, const IdentifyRequest
                    (!request.validate.empty() && ident::LogFormatOf(request.validate) != ident::LogFormat::kCsv);
   if (bag) id.log_topic = request.topic;
   // The closed-loop replay of the run a log states: the validation log's,
-  // else the fitted log's (a build with Ceres: it needs the whole arm).
+  // else the fitted log's (a build with Ceres).
   const ident::RobotLog* stated = validate && validate->states_run() ? &*validate : log.states_run() ? &log : nullptr;
   if (stated)
-    if (const std::optional<IdentifiedModel> model = IdentifiedProblem(spec, id)) {
+    if (const std::optional<IdentifiedModel> model = IdentifiedProblem(spec, id)) {  // needs the whole arm
       id.replay = ReplayLog(spec, *model, *stated);
       id.replay->source = stated == &log ? "log" : "validation";
     }
