@@ -60,7 +60,7 @@ if(ARMTUNE_WITH_NLOPT)
   target_sources(armtune_ident_tests PRIVATE ident/excite_test.cc)
 endif()
 if(ARMTUNE_WITH_CERES)
-  target_sources(armtune_ident_tests PRIVATE ident/consistent_test.cc ident/identified_draws_test.cc
+  target_sources(armtune_ident_tests PRIVATE ident/consistent_test.cc ident/identified_draws_test.cc ident/replay_test.cc
                                                   ident/worked_example_test.cc)
 endif()
 # Bags: written by the tests with the libraries robots write them with.

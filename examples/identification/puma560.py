@@ -12,8 +12,11 @@ armtune sees it through logs alone.
 2. The real arm tracks each under the problem's PID gains (`armtune simulate`,
    sampled at 1 kHz, torque limits on); its log is the simulated q rounded to an
    encoder step of 2.4e-5 rad and the applied torque plus white noise of
-   sigma_tau = 0.5 N m (numpy, seeded): run1.csv, run2.csv.
-3. `armtune identify` on run1.csv, validated on run2.csv.
+   sigma_tau = 0.5 N m (numpy, seeded): run1.csv, run2.csv. run2.csv also
+   states the run that made it (the commanded q, the controller and its gains),
+   as a robot's log can, for the closed-loop replay.
+3. `armtune identify` on run1.csv, validated on run2.csv, and the replay of
+   run2's run on the identified arm and on the CAD model.
 4. `armtune tune` (PID) on the identified arm, nominally and robustly over
    its fit's uncertainty, and on the CAD model; every set of gains then runs on
    the real arm's step task (`armtune simulate`). summary.md tabulates it.
@@ -28,6 +31,7 @@ import re
 import shutil
 import subprocess
 import sys
+import tomllib
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -88,8 +92,9 @@ def real_problem(cad_text, urdf, name, reference=None):
     return t
 
 
-def log_from_run(trajectory_csv, out, seed):
-    """The robot's log: q on the encoder's grid, the torque with sensor noise."""
+def log_from_run(trajectory_csv, out, seed, gains=None):
+    """The robot's log: q on the encoder's grid, the torque with sensor noise;
+    with `gains` (PID), also the run it states: the commanded q and the gains."""
     with open(trajectory_csv) as f:
         header = f.readline().strip().split(",")
     data = np.loadtxt(trajectory_csv, delimiter=",", skiprows=1)
@@ -102,7 +107,13 @@ def log_from_run(trajectory_csv, out, seed):
     tau = tau + rng.normal(0.0, SIGMA_TAU, tau.shape)
     cols = ["t"] + [f"q{j + 1}" for j in range(n)] + [f"tau{j + 1}" for j in range(n)]
     fmt = ["%.6f"] + ["%.10g"] * n + ["%.7g"] * n
-    np.savetxt(out, np.column_stack([t, q, tau]), delimiter=",", header=",".join(cols), comments="", fmt=fmt)
+    columns, head = [t, q, tau], ",".join(cols)
+    if gains is not None:
+        columns.append(data[:, [header.index(f"qd{j + 1}") for j in range(n)]])
+        fmt += ["%.10g"] * n
+        head = (f"# replay controller = pid\n# replay gains = {json.dumps(gains)}\n" + head
+                + "".join(f",qref{j + 1}" for j in range(n)))
+    np.savetxt(out, np.column_stack(columns), delimiter=",", header=head, comments="", fmt=fmt)
 
 
 def metrics(armtune, problem, gains, cwd, out):
@@ -149,7 +160,11 @@ def main():
             real_problem(cad_text, "puma560-real.urdf", f"PUMA 560, the real arm, excitation {k}", ref))
         run(armtune, ["simulate", "--problem", f"{o}/real/run{k}.toml", "--controller", "pid", "--no-figures",
                       "--out", f"{o}/real/run{k}"], ROOT)
-        log_from_run(REAL_DIR / f"run{k}" / "trajectory-pid.csv", out / f"run{k}.csv", seed=k)
+        stated = None
+        if k == 2:  # the validation log states its run (the fitted one could too; it is left as logs mostly are)
+            stated = {key: tomllib.loads((REAL_DIR / "run2.toml").read_text())["gains"]["pid"][key]
+                      for key in ("kp", "kd", "ki")}
+        log_from_run(REAL_DIR / f"run{k}" / "trajectory-pid.csv", out / f"run{k}.csv", seed=k, gains=stated)
 
     # 3. Identify.
     run(armtune, ["identify", "--problem", "problems/puma560-drives.toml", "--log", f"{o}/run1.csv", "--validate",
@@ -183,6 +198,13 @@ def main():
     for j in joints:
         md.append(f"| {j} | {report['noise_std'][j]:.4g} | {report['validation_rms']['fit'][j]:.4g} | "
                   f"{report['validation_rms']['problem_model'][j]:.4g} |")
+    rp = report["replay"]
+    md += ["", f"Closed-loop replay of run2's run ({rp['controller']}, {rp['duration_s']:g} s, {rp['samples']} samples): "
+           "q error against the log [mrad].", "",
+           "| joint | RMS, identified arm | max, identified arm | RMS, CAD model | max, CAD model |", "|---|---|---|---|---|"]
+    for j in joints:
+        md.append(f"| {j} | {1e3 * rp['q_rms']['identified'][j]:.3g} | {1e3 * rp['q_max']['identified'][j]:.3g} | "
+                  f"{1e3 * rp['q_rms']['problem_model'][j]:.3g} | {1e3 * rp['q_max']['problem_model'][j]:.3g} |")
     md += ["", "| gains | ISE on the real arm | ISE on the identified arm | peak torque on the real arm [N m] | settles on the real arm |",
            "|---|---|---|---|---|"]
     for label, r, i in table:

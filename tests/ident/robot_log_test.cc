@@ -46,6 +46,47 @@ TEST(RobotLog, FormatsAndReadsBackBitForBit) {
   EXPECT_EQ(back.q, log.q);
   EXPECT_EQ(back.dq, log.dq);
   EXPECT_EQ(back.tau, log.tau);
+  EXPECT_FALSE(back.states_run());
+  // A log that states the run that made it keeps the statement.
+  log.qref = Eigen::MatrixXd::Random(50, 2);
+  log.replay_controller = "pid-smc";
+  log.replay_gains = R"({"kp": [1, 2], "kd": [3, 4], "ki": [5, 6], "k_sal": 1, "sigma": 0.5})";
+  const RobotLog stated = ParseLogCsv(FormatLogCsv(log), "x.csv", kJoints);
+  ASSERT_TRUE(stated.states_run());
+  EXPECT_EQ(stated.qref, log.qref);
+  EXPECT_EQ(stated.q, log.q);
+  EXPECT_EQ(stated.replay_controller, "pid-smc");
+  EXPECT_EQ(stated.replay_gains, log.replay_gains);
+  EXPECT_EQ(stated.replay_gains_line, 2);
+}
+
+TEST(RobotLog, ReadsTheRunItStatesByIndexOrByName) {
+  const std::string stated = "# replay controller = pid\n# replay gains = {\"kp\": [1, 2]}\n";
+  const RobotLog a = ParseLogCsv(stated + "t,q1,q2,tau1,tau2,qref1,qref2\n0,1,2,3,4,5,6\n", "a.csv", kJoints);
+  const RobotLog b = ParseLogCsv(stated + "qref_elbow,t,q1,q2,tau1,tau2,qref_shoulder\n6,0,1,2,3,4,5\n", "b.csv", kJoints);
+  EXPECT_EQ(a.qref, b.qref);
+  EXPECT_EQ(a.qref(0, 1), 6);
+  EXPECT_EQ(a.q(0, 0), 1);
+  EXPECT_EQ(a.replay_gains, "{\"kp\": [1, 2]}");
+  // Other comments, and '# replay' ones without '=', are free text.
+  const RobotLog c = ParseLogCsv("# replay of Tuesday's run\n# gains = none\nt,q1,q2,tau1,tau2\n0,1,2,3,4\n", "c.csv",
+                                 kJoints);
+  EXPECT_FALSE(c.states_run());
+}
+
+TEST(RobotLog, APartialOrMalformedStatementNamesTheLine) {
+  const std::string h = "t,q1,q2,tau1,tau2,qref1,qref2\n0,1,2,3,4,5,6\n";
+  const std::string ctl = "# replay controller = pid\n", gains = "# replay gains = {}\n";
+  EXPECT_NE(ErrorOf(ctl + h).find("no '# replay gains' line"), std::string::npos) << ErrorOf(ctl + h);
+  EXPECT_NE(ErrorOf(gains + h).find("no '# replay controller' line"), std::string::npos);
+  EXPECT_NE(ErrorOf(ctl + gains + "t,q1,q2,tau1,tau2\n0,1,2,3,4\n").find("no qref columns"), std::string::npos);
+  EXPECT_NE(ErrorOf("t,q1,q2,tau1,tau2,qref2\n").find("line 1: qref columns for 1 of 2 joints"), std::string::npos);
+  EXPECT_EQ(ErrorOf(ctl + "# replay controller = pid\n" + gains + h), "run.csv: line 2: a second '# replay controller' line");
+  EXPECT_EQ(ErrorOf("# replay controller = lqr\n" + gains + h),
+            "run.csv: line 1: # replay controller = lqr: expected pid or pid-smc");
+  EXPECT_NE(ErrorOf(ctl + "# replay gain = {}\n" + h).find("run.csv: line 2: '# replay gain = {}': expected"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(ctl + "# replay gains =\n" + h).find("line 2"), std::string::npos);
 }
 
 TEST(RobotLog, BadInputNamesTheFileAndTheLine) {
