@@ -171,7 +171,8 @@ endif()
 # The same bits on other CPU levels: simulate --json of every shipped problem
 # and verify of every committed tuning report, natively against qemu-user
 # emulating the x86-64 baseline (qemu64, no FMA) and Haswell (AVX2 + FMA).
-# Skipped (exit 77) without qemu-x86_64 (Debian's qemu-user).
+# Skipped (exit 77) without qemu-x86_64 (Debian's qemu-user); the Haswell ones
+# also on an x86-64-v3 host without v4, which runs those variants natively.
 file(GLOB_RECURSE armtune_committed_reports RELATIVE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/results/*/report.json)
 list(SORT armtune_committed_reports)
 foreach(cpu qemu64 Haswell)

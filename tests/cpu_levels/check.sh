@@ -18,6 +18,18 @@ if [ -z "$qemu" ]; then
   echo "qemu-x86_64 not found (Debian package qemu-user): skipped"
   exit 77
 fi
+# Haswell's level is x86-64-v3, whose kernel variants (target_clones) a host
+# of that level but not of x86-64-v4 (AVX-512) runs natively: the native test
+# suite then runs exactly the code this would emulate, libm builds included
+# (pinned alike), so it is skipped there. ld.so names the levels the host
+# supports.
+if [ "$cpu" = Haswell ]; then
+  levels=$(/lib64/ld-linux-x86-64.so.2 --help 2>/dev/null | grep -E '^ *x86-64-v[0-9]+ \(supported' || true)
+  if echo "$levels" | grep -q 'x86-64-v3' && ! echo "$levels" | grep -q 'x86-64-v4'; then
+    echo "this machine is x86-64-v3 without v4: it runs Haswell's kernel variants natively, so the native tests cover them: skipped"
+    exit 77
+  fi
+fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work" || exit 1
