@@ -66,9 +66,19 @@ std::string WhyNotReplaceable(const fs::path& dir) {
     for (std::string line; std::getline(in, line);)
       if (!line.empty() && line[0] != '#') listed.insert(line);
   }
+  // The lock file a run into a subfolder left (".<sub>.lock", kept after
+  // the run, see the header) is armtune's too once that subfolder is gone:
+  // a run still writing it would have its staging folder beside it.
+  auto stale_lock = [&](const std::string& n) {
+    if (n.size() <= 6 || n[0] != '.' || !n.ends_with(".lock")) return false;
+    const std::string sub = n.substr(1, n.size() - 6);
+    return std::none_of(entries.begin(), entries.end(), [&](const std::string& e) {
+      return e == sub || e.starts_with("." + sub + ".staging-") || e.starts_with("." + sub + ".old-");
+    });
+  };
   std::vector<std::string> foreign;
   for (const std::string& n : entries)
-    if (n != ReportFolder::kManifest && !listed.count(n)) foreign.push_back(n);
+    if (n != ReportFolder::kManifest && !listed.count(n) && !stale_lock(n)) foreign.push_back(n);
   if (foreign.empty()) return {};
   std::sort(foreign.begin(), foreign.end());
   const size_t shown = std::min<size_t>(foreign.size(), 5);

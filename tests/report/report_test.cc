@@ -86,6 +86,28 @@ TEST(ReportFolder, ASecondWriterOfTheSameTargetIsRefusedNamingTheLock) {
   ReportFolder other(d / "elsewhere");  // another target is free
 }
 
+TEST(ReportFolder, TheLockOfARunIntoASubfolderDoesNotStopTheNextRunOnceTheSubfolderIsGone) {
+  const testing::ScratchDir scratch("report_sublock");
+  const fs::path& d = scratch.path();
+  {
+    ReportFolder a(d / "out");
+    a.Write("report.json", "{}");
+    a.Commit();
+  }
+  {
+    ReportFolder sim(d / "out" / "sim");  // say simulate --out out/sim
+    sim.Write("f.txt", "x");
+    sim.Commit();
+  }
+  ASSERT_TRUE(fs::exists(d / "out" / ".sim.lock"));
+  EXPECT_THROW(ReportFolder(d / "out"), InputError) << "out/sim is the user's now";
+  fs::remove_all(d / "out" / "sim");
+  ReportFolder again(d / "out");  // the lock file alone no longer stops it
+  again.Write("report.json", "{}");
+  again.Commit();
+  EXPECT_EQ(Entries(d / "out"), std::vector<std::string>({".armtune-output", "report.json"}));
+}
+
 TEST(ReportFolder, StagingLeftByADeadProcessIsRemovedByTheNextRun) {
   const testing::ScratchDir scratch("report_stale");
   const fs::path& d = scratch.path();
