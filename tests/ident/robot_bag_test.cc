@@ -142,6 +142,11 @@ TEST_F(RobotBag, IdentifyFromABagGivesTheReportOfTheCsvAndVerifies) {
     (*j)["log"].erase("source"), (*j)["log"].erase("sha256"), (*j)["log"].erase("topic");
     (*j)["validation"].erase("source"), (*j)["validation"].erase("sha256");
   }
+  // The committed run2.csv states its run (the closed-loop replay); a bag
+  // states none.
+  EXPECT_TRUE(from_csv.contains("replay"));
+  EXPECT_FALSE(from_bag.contains("replay"));
+  from_csv.erase("replay");
   // Every other entry, every number of the fit and of the validation included.
   for (const auto& [key, value] : from_csv.items()) EXPECT_EQ(from_bag[key], value) << key;
   EXPECT_EQ(from_bag.size(), from_csv.size());
