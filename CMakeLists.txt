@@ -134,6 +134,16 @@ if(ARMTUNE_WITH_MPI)
     set_source_files_properties(src/common/cluster.cc PROPERTIES COMPILE_DEFINITIONS ARMTUNE_HAVE_MPI)
   endif()
 endif()
+# The fuzz build (clang) compiles the chain kernels with AddressSanitizer and
+# coverage but without UBSan: clang's UBSan checks on their unrolled code take
+# that one file from 49 s to 470 s of compile (-O2 and -O1 alike), most of the
+# fuzz stage's build. The kernels convert no floating-point value to an
+# integer and index by the chain's fixed joint count; the sanitizer preset
+# (GCC) keeps UBSan on them over the whole test suite.
+if(ARMTUNE_FUZZ AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  set_source_files_properties(src/model/rigid_chain.cc
+                              PROPERTIES COMPILE_OPTIONS "-fno-sanitize=undefined,float-cast-overflow")
+endif()
 if(ARMTUNE_NATIVE)
   target_compile_options(armtune_core PUBLIC -march=native)
   target_compile_definitions(armtune_core PRIVATE ARMTUNE_NO_CLONES)  # one build for this CPU: no clones
