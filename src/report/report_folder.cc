@@ -67,14 +67,21 @@ std::string WhyNotReplaceable(const fs::path& dir) {
       if (!line.empty() && line[0] != '#') listed.insert(line);
   }
   // The lock file a run into a subfolder left (".<sub>.lock", kept after
-  // the run, see the header) is armtune's too once that subfolder is gone:
-  // a run still writing it would have its staging folder beside it.
+  // the run, see the header) is armtune's too once that subfolder is gone
+  // and no run holds it (one still writing would also have its staging
+  // folder beside it).
   auto stale_lock = [&](const std::string& n) {
     if (n.size() <= 6 || n[0] != '.' || !n.ends_with(".lock")) return false;
     const std::string sub = n.substr(1, n.size() - 6);
-    return std::none_of(entries.begin(), entries.end(), [&](const std::string& e) {
-      return e == sub || e.starts_with("." + sub + ".staging-") || e.starts_with("." + sub + ".old-");
-    });
+    if (std::any_of(entries.begin(), entries.end(), [&](const std::string& e) {
+          return e == sub || e.starts_with("." + sub + ".staging-") || e.starts_with("." + sub + ".old-");
+        }))
+      return false;
+    const int fd = ::open((dir / n).c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+    if (fd < 0) return false;
+    const bool free = flock(fd, LOCK_SH | LOCK_NB) == 0;
+    ::close(fd);  // releases it
+    return free;
   };
   std::vector<std::string> foreign;
   for (const std::string& n : entries)

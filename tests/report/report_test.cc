@@ -102,6 +102,11 @@ TEST(ReportFolder, TheLockOfARunIntoASubfolderDoesNotStopTheNextRunOnceTheSubfol
   ASSERT_TRUE(fs::exists(d / "out" / ".sim.lock"));
   EXPECT_THROW(ReportFolder(d / "out"), InputError) << "out/sim is the user's now";
   fs::remove_all(d / "out" / "sim");
+  {
+    ReportFolder running(d / "out" / "sim");  // a run into out/sim holds its lock
+    EXPECT_THROW(ReportFolder(d / "out"), InputError) << "the lock of a run in progress";
+  }
+  fs::remove_all(d / "out" / "sim");
   ReportFolder again(d / "out");  // the lock file alone no longer stops it
   again.Write("report.json", "{}");
   again.Commit();
