@@ -66,7 +66,7 @@ ProcessedLog Preprocess(const RobotLog& log, const IdentifySpec& spec);
 struct Replay {
   std::string source;      // which log: "validation" (LOG2) or "log"
   std::string controller;  // as the log states it
-  long samples = 0;        // log samples compared
+  long samples = 0;        // the log's samples (a run that stopped early is compared up to its stop)
   double duration_s = 0;
   Eigen::VectorXd rms_identified, rms_problem;  // RMS of q_sim - q_log per joint [rad]
   Eigen::VectorXd max_identified, max_problem;  // the largest |q_sim - q_log| per joint [rad]

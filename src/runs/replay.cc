@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -84,8 +85,10 @@ void Compare(const ProblemSpec& spec, ControllerKind kind, const ControllerGains
 
 }  // namespace
 
-ident::Replay ReplayLog(const ProblemSpec& spec, const IdentifiedModel& identified, const ident::RobotLog& log) {
+ident::Replay ReplayLog(const ProblemSpec& spec, const IdentifiedModel& identified, const ident::RobotLog& log,
+                        std::string which) {
   ident::Replay r;
+  r.source = std::move(which);
   r.controller = log.replay_controller;
   r.samples = log.samples();
   r.duration_s = log.t[log.samples() - 1] - log.t[0];

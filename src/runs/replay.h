@@ -4,6 +4,8 @@
 // and compared with the q the log recorded.
 #pragma once
 
+#include <string>
+
 #include "ident/identify.h"
 #include "ident/robot_log.h"
 #include "problem/problem_file.h"
@@ -18,6 +20,8 @@ namespace armtune {
 // options, drives and limits; q is compared at every log sample, the
 // simulated q linearly interpolated between its grid points. InputError,
 // naming the log's line, for gains that do not read as the controller's.
-ident::Replay ReplayLog(const ProblemSpec& spec, const IdentifiedModel& identified, const ident::RobotLog& log);
+// `which` names the log in the result: "validation" or "log".
+ident::Replay ReplayLog(const ProblemSpec& spec, const IdentifiedModel& identified, const ident::RobotLog& log,
+                        std::string which);
 
 }  // namespace armtune

@@ -297,10 +297,8 @@ ident::Identification RunIdentify(const ProblemSpec& spec, const IdentifyRequest
   // else the fitted log's (a build with Ceres).
   const ident::RobotLog* stated = validate && validate->states_run() ? &*validate : log.states_run() ? &log : nullptr;
   if (stated)
-    if (const std::optional<IdentifiedModel> model = IdentifiedProblem(spec, id)) {  // needs the whole arm
-      id.replay = ReplayLog(spec, *model, *stated);
-      id.replay->source = stated == &log ? "log" : "validation";
-    }
+    if (const std::optional<IdentifiedModel> model = IdentifiedProblem(spec, id))  // needs the whole arm
+      id.replay = ReplayLog(spec, *model, *stated, stated == &log ? "log" : "validation");
   return id;
 }
 
